@@ -1,0 +1,40 @@
+# vibiso: thin wrapper around CMake. `make demo`, `make test`, `make bench`, `make clean`.
+# SANITIZE=1 builds into build-asan with AddressSanitizer + UndefinedBehaviorSanitizer.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+ifeq ($(SANITIZE),1)
+BUILD_DIR ?= build-asan
+CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIBISO_SANITIZE=ON
+else
+BUILD_DIR ?= build
+CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
+endif
+CMAKE_FLAGS += -DVIBISO_ASSERTIONS=ON
+
+VIBISO := $(BUILD_DIR)/apps/vibiso/vibiso
+
+.PHONY: all deps configure build test demo bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	@scripts/demo.sh $(VIBISO) reports/demo
+
+bench: CMAKE_FLAGS += -DVIBISO_BUILD_BENCH=ON
+bench: build
+	@bench/run.sh $(BUILD_DIR)
+
+clean:
+	rm -rf build build-asan build-bench

@@ -1,0 +1,9 @@
+add_executable(vibiso
+  main.cc
+  cmd_simulate.cc
+  cmd_ingest.cc
+  cmd_info.cc
+)
+target_link_libraries(vibiso PRIVATE
+  vibiso::scenario vibiso::plant vibiso::io vibiso::core
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,0 +1,51 @@
+// vibiso: offline studies of active vibration isolation. Subcommands in cmd_<name>.cc.
+// Exit codes (docs/cli.md): 0 ok, 1 internal error, 2 usage, 3 bad input, 4 numerical failure,
+// 5 output could not be written.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "cli.h"
+#include "vibiso/core/error.h"
+#include "vibiso/core/version.h"
+
+int main(int argc, char** argv) {
+  using vibiso::cli::GlobalFlags;
+  GlobalFlags flags;
+  for (int i = 0; i < argc; ++i) {
+    if (i) flags.command_line += ' ';
+    flags.command_line += argv[i];
+  }
+
+  CLI::App app{"vibiso: identify plants and periodic disturbances, synthesise cancellation, "
+               "replay and report, for active vibration isolation studies."};
+  app.set_version_flag("--version", std::string("vibiso ") + vibiso::kVersion);
+  app.add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
+  app.add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  app.require_subcommand(1);
+  app.fallthrough();
+
+  vibiso::cli::RegisterSimulate(app, flags);
+  vibiso::cli::RegisterIngest(app, flags);
+  vibiso::cli::RegisterInfo(app, flags);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "vibiso: usage: %s (see vibiso --help)\n", e.what());
+    return vibiso::ExitCode(vibiso::ErrorKind::kUsage);
+  } catch (const vibiso::Error& e) {
+    std::fprintf(stderr, "vibiso: %s error: %s\n", vibiso::ToString(e.kind()), e.what());
+    return vibiso::ExitCode(e.kind());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vibiso: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

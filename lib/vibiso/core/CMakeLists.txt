@@ -1,0 +1,12 @@
+add_library(vibiso_core
+  error.cc
+  log.cc
+  progress.cc
+  signals.cc
+  state_space.cc
+)
+add_library(vibiso::core ALIAS vibiso_core)
+target_include_directories(vibiso_core PUBLIC
+  ${PROJECT_SOURCE_DIR}/lib
+  ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(vibiso_core PUBLIC Eigen3::Eigen)

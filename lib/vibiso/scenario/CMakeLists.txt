@@ -1,0 +1,12 @@
+# scenario: disturbances, excitations, built-in and TOML scenarios, and simulation to a Log.
+add_library(vibiso_scenario
+  disturbance.cc
+  excitation.cc
+  scenario.cc
+  builtin_scenarios.cc
+  simulate_scenario.cc
+)
+add_library(vibiso::scenario ALIAS vibiso_scenario)
+target_link_libraries(vibiso_scenario
+  PUBLIC vibiso::core vibiso::plant
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages vibiso builds, tests and benchmarks with.
+# Called by `make demo`, `make test` and .ci/run; does nothing when all are present.
+# Uses sudo only when not root. Set VIBISO_SKIP_DEPS=1 to skip entirely.
+set -euo pipefail
+[[ "${VIBISO_SKIP_DEPS:-0}" == 1 ]] && exit 0
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libfftw3-dev libhdf5-dev libceres-dev libcli11-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev
+  libsndfile1-dev libssl-dev nlohmann-json3-dev
+  python3 python3-numpy python3-h5py
+)
+if [[ "${1:-}" == "--peers" ]]; then
+  packages+=(python3-scipy octave octave-control)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+((${#missing[@]} == 0)) && exit 0
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+[[ "$(id -u)" -ne 0 ]] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
