@@ -1,7 +1,13 @@
-# End-to-end tests of the vibiso binary: each script gets the binary, the source tree and a
-# scratch directory, and fails on the first unexpected exit code, message or file.
+# End-to-end tests of the vibiso binary: each script gets the binary and the source tree (and
+# any helper it needs), works in its own scratch directory, and fails on any unexpected exit
+# code, message or file.
 foreach(cmd simulate ingest info)
+  set(extra_args)
+  if(cmd STREQUAL "info")
+    set(extra_args $<TARGET_FILE:io_write_sample_log>)
+  endif()
   add_test(NAME cli_${cmd}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_test.sh $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR})
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_test.sh $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR}
+            ${extra_args})
   set_tests_properties(cli_${cmd} PROPERTIES TIMEOUT 300)
 endforeach()

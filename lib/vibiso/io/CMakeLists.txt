@@ -14,5 +14,5 @@ add_library(vibiso_io
 )
 add_library(vibiso::io ALIAS vibiso_io)
 target_link_libraries(vibiso_io
-  PUBLIC vibiso::core
+  PUBLIC vibiso::core nlohmann_json::nlohmann_json
   PRIVATE vibiso_hdf5 OpenSSL::Crypto PkgConfig::MATIO PkgConfig::SNDFILE fmt::fmt)

@@ -20,8 +20,9 @@ inline constexpr const char* kLogSchemaName = "vibiso.log";
 inline constexpr int kLogSchemaVersion = 1;
 
 struct LogWriteOptions {
-  int compression = 0;         // deflate level, 0 (off) .. 9; 0 keeps h5py/MATLAB reads fastest
-  int64_t chunk_rows = 8192;   // rows per HDF5 chunk, >= 1; the streaming block size too
+  int compression = 0;        // deflate level, 0 (off) .. 9; 0 keeps h5py/MATLAB reads fastest
+  int64_t chunk_rows = 8192;  // rows per HDF5 chunk, 1 .. 2^24; the streaming block size too
+                              // (a log shorter than this is stored as one chunk of its length)
   bool IsValid(std::string* why) const;
 };
 
@@ -33,7 +34,9 @@ struct ChannelSet {
 
 // Streaming writer: declare the channel sets, append rows block by block, Close() commits.
 // Writes to a temporary beside `path` and renames on Close(); destroyed without Close() (e.g.
-// on an exception) it removes the temporary, so no partial output is ever left.
+// on an exception) it removes the temporary, so no partial output is ever left. Memory is
+// bounded: at most chunk_rows rows are held back (until the log is one chunk long), after that
+// each block goes straight to the file. Errors name `path` (not the temporary).
 class LogWriter {
  public:
   // `protect` lists input paths the output must not overwrite (OutputError if path is one).
