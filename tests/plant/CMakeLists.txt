@@ -2,3 +2,7 @@ vibiso_test(NAME plant_test
   SOURCES c2d_test.cc simulate_test.cc frequency_response_test.cc uqp_test.cc
           naval_mount_test.cc hampton_test.cc random_mimo_test.cc builtin_test.cc
   LIBS vibiso::plant)
+
+# Prints the modal tables quoted in docs/plants.md (not a test; run by hand).
+add_executable(plant_modes plant_modes.cc)
+target_link_libraries(plant_modes PRIVATE vibiso::plant)

@@ -1,1 +1,151 @@
+#include "vibiso/plant/naval_mount.h"
+
 #include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+
+#include "test_util.h"
+#include "vibiso/plant/c2d.h"
+#include "vibiso/plant/frequency_response.h"
+
+namespace vibiso {
+namespace {
+
+using cd = std::complex<double>;
+using testing::MatrixNear;
+
+// Eigenvalues of a 12 x 12 A vs the symmetric-definite generalized solver.
+constexpr double kEigTol = 1e-9;
+constexpr double kAssemblyTol = 1e-10;
+// "Of the order of Table 1": each eigenvalue within half a decade of the paper's.
+constexpr double kTable1Decades = 0.5;
+constexpr double kTable1[] = {607.455, 56.669, 3.351, 0.600, 0.098, 0.004};  // sorted
+
+Eigen::VectorXd GGStarEigenvalues(const StateSpace& sys, double f) {
+  const Eigen::MatrixXcd g = FrequencyResponse(sys, f);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(g * g.adjoint());
+  return es.eigenvalues().reverse();  // descending
+}
+
+double Decades(const Eigen::VectorXd& e) { return std::log10(e(0) / e(e.size() - 1)); }
+
+TEST(NavalMount, IsSixBySixWithMachineryDisturbance) {
+  const PlantModel m = MakeNavalMount();
+  EXPECT_EQ(m.plant.inputs(), 6);
+  EXPECT_EQ(m.plant.outputs(), 6);
+  EXPECT_EQ(m.plant.states(), 24);
+  EXPECT_EQ(m.Bw.cols(), 3);
+  EXPECT_DOUBLE_EQ(m.actuator_limit, 1.5);  // 30 N rated / 20 N/V
+}
+
+TEST(NavalMount, FundamentalResonanceIsAt60Hz) {
+  const NavalMountStructure s = MakeNavalMountStructure();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(s.K, s.M);
+  EXPECT_NEAR(std::sqrt(ges.eigenvalues().minCoeff()) / (2 * M_PI), 60.0, kEigTol * 60);
+  // Stiffness-proportional damping keeps |lambda| = w_n; zeta = eta / 2 at 60 Hz.
+  const Eigen::VectorXcd eig = MakeNavalMount().plant.A.eigenvalues();
+  Eigen::Index lowest = 0;
+  eig.cwiseAbs().minCoeff(&lowest);
+  EXPECT_NEAR(std::abs(eig(lowest)) / (2 * M_PI), 60.0, kEigTol * 60);
+  EXPECT_NEAR(-eig(lowest).real() / std::abs(eig(lowest)), 0.075, kEigTol);
+}
+
+TEST(NavalMount, OtherModesLieAboveTheFundamental) {
+  const NavalMountStructure s = MakeNavalMountStructure();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(s.K, s.M);
+  const Eigen::VectorXd f = ges.eigenvalues().cwiseSqrt() / (2 * M_PI);
+  for (Eigen::Index i = 1; i < 6; ++i) EXPECT_GT(f(i), 65.0) << "mode " << i;
+}
+
+TEST(NavalMount, MassAndStiffnessAreSymmetricPositiveDefinite) {
+  const NavalMountStructure s = MakeNavalMountStructure();
+  for (const Eigen::MatrixXd* k : {&s.K, &s.M}) {
+    EXPECT_TRUE(MatrixNear(*k, k->transpose(), kAssemblyTol * k->cwiseAbs().maxCoeff()));
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*k).eigenvalues().minCoeff(), 0.0);
+  }
+}
+
+TEST(NavalMount, GGStarAt60HzSpansMoreThanFourDecadesContinuous) {
+  const Eigen::VectorXd e = GGStarEigenvalues(MakeNavalMount().plant, 60.0);
+  EXPECT_GE(Decades(e), 4.0);
+}
+
+TEST(NavalMount, GGStarAt60HzSpansMoreThanFourDecadesDiscrete) {
+  const PlantModel m = MakeNavalMount();
+  const Eigen::VectorXd e = GGStarEigenvalues(DiscretizeZoh(m.plant, 1.0 / m.default_fs), 60.0);
+  EXPECT_GE(Decades(e), 4.0);
+}
+
+TEST(NavalMount, GGStarAt60HzIsOfTheOrderOfPaperTable1) {
+  const Eigen::VectorXd e = GGStarEigenvalues(MakeNavalMount().plant, 60.0);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LT(std::abs(std::log10(e(i) / kTable1[i])), kTable1Decades)
+        << "eigenvalue " << i + 1 << ": " << e(i) << " vs " << kTable1[i];
+  }
+}
+
+TEST(NavalMount, SteeperLegsImproveConditioning) {
+  // The physical cause of the spread: shallow stingers have little vertical/rocking authority.
+  NavalMountParams steep;
+  steep.leg_elevation = 60.0;
+  EXPECT_LT(Decades(GGStarEigenvalues(MakeNavalMount(steep).plant, 60.0)),
+            Decades(GGStarEigenvalues(MakeNavalMount().plant, 60.0)) - 0.5);
+}
+
+TEST(NavalMount, StingersRiseAtTheLegElevation) {
+  NavalMountParams p;
+  const NavalMountStructure s = MakeNavalMountStructure(p);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(s.J.row(i).head<3>().norm(), 1.0, kAssemblyTol);
+    EXPECT_NEAR(s.J(i, 2), std::sin(p.leg_elevation * M_PI / 180), kAssemblyTol);
+  }
+  EXPECT_GT(Eigen::FullPivLU<Eigen::MatrixXd>(s.J).rank(), 5);  // controls all six DOF
+}
+
+TEST(NavalMount, AccelerometersReadZeroAtDcAndThePlantIsStrictlyProper) {
+  const PlantModel m = MakeNavalMount();
+  EXPECT_LT(FrequencyResponse(m.plant, 0.0).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(m.plant.D, Eigen::MatrixXd::Zero(6, 6));
+  EXPECT_EQ(m.Dw, Eigen::MatrixXd::Zero(6, 3));
+}
+
+TEST(NavalMount, ResponseMatchesMechanicalImpedanceThroughTheFilter) {
+  // Independent of the state-space assembly: G = H_aa(jw) (-w^2) S_a g_f J Z(jw)^-1 J^T.
+  NavalMountParams p;
+  const PlantModel m = MakeNavalMount(p);
+  const NavalMountStructure s = MakeNavalMountStructure(p);
+  const double wc = 2 * M_PI * p.antialias_frequency;
+  for (double f : {10.0, 60.0, 200.0, 900.0}) {
+    const double w = 2 * M_PI * f;
+    const cd jw(0, w);
+    const Eigen::MatrixXcd Z = s.K.cast<cd>() + jw * s.C.cast<cd>() - w * w * s.M.cast<cd>();
+    const cd h = wc * wc / (jw * jw + std::sqrt(2.0) * wc * jw + wc * wc);
+    const Eigen::MatrixXcd expected = h * (-w * w) * p.accelerometer_sensitivity *
+                                      p.shaker_force_constant * s.J.cast<cd>() *
+                                      Z.partialPivLu().solve(s.J.transpose().cast<cd>());
+    EXPECT_LT((FrequencyResponse(m.plant, f) - expected).norm(), 1e-9 * expected.norm()) << f;
+  }
+}
+
+TEST(NavalMount, DefaultRateHasWholeSamplesPer60HzPeriod) {
+  const double fs = MakeNavalMount().default_fs;
+  EXPECT_EQ(fs, 2400.0);
+  EXPECT_EQ(std::fmod(fs, 60.0), 0.0);
+}
+
+TEST(NavalMount, MachineryDisturbanceReachesEverySensor) {
+  const PlantModel m = MakeNavalMount();
+  StateSpace w = m.plant;
+  w.B = m.Bw;
+  w.D = m.Dw;
+  w.input_names.clear();
+  w.input_units.clear();
+  const Eigen::MatrixXcd g = FrequencyResponse(w, 60.0);
+  for (int i = 0; i < 6; ++i) EXPECT_GT(g.row(i).cwiseAbs().maxCoeff(), 1e-3) << i;  // V/N
+}
+
+}  // namespace
+}  // namespace vibiso

@@ -1,0 +1,45 @@
+// Internal to plant/: small helpers shared by the physical plants (rigid-body kinematics and
+// second-order to first-order state-space conversion).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cassert>
+
+namespace vibiso::plant_internal {
+
+// Row r with r . [t; theta] = displacement along unit vector e of the body point p (relative to
+// the body's reference point) for small translation t and rotation theta: [e; p x e].
+inline Eigen::Matrix<double, 6, 1> PointAlong(const Eigen::Vector3d& e, const Eigen::Vector3d& p) {
+  Eigen::Matrix<double, 6, 1> r;
+  r << e, p.cross(e);
+  return r;
+}
+
+// Mechanical system M q'' + C q' + K q = F_u u + F_w w written with x = [q; q']:
+//   A = [[0, I], [-M^-1 K, -M^-1 C]],  B = [0; M^-1 F_u],  Bw = [0; M^-1 F_w].
+// M must be symmetric positive definite (asserted through the Cholesky factorisation).
+struct FirstOrder {
+  Eigen::MatrixXd A, B, Bw;
+};
+
+inline FirstOrder ToFirstOrder(const Eigen::MatrixXd& M, const Eigen::MatrixXd& K,
+                               const Eigen::MatrixXd& C, const Eigen::MatrixXd& Fu,
+                               const Eigen::MatrixXd& Fw) {
+  const Eigen::Index n = M.rows();
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  assert(llt.info() == Eigen::Success);
+  FirstOrder f;
+  f.A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  f.A.topRightCorner(n, n).setIdentity();
+  f.A.bottomLeftCorner(n, n) = -llt.solve(K);
+  f.A.bottomRightCorner(n, n) = -llt.solve(C);
+  f.B = Eigen::MatrixXd::Zero(2 * n, Fu.cols());
+  f.B.bottomRows(n) = llt.solve(Fu);
+  f.Bw = Eigen::MatrixXd::Zero(2 * n, Fw.cols());
+  f.Bw.bottomRows(n) = llt.solve(Fw);
+  return f;
+}
+
+}  // namespace vibiso::plant_internal
