@@ -2,6 +2,7 @@
 add_library(vibiso_scenario
   disturbance.cc
   excitation.cc
+  toml_tree.cc
   scenario.cc
   builtin_scenarios.cc
   simulate_scenario.cc
@@ -9,4 +10,4 @@ add_library(vibiso_scenario
 add_library(vibiso::scenario ALIAS vibiso_scenario)
 target_link_libraries(vibiso_scenario
   PUBLIC vibiso::core vibiso::plant
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+  PRIVATE vibiso::io tomlplusplus::tomlplusplus fmt::fmt)

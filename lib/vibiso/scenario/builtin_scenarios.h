@@ -1,0 +1,39 @@
+// Built-in scenarios: TOML text in the code, in the schema of docs/scenarios.md.
+//
+//   uqp-120hz          UQP, 120 Hz shaker tone, low-level PRBS on the struts, drive reference
+//   uqp-varying        UQP, one tone that holds, ramps and holds (Agrawal & Chen Fig. 6 style)
+//   uqp-five-tones     UQP, five constant tones 60-150 Hz, whole periods in 400-sample batches
+//   naval-mount-60hz   naval mount, 60 Hz imbalance + 2 harmonics, tachometer reference
+//   sdof-microgravity  Hampton et al. single mass, micro-g wall tones + broadband, 20 min
+//   random-mimo-small  small random MIMO plant, short record (tests)
+// docs/scenarios.md gives the reasoning behind every rate, amplitude and noise level.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vibiso/scenario/scenario.h"
+
+namespace vibiso {
+
+struct BuiltinScenarioInfo {
+  std::string name;
+  std::string plant;
+  double fs_hz = 0.0;
+  double duration_s = 0.0;
+  std::string summary;
+};
+
+std::vector<std::string> BuiltinScenarioNames();
+
+// The TOML text of a built-in scenario; UsageError listing the names for an unknown one.
+const std::string& BuiltinScenarioText(const std::string& name);
+
+// Each built-in scenario, resolved (so fs and duration are the effective values).
+std::vector<BuiltinScenarioInfo> ListBuiltinScenarios();
+
+// A built-in scenario resolved with overrides (origin "builtin:<name>").
+Scenario ResolveBuiltinScenario(const std::string& name,
+                                const std::vector<ScenarioOverride>& overrides = {});
+
+}  // namespace vibiso
