@@ -1,10 +1,108 @@
-// vibiso ingest (placeholder until implemented).
+// vibiso ingest: recorded CSV / .dat / .mat / WAV into a vibiso log (docs/cli-ingest.md).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
+#include "vibiso/io/ingest.h"
 
 namespace vibiso::cli {
+namespace {
 
-void RegisterIngest(CLI::App& app, GlobalFlags& /*flags*/) {
-  app.add_subcommand("ingest", "(not yet implemented)");
+struct IngestFlags {
+  IngestOptions options;
+  std::string delimiter = "auto";
+  std::string header = "auto";
+  std::string input_units, output_units, reference_units;
+};
+
+nlohmann::json ChannelsJson(const ChannelSet& c) {
+  nlohmann::json j = nlohmann::json::array();
+  for (size_t i = 0; i < c.size(); ++i) j.push_back({{"name", c.names[i]}, {"unit", c.units[i]}});
+  return j;
+}
+
+void Run(IngestFlags& f, const GlobalFlags& g) {
+  IngestOptions o = f.options;
+  o.table.delimiter = DelimiterFromString(f.delimiter);
+  o.table.header = HeaderModeFromString(f.header);
+  o.command_line = g.command_line;
+  o.progress = !g.quiet;
+  o.input_units = SplitUnitList(f.input_units);
+  o.output_units = SplitUnitList(f.output_units);
+  o.reference_units = SplitUnitList(f.reference_units);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const IngestResult r = Ingest(o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (g.json) {
+    nlohmann::json j = {
+        {"command", "ingest"},
+        {"input", r.input},
+        {"input_sha256", r.input_sha256},
+        {"format", r.format},
+        {"format_detail", r.format_detail},
+        {"output", r.output},
+        {"rows", r.rows},
+        {"fs_hz", r.fs},
+        {"duration_s", r.duration_s},
+        {"channels", {{"u", ChannelsJson(r.u)}, {"y", ChannelsJson(r.y)}}},
+        {"bytes_read", r.bytes_read},
+        {"seconds", seconds},
+        {"mb_per_s", seconds > 0 ? r.bytes_read / 1e6 / seconds : 0.0},
+    };
+    j["channels"]["x"] = r.x ? ChannelsJson(*r.x) : nlohmann::json::array();
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s\n", r.BriefReport().c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
+  auto f = std::make_shared<IngestFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "ingest",
+      "Convert a recording (CSV/.dat text, MATLAB .mat v5/v7.3, WAV) into a vibiso log. "
+      "Columns are header names, 1-based indices or ranges (1,2 / u1,u2 / 3-4); for .mat, "
+      "variable names or VAR:COL.");
+  IngestOptions& o = f->options;
+  sub->add_option("input", o.input, "Recorded file (never modified)")->required();
+  sub->add_option("-o,--output", o.output, "Log file to write (HDF5, schema vibiso.log)")
+      ->required();
+  sub->add_option("--fs", o.fs,
+                  "Sample rate in Hz (required for text and .mat; for .mat also the name of a "
+                  "scalar variable; WAV: taken from the file, must agree if given)");
+  sub->add_option("--inputs", o.inputs,
+                  "Actuator-command columns u, or 'none' for an output-only record")
+      ->required();
+  sub->add_option("--outputs", o.outputs, "Sensor-output columns y (at least one)")->required();
+  sub->add_option("--reference", o.reference,
+                  "Disturbance-correlated reference columns x (e.g. shaker drive, tachometer)");
+  sub->add_option("--units", o.units,
+                  "Unit of every channel, e.g. V or m/s^2 (default: empty = unknown)");
+  sub->add_option("--input-units", f->input_units,
+                  "Units of the u channels: one for all, or one per channel, comma-separated");
+  sub->add_option("--output-units", f->output_units, "Units of the y channels (as --input-units)");
+  sub->add_option("--reference-units", f->reference_units,
+                  "Units of the x channels (as --input-units)");
+  sub->add_option("--delimiter", f->delimiter,
+                  "Text field separator: auto, comma, semicolon, tab, whitespace")
+      ->capture_default_str();
+  sub->add_option("--header", f->header,
+                  "Text header line: auto (if the first row is not numeric), yes, no")
+      ->capture_default_str();
+  sub->add_option("--compression", o.write.compression, "Deflate level of the log, 0 (off)..9")
+      ->capture_default_str();
+  sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")
+      ->capture_default_str();
+  sub->add_flag("-q,--quiet", flags.quiet, "No progress on stderr");
+  sub->add_flag("--json", flags.json, "Print a JSON summary on stdout");
+  sub->callback([f, &flags] { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

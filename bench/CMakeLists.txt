@@ -1,0 +1,4 @@
+# Google Benchmark programs (configure with -DVIBISO_BUILD_BENCH=ON; `make bench` runs
+# bench/run.sh on the build directory). Peer scripts live in bench/peers/.
+add_executable(ingest_bench ingest_bench.cc)
+target_link_libraries(ingest_bench PRIVATE vibiso::io benchmark::benchmark)
