@@ -1,4 +1,4 @@
-// vibiso info: describe any vibiso HDF5 file (docs/cli-info.md).
+// vibiso info: describe any vibiso HDF5 file (docs/cli.md (vibiso info)).
 #include <cstdio>
 #include <memory>
 #include <string>

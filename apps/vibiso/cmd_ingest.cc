@@ -1,4 +1,4 @@
-// vibiso ingest: recorded CSV / .dat / .mat / WAV into a vibiso log (docs/cli-ingest.md).
+// vibiso ingest: recorded CSV / .dat / .mat / WAV into a vibiso log (docs/cli.md (vibiso ingest)).
 #include <chrono>
 #include <cstdio>
 #include <memory>

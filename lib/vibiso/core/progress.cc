@@ -9,7 +9,14 @@ namespace vibiso {
 Progress::Progress(std::string label, int64_t total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled && StderrIsTerminal()) {}
 
-Progress::~Progress() { Finish(); }
+// Destroyed without Finish() means the work failed or was abandoned: clear the line instead of
+// claiming "done", so the error message that follows stands alone.
+Progress::~Progress() {
+  if (enabled_ && drawn_) {
+    std::fprintf(stderr, "\r%*s\r", static_cast<int>(label_.size()) + 12, "");
+    std::fflush(stderr);
+  }
+}
 
 bool Progress::StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 

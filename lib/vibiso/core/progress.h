@@ -15,7 +15,7 @@ class Progress {
   // total <= 0 means unknown (shows a count instead of a percentage). `enabled` is ANDed with
   // "stderr is a terminal".
   Progress(std::string label, int64_t total, bool enabled);
-  ~Progress();  // ends the line if anything was drawn
+  ~Progress();  // without Finish(): clears the line (the work failed), prints nothing more
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 

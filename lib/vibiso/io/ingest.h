@@ -4,7 +4,7 @@
 // disturbance-correlated reference x; ingest streams the rows into a LogWriter (log_file.h) in
 // blocks of LogWriteOptions::chunk_rows rows, so a text file of any size is converted in
 // bounded memory (one read buffer plus one block of rows). The log records the command line,
-// these options as TOML and the input's SHA-256 as provenance. Reference: docs/cli-ingest.md.
+// these options as TOML and the input's SHA-256 as provenance. Reference: docs/cli.md (vibiso ingest).
 //
 // Format, decided from the first bytes (the extension only sharpens the error message):
 //   "MATLAB ... MAT-file" header     MAT-file v5/v7 or v7.3 via matio (mat_reader.h)
