@@ -4,7 +4,10 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 ifeq ($(SANITIZE),1)
 BUILD_DIR ?= build-asan
-CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIBISO_SANITIZE=ON
+# -O1 with line tables: full sanitizer coverage and readable stack traces, at about half the
+# compile time of -O2 -g on the Eigen-heavy sources.
+CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIBISO_SANITIZE=ON \
+               "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
 else
 BUILD_DIR ?= build
 CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release

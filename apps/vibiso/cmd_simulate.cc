@@ -25,6 +25,7 @@ struct SimulateFlags {
   std::vector<std::string> sets;
   std::string duration, seed;
   std::string output;
+  int compression = 0;
   bool list = false;
 };
 
@@ -68,6 +69,7 @@ void Run(const SimulateFlags& f, const GlobalFlags& g) {
   if (!f.duration.empty()) req.duration = f.duration;
   if (!f.seed.empty()) req.seed = f.seed;
   req.output = f.output;
+  req.compression = f.compression;
   req.command_line = g.command_line;
   req.progress = !g.quiet;
   const SimulateSummary s = RunSimulate(req);
@@ -109,6 +111,8 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
       ->expected(1)
       ->take_all();
   sub->add_option("-o,--output", f->output, "Log file to write (HDF5)");
+  sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off)..9")
+      ->check(CLI::Range(0, 9));
   sub->add_flag("--list", f->list, "List the built-in scenarios, one per line, and exit");
   sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
   sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");

@@ -113,4 +113,18 @@ expect_exit 5 "output directory missing" -- "$VIBISO" simulate --scenario uqp-12
 expect_err_line "output directory .*nodir does not exist" "output directory missing"
 expect_no_file "$WORK/nodir" "output directory missing"
 
+# --compression: deflate-compressed datasets hold the same values; out-of-range level is usage.
+expect_exit 0 "compressed simulate" -- run --seed 3 -o "$WORK/packed.h5" --compression 6
+expect_exit 0 "uncompressed simulate" -- run --seed 3 -o "$WORK/plain.h5"
+expect_exit 0 "compressed log has deflate and equal data" -- "$PY" -c '
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+assert a["y"].compression == "gzip", a["y"].compression
+assert b["y"].compression is None
+for d in ("u", "y", "truth/disturbance"):
+    assert np.array_equal(a[d][...], b[d][...]), d
+' "$WORK/packed.h5" "$WORK/plain.h5"
+expect_exit 2 "compression level out of range" -- run -o "$WORK/bad-level.h5" --compression 10
+expect_no_file "$WORK/bad-level.h5" "compression level out of range"
+
 finish

@@ -4,6 +4,7 @@ add_library(vibiso_core
   progress.cc
   signals.cc
   state_space.cc
+  toml_text.cc
 )
 add_library(vibiso::core ALIAS vibiso_core)
 target_include_directories(vibiso_core PUBLIC

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/toml_text.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/io/atomic_output.h"
 #include "vibiso/io/checksum.h"
@@ -103,41 +104,9 @@ std::string AvailableColumns(const std::vector<std::string>& names, int columns)
   return s;
 }
 
-std::string TomlString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 std::string TomlList(const std::vector<std::string>& v) {
   std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + TomlString(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + TomlQuote(v[i]);
   return s + "]";
 }
 
@@ -285,8 +254,8 @@ void CheckHz(double fs, const std::string& text) {
 std::string ResolvedToml(const IngestOptions& o, const IngestResult& r) {
   std::string s = IngestOptionsToml(o);
   s += "\n[ingest.resolved]\n";
-  s += "format = " + TomlString(r.format) + "\n";
-  s += "format_detail = " + TomlString(r.format_detail) + "\n";
+  s += "format = " + TomlQuote(r.format) + "\n";
+  s += "format_detail = " + TomlQuote(r.format_detail) + "\n";
   s += "fs_hz = " + TomlDouble(r.fs) + "\n";
   s += "input_names = " + TomlList(r.u.names) + "\n";
   s += "output_names = " + TomlList(r.y.names) + "\n";
@@ -358,18 +327,18 @@ std::vector<std::string> SplitUnitList(const std::string& text) {
 
 std::string IngestOptionsToml(const IngestOptions& o) {
   std::string s = "[ingest]\n";
-  s += "input = " + TomlString(o.input) + "\n";
-  s += "output = " + TomlString(o.output) + "\n";
-  s += "fs = " + TomlString(o.fs) + "\n";
-  s += "inputs = " + TomlString(o.inputs) + "\n";
-  s += "outputs = " + TomlString(o.outputs) + "\n";
-  s += "reference = " + TomlString(o.reference) + "\n";
-  s += "units = " + TomlString(o.units) + "\n";
+  s += "input = " + TomlQuote(o.input) + "\n";
+  s += "output = " + TomlQuote(o.output) + "\n";
+  s += "fs = " + TomlQuote(o.fs) + "\n";
+  s += "inputs = " + TomlQuote(o.inputs) + "\n";
+  s += "outputs = " + TomlQuote(o.outputs) + "\n";
+  s += "reference = " + TomlQuote(o.reference) + "\n";
+  s += "units = " + TomlQuote(o.units) + "\n";
   s += "input_units = " + TomlList(o.input_units) + "\n";
   s += "output_units = " + TomlList(o.output_units) + "\n";
   s += "reference_units = " + TomlList(o.reference_units) + "\n";
-  s += "delimiter = " + TomlString(ToString(o.table.delimiter)) + "\n";
-  s += "header = " + TomlString(ToString(o.table.header)) + "\n";
+  s += "delimiter = " + TomlQuote(ToString(o.table.delimiter)) + "\n";
+  s += "header = " + TomlQuote(ToString(o.table.header)) + "\n";
   s += "chunk_rows = " + std::to_string(o.write.chunk_rows) + "\n";
   s += "compression = " + std::to_string(o.write.compression) + "\n";
   return s;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/toml_text.h"
 #include "vibiso/plant/builtin.h"
 #include "vibiso/scenario/toml_tree.h"
 
@@ -357,35 +358,6 @@ PlantModel BuildPlant(const std::string& name, const toml::node* name_node,
   }
 }
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
 std::string List(const std::vector<double>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatNumber(v[i]);
@@ -525,14 +497,14 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
 std::string ScenarioToToml(const Scenario& s) {
   std::ostringstream o;
   o << "# vibiso scenario, resolved: every key explicit (schema: docs/scenarios.md)\n";
-  o << "name = " << Quote(s.name) << "\n";
-  o << "summary = " << Quote(s.summary) << "\n";
-  o << "description = " << Quote(s.description) << "\n";
+  o << "name = " << TomlQuote(s.name) << "\n";
+  o << "summary = " << TomlQuote(s.summary) << "\n";
+  o << "description = " << TomlQuote(s.description) << "\n";
   o << "duration_s = " << FormatNumber(s.duration_s) << "\n";
   o << "seed = " << s.seed << "\n";
   o << "settle_s = " << FormatNumber(s.settle_s) << "\n";
 
-  o << "\n[plant]\nname = " << Quote(s.plant.name) << "\nfs_hz = " << FormatNumber(s.plant.fs_hz)
+  o << "\n[plant]\nname = " << TomlQuote(s.plant.name) << "\nfs_hz = " << FormatNumber(s.plant.fs_hz)
     << "\n\n[plant.parameters]\n";
   for (const auto& [k, v] : s.plant.parameters) o << k << " = " << FormatNumber(v) << "\n";
 
@@ -578,7 +550,7 @@ std::string ScenarioToToml(const Scenario& s) {
   o << "\n[sensor_noise]\nrms = " << List(s.sensor_noise.rms) << "\n";
 
   const auto& e = s.excitation;
-  o << "\n[excitation]\ntype = " << Quote(ToString(e.type)) << "\n";
+  o << "\n[excitation]\ntype = " << TomlQuote(ToString(e.type)) << "\n";
   if (e.type != ExcitationType::kNone) {
     o << "actuators = [";
     for (size_t i = 0; i < e.actuators.size(); ++i) o << (i ? ", " : "") << e.actuators[i];
@@ -599,16 +571,16 @@ std::string ScenarioToToml(const Scenario& s) {
         << "\nperiod_samples = " << e.period_samples << "\n";
       break;
     case ExcitationType::kChirp:
-      o << "amplitude = " << FormatNumber(e.amplitude) << "\nsweep = " << Quote(ToString(e.sweep))
+      o << "amplitude = " << FormatNumber(e.amplitude) << "\nsweep = " << TomlQuote(ToString(e.sweep))
         << "\nband_hz = " << List({e.band_lo_hz, e.band_hi_hz})
         << "\nperiod_s = " << FormatNumber(e.period_s) << "\n";
       break;
   }
 
   const auto& r = s.reference;
-  o << "\n[reference]\ntype = " << Quote(ToString(r.type)) << "\n";
+  o << "\n[reference]\ntype = " << TomlQuote(ToString(r.type)) << "\n";
   if (r.type == ReferenceType::kTachometer) {
-    o << "waveform = " << Quote(ToString(r.waveform))
+    o << "waveform = " << TomlQuote(ToString(r.waveform))
       << "\namplitude = " << FormatNumber(r.amplitude) << "\n";
     if (r.waveform == TachWaveform::kPulse) o << "duty = " << FormatNumber(r.duty) << "\n";
     o << "phase_deg = " << FormatNumber(r.phase_deg) << "\n";

@@ -192,7 +192,9 @@ SimulateSummary RunSimulate(const SimulateRequest& req) {
     log.provenance.inputs.push_back({req.scenario, Sha256File(req.scenario)});
     protect.push_back(req.scenario);
   }
-  WriteLog(log, req.output, {}, protect);
+  LogWriteOptions write;
+  write.compression = req.compression;
+  WriteLog(log, req.output, write, protect);
 
   SimulateSummary sum;
   sum.scenario = scenario.name;

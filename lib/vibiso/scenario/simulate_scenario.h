@@ -43,6 +43,7 @@ struct SimulateRequest {
   std::optional<std::string> duration;  // --duration S: duration_s, applied after the sets
   std::optional<std::string> seed;      // --seed N: seed, applied after the sets
   std::string output;                   // -o log.h5
+  int compression = 0;                  // --compression: deflate level 0 (off) .. 9
   std::string command_line;             // for provenance
   bool progress = true;
 };

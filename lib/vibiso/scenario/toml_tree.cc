@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/toml_text.h"
 
 namespace vibiso::scenario_internal {
 namespace {
@@ -43,23 +44,6 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::string QuoteTomlString(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
 // Moves the parsed value of `text` (or `text` as a string when it is not a TOML value) out of a
 // one-key document whose source is the override's label.
 toml::table ParseOverrideValue(const std::string& text, const std::string& label) {
@@ -67,7 +51,7 @@ toml::table ParseOverrideValue(const std::string& text, const std::string& label
   try {
     return toml::parse("v = " + text, source);
   } catch (const toml::parse_error&) {
-    return toml::parse("v = " + QuoteTomlString(text), source);
+    return toml::parse("v = " + TomlQuote(text), source);
   }
 }
 
