@@ -1,0 +1,239 @@
+#include "vibiso/ident/arx.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <sstream>
+
+#include "vibiso/core/error.h"
+
+namespace vibiso {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* what, const char* prefix) {
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    for (Eigen::Index k = 0; k < x.rows(); ++k) {
+      if (!std::isfinite(x(k, c))) {
+        throw InputError(std::string("FitArx: ") + what + " channel " + prefix +
+                         std::to_string(c + 1) + " sample " + std::to_string(k) + " is not finite");
+      }
+    }
+  }
+}
+
+// Regressor column j -> channel name, for messages ("y2(k-3)" / "u1(k-1)").
+std::string ColumnName(Eigen::Index j, int p, Eigen::Index q, Eigen::Index m) {
+  if (j < p * q) {
+    return "y" + std::to_string(j % q + 1) + "(k-" + std::to_string(j / q + 1) + ")";
+  }
+  j -= p * q;
+  return "u" + std::to_string(j % m + 1) + "(k-" + std::to_string(j / m + 1) + ")";
+}
+
+// An all-zero regressor column is the commonest cause of a singular fit (a dead actuator or
+// sensor channel); name the channel instead of reporting a bare condition number.
+void CheckExcitation(const Eigen::VectorXd& column_sq_norms, int p, Eigen::Index q,
+                     Eigen::Index m) {
+  const double largest = column_sq_norms.maxCoeff();
+  for (Eigen::Index j = 0; j < column_sq_norms.size(); ++j) {
+    if (!(column_sq_norms(j) > 1e-30 * largest)) {
+      const bool is_input = j >= p * q;
+      const std::string channel = ColumnName(j, p, q, m);
+      throw NumericalError("FitArx: singular regressor: no excitation on " +
+                           std::string(is_input ? "input " : "output ") +
+                           channel.substr(0, channel.find('(')) + "? (regressor column " + channel +
+                           " is zero over the fit window)");
+    }
+  }
+}
+
+ArxModel Unpack(const Eigen::MatrixXd& theta, int p, Eigen::Index q, Eigen::Index m, double dt) {
+  ArxModel model;
+  model.dt = dt;
+  for (int i = 0; i < p; ++i) {
+    model.alpha.push_back(theta.middleRows(i * q, q).transpose());
+  }
+  for (int i = 0; i < p; ++i) {
+    model.beta.push_back(theta.middleRows(p * q + i * m, m).transpose());
+  }
+  return model;
+}
+
+// Fills rows [k0, k0 + rows) of the regressor (k = time index of the predicted sample) into
+// `block`, column by column: each lag is one contiguous copy of a slice of y or u.
+void FillRegressor(const Eigen::Ref<const Eigen::MatrixXd>& y,
+                   const Eigen::Ref<const Eigen::MatrixXd>& u, int p, Eigen::Index k0,
+                   Eigen::Index rows, Eigen::MatrixXd* block) {
+  const Eigen::Index q = y.cols(), m = u.cols();
+  for (int i = 0; i < p; ++i) {
+    block->block(0, i * q, rows, q) = y.middleRows(k0 - 1 - i, rows);
+    block->block(0, p * q + i * m, rows, m) = u.middleRows(k0 - 1 - i, rows);
+  }
+}
+
+}  // namespace
+
+int DefaultArxOrder(const ArxOptions& options, Eigen::Index outputs) {
+  if (options.plant_order_bound < 1) {
+    throw UsageError(
+        "ARX order: order = 0 needs plant_order_bound >= 1 (upper bound on the plant's "
+        "state dimension), got " +
+        std::to_string(options.plant_order_bound));
+  }
+  if (options.disturbance_frequency_bound < 0) {
+    throw UsageError("ARX order: disturbance_frequency_bound must be >= 0, got " +
+                     std::to_string(options.disturbance_frequency_bound));
+  }
+  assert(outputs >= 1);
+  const long long need =
+      options.plant_order_bound + 2LL * options.disturbance_frequency_bound + 1;  // eq. (10)
+  return static_cast<int>((need + outputs - 1) / outputs);
+}
+
+ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
+              const Eigen::Ref<const Eigen::MatrixXd>& u, double dt, const ArxOptions& options) {
+  const Eigen::Index n_samples = y.rows(), q = y.cols(), m = u.cols();
+  if (q == 0) throw InputError("FitArx: no output channels (y has 0 columns)");
+  if (m == 0) throw InputError("FitArx: no input channels (u has 0 columns)");
+  if (u.rows() != n_samples) {
+    throw InputError("FitArx: y has " + std::to_string(n_samples) + " samples but u has " +
+                     std::to_string(u.rows()));
+  }
+  if (options.order < 0) {
+    throw UsageError("ARX order must be >= 1 (or 0 = from eq. 10), got " +
+                     std::to_string(options.order));
+  }
+  if (options.block_rows < 1) {
+    throw UsageError("ARX block_rows must be >= 1, got " + std::to_string(options.block_rows));
+  }
+  if (!(options.min_rcond >= 0.0 && options.min_rcond < 1.0)) {
+    throw UsageError("ARX min_rcond must be in [0, 1), got " + Num(options.min_rcond));
+  }
+  if (!(dt >= 0.0) || !std::isfinite(dt)) {
+    throw UsageError("FitArx: sample time dt must be >= 0 s and finite, got " + Num(dt));
+  }
+  const int p = options.order > 0 ? options.order : DefaultArxOrder(options, q);
+  const Eigen::Index r = static_cast<Eigen::Index>(p) * (q + m);
+  const Eigen::Index equations = n_samples - p;
+  if (equations < r) {
+    throw InputError("FitArx: too few samples for ARX order " + std::to_string(p) +
+                     ": need N - p >= " + std::to_string(r) +
+                     " regressors (p (q + m) = " + std::to_string(p) + " x (" + std::to_string(q) +
+                     " + " + std::to_string(m) + ")), i.e. N >= " + std::to_string(r + p) +
+                     ", got N = " + std::to_string(n_samples));
+  }
+  CheckFinite(y, "output", "y");
+  CheckFinite(u, "input", "u");
+
+  Eigen::MatrixXd theta(r, q);
+  ArxFit fit;
+  fit.equations = equations;
+  bool use_qr = options.solver == ArxSolver::kQr;
+  if (!use_qr) {
+    // Gram G = Phi^T Phi and cross product Phi^T Y, streamed over blocks of regressor rows built
+    // in one reused buffer: memory is O(r^2 + block r), independent of N, and the work is in
+    // level-3 products (rankUpdate = syrk on the lower triangle only).
+    const Eigen::Index block_rows = std::min<Eigen::Index>(options.block_rows, equations);
+    Eigen::MatrixXd block(block_rows, r);
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
+    Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(r, q);
+    for (Eigen::Index k0 = p; k0 < n_samples; k0 += block_rows) {
+      const Eigen::Index rows = std::min(block_rows, n_samples - k0);
+      FillRegressor(y, u, p, k0, rows, &block);
+      const auto b = block.topRows(rows);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+      cross.noalias() += b.transpose() * y.middleRows(k0, rows);
+    }
+    const Eigen::VectorXd diag = gram.diagonal();
+    CheckExcitation(diag, p, q, m);
+    // Equilibrate (unit diagonal) so the condition estimate ignores channel units and scaling.
+    const Eigen::VectorXd scale = diag.cwiseSqrt().cwiseInverse();
+    gram.triangularView<Eigen::StrictlyUpper>() = gram.transpose();
+    const Eigen::MatrixXd scaled = scale.asDiagonal() * gram * scale.asDiagonal();
+    Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+    const double rcond = llt.info() == Eigen::Success ? llt.rcond() : 0.0;
+    if ((!(rcond >= options.min_rcond) || rcond == 0.0) && options.solver == ArxSolver::kAuto) {
+      use_qr = true;
+    } else if (!(rcond >= options.min_rcond) || rcond == 0.0) {
+      throw NumericalError("FitArx: singular regressor for ARX order " + std::to_string(p) +
+                           " (reciprocal condition of the Gram matrix " + Num(rcond) + " < " +
+                           Num(options.min_rcond) +
+                           "): inputs not persistently exciting or order higher than the data "
+                           "support; lower the order or use the QR solver");
+    } else {
+      theta = scale.asDiagonal() * llt.solve(scale.asDiagonal() * cross);
+      fit.condition = std::sqrt(1.0 / rcond);
+      fit.solver_used = ArxSolver::kCholesky;
+    }
+  }
+  if (use_qr) {
+    Eigen::MatrixXd phi(equations, r);
+    FillRegressor(y, u, p, p, equations, &phi);
+    CheckExcitation(phi.colwise().squaredNorm().transpose(), p, q, m);
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
+    if (qr.rank() < r) {
+      throw NumericalError("FitArx: singular regressor for ARX order " + std::to_string(p) +
+                           " (numerical rank " + std::to_string(qr.rank()) + " of " +
+                           std::to_string(r) + " regressors): lower the order or add excitation");
+    }
+    theta = qr.solve(y.middleRows(p, equations));
+    const auto& R = qr.matrixR();
+    fit.condition = std::abs(R(0, 0)) / std::abs(R(r - 1, r - 1));
+    fit.solver_used = ArxSolver::kQr;
+  }
+  fit.model = Unpack(theta, p, q, m, dt);
+  const Eigen::MatrixXd e = ArxResidual(fit.model, y, u);
+  fit.residual_rms =
+      (e.colwise().squaredNorm() / static_cast<double>(equations)).cwiseSqrt().transpose();
+  return fit;
+}
+
+Eigen::MatrixXd ArxResidual(const ArxModel& model, const Eigen::Ref<const Eigen::MatrixXd>& y,
+                            const Eigen::Ref<const Eigen::MatrixXd>& u) {
+  const int p = model.order();
+  if (p < 1 || y.cols() != model.outputs() || u.cols() != model.inputs() || u.rows() != y.rows() ||
+      y.rows() < p) {
+    throw InputError("ArxResidual: data (y " + std::to_string(y.rows()) + " x " +
+                     std::to_string(y.cols()) + ", u " + std::to_string(u.rows()) + " x " +
+                     std::to_string(u.cols()) + ") does not fit an ARX model of order " +
+                     std::to_string(p) + " with " + std::to_string(model.outputs()) +
+                     " outputs and " + std::to_string(model.inputs()) + " inputs");
+  }
+  const Eigen::Index rows = y.rows() - p;
+  Eigen::MatrixXd e = y.middleRows(p, rows);
+  for (int i = 0; i < p; ++i) {
+    e.noalias() -= y.middleRows(p - 1 - i, rows) * model.alpha[i].transpose();
+    e.noalias() -= u.middleRows(p - 1 - i, rows) * model.beta[i].transpose();
+  }
+  return e;
+}
+
+Eigen::MatrixXd SimulateArx(const ArxModel& model, const Eigen::Ref<const Eigen::MatrixXd>& u) {
+  const int p = model.order();
+  if (p < 1 || u.cols() != model.inputs()) {
+    throw InputError("SimulateArx: u has " + std::to_string(u.cols()) +
+                     " columns, model of order " + std::to_string(p) + " has " +
+                     std::to_string(model.inputs()) + " inputs");
+  }
+  const Eigen::Index n = u.rows(), q = model.outputs();
+  // Samples as columns so each y(k) and u(k) is contiguous in the per-sample loop.
+  const Eigen::MatrixXd ut = u.transpose();
+  Eigen::MatrixXd yt = Eigen::MatrixXd::Zero(q, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (int i = 0; i < p && i < k; ++i) {
+      yt.col(k).noalias() += model.alpha[i] * yt.col(k - 1 - i);
+      yt.col(k).noalias() += model.beta[i] * ut.col(k - 1 - i);
+    }
+  }
+  return yt.transpose();
+}
+
+}  // namespace vibiso

@@ -1,0 +1,89 @@
+// MIMO ARX model and its least-squares fit (Agrawal & Chen 2004, sec. 3.2, eqs. 9-10).
+//
+//   y(k) = sum_{i=1..p} alpha_i y(k-i) + sum_{i=1..p} beta_i u(k-i) + e(k)          (9)
+//
+// y: q outputs, u: m inputs, alpha_i q x q, beta_i q x m. All outputs share one regressor
+//   phi(k) = [y(k-1); ...; y(k-p); u(k-1); ...; u(k-p)]   (r = p (q + m) entries),
+// so y(k)^T = phi(k)^T Theta with Theta (r x q) = [alpha_1 ... alpha_p beta_1 ... beta_p]^T.
+// The fit uses the N - p equations k = p .. N-1 (samples 0 .. p-1 only feed the regressor).
+// See docs/algorithms.md, "ARX least squares".
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace vibiso {
+
+struct ArxModel {
+  std::vector<Eigen::MatrixXd> alpha;  // p matrices, q x q; alpha[i] multiplies y(k-i-1)
+  std::vector<Eigen::MatrixXd> beta;   // p matrices, q x m; beta[i] multiplies u(k-i-1)
+  double dt = 0.0;                     // sample time, s (0 = unknown)
+
+  int order() const { return static_cast<int>(alpha.size()); }
+  Eigen::Index outputs() const { return alpha.empty() ? 0 : alpha[0].rows(); }
+  Eigen::Index inputs() const { return beta.empty() ? 0 : beta[0].cols(); }
+};
+
+enum class ArxSolver {
+  // Normal equations Phi^T Phi Theta = Phi^T Y by Cholesky (LLT) of the streamed Gram matrix:
+  // memory independent of N, cost N r^2 / 2 flops, one factorisation for all q outputs. Squares
+  // the regressor's condition number, so it is refused (NumericalError) when the Gram's
+  // reciprocal condition falls below ArxOptions::min_rcond.
+  kCholesky,
+  // Column-pivoting Householder QR of the full (N - p) x r regressor: error proportional to
+  // cond(Phi) rather than cond(Phi)^2, at the cost of storing Phi (8 (N - p) r bytes) and
+  // about twice the flops. Use for poorly conditioned logs.
+  kQr,
+  // Cholesky, falling back to QR when the Gram's reciprocal condition is below min_rcond. Logs
+  // sampled far above the plant's modes (lagged outputs nearly collinear) usually take the QR
+  // branch; ArxFit::solver_used says which one ran.
+  kAuto,
+};
+
+struct ArxOptions {
+  // ARX order p >= 1; 0 = the smallest p satisfying eq. (10): p >= (n + 2 f + 1) / q.
+  int order = 0;
+  // Upper bound n on the plant's state dimension (used only when order == 0; must be >= 1 then).
+  int plant_order_bound = 0;
+  // Upper bound f on the number of distinct periodic disturbance frequencies (order == 0 only).
+  int disturbance_frequency_bound = 0;
+  ArxSolver solver = ArxSolver::kAuto;
+  // Smallest accepted reciprocal condition of the Gram matrix Phi^T Phi (Cholesky path; about
+  // 1 / cond(Phi)^2). Below it the fit is refused: the regressor is (nearly) rank deficient.
+  double min_rcond = 1e-13;
+  // Rows of the regressor formed per block when streaming the Gram matrix (>= 1).
+  int block_rows = 512;
+};
+
+struct ArxFit {
+  ArxModel model;
+  Eigen::VectorXd residual_rms;  // q: RMS of e(k) over k = p .. N-1, units of each output
+  // Estimated 2-norm condition number of the regressor Phi (Cholesky: sqrt(1 / rcond(Phi^T Phi));
+  // QR: |R_11| / |R_rr| of the pivoted triangular factor).
+  double condition = 0.0;
+  Eigen::Index equations = 0;                    // N - p
+  ArxSolver solver_used = ArxSolver::kCholesky;  // kCholesky or kQr
+};
+
+// Order chosen by eq. (10) from the bounds in `options` for q outputs. Throws UsageError when
+// the bounds are missing (plant_order_bound < 1 or disturbance_frequency_bound < 0).
+int DefaultArxOrder(const ArxOptions& options, Eigen::Index outputs);
+
+// Least-squares fit of eq. (9) to y (N x q) and u (N x m) sampled at dt seconds (0 = unknown).
+// Throws UsageError for bad options, InputError when N - p < r (too few samples for the order),
+// shapes disagree, m or q is zero, or a value is not finite, and NumericalError when the
+// regressor is rank deficient (naming the input or output channel without excitation, if one).
+ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
+              const Eigen::Ref<const Eigen::MatrixXd>& u, double dt, const ArxOptions& options);
+
+// One-step ARX residual e(k) = y(k) - sum alpha_i y(k-i) - sum beta_i u(k-i), for k = p .. N-1
+// ((N - p) x q). Throws InputError for shapes that do not fit the model.
+Eigen::MatrixXd ArxResidual(const ArxModel& model, const Eigen::Ref<const Eigen::MatrixXd>& y,
+                            const Eigen::Ref<const Eigen::MatrixXd>& u);
+
+// Output of the ARX recursion driven by u (N x m) from zero initial conditions (y(k) = 0 and
+// u(k) = 0 for k < 0), N x q.
+Eigen::MatrixXd SimulateArx(const ArxModel& model, const Eigen::Ref<const Eigen::MatrixXd>& u);
+
+}  // namespace vibiso

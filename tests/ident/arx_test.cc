@@ -1,0 +1,253 @@
+#include "vibiso/ident/arx.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "arx_test_util.h"
+#include "test_util.h"
+#include "vibiso/core/error.h"
+
+namespace vibiso {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::MatrixNear;
+using testing::RandomNormal;
+using testing::RandomStableArx;
+
+// Noise-free data, Cholesky of the equilibrated Gram: error ~ eps cond(Phi)^2; the test asserts
+// cond(Phi) < 300 for its data, so 1e-10 relative leaves a margin of ~10 over eps * 9e4.
+constexpr double kNoiseFreeTol = 1e-10;
+// Normal equations solved in double: Phi^T e is zero to ~eps * cond(Gram) relative to |Phi||e|.
+constexpr double kOrthogonalityTol = 1e-9;
+// Closed-form 2x2 Cramer solution vs the library: both O(eps) on well-conditioned data.
+constexpr double kClosedFormTol = 1e-11;
+// Simulated data is reproduced by the ARX recursion up to rounding in the recursion itself.
+constexpr double kSimulationTol = 1e-10;
+
+struct Data {
+  Eigen::MatrixXd y, u;
+};
+
+Data NoiseFree(const ArxModel& model, Eigen::Index n, std::mt19937_64& rng) {
+  Data d;
+  d.u = RandomNormal(n, model.inputs(), rng);
+  d.y = SimulateArx(model, d.u);
+  return d;
+}
+
+double MaxRelError(const ArxModel& a, const ArxModel& b) {
+  double worst = 0.0;
+  for (int i = 0; i < b.order(); ++i) {
+    worst = std::max(worst, (a.alpha[i] - b.alpha[i]).norm() / std::max(1e-300, b.alpha[i].norm()));
+    worst = std::max(worst, (a.beta[i] - b.beta[i]).norm() / std::max(1e-300, b.beta[i].norm()));
+  }
+  return worst;
+}
+
+TEST(ArxFit, RecoversNoiseFreeMimoCoefficients) {
+  std::mt19937_64 rng(11);
+  const ArxModel truth = RandomStableArx(4, 3, 2, 0.9, rng);
+  const Data d = NoiseFree(truth, 3000, rng);
+  ArxOptions opt;
+  opt.order = 4;
+  opt.solver = ArxSolver::kCholesky;
+  opt.block_rows = 97;  // not a divisor of N - p: exercises the partial last block
+  const ArxFit fit = FitArx(d.y, d.u, 1e-3, opt);
+  ASSERT_LT(fit.condition, 300.0);
+  EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
+  EXPECT_LT(fit.residual_rms.maxCoeff(), kNoiseFreeTol * d.y.norm() / std::sqrt(3000.0));
+  EXPECT_EQ(fit.equations, 2996);
+  EXPECT_EQ(fit.solver_used, ArxSolver::kCholesky);
+  EXPECT_EQ(fit.model.dt, 1e-3);
+}
+
+TEST(ArxFit, QrSolverRecoversNoiseFreeMimoCoefficients) {
+  std::mt19937_64 rng(12);
+  const ArxModel truth = RandomStableArx(3, 2, 3, 0.85, rng);
+  const Data d = NoiseFree(truth, 2000, rng);
+  ArxOptions opt;
+  opt.order = 3;
+  opt.solver = ArxSolver::kQr;
+  const ArxFit fit = FitArx(d.y, d.u, 0.0, opt);
+  EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
+}
+
+// Smooth input (a 0.9995 first-order low-pass of white noise) makes cond(Phi) > 1e3: the normal
+// equations lose ~cond^2 * eps ~ 1e-10 (measured 7e-10), QR only ~cond * eps (measured 2e-13).
+TEST(ArxFit, QrIsMoreAccurateThanCholeskyOnPoorlyConditionedData) {
+  std::mt19937_64 rng(13);
+  const ArxModel truth = RandomStableArx(3, 2, 2, 0.9, rng);
+  Eigen::MatrixXd u = RandomNormal(4000, 2, rng);
+  for (Eigen::Index k = 1; k < u.rows(); ++k) u.row(k) = 0.9995 * u.row(k - 1) + 0.01 * u.row(k);
+  const Eigen::MatrixXd y = SimulateArx(truth, u);
+  ArxOptions opt;
+  opt.order = 3;
+  opt.solver = ArxSolver::kCholesky;
+  opt.min_rcond = 0.0;
+  const ArxFit chol = FitArx(y, u, 0.0, opt);
+  opt.solver = ArxSolver::kQr;
+  const ArxFit qr = FitArx(y, u, 0.0, opt);
+  ASSERT_GT(qr.condition, 1e3);
+  const double chol_err = MaxRelError(chol.model, truth), qr_err = MaxRelError(qr.model, truth);
+  EXPECT_LT(100.0 * qr_err, chol_err);
+  EXPECT_LT(qr_err, 1e-11);
+}
+
+TEST(ArxFit, AutoSolverFallsBackToQrWhenGramIsPoorlyConditioned) {
+  std::mt19937_64 rng(19);
+  const ArxModel truth = RandomStableArx(2, 2, 2, 0.9, rng);
+  Eigen::MatrixXd u = RandomNormal(3000, 2, rng);
+  for (Eigen::Index k = 1; k < u.rows(); ++k) u.row(k) = 0.9995 * u.row(k - 1) + 0.01 * u.row(k);
+  const Eigen::MatrixXd y = SimulateArx(truth, u);
+  ArxOptions opt;
+  opt.order = 2;
+  opt.min_rcond = 1e-4;  // artificially strict: this data's Gram has rcond ~1e-6
+  opt.solver = ArxSolver::kCholesky;
+  EXPECT_THROW(FitArx(y, u, 0.0, opt), Error);
+  opt.solver = ArxSolver::kAuto;
+  const ArxFit fit = FitArx(y, u, 0.0, opt);
+  EXPECT_EQ(fit.solver_used, ArxSolver::kQr);
+  EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
+}
+
+TEST(ArxFit, LeastSquaresResidualIsOrthogonalToRegressor) {
+  std::mt19937_64 rng(14);
+  const ArxModel truth = RandomStableArx(2, 2, 2, 0.8, rng);
+  Data d = NoiseFree(truth, 1500, rng);
+  d.y += 0.3 * RandomNormal(d.y.rows(), d.y.cols(), rng);
+  ArxOptions opt;
+  opt.order = 2;
+  const ArxFit fit = FitArx(d.y, d.u, 0.0, opt);
+  const Eigen::MatrixXd e = ArxResidual(fit.model, d.y, d.u);
+  // Regressor built here row by row, independently of the library's blocked fill.
+  const int p = 2;
+  Eigen::MatrixXd phi(d.y.rows() - p, 8);
+  for (Eigen::Index k = p; k < d.y.rows(); ++k) {
+    phi.row(k - p) << d.y.row(k - 1), d.y.row(k - 2), d.u.row(k - 1), d.u.row(k - 2);
+  }
+  const double scale = phi.norm() * e.norm();
+  EXPECT_LT((phi.transpose() * e).cwiseAbs().maxCoeff(), kOrthogonalityTol * scale);
+  EXPECT_GT(fit.residual_rms.minCoeff(), 0.2);  // noise is really there
+}
+
+TEST(ArxFit, FirstOrderSisoMatchesClosedForm) {
+  std::mt19937_64 rng(15);
+  const Eigen::Index n = 800;
+  Eigen::MatrixXd u = RandomNormal(n, 1, rng), y(n, 1);
+  const Eigen::MatrixXd noise = RandomNormal(n, 1, rng);
+  y(0, 0) = 0.0;
+  for (Eigen::Index k = 1; k < n; ++k)
+    y(k, 0) = 0.7 * y(k - 1, 0) + 2.0 * u(k - 1, 0) + 0.5 * noise(k, 0);
+  // Normal equations [Syy Syu; Syu Suu] [a; b] = [Sy1y; Sy1u], solved by Cramer's rule.
+  double syy = 0, syu = 0, suu = 0, sty = 0, stu = 0;
+  for (Eigen::Index k = 1; k < n; ++k) {
+    const double yp = y(k - 1, 0), up = u(k - 1, 0), t = y(k, 0);
+    syy += yp * yp, syu += yp * up, suu += up * up, sty += t * yp, stu += t * up;
+  }
+  const double det = syy * suu - syu * syu;
+  const double a = (sty * suu - syu * stu) / det, b = (syy * stu - syu * sty) / det;
+  ArxOptions opt;
+  opt.order = 1;
+  const ArxFit fit = FitArx(y, u, 0.0, opt);
+  EXPECT_NEAR(fit.model.alpha[0](0, 0), a, kClosedFormTol);
+  EXPECT_NEAR(fit.model.beta[0](0, 0), b, kClosedFormTol);
+}
+
+TEST(ArxFit, DeadInputIsReportedByName) {
+  std::mt19937_64 rng(16);
+  const ArxModel truth = RandomStableArx(2, 2, 3, 0.8, rng);
+  Data d = NoiseFree(truth, 500, rng);
+  d.u.col(2).setZero();
+  ArxOptions opt;
+  opt.order = 2;
+  for (ArxSolver s : {ArxSolver::kCholesky, ArxSolver::kQr}) {
+    opt.solver = s;
+    try {
+      FitArx(d.y, d.u, 0.0, opt);
+      ADD_FAILURE() << "expected NumericalError";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
+      EXPECT_THAT(e.what(), HasSubstr("no excitation on input u3"));
+    }
+  }
+}
+
+TEST(ArxFit, OverParameterisedNoiseFreeFitIsRefusedAsSingular) {
+  // A first-order plant fitted with order 3 from noise-free data has a non-unique solution.
+  std::mt19937_64 rng(17);
+  const ArxModel truth = RandomStableArx(1, 1, 1, 0.5, rng);
+  const Data d = NoiseFree(truth, 500, rng);
+  ArxOptions opt;
+  opt.order = 3;
+  try {
+    FitArx(d.y, d.u, 0.0, opt);
+    ADD_FAILURE() << "expected NumericalError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
+    EXPECT_THAT(e.what(), HasSubstr("singular regressor"));
+  }
+}
+
+TEST(ArxFit, TooFewSamplesForOrderIsAnInputErrorWithTheNumbers) {
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(20, 2), u = Eigen::MatrixXd::Ones(20, 2);
+  ArxOptions opt;
+  opt.order = 5;  // r = 20 regressors, N - p = 15 equations
+  try {
+    FitArx(y, u, 0.0, opt);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_THAT(e.what(), HasSubstr("N >= 25, got N = 20"));
+  }
+}
+
+TEST(ArxFit, MismatchedLengthsAndNonFiniteValuesAreInputErrors) {
+  ArxOptions opt;
+  opt.order = 1;
+  Eigen::MatrixXd y = Eigen::MatrixXd::Ones(50, 1), u = Eigen::MatrixXd::Ones(49, 1);
+  EXPECT_THROW(FitArx(y, u, 0.0, opt), Error);
+  u = Eigen::MatrixXd::Ones(50, 1);
+  u(7, 0) = std::nan("");
+  try {
+    FitArx(y, u, 0.0, opt);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_THAT(e.what(), HasSubstr("u1 sample 7"));
+  }
+}
+
+TEST(ArxOrder, DefaultFollowsEquation10) {
+  ArxOptions opt;
+  opt.plant_order_bound = 6;
+  opt.disturbance_frequency_bound = 2;
+  EXPECT_EQ(DefaultArxOrder(opt, 3), 4);  // (6 + 4 + 1) / 3 = 3.67 -> 4
+  EXPECT_EQ(DefaultArxOrder(opt, 11), 1);
+  EXPECT_EQ(DefaultArxOrder(opt, 1), 11);
+}
+
+TEST(ArxOrder, ZeroOrderWithoutBoundsIsAUsageError) {
+  ArxOptions opt;
+  try {
+    DefaultArxOrder(opt, 2);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_THAT(e.what(), HasSubstr("plant_order_bound"));
+  }
+}
+
+TEST(ArxSimulate, NoiseFreeDataHasZeroOneStepResidual) {
+  std::mt19937_64 rng(18);
+  const ArxModel truth = RandomStableArx(3, 2, 2, 0.9, rng);
+  const Data d = NoiseFree(truth, 400, rng);
+  const Eigen::MatrixXd e = ArxResidual(truth, d.y, d.u);
+  EXPECT_TRUE(MatrixNear(e, Eigen::MatrixXd::Zero(e.rows(), e.cols()), kSimulationTol));
+  EXPECT_GT(d.y.norm(), 1.0);
+}
+
+}  // namespace
+}  // namespace vibiso
