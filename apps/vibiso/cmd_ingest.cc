@@ -56,8 +56,10 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
     };
     j["channels"]["x"] = r.x ? ChannelsJson(*r.x) : nlohmann::json::array();
     std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    std::printf("%s\n", r.BriefReport().c_str());
+  } else if (!g.quiet) {
+    // Like every writing stage: the text summary is informational (stderr), so stdout carries
+    // only what a script asked for (--json).
+    std::fprintf(stderr, "%s\n", r.BriefReport().c_str());
   }
 }
 
@@ -100,7 +102,7 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
       ->capture_default_str();
   sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")
       ->capture_default_str();
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress on stderr");
+  sub->add_flag("-q,--quiet", flags.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", flags.json, "Print a JSON summary on stdout");
   sub->callback([f, &flags] { Run(*f, flags); });
 }

@@ -147,4 +147,13 @@ if cmp -s "$CD" "$WORK/copy.dat"; then pass; else fail "input was modified"; fi
 expect_exit 5 "output directory missing" -- "$VIBISO" ingest "$CD" --fs 1 --inputs 1 --outputs 2 -o "$WORK/no/such/dir/x.h5"
 expect_err_line "output error: .*does not exist" "output directory message"
 
+# The text summary is informational: on stderr, silenced by --quiet; stdout stays empty.
+"$VIBISO" ingest "$SRC/data/daisy_dryer.dat" --fs 1 --inputs 1 --outputs 2 -o "$WORK/sum.h5" \
+  >"$WORK/out" 2>"$WORK/err"
+[[ ! -s "$WORK/out" ]] && pass || fail "ingest summary: stdout not empty: $(head -c 200 "$WORK/out")"
+grep -q "1000 rows" "$WORK/err" && pass || fail "ingest summary: not on stderr: $(head -c 200 "$WORK/err")"
+"$VIBISO" --quiet ingest "$SRC/data/daisy_dryer.dat" --fs 1 --inputs 1 --outputs 2 -o "$WORK/sum2.h5" \
+  >"$WORK/out" 2>"$WORK/err"
+[[ ! -s "$WORK/out" && ! -s "$WORK/err" ]] && pass || fail "ingest --quiet: printed something"
+
 finish
