@@ -16,6 +16,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(dsp)
 add_subdirectory(plant)
 add_subdirectory(scenario)
 add_subdirectory(ident)

@@ -1,6 +1,7 @@
-# One library per module; arrows point down: scenario -> plant/io -> core.
+# One library per module; arrows point down: ident -> scenario/plant/dsp/io -> core.
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(dsp)
 add_subdirectory(plant)
 add_subdirectory(scenario)
 add_subdirectory(ident)
