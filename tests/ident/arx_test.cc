@@ -26,6 +26,10 @@ constexpr double kOrthogonalityTol = 1e-9;
 constexpr double kClosedFormTol = 1e-11;
 // Simulated data is reproduced by the ARX recursion up to rounding in the recursion itself.
 constexpr double kSimulationTol = 1e-10;
+// Sums of undamped tones satisfy an AR recursion exactly; cond(Phi) < 100 on this data (asserted),
+// so the normal equations lose ~eps cond^2 ~ 1e-12: 1e-9 leaves a wide margin and still fails for
+// any wrong coefficient.
+constexpr double kArExactTol = 1e-9;
 
 struct Data {
   Eigen::MatrixXd y, u;
@@ -217,6 +221,88 @@ TEST(ArxFit, MismatchedLengthsAndNonFiniteValuesAreInputErrors) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_THAT(e.what(), HasSubstr("u1 sample 7"));
+  }
+}
+
+// y(k) = sin(w1 k) + 0.5 cos(w2 k + 0.3): the AR(4) polynomial is the product of the tones'
+// annihilators (1 - 2 cos(w1) z^-1 + z^-2)(1 - 2 cos(w2) z^-1 + z^-2), written out by hand here.
+TEST(ArFit, RecoversAnnihilatorOfTwoTonesWithoutInputs) {
+  const double w1 = 0.31, w2 = 1.17;
+  const Eigen::Index n = 600;
+  Eigen::MatrixXd y(n, 1);
+  for (Eigen::Index k = 0; k < n; ++k) y(k, 0) = std::sin(w1 * k) + 0.5 * std::cos(w2 * k + 0.3);
+  const double c1 = 2.0 * std::cos(w1), c2 = 2.0 * std::cos(w2);
+  // (1 - c1 z^-1 + z^-2)(1 - c2 z^-1 + z^-2) = 1 - (c1 + c2) z^-1 + (2 + c1 c2) z^-2
+  //                                           - (c1 + c2) z^-3 + z^-4; alpha_i = -coefficient.
+  const double expected[4] = {c1 + c2, -(2.0 + c1 * c2), c1 + c2, -1.0};
+  ArxOptions opt;
+  opt.order = 4;
+  const ArxFit fit = FitArx(y, Eigen::MatrixXd(), 0.0, opt);  // 0 x 0: no inputs
+  ASSERT_LT(fit.condition, 100.0);
+  ASSERT_EQ(fit.model.order(), 4);
+  EXPECT_EQ(fit.model.inputs(), 0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(fit.model.alpha[i](0, 0), expected[i], kArExactTol) << "alpha_" << i + 1;
+    EXPECT_EQ(fit.model.beta[i].rows(), 1);
+    EXPECT_EQ(fit.model.beta[i].cols(), 0);
+  }
+  EXPECT_LT(fit.residual_rms(0), kArExactTol);
+}
+
+// Free response y(k) = C A^k x0 of an undamped 4-state system (two rotations) with q = 2: the
+// MIMO AR(2) solves C A^2 = alpha_1 C A + alpha_2 C, i.e. [alpha_1 alpha_2] = C A^2 [C A; C]^-1.
+TEST(ArFit, RecoversMimoArFromFreeResponse) {
+  std::mt19937_64 rng(21);
+  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+  const double w1 = 0.4, w2 = 1.3;
+  a.block<2, 2>(0, 0) << std::cos(w1), std::sin(w1), -std::sin(w1), std::cos(w1);
+  a.block<2, 2>(2, 2) << std::cos(w2), std::sin(w2), -std::sin(w2), std::cos(w2);
+  const Eigen::MatrixXd c = RandomNormal(2, 4, rng);
+  Eigen::Vector4d x = RandomNormal(4, 1, rng);
+  const Eigen::Index n = 500;
+  Eigen::MatrixXd y(n, 2);
+  for (Eigen::Index k = 0; k < n; ++k, x = a * x) y.row(k) = (c * x).transpose();
+  Eigen::Matrix4d obs;
+  obs << c * a, c;
+  const Eigen::MatrixXd expected = c * a * a * obs.inverse();  // 2 x 4 = [alpha_1 alpha_2]
+  ArxOptions opt;
+  opt.order = 2;
+  const ArxFit fit = FitArx(y, Eigen::MatrixXd(n, 0), 0.0, opt);
+  ASSERT_LT(fit.condition, 100.0);
+  EXPECT_TRUE(MatrixNear(fit.model.alpha[0], expected.leftCols(2), kArExactTol));
+  EXPECT_TRUE(MatrixNear(fit.model.alpha[1], expected.rightCols(2), kArExactTol));
+}
+
+TEST(ArFit, ResidualAndSimulationAcceptModelsWithoutInputs) {
+  ArxModel model;
+  model.alpha = {Eigen::MatrixXd::Constant(1, 1, 1.8), Eigen::MatrixXd::Constant(1, 1, -1.0)};
+  model.beta = {Eigen::MatrixXd(1, 0), Eigen::MatrixXd(1, 0)};
+  // y(k) = 1.8 y(k-1) - y(k-2) is solved by cos(w k) with 2 cos(w) = 1.8.
+  const double w = std::acos(0.9);
+  Eigen::MatrixXd y(50, 1);
+  for (Eigen::Index k = 0; k < 50; ++k) y(k, 0) = std::cos(w * k);
+  const Eigen::MatrixXd e = ArxResidual(model, y, Eigen::MatrixXd());
+  ASSERT_EQ(e.rows(), 48);
+  EXPECT_LT(e.cwiseAbs().maxCoeff(), kSimulationTol);
+  EXPECT_LT(ArxResidual(model, y, Eigen::MatrixXd(50, 0)).cwiseAbs().maxCoeff(), kSimulationTol);
+  EXPECT_THROW(ArxResidual(model, y, Eigen::MatrixXd(49, 0)), Error);
+  const Eigen::MatrixXd rest = SimulateArx(model, Eigen::MatrixXd(30, 0));
+  EXPECT_EQ(rest.rows(), 30);
+  EXPECT_EQ(rest.cols(), 1);
+  EXPECT_EQ(rest.cwiseAbs().maxCoeff(), 0.0);  // no input, zero initial conditions
+}
+
+TEST(ArFit, TooFewSamplesMessageCountsOutputsOnly) {
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(12, 2);
+  ArxOptions opt;
+  opt.order = 5;  // r = p q = 10 regressors need N - p >= 10, i.e. N >= 15
+  try {
+    FitArx(y, Eigen::MatrixXd(), 0.0, opt);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_THAT(e.what(), HasSubstr("AR model"));
+    EXPECT_THAT(e.what(), HasSubstr("N >= 15, got N = 12"));
   }
 }
 

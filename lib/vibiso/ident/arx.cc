@@ -18,41 +18,81 @@ std::string Num(double v) {
   return s.str();
 }
 
-void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* what, const char* prefix) {
+void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& caller,
+                 const char* what, const char* prefix) {
   for (Eigen::Index c = 0; c < x.cols(); ++c) {
     for (Eigen::Index k = 0; k < x.rows(); ++k) {
       if (!std::isfinite(x(k, c))) {
-        throw InputError(std::string("FitArx: ") + what + " channel " + prefix +
-                         std::to_string(c + 1) + " sample " + std::to_string(k) + " is not finite");
+        throw InputError(caller + ": " + what + " channel " + prefix + std::to_string(c + 1) +
+                         " sample " + std::to_string(k) + " is not finite");
       }
     }
   }
 }
 
-// Regressor column j -> channel name, for messages ("y2(k-3)" / "u1(k-1)").
-std::string ColumnName(Eigen::Index j, int p, Eigen::Index q, Eigen::Index m) {
-  if (j < p * q) {
-    return "y" + std::to_string(j % q + 1) + "(k-" + std::to_string(j / q + 1) + ")";
+// The regressor's column groups: where each term starts in phi(k) and how wide it is.
+struct Layout {
+  std::vector<Eigen::Index> offset, width;
+  Eigen::Index columns = 0;
+  int first = 0;  // largest lag: first predicted sample
+};
+
+Layout MakeLayout(const std::vector<LagTerm>& terms, Eigen::Index q, Eigen::Index m) {
+  Layout layout;
+  for (const LagTerm& t : terms) {
+    assert(t.lag >= 0 && (t.lag >= 1 || t.source == LagTerm::Source::kInput));
+    layout.offset.push_back(layout.columns);
+    layout.width.push_back(t.source == LagTerm::Source::kOutput ? q : m);
+    layout.columns += layout.width.back();
+    layout.first = std::max(layout.first, t.lag);
   }
-  j -= p * q;
-  return "u" + std::to_string(j % m + 1) + "(k-" + std::to_string(j / m + 1) + ")";
+  return layout;
+}
+
+// Regressor column j -> channel name, for messages ("y2(k-3)" / "u1(k)").
+std::string ColumnName(Eigen::Index j, const std::vector<LagTerm>& terms, const Layout& layout) {
+  std::size_t t = 0;
+  while (t + 1 < terms.size() && layout.offset[t + 1] <= j) ++t;
+  const bool out = terms[t].source == LagTerm::Source::kOutput;
+  const std::string lag = terms[t].lag == 0 ? "(k)" : "(k-" + std::to_string(terms[t].lag) + ")";
+  return std::string(out ? "y" : "u") + std::to_string(j - layout.offset[t] + 1) + lag;
 }
 
 // An all-zero regressor column is the commonest cause of a singular fit (a dead actuator or
 // sensor channel); name the channel instead of reporting a bare condition number.
-void CheckExcitation(const Eigen::VectorXd& column_sq_norms, int p, Eigen::Index q,
-                     Eigen::Index m) {
+void CheckExcitation(const Eigen::VectorXd& column_sq_norms, const std::vector<LagTerm>& terms,
+                     const Layout& layout, const std::string& caller) {
   const double largest = column_sq_norms.maxCoeff();
   for (Eigen::Index j = 0; j < column_sq_norms.size(); ++j) {
     if (!(column_sq_norms(j) > 1e-30 * largest)) {
-      const bool is_input = j >= p * q;
-      const std::string channel = ColumnName(j, p, q, m);
-      throw NumericalError("FitArx: singular regressor: no excitation on " +
-                           std::string(is_input ? "input " : "output ") +
+      const std::string channel = ColumnName(j, terms, layout);
+      throw NumericalError(caller + ": singular regressor: no excitation on " +
+                           (channel[0] == 'u' ? "input " : "output ") +
                            channel.substr(0, channel.find('(')) + "? (regressor column " + channel +
                            " is zero over the fit window)");
     }
   }
+}
+
+// Fills rows [k0, k0 + rows) of the regressor (k = time index of the predicted sample) into
+// `block`, column group by column group: each term is one contiguous copy of a slice of y or u.
+void FillRegressor(const Eigen::Ref<const Eigen::MatrixXd>& y,
+                   const Eigen::Ref<const Eigen::MatrixXd>& u, const std::vector<LagTerm>& terms,
+                   const Layout& layout, Eigen::Index k0, Eigen::Index rows,
+                   Eigen::MatrixXd* block) {
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    if (layout.width[t] == 0) continue;  // inputs of an AR model: u may be 0 x 0
+    const auto& source = terms[t].source == LagTerm::Source::kOutput ? y : u;
+    block->block(0, layout.offset[t], rows, layout.width[t]) =
+        source.middleRows(k0 - terms[t].lag, rows);
+  }
+}
+
+std::vector<LagTerm> ArxTerms(int p) {
+  std::vector<LagTerm> terms;
+  for (int i = 1; i <= p; ++i) terms.push_back({LagTerm::Source::kOutput, i});
+  for (int i = 1; i <= p; ++i) terms.push_back({LagTerm::Source::kInput, i});
+  return terms;
 }
 
 ArxModel Unpack(const Eigen::MatrixXd& theta, int p, Eigen::Index q, Eigen::Index m, double dt) {
@@ -67,16 +107,20 @@ ArxModel Unpack(const Eigen::MatrixXd& theta, int p, Eigen::Index q, Eigen::Inde
   return model;
 }
 
-// Fills rows [k0, k0 + rows) of the regressor (k = time index of the predicted sample) into
-// `block`, column by column: each lag is one contiguous copy of a slice of y or u.
-void FillRegressor(const Eigen::Ref<const Eigen::MatrixXd>& y,
-                   const Eigen::Ref<const Eigen::MatrixXd>& u, int p, Eigen::Index k0,
-                   Eigen::Index rows, Eigen::MatrixXd* block) {
-  const Eigen::Index q = y.cols(), m = u.cols();
-  for (int i = 0; i < p; ++i) {
-    block->block(0, i * q, rows, q) = y.middleRows(k0 - 1 - i, rows);
-    block->block(0, p * q + i * m, rows, m) = u.middleRows(k0 - 1 - i, rows);
+void CheckLsqOptions(const LaggedLsqOptions& options) {
+  if (options.block_rows < 1) {
+    throw UsageError(options.caller + ": block_rows must be >= 1, got " +
+                     std::to_string(options.block_rows));
   }
+  if (!(options.min_rcond >= 0.0 && options.min_rcond < 1.0)) {
+    throw UsageError(options.caller + ": min_rcond must be in [0, 1), got " +
+                     Num(options.min_rcond));
+  }
+}
+
+// Rows of u, accepting 0 x 0 for "no inputs".
+bool InputRowsMatch(const Eigen::Ref<const Eigen::MatrixXd>& u, Eigen::Index n) {
+  return u.rows() == n || (u.cols() == 0 && u.rows() == 0);
 }
 
 }  // namespace
@@ -102,8 +146,7 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
               const Eigen::Ref<const Eigen::MatrixXd>& u, double dt, const ArxOptions& options) {
   const Eigen::Index n_samples = y.rows(), q = y.cols(), m = u.cols();
   if (q == 0) throw InputError("FitArx: no output channels (y has 0 columns)");
-  if (m == 0) throw InputError("FitArx: no input channels (u has 0 columns)");
-  if (u.rows() != n_samples) {
+  if (!InputRowsMatch(u, n_samples)) {
     throw InputError("FitArx: y has " + std::to_string(n_samples) + " samples but u has " +
                      std::to_string(u.rows()));
   }
@@ -111,12 +154,12 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
     throw UsageError("ARX order must be >= 1 (or 0 = from eq. 10), got " +
                      std::to_string(options.order));
   }
-  if (options.block_rows < 1) {
-    throw UsageError("ARX block_rows must be >= 1, got " + std::to_string(options.block_rows));
-  }
-  if (!(options.min_rcond >= 0.0 && options.min_rcond < 1.0)) {
-    throw UsageError("ARX min_rcond must be in [0, 1), got " + Num(options.min_rcond));
-  }
+  LaggedLsqOptions lsq;
+  lsq.solver = options.solver;
+  lsq.min_rcond = options.min_rcond;
+  lsq.block_rows = options.block_rows;
+  lsq.caller = "FitArx";
+  CheckLsqOptions(lsq);
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
     throw UsageError("FitArx: sample time dt must be >= 0 s and finite, got " + Num(dt));
   }
@@ -125,71 +168,20 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
   const Eigen::Index equations = n_samples - p;
   if (equations < r) {
     throw InputError("FitArx: too few samples for ARX order " + std::to_string(p) +
-                     ": need N - p >= " + std::to_string(r) +
-                     " regressors (p (q + m) = " + std::to_string(p) + " x (" + std::to_string(q) +
-                     " + " + std::to_string(m) + ")), i.e. N >= " + std::to_string(r + p) +
+                     ": need N - p >= " + std::to_string(r) + " regressors (p (q + m) = " +
+                     std::to_string(p) + " x (" + std::to_string(q) + " + " + std::to_string(m) +
+                     ")" + (m == 0 ? ", AR model" : "") + "), i.e. N >= " + std::to_string(r + p) +
                      ", got N = " + std::to_string(n_samples));
   }
-  CheckFinite(y, "output", "y");
-  CheckFinite(u, "input", "u");
+  lsq.model = (m == 0 ? "AR order " : "ARX order ") + std::to_string(p);
+  const std::vector<LagTerm> terms = ArxTerms(p);
+  const LaggedLsqFit solved = SolveLaggedLsq(y, u, terms, lsq);
 
-  Eigen::MatrixXd theta(r, q);
   ArxFit fit;
-  fit.equations = equations;
-  bool use_qr = options.solver == ArxSolver::kQr;
-  if (!use_qr) {
-    // Gram G = Phi^T Phi and cross product Phi^T Y, streamed over blocks of regressor rows built
-    // in one reused buffer: memory is O(r^2 + block r), independent of N, and the work is in
-    // level-3 products (rankUpdate = syrk on the lower triangle only).
-    const Eigen::Index block_rows = std::min<Eigen::Index>(options.block_rows, equations);
-    Eigen::MatrixXd block(block_rows, r);
-    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
-    Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(r, q);
-    for (Eigen::Index k0 = p; k0 < n_samples; k0 += block_rows) {
-      const Eigen::Index rows = std::min(block_rows, n_samples - k0);
-      FillRegressor(y, u, p, k0, rows, &block);
-      const auto b = block.topRows(rows);
-      gram.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
-      cross.noalias() += b.transpose() * y.middleRows(k0, rows);
-    }
-    const Eigen::VectorXd diag = gram.diagonal();
-    CheckExcitation(diag, p, q, m);
-    // Equilibrate (unit diagonal) so the condition estimate ignores channel units and scaling.
-    const Eigen::VectorXd scale = diag.cwiseSqrt().cwiseInverse();
-    gram.triangularView<Eigen::StrictlyUpper>() = gram.transpose();
-    const Eigen::MatrixXd scaled = scale.asDiagonal() * gram * scale.asDiagonal();
-    Eigen::LLT<Eigen::MatrixXd> llt(scaled);
-    const double rcond = llt.info() == Eigen::Success ? llt.rcond() : 0.0;
-    if ((!(rcond >= options.min_rcond) || rcond == 0.0) && options.solver == ArxSolver::kAuto) {
-      use_qr = true;
-    } else if (!(rcond >= options.min_rcond) || rcond == 0.0) {
-      throw NumericalError("FitArx: singular regressor for ARX order " + std::to_string(p) +
-                           " (reciprocal condition of the Gram matrix " + Num(rcond) + " < " +
-                           Num(options.min_rcond) +
-                           "): inputs not persistently exciting or order higher than the data "
-                           "support; lower the order or use the QR solver");
-    } else {
-      theta = scale.asDiagonal() * llt.solve(scale.asDiagonal() * cross);
-      fit.condition = std::sqrt(1.0 / rcond);
-      fit.solver_used = ArxSolver::kCholesky;
-    }
-  }
-  if (use_qr) {
-    Eigen::MatrixXd phi(equations, r);
-    FillRegressor(y, u, p, p, equations, &phi);
-    CheckExcitation(phi.colwise().squaredNorm().transpose(), p, q, m);
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
-    if (qr.rank() < r) {
-      throw NumericalError("FitArx: singular regressor for ARX order " + std::to_string(p) +
-                           " (numerical rank " + std::to_string(qr.rank()) + " of " +
-                           std::to_string(r) + " regressors): lower the order or add excitation");
-    }
-    theta = qr.solve(y.middleRows(p, equations));
-    const auto& R = qr.matrixR();
-    fit.condition = std::abs(R(0, 0)) / std::abs(R(r - 1, r - 1));
-    fit.solver_used = ArxSolver::kQr;
-  }
-  fit.model = Unpack(theta, p, q, m, dt);
+  fit.equations = solved.equations;
+  fit.condition = solved.condition;
+  fit.solver_used = solved.solver_used;
+  fit.model = Unpack(solved.theta, p, q, m, dt);
   const Eigen::MatrixXd e = ArxResidual(fit.model, y, u);
   fit.residual_rms =
       (e.colwise().squaredNorm() / static_cast<double>(equations)).cwiseSqrt().transpose();
@@ -199,19 +191,20 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
 Eigen::MatrixXd ArxResidual(const ArxModel& model, const Eigen::Ref<const Eigen::MatrixXd>& y,
                             const Eigen::Ref<const Eigen::MatrixXd>& u) {
   const int p = model.order();
-  if (p < 1 || y.cols() != model.outputs() || u.cols() != model.inputs() || u.rows() != y.rows() ||
+  const Eigen::Index m = model.inputs();
+  if (p < 1 || y.cols() != model.outputs() || u.cols() != m || !InputRowsMatch(u, y.rows()) ||
       y.rows() < p) {
     throw InputError("ArxResidual: data (y " + std::to_string(y.rows()) + " x " +
                      std::to_string(y.cols()) + ", u " + std::to_string(u.rows()) + " x " +
                      std::to_string(u.cols()) + ") does not fit an ARX model of order " +
                      std::to_string(p) + " with " + std::to_string(model.outputs()) +
-                     " outputs and " + std::to_string(model.inputs()) + " inputs");
+                     " outputs and " + std::to_string(m) + " inputs");
   }
   const Eigen::Index rows = y.rows() - p;
   Eigen::MatrixXd e = y.middleRows(p, rows);
   for (int i = 0; i < p; ++i) {
     e.noalias() -= y.middleRows(p - 1 - i, rows) * model.alpha[i].transpose();
-    e.noalias() -= u.middleRows(p - 1 - i, rows) * model.beta[i].transpose();
+    if (m > 0) e.noalias() -= u.middleRows(p - 1 - i, rows) * model.beta[i].transpose();
   }
   return e;
 }
@@ -227,6 +220,7 @@ Eigen::MatrixXd SimulateArx(const ArxModel& model, const Eigen::Ref<const Eigen:
   // Samples as columns so each y(k) and u(k) is contiguous in the per-sample loop.
   const Eigen::MatrixXd ut = u.transpose();
   Eigen::MatrixXd yt = Eigen::MatrixXd::Zero(q, n);
+  if (model.inputs() == 0) return yt.transpose();  // AR model from rest stays at rest
   for (Eigen::Index k = 0; k < n; ++k) {
     for (int i = 0; i < p && i < k; ++i) {
       yt.col(k).noalias() += model.alpha[i] * yt.col(k - 1 - i);
@@ -234,6 +228,104 @@ Eigen::MatrixXd SimulateArx(const ArxModel& model, const Eigen::Ref<const Eigen:
     }
   }
   return yt.transpose();
+}
+
+Eigen::Index LaggedRegressorColumns(const std::vector<LagTerm>& terms, Eigen::Index q,
+                                    Eigen::Index m) {
+  return MakeLayout(terms, q, m).columns;
+}
+
+LaggedLsqFit SolveLaggedLsq(const Eigen::Ref<const Eigen::MatrixXd>& y,
+                            const Eigen::Ref<const Eigen::MatrixXd>& u,
+                            const std::vector<LagTerm>& terms, const LaggedLsqOptions& options) {
+  const Eigen::Index n_samples = y.rows(), q = y.cols(), m = u.cols();
+  const Layout layout = MakeLayout(terms, q, m);
+  const Eigen::Index r = layout.columns;
+  const int first = layout.first;
+  const Eigen::Index equations = n_samples - first;
+  assert(q >= 1 && r >= 1 && first >= 1 && equations >= r);
+  assert(m == 0 || u.rows() == n_samples);
+  const std::string& who = options.caller;
+  CheckLsqOptions(options);
+  CheckFinite(y, who, "output", "y");
+  CheckFinite(u, who, "input", "u");
+
+  LaggedLsqFit fit;
+  fit.theta.resize(r, q);
+  fit.equations = equations;
+  bool use_qr = options.solver == ArxSolver::kQr;
+  if (!use_qr) {
+    // Gram G = Phi^T Phi and cross product Phi^T Y, streamed over blocks of regressor rows built
+    // in one reused buffer: memory is O(r^2 + block r), independent of N, and the work is in
+    // level-3 products (rankUpdate = syrk on the lower triangle only).
+    const Eigen::Index block_rows = std::min<Eigen::Index>(options.block_rows, equations);
+    Eigen::MatrixXd block(block_rows, r);
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
+    Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(r, q);
+    for (Eigen::Index k0 = first; k0 < n_samples; k0 += block_rows) {
+      const Eigen::Index rows = std::min(block_rows, n_samples - k0);
+      FillRegressor(y, u, terms, layout, k0, rows, &block);
+      const auto b = block.topRows(rows);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+      cross.noalias() += b.transpose() * y.middleRows(k0, rows);
+    }
+    const Eigen::VectorXd diag = gram.diagonal();
+    CheckExcitation(diag, terms, layout, who);
+    // Equilibrate (unit diagonal) so the condition estimate ignores channel units and scaling.
+    const Eigen::VectorXd scale = diag.cwiseSqrt().cwiseInverse();
+    gram.triangularView<Eigen::StrictlyUpper>() = gram.transpose();
+    const Eigen::MatrixXd scaled = scale.asDiagonal() * gram * scale.asDiagonal();
+    Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+    const double rcond = llt.info() == Eigen::Success ? llt.rcond() : 0.0;
+    const bool singular = !(rcond >= options.min_rcond) || rcond == 0.0;
+    if (singular && options.solver == ArxSolver::kAuto) {
+      use_qr = true;
+    } else if (singular) {
+      throw NumericalError(who + ": singular regressor for " + options.model +
+                           " (reciprocal condition of the Gram matrix " + Num(rcond) + " < " +
+                           Num(options.min_rcond) +
+                           "): inputs not persistently exciting or order higher than the data "
+                           "support; lower the order or use the QR solver");
+    } else {
+      fit.theta = scale.asDiagonal() * llt.solve(scale.asDiagonal() * cross);
+      fit.condition = std::sqrt(1.0 / rcond);
+      fit.solver_used = ArxSolver::kCholesky;
+    }
+  }
+  if (use_qr) {
+    Eigen::MatrixXd phi(equations, r);
+    FillRegressor(y, u, terms, layout, first, equations, &phi);
+    CheckExcitation(phi.colwise().squaredNorm().transpose(), terms, layout, who);
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
+    if (qr.rank() < r) {
+      throw NumericalError(who + ": singular regressor for " + options.model + " (numerical rank " +
+                           std::to_string(qr.rank()) + " of " + std::to_string(r) +
+                           " regressors): lower the order or add excitation");
+    }
+    fit.theta = qr.solve(y.middleRows(first, equations));
+    const auto& R = qr.matrixR();
+    fit.condition = std::abs(R(0, 0)) / std::abs(R(r - 1, r - 1));
+    fit.solver_used = ArxSolver::kQr;
+  }
+  return fit;
+}
+
+Eigen::MatrixXd LaggedResidual(const Eigen::Ref<const Eigen::MatrixXd>& y,
+                               const Eigen::Ref<const Eigen::MatrixXd>& u,
+                               const std::vector<LagTerm>& terms,
+                               const Eigen::Ref<const Eigen::MatrixXd>& theta) {
+  const Layout layout = MakeLayout(terms, y.cols(), u.cols());
+  assert(theta.rows() == layout.columns && theta.cols() == y.cols());
+  const Eigen::Index rows = y.rows() - layout.first;
+  assert(rows >= 0);
+  Eigen::MatrixXd e = y.middleRows(layout.first, rows);
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    if (layout.width[t] == 0) continue;
+    const auto& source = terms[t].source == LagTerm::Source::kOutput ? y : u;
+    e.noalias() -= source.middleRows(layout.first - terms[t].lag, rows) *
+                   theta.middleRows(layout.offset[t], layout.width[t]);
+  }
+  return e;
 }
 
 }  // namespace vibiso

@@ -9,7 +9,7 @@ namespace vibiso {
 StateSpace ArxCanonical(const ArxModel& model) {
   const int p = model.order();
   const Eigen::Index q = model.outputs(), m = model.inputs();
-  if (p < 1 || static_cast<int>(model.beta.size()) != p || q < 1 || m < 1) {
+  if (p < 1 || static_cast<int>(model.beta.size()) != p || q < 1) {
     throw InputError("ArxCanonical: ARX model needs p >= 1 alpha and beta matrices, got " +
                      std::to_string(model.alpha.size()) + " and " +
                      std::to_string(model.beta.size()));

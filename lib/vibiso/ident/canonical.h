@@ -17,7 +17,7 @@
 
 namespace vibiso {
 
-// Discrete StateSpace (dt = model.dt; a model with dt = 0 gets dt = 1, one sample) with D = 0 and
+// An output-only (AR) model, m = 0, gives B_p with no columns. Discrete StateSpace (dt = model.dt; a model with dt = 0 gets dt = 1, one sample) with D = 0 and
 // empty names. Throws InputError when the model is empty or its blocks have inconsistent shapes.
 StateSpace ArxCanonical(const ArxModel& model);
 
