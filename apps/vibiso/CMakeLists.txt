@@ -3,7 +3,8 @@ add_executable(vibiso
   cmd_simulate.cc
   cmd_ingest.cc
   cmd_info.cc
+  cmd_identify.cc
 )
 target_link_libraries(vibiso PRIVATE
-  vibiso::scenario vibiso::plant vibiso::io vibiso::core
+  vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -18,5 +18,6 @@ struct GlobalFlags {
 void RegisterSimulate(CLI::App& app, GlobalFlags& flags);
 void RegisterIngest(CLI::App& app, GlobalFlags& flags);
 void RegisterInfo(CLI::App& app, GlobalFlags& flags);
+void RegisterIdentify(CLI::App& app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
 
   vibiso::cli::RegisterSimulate(app, flags);
   vibiso::cli::RegisterIngest(app, flags);
+  vibiso::cli::RegisterIdentify(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
 
   try {

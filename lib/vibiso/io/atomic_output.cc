@@ -15,26 +15,31 @@ namespace vibiso {
 namespace fs = std::filesystem;
 
 bool SameFile(const std::string& a, const std::string& b) {
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   if (stat(a.c_str(), &sa) != 0 || stat(b.c_str(), &sb) != 0) return false;
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-AtomicOutput::AtomicOutput(std::string target, const std::vector<std::string>& inputs)
-    : target_(std::move(target)) {
-  if (target_.empty()) throw OutputError("output path is empty");
+void CheckOutputPath(const std::string& target, const std::vector<std::string>& inputs) {
+  if (target.empty()) throw OutputError("output path is empty");
   for (const auto& in : inputs) {
-    if (in == target_ || SameFile(in, target_)) {
-      throw OutputError(target_ + ": output path is the same file as input " + in +
+    if (in == target || SameFile(in, target)) {
+      throw OutputError(target + ": output path is the same file as input " + in +
                         "; choose another -o so the input is not overwritten");
     }
   }
   std::error_code ec;
-  if (fs::is_directory(target_, ec)) throw OutputError(target_ + ": output path is a directory");
-  fs::path dir = fs::path(target_).parent_path();
+  if (fs::is_directory(target, ec)) throw OutputError(target + ": output path is a directory");
+  fs::path dir = fs::path(target).parent_path();
   if (!dir.empty() && !fs::is_directory(dir, ec)) {
-    throw OutputError(target_ + ": output directory " + dir.string() + " does not exist");
+    throw OutputError(target + ": output directory " + dir.string() + " does not exist");
   }
+}
+
+AtomicOutput::AtomicOutput(std::string target, const std::vector<std::string>& inputs)
+    : target_(std::move(target)) {
+  CheckOutputPath(target_, inputs);
   static std::atomic<int> counter{0};
   temp_ = target_ + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
 }

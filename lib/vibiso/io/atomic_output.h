@@ -31,6 +31,10 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+// The checks of the constructor, without making a temporary name: lets a stage refuse a bad -o
+// before doing the work. Throws OutputError.
+void CheckOutputPath(const std::string& target, const std::vector<std::string>& inputs = {});
+
 // True when a and b name the same existing file (same device and inode).
 bool SameFile(const std::string& a, const std::string& b);
 

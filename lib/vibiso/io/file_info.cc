@@ -11,20 +11,15 @@
 #include "vibiso/core/progress.h"
 #include "vibiso/io/hdf5_util.h"
 #include "vibiso/io/log_file.h"
+#include "vibiso/io/schemas.h"
 
 namespace vibiso {
 namespace {
 
 // Schemas this vibiso reads, with the newest version it understands. Later file kinds add a
 // line here as their readers land.
-struct KnownSchema {
-  const char* name;
-  int version;
-};
-constexpr KnownSchema kKnownSchemas[] = {{kLogSchemaName, kLogSchemaVersion}};
-
-const KnownSchema* FindSchema(const std::string& name) {
-  for (const auto& k : kKnownSchemas) {
+const SchemaId* FindSchema(const std::string& name) {
+  for (const auto& k : kKnownSchemaIds) {
     if (name == k.name) return &k;
   }
   return nullptr;
@@ -233,7 +228,7 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
     throw InputError(path + ": HDF5 file but not a vibiso file: its schema attribute is '" +
                      info.schema + "' (vibiso files have 'vibiso.log', 'vibiso.model', ...)");
   }
-  const KnownSchema* known = FindSchema(info.schema);
+  const SchemaId* known = FindSchema(info.schema);
   info.schema_version = static_cast<int>(IntOr(f, "schema_version", 0, &info.notes));
   if (known == nullptr) {
     info.notes.push_back("schema '" + info.schema + "' is not known to this vibiso " +

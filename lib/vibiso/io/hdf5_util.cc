@@ -685,6 +685,35 @@ Eigen::MatrixXd Location::ReadMatrix(const std::string& name) const {
   return OpenDataset(name).ReadMatrix();
 }
 
+Dataset Location::WriteVector(const std::string& name,
+                              const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  const std::string where = file_ + ":" + Child(name);
+  Handle s = Dataspace({static_cast<hsize_t>(v.size())}, {}, kind_, where);
+  Handle d(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, H5P_DEFAULT,
+                      H5P_DEFAULT),
+           H5Dclose);
+  if (!d.valid()) Fail("cannot create dataset '" + name + "'");
+  if (v.size() > 0) {
+    const Eigen::VectorXd copy = v;  // contiguous
+    if (H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, copy.data()) < 0) {
+      Fail("cannot write dataset '" + name + "'");
+    }
+  }
+  return Dataset(std::move(d), file_, Child(name), kind_);
+}
+
+Eigen::VectorXd Location::ReadVector(const std::string& name) const {
+  const Dataset d = OpenDataset(name);
+  if (d.rank() > 2 ||
+      (d.rank() == 2 && d.rows() != 1 && d.cols() != 1 && d.rows() * d.cols() != 0)) {
+    d.Fail("expected a 1-D dataset, got shape " + std::to_string(d.rows()) + " x " +
+               std::to_string(d.cols()),
+           false);
+  }
+  const Eigen::MatrixXd m = d.ReadMatrix();
+  return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
+}
+
 Dataset Location::WriteStrings(const std::string& name,
                                const std::vector<std::string>& values) const {
   const std::string where = file_ + ":" + Child(name);
@@ -861,6 +890,56 @@ Provenance ReadProvenance(const File& f) {
                      " entries but input_sha256 has " + std::to_string(sums.size()));
   }
   for (size_t i = 0; i < paths.size(); ++i) p.inputs.push_back({paths[i], sums[i]});
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// State-space groups
+
+void WriteStateSpace(const Location& where, const std::string& name, const StateSpace& model,
+                     const std::string& description) {
+  Group g = where.CreateGroup(name);
+  g.WriteMatrix("A", model.A);
+  g.WriteMatrix("B", model.B);
+  g.WriteMatrix("C", model.C);
+  g.WriteMatrix("D", model.D);
+  g.SetDouble("dt", model.dt);
+  g.SetStrings("input_names", model.input_names);
+  g.SetStrings("input_units", model.input_units);
+  g.SetStrings("output_names", model.output_names);
+  g.SetStrings("output_units", model.output_units);
+  g.SetStrings("state_names", model.state_names);
+  g.SetString("description", description);
+}
+
+StateSpace ReadStateSpace(const Location& where, const std::string& name) {
+  Group g = where.OpenGroup(name);
+  StateSpace p;
+  Eigen::MatrixXd* targets[] = {&p.A, &p.B, &p.C, &p.D};
+  const char* names[] = {"A", "B", "C", "D"};
+  for (int i = 0; i < 4; ++i) {
+    if (!g.HasDataset(names[i])) {
+      throw InputError(g.file() + ": missing dataset " + g.Child(names[i]) +
+                       " (state-space matrix)");
+    }
+    Dataset d = g.OpenDataset(names[i]);
+    if (d.rank() != 2) {
+      throw InputError(d.Where() + ": expected a 2-D matrix, found " + std::to_string(d.rank()) +
+                       "-D");
+    }
+    *targets[i] = d.ReadMatrix();
+  }
+  if (!g.HasAttribute("dt")) throw InputError(g.WhereAttr("dt") + " is missing");
+  p.dt = g.GetDouble("dt");
+  auto optional_strings = [&g](const std::string& n) {
+    return g.HasAttribute(n) ? g.GetStrings(n) : std::vector<std::string>{};
+  };
+  p.input_names = optional_strings("input_names");
+  p.input_units = optional_strings("input_units");
+  p.output_names = optional_strings("output_names");
+  p.output_units = optional_strings("output_units");
+  p.state_names = optional_strings("state_names");
+  p.Validate(g.Where());
   return p;
 }
 

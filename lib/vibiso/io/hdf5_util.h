@@ -30,6 +30,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/log.h"
+#include "vibiso/core/state_space.h"
 
 namespace vibiso::h5 {
 
@@ -208,6 +209,11 @@ class Location : public Object {
   Dataset WriteMatrix(const std::string& name, const Eigen::Ref<const Eigen::MatrixXd>& m,
                       const MatrixLayout& layout = {false, false, 8192, 0}) const;
   Eigen::MatrixXd ReadMatrix(const std::string& name) const;
+  // 1-D float64 dataset of shape (n,) (h5py: a 1-D array; MATLAB: an n x 1 column), n may be 0.
+  // For per-mode or per-channel lists rather than time series.
+  Dataset WriteVector(const std::string& name, const Eigen::Ref<const Eigen::VectorXd>& v) const;
+  // A 1-D dataset (or a 2-D one with one column or row) as a vector.
+  Eigen::VectorXd ReadVector(const std::string& name) const;
 
   // 1-D dataset of variable-length UTF-8 strings (shape (n,), n may be 0).
   Dataset WriteStrings(const std::string& name, const std::vector<std::string>& values) const;
@@ -259,6 +265,15 @@ void WriteHeader(const File& f, const std::string& schema, int version, const Pr
 // 'vibiso.model', expected 'vibiso.log'", "<file>: schema_version 2 ... written by a newer
 // vibiso ...".
 int CheckSchema(const File& f, const std::string& expected, int supported);
+
+// A state-space model as a group `name` under `where`: datasets A, B, C, D (2-D, contiguous),
+// attributes dt (s, 0 = continuous), input_names/units, output_names/units, state_names and
+// description (docs/hdf5-schema.md, "State-space groups").
+void WriteStateSpace(const Location& where, const std::string& name, const StateSpace& model,
+                     const std::string& description);
+// Reads and validates (StateSpace::Validate) such a group; InputError naming the dataset or
+// attribute at fault. Name lists are optional (empty when absent).
+StateSpace ReadStateSpace(const Location& where, const std::string& name);
 
 // Reads the root provenance attributes and /provenance (missing pieces are left empty, except
 // that input_paths and input_sha256 must have the same length).

@@ -269,20 +269,9 @@ void LogWriter::SetTruth(const LogTruth& truth) {
   if (has_noise) WriteSignals(g, "sensor_noise", truth.sensor_noise, m.options, kDescNoise);
   if (truth.plant) {
     const StateSpace& p = *truth.plant;
-    h5::Group pg = g.CreateGroup("plant");
-    pg.WriteMatrix("A", p.A);
-    pg.WriteMatrix("B", p.B);
-    pg.WriteMatrix("C", p.C);
-    pg.WriteMatrix("D", p.D);
-    pg.SetDouble("dt", p.dt);
-    pg.SetStrings("input_names", p.input_names);
-    pg.SetStrings("input_units", p.input_units);
-    pg.SetStrings("output_names", p.output_names);
-    pg.SetStrings("output_units", p.output_units);
-    pg.SetStrings("state_names", p.state_names);
-    pg.SetString("description",
-                 "true discrete plant from u to y: x(k+1) = A x(k) + B u(k), "
-                 "y(k) = C x(k) + D u(k)");
+    h5::WriteStateSpace(g, "plant", *truth.plant,
+                        "true discrete plant from u to y: x(k+1) = A x(k) + B u(k), "
+                        "y(k) = C x(k) + D u(k)");
   }
   m.truth_rows = truth.disturbance.samples();
 }
@@ -379,10 +368,6 @@ Signals ReadSeries(const h5::Location& loc, const std::string& name, double fs,
   return s;
 }
 
-std::vector<std::string> OptionalStrings(const h5::Object& o, const std::string& name) {
-  return o.HasAttribute(name) ? o.GetStrings(name) : std::vector<std::string>{};
-}
-
 LogTruth ReadTruth(const h5::File& f, double fs) {
   h5::Group g = f.OpenGroup("truth");
   LogTruth t;
@@ -393,39 +378,7 @@ LogTruth ReadTruth(const h5::File& f, double fs) {
     t.sensor_noise = ReadSeries(g, "sensor_noise", fs, "sensor noise");
   }
   if (g.HasGroup("plant")) {
-    h5::Group pg = g.OpenGroup("plant");
-    StateSpace p;
-    for (const char* name : {"A", "B", "C", "D"}) {
-      if (!pg.HasDataset(name)) {
-        throw InputError(f.file() + ": missing dataset " + pg.Child(name) + " (plant matrix)");
-      }
-      h5::Dataset d = pg.OpenDataset(name);
-      if (d.rank() != 2) {
-        throw InputError(d.Where() + ": expected a 2-D matrix, found " + std::to_string(d.rank()) +
-                         "-D");
-      }
-      Eigen::MatrixXd mat = d.ReadMatrix();
-      switch (name[0]) {
-        case 'A':
-          p.A = std::move(mat);
-          break;
-        case 'B':
-          p.B = std::move(mat);
-          break;
-        case 'C':
-          p.C = std::move(mat);
-          break;
-        default:
-          p.D = std::move(mat);
-      }
-    }
-    if (!pg.HasAttribute("dt")) throw InputError(pg.WhereAttr("dt") + " is missing");
-    p.dt = pg.GetDouble("dt");
-    p.input_names = OptionalStrings(pg, "input_names");
-    p.input_units = OptionalStrings(pg, "input_units");
-    p.output_names = OptionalStrings(pg, "output_names");
-    p.output_units = OptionalStrings(pg, "output_units");
-    p.state_names = OptionalStrings(pg, "state_names");
+    StateSpace p = h5::ReadStateSpace(g, "plant");
     t.plant = std::move(p);
   }
   return t;

@@ -13,11 +13,12 @@
 #include <vector>
 
 #include "vibiso/core/log.h"
+#include "vibiso/io/schemas.h"
 
 namespace vibiso {
 
-inline constexpr const char* kLogSchemaName = "vibiso.log";
-inline constexpr int kLogSchemaVersion = 1;
+inline constexpr const char* kLogSchemaName = kLogSchema.name;
+inline constexpr int kLogSchemaVersion = kLogSchema.version;
 
 struct LogWriteOptions {
   int compression = 0;        // deflate level, 0 (off) .. 9; 0 keeps h5py/MATLAB reads fastest

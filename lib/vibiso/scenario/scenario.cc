@@ -424,6 +424,8 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
   const toml::table* noise_t = top.Table("sensor_noise");
   const toml::table* exc_t = top.Table("excitation");
   const toml::table* ref_t = top.Table("reference");
+  // Stage tables of a study file, read by their stages (ident/identify_stage.h).
+  top.Allow("identify");
   top.Finish();
   if (s.name.empty()) top.FailTable("missing required key 'name' (a short identifier)");
   if (s.summary.find('\n') != std::string::npos) top.Fail("summary", "must be one line");

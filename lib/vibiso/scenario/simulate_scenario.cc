@@ -9,6 +9,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/progress.h"
+#include "vibiso/io/atomic_output.h"
 #include "vibiso/io/checksum.h"
 #include "vibiso/io/log_file.h"
 #include "vibiso/plant/builtin.h"
@@ -173,16 +174,8 @@ SimulateSummary RunSimulate(const SimulateRequest& req) {
   const Scenario scenario = ResolveRequestScenario(req);
   if (req.output.empty()) throw UsageError("simulate: -o/--output is required (the log to write)");
   // Fail before simulating when the log cannot be written (WriteLog checks again atomically).
-  {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path dir = fs::path(req.output).parent_path();
-    if (fs::is_directory(req.output, ec))
-      throw OutputError(req.output + ": output path is a directory");
-    if (!dir.empty() && !fs::is_directory(dir, ec)) {
-      throw OutputError(req.output + ": output directory " + dir.string() + " does not exist");
-    }
-  }
+  CheckOutputPath(req.output, IsScenarioFile(req.scenario) ? std::vector<std::string>{req.scenario}
+                                                           : std::vector<std::string>{});
   SimulateScenarioOptions opt;
   opt.progress = req.progress;
   Log log = SimulateScenario(scenario, opt);

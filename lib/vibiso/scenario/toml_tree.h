@@ -1,7 +1,8 @@
 // Internal to scenario/: the parsed TOML tree of a scenario — where each node came from (file
 // and line, or a command-line override), overrides ("key.path=value") applied to the tree, and a
 // checked reader that records which keys a table may hold so an unknown key is reported with
-// the valid ones. Includes toml++, so only scenario .cc files include it.
+// the valid ones. Includes toml++, so only .cc files include it: scenario's own, and the stage
+// option readers of study files (ident/identify_stage.cc).
 #pragma once
 
 #include <toml++/toml.h>

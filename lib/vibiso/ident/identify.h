@@ -1,0 +1,148 @@
+// The identify stage: one options struct in, one result struct out (DESIGN.md, "Shape of a
+// stage"). Composes the free functions of ident/ and dsp/ into the three methods of
+// `vibiso identify`:
+//
+//   clearbox  disturbance-corrupted ARX (eqs. 9-10) -> observable canonical form (11-12) -> modes
+//             (13-14) -> disturbance modes by damping -> disturbance-free ARX (15) -> eta (16);
+//             tone refinement (Ceres) of each disturbance on eta; validation of the corrupted
+//             ARX. Works output-only (m = 0): the ARX is then an AR model and the disturbances
+//             are its undamped modes.
+//   okid      OKID/ERA state space with observer gain; validation of the observer and free run.
+//   frf       Welch H1 FRF with multiple coherence, and a J-tap FIR model from it; validation
+//             of the FIR free run.
+//
+// See docs/algorithms.md for the maths and docs/cli.md for `vibiso identify`.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vibiso/core/log.h"
+#include "vibiso/core/signals.h"
+#include "vibiso/core/state_space.h"
+#include "vibiso/dsp/fir.h"
+#include "vibiso/dsp/frf.h"
+#include "vibiso/ident/arx.h"
+#include "vibiso/ident/disturbance_free.h"
+#include "vibiso/ident/modes.h"
+#include "vibiso/ident/okid.h"
+#include "vibiso/ident/tone_fit.h"
+#include "vibiso/ident/validation.h"
+
+namespace vibiso {
+
+enum class IdentifyMethod { kClearBox, kOkid, kFrf };
+
+// "clearbox", "okid", "frf".
+std::string ToString(IdentifyMethod method);
+// Inverse of ToString; UsageError naming `option` and the accepted names otherwise.
+IdentifyMethod IdentifyMethodFromString(const std::string& name, const std::string& option);
+std::string ToString(ArxSolver solver);  // "cholesky", "qr", "auto"
+ArxSolver ArxSolverFromString(const std::string& name, const std::string& option);
+
+struct IdentifyOptions {
+  IdentifyMethod method = IdentifyMethod::kClearBox;
+
+  // clearbox: ARX order p >= 1; 0 = the smallest p of eq. (10), p >= (n + 2 f + 1) / q, from
+  // plant_order_bound (n) and tone_bound (f). eq. (10) is a lower bound: close, low-frequency
+  // tones in oversampled, noisy data need a much higher p (the paper: "the accuracy of the
+  // identified frequency improves as p increases"; docs/algorithms.md shows uqp-five-tones).
+  // okid: the observer order p (0 = automatic from plant_order_bound).
+  int order = 0;
+  int plant_order_bound = 0;  // n >= 1, needed when order == 0
+  int tone_bound = 0;         // f >= 0
+  // Modes with damping ratio below this are disturbances, (0, 1]. Default 1 %.
+  double damping_threshold = 0.01;
+  // Use the largest-gap suggestion (modes.h) instead of damping_threshold when there is one.
+  bool automatic_threshold = false;
+  ArxSolver solver = ArxSolver::kAuto;
+  // Refine each detected tone (frequency, per-channel amplitude and phase, bias) on eta.
+  bool refine_tones = true;
+  ToneFitOptions tone_fit;
+
+  // okid: ERA model order n (0 = from the Hankel singular values).
+  int model_order = 0;
+
+  // frf: Welch options, and the FIR length J (0 = segment_length / 2).
+  WelchOptions welch;
+  int fir_taps = 0;
+
+  int whiteness_lags = 25;  // residual autocorrelation lags checked, >= 1
+
+  // Checks ranges; on failure sets *why naming the option (CLI spelling) and returns false.
+  bool IsValid(std::string* why) const;
+  // The options as a TOML [identify] table (every field explicit), for provenance.
+  std::string ToToml() const;
+};
+
+// Disturbance tones at the sensors, from the tone fit on eta: eta = Abar(q) d with
+// Abar(z) = I - sum alpha_bar_i z^-i, so a tone's complex amplitude vector at the sensors is
+// d_t = Abar(e^{i w_t})^-1 eta_t (w_t = 2 pi f_t / fs).
+struct SensorTone {
+  double frequency_hz = 0.0;
+  Eigen::VectorXd amplitude;  // q, output units
+  Eigen::VectorXd phase_rad;  // q, at log sample 0
+};
+
+struct ClearBoxResult {
+  ArxFit corrupted;                       // alpha, beta of eq. (9), residual, condition, solver
+  int order_from_eq10 = 0;                // the eq. (10) bound (0 when it could not be computed)
+  ModalDecomposition modes;               // every mode of A_p, disturbance flag applied
+  DisturbanceFreeModel disturbance_free;  // alpha_bar, beta_bar (eq. 15), reduced model
+  Signals eta;                            // eq. (16), (N - p) x q, sample j is log sample p + j
+  std::optional<ToneFitResult> tones;     // refine_tones and at least one disturbance
+  std::vector<SensorTone> sensor_tones;   // the fitted tones referred to the sensors
+  Validation validation;                  // of the corrupted ARX on the log
+};
+
+struct OkidStageResult {
+  OkidResult okid;
+  Validation validation;
+};
+
+struct FrfStageResult {
+  FrfEstimate frf;
+  FirModel fir;
+  // The FIR model's free run from rest on the log. An FIR model has no output feedback, so its
+  // one-step prediction is its free run: one_step_fit_pct repeats free_run_fit_pct.
+  Validation validation;
+};
+
+// The identified model checked on a second log (--validate).
+struct CrossValidation {
+  std::string path;
+  Validation validation;
+};
+
+struct IdentifyResult {
+  IdentifyMethod method = IdentifyMethod::kClearBox;
+  IdentifyOptions options;  // as used (automatic choices resolved where they are options)
+  double fs = 0.0;
+  Eigen::Index samples = 0;
+  std::vector<std::string> input_names, input_units, output_names, output_units;
+  std::optional<ClearBoxResult> clearbox;
+  std::optional<OkidStageResult> okid;
+  std::optional<FrfStageResult> frf;
+  std::optional<CrossValidation> cross_validation;
+  std::vector<std::string> notes;  // warnings for people, one line each
+
+  // The console summary: the mode table (like the paper's Fig. 5), tones, fit figures.
+  std::string BriefReport() const;
+  // The documented --json summary (docs/cli.md, "identify").
+  nlohmann::json ToJson() const;
+};
+
+// Runs options.method on the log's u and y. Throws UsageError for invalid options, InputError
+// for data the method cannot use (no inputs for okid/frf, too few samples for the order),
+// NumericalError for a singular regressor or a failed decomposition. `progress`: draw stage
+// progress on stderr (only if it is a terminal).
+IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool progress = false);
+
+// Validates result's model on another log with the same channels (InputError otherwise) and
+// stores it in result->cross_validation under `path`.
+void CrossValidate(const Log& other, const std::string& path, IdentifyResult* result);
+
+}  // namespace vibiso

@@ -1,0 +1,45 @@
+// `vibiso identify` as one library entry point: read the log, resolve the options (study file
+// [identify] table, then command-line flags), identify, optionally cross-validate on a second
+// log, and write the model file atomically with provenance.
+//
+// Study files: the [identify] table of a scenario/study TOML (docs/scenarios.md) may hold
+//   method, order, plant_order, tones, damping_threshold (number or "auto"), solver,
+//   refine_tones, tone_max_iterations, model_order, segment_length, overlap, window,
+//   remove_mean, fir_taps, whiteness_lags
+// with the meanings of IdentifyOptions (ident/identify.h); flags given on the command line win.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "vibiso/ident/identify.h"
+
+namespace vibiso {
+
+struct IdentifyRequest {
+  std::string log;     // LOG.h5
+  std::string config;  // --config study.toml ("" = none)
+  // Command-line overrides (unset = from the study file or the default).
+  std::optional<std::string> method, damping_threshold, solver, window;
+  std::optional<int> order, plant_order, tones, model_order, fir_taps, segment_length;
+  std::optional<double> overlap;
+  std::optional<bool> refine_tones;
+  std::string validate;      // --validate other.h5 ("" = none)
+  std::string output;        // -o MODEL.h5
+  std::string command_line;  // for provenance
+  bool progress = true;
+};
+
+// Applies the [identify] table of a TOML text (origin names it in messages) onto *options.
+// Unknown keys and out-of-range values are InputError "<origin>:<line>: ...". A text without an
+// [identify] table leaves *options unchanged.
+void ApplyIdentifyToml(const std::string& toml_text, const std::string& origin,
+                       IdentifyOptions* options);
+
+// The options a request resolves to (study file, then flags). Throws UsageError / InputError.
+IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& request);
+
+// Runs the stage. Throws vibiso::Error; writes nothing unless everything succeeded.
+IdentifyResult RunIdentify(const IdentifyRequest& request);
+
+}  // namespace vibiso

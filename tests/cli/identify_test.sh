@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# End-to-end test of `vibiso identify`: the three methods on small simulated logs, the model
+# file read by h5py alone (docs/hdf5-schema.md, "Model files"), `vibiso info` on it, the study
+# [identify] table, --validate, and bad input (one-line errors, documented exit codes, no
+# output left, inputs untouched).
+#   identify_test.sh VIBISO SRC
+source "$(dirname "$0")/lib.sh" "$@"
+PY=/usr/bin/python3
+
+expect_exit 0 "simulate uqp-120hz" -- "$VIBISO" -q simulate --scenario uqp-120hz --duration 4 -o "$WORK/log.h5"
+expect_exit 0 "simulate a second uqp-120hz log" -- \
+  "$VIBISO" -q simulate --scenario uqp-120hz --duration 3 --seed 7 -o "$WORK/other.h5"
+expect_exit 0 "simulate random-mimo-small" -- \
+  "$VIBISO" -q simulate --scenario random-mimo-small -o "$WORK/small.h5"
+before=$(sha256sum "$WORK/log.h5")
+
+# --- clearbox ---------------------------------------------------------------------------------
+expect_exit 0 "clearbox on uqp-120hz" -- \
+  "$VIBISO" identify "$WORK/log.h5" --plant-order 38 --tones 1 -o "$WORK/model.h5"
+grep -q "mode" "$WORK/err" && pass || fail "clearbox summary has no mode table: $(head -c 300 "$WORK/err")"
+grep -Eq "one-step" "$WORK/err" && pass || fail "clearbox summary has no fit figures"
+[[ ! -s "$WORK/out" ]] && pass || fail "clearbox wrote to stdout without --json"
+[[ "$(sha256sum "$WORK/log.h5")" == "$before" ]] && pass || fail "identify altered its input log"
+
+expect_exit 0 "clearbox --json" -- \
+  "$VIBISO" --json identify "$WORK/log.h5" --plant-order 38 --tones 1 -o "$WORK/model2.h5"
+cp "$WORK/out" "$WORK/clearbox.json"
+expect_exit 0 "clearbox JSON has the documented keys" -- $PY - "$WORK/clearbox.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+modes = j["clearbox"]["modes"]
+dist = [m for m in modes if m["disturbance"]]
+assert len(dist) == 1, dist
+assert abs(dist[0]["frequency_hz"] - 120.0) < 0.05, dist
+for m in modes:
+    assert {"frequency_hz", "damping_ratio", "disturbance", "magnitude"} <= set(m), m
+outs = j["validation"]["outputs"]
+assert len(outs) == 6 and all("one_step_fit_pct" in o and "free_run_fit_pct" in o for o in outs)
+assert "first" in j["validation"]["free_run"], j["validation"]["free_run"]
+t = j["clearbox"]["tones"]
+assert len(t) == 1 and abs(t[0]["frequency_hz"] - 120.0) < 1e-3, t
+PYEOF
+
+expect_exit 0 "h5py reads the clearbox model as documented" -- $PY - "$WORK/model.h5" <<'PYEOF'
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+assert f.attrs["schema"] == "vibiso.model" and int(f.attrs["schema_version"]) == 1
+assert f.attrs["method"] == "clearbox"
+assert float(f.attrs["sample_rate_hz"]) == 2000.0
+q = len(f.attrs["output_names"]); m = len(f.attrs["input_names"])
+g = f["clearbox"]; p = int(g.attrs["order"])
+assert g["corrupted/alpha"].shape == (q, p * q) and g["corrupted/beta"].shape == (q, p * m)
+assert g["disturbance_free/alpha"].shape == (q, p * q)
+fr = g["modes/frequency_hz"][:]; dist = g["modes/disturbance"][:]
+assert fr.ndim == 1 and fr.shape == dist.shape == (p * q,)
+assert np.all(np.abs(fr[dist == 1] - 120.0) < 0.05), fr[dist == 1]
+eta = g["eta"]
+assert eta.shape == (int(f.attrs["n_samples"]) - p, q)
+assert list(eta.attrs["channel_names"]) == list(f.attrs["output_names"])
+assert int(eta.attrs["first_sample"]) == p and float(eta.attrs["sample_rate_hz"]) == 2000.0
+assert g["tones/sensor_amplitude"].shape == (1, q)
+red = g["disturbance_free/reduced"]
+n = red["A"].shape[0]; assert red["B"].shape == (n, m) and red["C"].shape == (q, n)
+assert g["validation/one_step_fit_pct"].shape == (q,)
+assert "[identify]" in f.attrs["options"]
+PYEOF
+
+expect_exit 0 "info describes a model file" -- "$VIBISO" info "$WORK/model.h5"
+grep -q "vibiso.model version 1" "$WORK/out" && pass || fail "info: $(head -c 300 "$WORK/out")"
+grep -q "/clearbox/eta" "$WORK/out" && pass || fail "info does not list /clearbox/eta"
+grep -q "not fully known" "$WORK/out" && fail "info does not know vibiso.model" || pass
+
+# --- okid and frf -------------------------------------------------------------------------------
+expect_exit 0 "okid on random-mimo-small" -- \
+  "$VIBISO" --json identify "$WORK/small.h5" --method okid --plant-order 4 -o "$WORK/okid.h5"
+cp "$WORK/out" "$WORK/okid.json"
+expect_exit 0 "okid JSON has singular values and the order" -- $PY - "$WORK/okid.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))["okid"]
+assert j["order"] >= 1 and len(j["singular_values"]) >= j["order"] and j["order_rule"], j
+PYEOF
+expect_exit 0 "h5py reads the okid model" -- $PY - "$WORK/okid.h5" <<'PYEOF'
+import sys, h5py
+f = h5py.File(sys.argv[1], "r"); g = f["okid"]; n = int(g.attrs["order"])
+assert g["model/A"].shape == (n, n) and g["observer_gain"].shape == (n, 2)
+PYEOF
+expect_exit 0 "frf on random-mimo-small" -- \
+  "$VIBISO" --json identify "$WORK/small.h5" --method frf --segment-length 256 --fir-taps 64 -o "$WORK/frf.h5"
+expect_exit 0 "h5py reads the frf model" -- $PY - "$WORK/frf.h5" <<'PYEOF'
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+assert f["frf/frequency_hz"].shape == (129,)
+assert f["frf/response_real"].shape == (129, 4) and f["frf/coherence"].shape == (129, 2)
+assert f["fir/taps"].shape == (64, 4)
+assert list(f["fir/taps"].attrs["channel_names"])[1].endswith("<-" + list(f.attrs["input_names"])[1])
+PYEOF
+
+# --- study file and --validate --------------------------------------------------------------------
+cat >"$WORK/study.toml" <<'TOML'
+name = "study"
+[plant]
+name = "uqp"
+[identify]
+order = 8
+damping_threshold = "auto"
+TOML
+expect_exit 0 "options from a study [identify] table" -- \
+  "$VIBISO" --json identify "$WORK/log.h5" --config "$WORK/study.toml" --validate "$WORK/other.h5" -o "$WORK/m3.h5"
+cp "$WORK/out" "$WORK/study.json"
+expect_exit 0 "study order and --validate are applied" -- $PY - "$WORK/study.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["clearbox"]["order"] == 8, j["clearbox"]["order"]
+assert len(j["cross_validation"]["outputs"]) == 6
+PYEOF
+expect_exit 0 "the study file is also a valid scenario" -- \
+  "$VIBISO" -q simulate --scenario "$WORK/study.toml" --duration 0.1 -o "$WORK/s.h5"
+
+# --- bad input ------------------------------------------------------------------------------------
+expect_exit 2 "no order and no plant-order bound" -- "$VIBISO" identify "$WORK/log.h5" -o "$WORK/bad.h5"
+expect_err_line "plant-order" "missing bound names the option"
+expect_no_file "$WORK/bad.h5" "usage error leaves no file"
+expect_exit 2 "bad method" -- "$VIBISO" identify "$WORK/log.h5" --method arma --order 4 -o "$WORK/bad.h5"
+expect_err_line "unknown method 'arma'" "bad method named"
+expect_exit 2 "bad damping threshold" -- \
+  "$VIBISO" identify "$WORK/log.h5" --order 4 --damping-threshold 2 -o "$WORK/bad.h5"
+expect_err_line "damping-threshold" "bad threshold named"
+expect_exit 3 "order too large for the record" -- \
+  "$VIBISO" identify "$WORK/s.h5" --order 40 -o "$WORK/bad.h5"
+expect_err_line "too few samples" "too-short record explained"
+expect_no_file "$WORK/bad.h5" "input error leaves no file"
+expect_exit 3 "missing log" -- "$VIBISO" identify "$WORK/nope.h5" --order 4 -o "$WORK/bad.h5"
+expect_err_line "nope.h5" "missing log named"
+expect_exit 3 "a model is not a log" -- "$VIBISO" identify "$WORK/model.h5" --order 4 -o "$WORK/bad.h5"
+expect_err_line "vibiso.model" "wrong schema named"
+expect_exit 5 "output onto the input" -- "$VIBISO" identify "$WORK/log.h5" --order 4 -o "$WORK/log.h5"
+expect_err_line "same file as input" "refuses to overwrite the input"
+[[ "$(sha256sum "$WORK/log.h5")" == "$before" ]] && pass || fail "the refused run altered the log"
+cat >"$WORK/badstudy.toml" <<'TOML'
+name = "x"
+[plant]
+name = "uqp"
+[identify]
+oder = 3
+TOML
+expect_exit 3 "unknown study key" -- "$VIBISO" identify "$WORK/log.h5" --config "$WORK/badstudy.toml" -o "$WORK/bad.h5"
+expect_err_line "badstudy.toml.*oder" "unknown key named with the file"
+
+# Output-only log: clearbox runs (AR model), okid is refused.
+expect_exit 0 "ingest an output-only log" -- $PY - "$WORK/log.h5" "$WORK/y.csv" <<'PYEOF'
+import sys, h5py, numpy as np
+y = h5py.File(sys.argv[1], "r")["y"][:]
+np.savetxt(sys.argv[2], y, delimiter=",", header=",".join(f"y{i+1}" for i in range(y.shape[1])), comments="")
+PYEOF
+expect_exit 0 "ingest the csv" -- "$VIBISO" -q ingest "$WORK/y.csv" --fs 2000 --inputs none --outputs y1,y2,y3,y4,y5,y6 -o "$WORK/yonly.h5"
+expect_exit 3 "okid on an output-only log" -- \
+  "$VIBISO" identify "$WORK/yonly.h5" --method okid --plant-order 4 -o "$WORK/bad.h5"
+expect_err_line "no input channels" "output-only refusal explained"
+expect_exit 0 "clearbox on an output-only log" -- \
+  "$VIBISO" identify "$WORK/yonly.h5" --order 20 -o "$WORK/ar.h5"
+
+finish
