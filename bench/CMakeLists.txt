@@ -2,3 +2,7 @@
 # bench/run.sh on the build directory). Peer scripts live in bench/peers/.
 add_executable(ingest_bench ingest_bench.cc)
 target_link_libraries(ingest_bench PRIVATE vibiso::io benchmark::benchmark)
+add_executable(arx_bench arx_bench.cc)
+target_link_libraries(arx_bench PRIVATE vibiso::ident benchmark::benchmark)
+add_executable(arx_fit arx_fit.cc)
+target_link_libraries(arx_fit PRIVATE vibiso::ident)

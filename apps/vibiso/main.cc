@@ -6,10 +6,12 @@
 #include <string>
 
 #include "cli.h"
+#include "vibiso/core/allocator.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/version.h"
 
 int main(int argc, char** argv) {
+  vibiso::TuneAllocatorForLargeBlocks();
   using vibiso::cli::GlobalFlags;
   GlobalFlags flags;
   for (int i = 0; i < argc; ++i) {
@@ -17,8 +19,9 @@ int main(int argc, char** argv) {
     flags.command_line += argv[i];
   }
 
-  CLI::App app{"vibiso: identify plants and periodic disturbances, synthesise cancellation, "
-               "replay and report, for active vibration isolation studies."};
+  CLI::App app{
+      "vibiso: identify plants and periodic disturbances, synthesise cancellation, "
+      "replay and report, for active vibration isolation studies."};
   app.set_version_flag("--version", std::string("vibiso ") + vibiso::kVersion);
   app.add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
   app.add_flag("--json", flags.json, "Print a machine-readable summary on stdout");

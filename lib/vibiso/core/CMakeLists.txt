@@ -1,6 +1,7 @@
 add_library(vibiso_core
   error.cc
   log.cc
+  allocator.cc
   progress.cc
   signals.cc
   state_space.cc
