@@ -159,4 +159,22 @@ expect_err_line "no input channels" "output-only refusal explained"
 expect_exit 0 "clearbox on an output-only log" -- \
   "$VIBISO" identify "$WORK/yonly.h5" --order 20 -o "$WORK/ar.h5"
 
+# --- measured data in data/: identification runs and says what it found -------------------------
+expect_exit 0 "ingest the DaISy dryer excerpt" -- "$VIBISO" -q ingest "$SRC/data/daisy_dryer.dat" \
+  --fs 12.5 --inputs 1 --outputs 2 -o "$WORK/dryer.h5"
+expect_exit 0 "okid on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --method okid --plant-order 4 -o "$WORK/dryer-okid.h5"
+grep -q "ERA order" "$WORK/err" && pass || fail "okid summary on the dryer: $(head -c 300 "$WORK/err")"
+expect_exit 0 "clearbox on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --order 5 -o "$WORK/dryer-cb.h5"
+grep -q "one-step" "$WORK/err" && pass || fail "clearbox summary on the dryer"
+expect_exit 0 "ingest the CWRU bearing excerpt (output only)" -- "$VIBISO" -q ingest \
+  "$SRC/data/cwru_130_de_fe_first2000.csv" --fs 12000 --inputs none --outputs de_accel,fe_accel -o "$WORK/cwru.h5"
+expect_exit 0 "clearbox on the output-only bearing record" -- \
+  "$VIBISO" --json identify "$WORK/cwru.h5" --order 30 --damping-threshold auto -o "$WORK/cwru-cb.h5"
+cp "$WORK/out" "$WORK/cwru.json"
+expect_exit 0 "the bearing record's mode table is reported" -- $PY - "$WORK/cwru.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["inputs"] == [] and len(j["clearbox"]["modes"]) > 0, j["inputs"]
+PYEOF
+
 finish

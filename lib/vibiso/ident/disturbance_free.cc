@@ -53,7 +53,10 @@ DisturbanceFreeModel RemoveDisturbanceModes(const ArxModel& corrupted, double da
     }
   }
   const Eigen::Index nr = static_cast<Eigen::Index>(keep.size());
-  const Eigen::MatrixXd vinv_b = lu.solve(full.B), c_v = full.C * v;
+  // An AR model (m = 0) has no input columns: skip the solve (Eigen's n x 0 solve is UB).
+  const Eigen::MatrixXd vinv_b =
+      full.B.cols() == 0 ? Eigen::MatrixXd(full.B.rows(), 0) : Eigen::MatrixXd(lu.solve(full.B));
+  const Eigen::MatrixXd c_v = full.C * v;
   StateSpace& r = out.reduced;
   r.A.resize(nr, nr);
   r.B.resize(nr, full.inputs());

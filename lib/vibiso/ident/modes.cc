@@ -98,8 +98,12 @@ ModalDecomposition DecomposeModes(const StateSpace& model, const ModesOptions& o
         "DecomposeModes: eigenvector matrix T is singular (defective A_p: repeated "
         "poles); modal magnitudes are undefined");
   }
-  const Eigen::MatrixXcd gamma = lu.solve(model.B.cast<std::complex<double>>());  // T^-1 B
-  const Eigen::MatrixXcd omega = model.C.cast<std::complex<double>>() * t;        // C T
+  // T^-1 B; an output-only (AR) model has no input columns, and Eigen's solve of an n x 0
+  // right-hand side touches a null pointer, so build the empty Gamma directly.
+  const Eigen::MatrixXcd gamma =
+      model.B.cols() == 0 ? Eigen::MatrixXcd(n, 0)
+                          : Eigen::MatrixXcd(lu.solve(model.B.cast<std::complex<double>>()));
+  const Eigen::MatrixXcd omega = model.C.cast<std::complex<double>>() * t;  // C T
 
   std::vector<Mode> modes(n);
   std::vector<double> damping(n);
