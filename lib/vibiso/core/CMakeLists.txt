@@ -2,6 +2,7 @@ add_library(vibiso_core
   error.cc
   log.cc
   allocator.cc
+  format.cc
   progress.cc
   signals.cc
   state_space.cc

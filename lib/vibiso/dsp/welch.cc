@@ -5,11 +5,11 @@
 #include <cassert>
 #include <cmath>
 #include <complex>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/dsp/fftw_handle.h"
 
 namespace vibiso {
@@ -24,15 +24,9 @@ constexpr Index kMinAutoSegment = 16;
 constexpr Index kMaxBatch = 64;
 constexpr double kBatchBytes = 4.0 * 1024 * 1024;
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void CheckOverlap(double overlap) {
   if (!(overlap >= 0.0 && overlap < 1.0)) {
-    throw UsageError("Welch overlap must be a fraction in [0, 1), got " + Num(overlap));
+    throw UsageError("Welch overlap must be a fraction in [0, 1), got " + ShortNumber(overlap));
   }
 }
 
@@ -184,7 +178,8 @@ CrossSpectra WelchCrossSpectra(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                const WelchOptions& options, const std::string& a_label,
                                const std::string& b_label) {
   if (!(fs > 0.0 && std::isfinite(fs))) {
-    throw InputError("WelchCrossSpectra: sample rate fs must be > 0 Hz and finite, got " + Num(fs));
+    throw InputError("WelchCrossSpectra: sample rate fs must be > 0 Hz and finite, got " +
+                     ShortNumber(fs));
   }
   if (a.cols() + b.cols() == 0) {
     throw InputError("WelchCrossSpectra: no channels (the data have 0 columns)");

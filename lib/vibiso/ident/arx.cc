@@ -5,18 +5,12 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& caller,
                  const char* what, const char* prefix) {
@@ -114,7 +108,7 @@ void CheckLsqOptions(const LaggedLsqOptions& options) {
   }
   if (!(options.min_rcond >= 0.0 && options.min_rcond < 1.0)) {
     throw UsageError(options.caller + ": min_rcond must be in [0, 1), got " +
-                     Num(options.min_rcond));
+                     ShortNumber(options.min_rcond));
   }
 }
 
@@ -161,7 +155,7 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
   lsq.caller = "FitArx";
   CheckLsqOptions(lsq);
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
-    throw UsageError("FitArx: sample time dt must be >= 0 s and finite, got " + Num(dt));
+    throw UsageError("FitArx: sample time dt must be >= 0 s and finite, got " + ShortNumber(dt));
   }
   const int p = options.order > 0 ? options.order : DefaultArxOrder(options, q);
   const Eigen::Index r = static_cast<Eigen::Index>(p) * (q + m);
@@ -282,8 +276,8 @@ LaggedLsqFit SolveLaggedLsq(const Eigen::Ref<const Eigen::MatrixXd>& y,
       use_qr = true;
     } else if (singular) {
       throw NumericalError(who + ": singular regressor for " + options.model +
-                           " (reciprocal condition of the Gram matrix " + Num(rcond) + " < " +
-                           Num(options.min_rcond) +
+                           " (reciprocal condition of the Gram matrix " + ShortNumber(rcond) +
+                           " < " + ShortNumber(options.min_rcond) +
                            "): inputs not persistently exciting or order higher than the data "
                            "support; lower the order or use the QR solver");
     } else {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/core/toml_text.h"
 #include "vibiso/ident/canonical.h"
@@ -17,12 +18,6 @@ namespace vibiso {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // Complex pairs are listed once (the member with Im z > 0); real modes always.
 bool Listed(const Mode& m) { return m.pair < 0 || m.z.imag() > 0.0; }
@@ -102,7 +97,7 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
     r->notes.push_back(
         "no damping gap of a decade or more between the modes: the automatic "
         "threshold fell back to " +
-        Num(cb.modes.threshold_used));
+        ShortNumber(cb.modes.threshold_used));
   }
   progress->Update(2);
   cb.disturbance_free = RemoveDisturbanceModes(cb.corrupted.model, cb.modes.threshold_used);
@@ -115,7 +110,7 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
                        " (a mode on the threshold)");
   }
   if (flagged == 0) {
-    r->notes.push_back("no disturbance mode below damping " + Num(cb.modes.threshold_used) +
+    r->notes.push_back("no disturbance mode below damping " + ShortNumber(cb.modes.threshold_used) +
                        ": the disturbance-free model equals the corrupted one");
   }
   cb.eta.data = DisturbanceEffect(cb.disturbance_free.model, log.y.data, log.u.data);
@@ -129,8 +124,8 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
     cb.sensor_tones = ToSensors(*cb.tones, cb.disturbance_free.model, log.fs(), p);
     for (const ToneEstimate& t : cb.tones->tones) {
       if (!t.converged) {
-        r->notes.push_back("tone fit started at " + Num(t.start_hz) +
-                           " Hz did not converge (ended at " + Num(t.frequency_hz) +
+        r->notes.push_back("tone fit started at " + ShortNumber(t.start_hz) +
+                           " Hz did not converge (ended at " + ShortNumber(t.frequency_hz) +
                            " Hz); its modal estimate is the better figure");
       }
     }
@@ -148,13 +143,15 @@ OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult
   ok.solver = o.solver;
   OkidStageResult s;
   s.okid = IdentifyOkid(log.y.data, log.u.data, 1.0 / log.fs(), ok);
+  s.modes = DecomposeModes(s.okid.model, ModesOptions{});
   s.validation = ValidateStateSpace(s.okid.model, s.okid.observer_gain, log.y.data, log.u.data,
                                     o.whiteness_lags);
   const StateSpace& m = s.okid.model;
   if (m.states() > 0) {
     const double model_radius = m.A.eigenvalues().cwiseAbs().maxCoeff();
     if (!(model_radius < 1.0)) {
-      r->notes.push_back("the identified model is unstable (spectral radius " + Num(model_radius) +
+      r->notes.push_back("the identified model is unstable (spectral radius " +
+                         ShortNumber(model_radius) +
                          "), so its free run diverges: an undamped disturbance in the log or "
                          "noise at the truncation order; fix --model-order from the singular "
                          "values, or use --method clearbox on disturbance-corrupted logs");
@@ -162,7 +159,7 @@ OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult
     const double radius = s.okid.observer_spectral_radius;
     if (!(radius < 1.0)) {
       r->notes.push_back("the identified observer A - K C is unstable (spectral radius " +
-                         Num(radius) +
+                         ShortNumber(radius) +
                          "), so its one-step prediction diverges; a smaller "
                          "observer order (--order) usually fixes it");
     }
@@ -329,7 +326,7 @@ bool IdentifyOptions::IsValid(std::string* why) const {
   }
   if (!(damping_threshold > 0.0 && damping_threshold <= 1.0)) {
     return fail("--damping-threshold must be in (0, 1] (a damping ratio) or 'auto', got " +
-                Num(damping_threshold));
+                ShortNumber(damping_threshold));
   }
   if (model_order < 0) {
     return fail("--model-order must be >= 1 (or 0 = from the singular values), got " +
@@ -341,7 +338,7 @@ bool IdentifyOptions::IsValid(std::string* why) const {
                 std::to_string(welch.segment_length));
   }
   if (!(welch.overlap >= 0.0 && welch.overlap < 1.0)) {
-    return fail("--overlap must be in [0, 1), got " + Num(welch.overlap));
+    return fail("--overlap must be in [0, 1), got " + ShortNumber(welch.overlap));
   }
   if (whiteness_lags < 1) {
     return fail("whiteness_lags must be >= 1, got " + std::to_string(whiteness_lags));
@@ -362,14 +359,14 @@ std::string IdentifyOptions::ToToml() const {
   if (automatic_threshold) {
     s << "damping_threshold = \"auto\"\n";
   } else {
-    s << "damping_threshold = " << Num(damping_threshold) << "\n";
+    s << "damping_threshold = " << ShortNumber(damping_threshold) << "\n";
   }
   s << "solver = " << TomlQuote(ToString(solver)) << "\n";
   s << "refine_tones = " << (refine_tones ? "true" : "false") << "\n";
   s << "tone_max_iterations = " << tone_fit.max_iterations << "\n";
   s << "model_order = " << model_order << "\n";
   s << "segment_length = " << welch.segment_length << "\n";
-  s << "overlap = " << Num(welch.overlap) << "\n";
+  s << "overlap = " << ShortNumber(welch.overlap) << "\n";
   s << "window = " << TomlQuote(ToString(welch.window)) << "\n";
   s << "remove_mean = " << (welch.remove_mean ? "true" : "false") << "\n";
   s << "fir_taps = " << fir_taps << "\n";
@@ -415,8 +412,8 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
                      "log (u and y channel names must match)");
   }
   if (other.fs() != r->fs) {
-    throw InputError(path + ": --validate log is sampled at " + Num(other.fs()) +
-                     " Hz, the identification log at " + Num(r->fs) + " Hz");
+    throw InputError(path + ": --validate log is sampled at " + ShortNumber(other.fs()) +
+                     " Hz, the identification log at " + ShortNumber(r->fs) + " Hz");
   }
   CrossValidation cv;
   cv.path = path;
@@ -435,18 +432,18 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
 std::string IdentifyResult::BriefReport() const {
   std::ostringstream s;
   char line[512];
-  s << "identify " << ToString(method) << ": " << samples << " samples at " << Num(fs) << " Hz, "
-    << input_names.size() << " inputs, " << output_names.size() << " outputs\n";
+  s << "identify " << ToString(method) << ": " << samples << " samples at " << ShortNumber(fs)
+    << " Hz, " << input_names.size() << " inputs, " << output_names.size() << " outputs\n";
   if (clearbox) {
     const ClearBoxResult& cb = *clearbox;
     s << "ARX order " << cb.corrupted.model.order();
     if (cb.order_from_eq10 > 0) s << " (eq. 10 bound " << cb.order_from_eq10 << ")";
     s << ", " << (cb.corrupted.solver_used == ArxSolver::kQr ? "QR" : "Cholesky")
-      << ", regressor condition " << Num(cb.corrupted.condition) << "\n";
-    s << "damping threshold " << Num(cb.modes.threshold_used)
+      << ", regressor condition " << ShortNumber(cb.corrupted.condition) << "\n";
+    s << "damping threshold " << ShortNumber(cb.modes.threshold_used)
       << (options.automatic_threshold ? " (automatic)" : "") << "; largest-gap suggestion "
       << (std::isnan(cb.modes.suggested_threshold) ? std::string("none")
-                                                   : Num(cb.modes.suggested_threshold))
+                                                   : ShortNumber(cb.modes.suggested_threshold))
       << "\n";
     std::snprintf(line, sizeof line, "  %4s  %12s  %12s  %12s  %s\n", "mode", "freq (Hz)",
                   "damping", "magnitude", "disturbance");
@@ -462,7 +459,7 @@ std::string IdentifyResult::BriefReport() const {
     s << "disturbance-free model: removed " << cb.disturbance_free.removed_modes
       << " eigenvalues; eta RMS";
     const Eigen::VectorXd eta_rms = cb.eta.Rms();
-    for (Eigen::Index c = 0; c < eta_rms.size(); ++c) s << " " << Num(eta_rms(c));
+    for (Eigen::Index c = 0; c < eta_rms.size(); ++c) s << " " << ShortNumber(eta_rms(c));
     s << "\n";
     if (cb.tones) {
       s << "tones (Ceres fit on eta; amplitude at the sensors):\n";
@@ -472,7 +469,7 @@ std::string IdentifyResult::BriefReport() const {
                       e.frequency_se_hz, e.converged ? "" : " (not converged)");
         s << line;
         for (Eigen::Index c = 0; c < cb.sensor_tones[t].amplitude.size(); ++c) {
-          s << " " << Num(cb.sensor_tones[t].amplitude(c));
+          s << " " << ShortNumber(cb.sensor_tones[t].amplitude(c));
         }
         s << "\n";
       }
@@ -484,12 +481,11 @@ std::string IdentifyResult::BriefReport() const {
     s << "OKID observer order " << o.observer_order << "; ERA order " << o.order << " ("
       << o.order_rule << ")\n  Hankel singular values:";
     for (Eigen::Index i = 0; i < std::min<Eigen::Index>(o.singular_values.size(), 12); ++i) {
-      s << " " << Num(o.singular_values(i));
+      s << " " << ShortNumber(o.singular_values(i));
     }
     if (o.singular_values.size() > 12) s << " ...";
     s << "\n";
-    ModesOptions mo;
-    const ModalDecomposition md = DecomposeModes(o.model, mo);
+    const ModalDecomposition& md = okid->modes;
     std::snprintf(line, sizeof line, "  %4s  %12s  %12s\n", "mode", "freq (Hz)", "damping");
     s << line;
     int index = 0;
@@ -504,13 +500,13 @@ std::string IdentifyResult::BriefReport() const {
   if (frf) {
     const FrfStageResult& f = *frf;
     s << "FRF: " << f.frf.segments << " segments of " << f.frf.segment_length << " samples ("
-      << Num(fs / static_cast<double>(f.frf.segment_length)) << " Hz resolution), "
-      << ToString(options.welch.window) << " window, overlap " << Num(options.welch.overlap)
+      << ShortNumber(fs / static_cast<double>(f.frf.segment_length)) << " Hz resolution), "
+      << ToString(options.welch.window) << " window, overlap " << ShortNumber(options.welch.overlap)
       << "\n  mean multiple coherence per output:";
     const Eigen::VectorXd coherence = MeanCoherence(f.frf);
-    for (Eigen::Index c = 0; c < coherence.size(); ++c) s << " " << Num(coherence(c));
+    for (Eigen::Index c = 0; c < coherence.size(); ++c) s << " " << ShortNumber(coherence(c));
     s << "\nFIR: " << f.fir.length() << " taps; largest truncation error "
-      << Num(f.fir.truncation_error.maxCoeff()) << " (energy fraction left out)\n";
+      << ShortNumber(f.fir.truncation_error.maxCoeff()) << " (energy fraction left out)\n";
     s << FitTable(f.validation, output_names);
   }
   if (cross_validation) {
@@ -574,8 +570,7 @@ nlohmann::json IdentifyResult::ToJson() const {
   }
   if (okid) {
     const OkidResult& o = okid->okid;
-    ModesOptions mo;
-    const ModalDecomposition md = DecomposeModes(o.model, mo);
+    const ModalDecomposition& md = okid->modes;
     nlohmann::json modes = nlohmann::json::array();
     for (const Mode& m : md.modes) {
       if (!Listed(m)) continue;

@@ -100,6 +100,7 @@ struct ClearBoxResult {
 
 struct OkidStageResult {
   OkidResult okid;
+  ModalDecomposition modes;  // of the ERA model's A (frequencies and damping for the summary)
   Validation validation;
 };
 

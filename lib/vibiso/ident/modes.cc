@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <string>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso {
 namespace {
@@ -17,12 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Damping ratios below this are rounding-level (exact tones): floor them for the log-scale rule.
 constexpr double kDampingFloor = 1e-12;
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -65,13 +59,14 @@ double SuggestDampingThreshold(const std::vector<double>& damping_ratios, double
 ModalDecomposition DecomposeModes(const StateSpace& model, const ModesOptions& options) {
   if (!(model.dt > 0.0)) {
     throw UsageError("DecomposeModes: model must be discrete (dt > 0 s), got dt = " +
-                     Num(model.dt));
+                     ShortNumber(model.dt));
   }
   if (!(options.damping_threshold > 0.0 && options.damping_threshold <= 1.0)) {
-    throw UsageError("damping_threshold must be in (0, 1], got " + Num(options.damping_threshold));
+    throw UsageError("damping_threshold must be in (0, 1], got " +
+                     ShortNumber(options.damping_threshold));
   }
   if (!(options.min_gap_decades > 0.0)) {
-    throw UsageError("min_gap_decades must be > 0, got " + Num(options.min_gap_decades));
+    throw UsageError("min_gap_decades must be > 0, got " + ShortNumber(options.min_gap_decades));
   }
   model.Validate("DecomposeModes: model");
   const double fs = 1.0 / model.dt;

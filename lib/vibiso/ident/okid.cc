@@ -9,15 +9,10 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 std::string Dims(const Eigen::MatrixXd& x) {
   return std::to_string(x.rows()) + " x " + std::to_string(x.cols());
@@ -90,7 +85,7 @@ EraCore EraImpl(const std::vector<Eigen::MatrixXd>& markov, int alpha, int beta,
       throw NumericalError(who + ": order " + std::to_string(n) + " exceeds the numerical rank " +
                            std::to_string(signal) +
                            " of the Hankel matrix (singular values above sv_floor " +
-                           Num(sv_floor) + " x sigma_1); lower the order");
+                           ShortNumber(sv_floor) + " x sigma_1); lower the order");
     }
     core.result.order_rule = "given";
   }
@@ -145,12 +140,13 @@ EraResult Era(const std::vector<Eigen::MatrixXd>& markov, int block_rows, int bl
   const std::string who = "Era";
   if (markov.empty()) throw UsageError("Era: no Markov parameters");
   CheckMarkov(markov, block_rows, block_cols, who);
-  if (order < 0) throw UsageError("Era: order must be >= 0 (0 = automatic), got " + Num(order));
+  if (order < 0)
+    throw UsageError("Era: order must be >= 0 (0 = automatic), got " + ShortNumber(order));
   if (!(sv_floor > 0.0 && sv_floor < 1.0)) {
-    throw UsageError("Era: sv_floor must be in (0, 1), got " + Num(sv_floor));
+    throw UsageError("Era: sv_floor must be in (0, 1), got " + ShortNumber(sv_floor));
   }
   if (!(dt > 0.0) || !std::isfinite(dt)) {
-    throw UsageError("Era: sample time dt must be > 0 s and finite, got " + Num(dt));
+    throw UsageError("Era: sample time dt must be > 0 s and finite, got " + ShortNumber(dt));
   }
   return EraImpl(markov, block_rows, block_cols, order, sv_floor, 0, dt, who).result;
 }
@@ -172,7 +168,8 @@ OkidResult IdentifyOkid(const Eigen::Ref<const Eigen::MatrixXd>& y,
   }
   // Options.
   const auto usage = [&](const std::string& field, const std::string& expected, double got) {
-    throw UsageError(who + ": option " + field + " must be " + expected + ", got " + Num(got));
+    throw UsageError(who + ": option " + field + " must be " + expected + ", got " +
+                     ShortNumber(got));
   };
   if (options.observer_order < 0)
     usage("observer_order", ">= 1 (0 = automatic)", options.observer_order);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso {
 namespace {
@@ -24,12 +25,6 @@ constexpr Eigen::Index kBlock = 1024;
 // Residual-sidelobe grid spacing, in bins (fs / N): fine enough that some grid point lies
 // within 1/8 bin of every sidelobe peak (|sinc| there is >= 0.92 of the peak).
 constexpr double kCheckStepBins = 0.25;
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
 
 // 2 pi (nu tau mod 1), in [-pi, pi], to ~1 ulp of pi for any |nu tau| < 2^52: nu tau is formed
 // exactly as p + e (e = fma(nu, tau, -p)) and reduced by its nearest integer before scaling.
@@ -308,13 +303,15 @@ class ChannelCost final : public ceres::CostFunction {
 void CheckInputs(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
                  const std::vector<double>& start_hz, const ToneFitOptions& o) {
   if (!(fs > 0.0) || !std::isfinite(fs)) {
-    throw UsageError("FitTones: sample rate fs must be > 0 Hz and finite, got " + Num(fs));
+    throw UsageError("FitTones: sample rate fs must be > 0 Hz and finite, got " +
+                     ShortNumber(fs, 10));
   }
   if (start_hz.empty()) throw UsageError("FitTones: start_hz is empty: need >= 1 start frequency");
   for (size_t t = 0; t < start_hz.size(); ++t) {
     if (!(start_hz[t] > 0.0 && start_hz[t] < 0.5 * fs)) {
-      throw UsageError("FitTones: start_hz[" + std::to_string(t) + "] = " + Num(start_hz[t]) +
-                       " Hz is outside (0, fs/2) = (0, " + Num(0.5 * fs) + ") Hz");
+      throw UsageError("FitTones: start_hz[" + std::to_string(t) +
+                       "] = " + ShortNumber(start_hz[t], 10) + " Hz is outside (0, fs/2) = (0, " +
+                       ShortNumber(0.5 * fs, 10) + ") Hz");
     }
   }
   if (o.max_iterations < 1) {
@@ -328,12 +325,12 @@ void CheckInputs(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
   for (const auto& [name, value] : positive) {
     if (!(value > 0.0) || !std::isfinite(value)) {
       throw UsageError(std::string("FitTones: ") + name + " must be > 0 and finite, got " +
-                       Num(value));
+                       ShortNumber(value, 10));
     }
   }
   if (!(o.start_scan_bins >= 0.0) || !std::isfinite(o.start_scan_bins)) {
     throw UsageError("FitTones: start_scan_bins must be >= 0 and finite, got " +
-                     Num(o.start_scan_bins));
+                     ShortNumber(o.start_scan_bins, 10));
   }
   const Eigen::Index q = s.cols(), n_samples = s.rows();
   if (q == 0) throw InputError("FitTones: signal has no channels (0 columns)");
@@ -593,12 +590,13 @@ ToneFitResult FitTones(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
 }
 
 Eigen::MatrixXd EvaluateTones(const ToneFitResult& fit, Eigen::Index n) {
-  if (!(fit.fs > 0.0)) throw UsageError("EvaluateTones: fit.fs must be > 0 Hz, got " + Num(fit.fs));
+  if (!(fit.fs > 0.0))
+    throw UsageError("EvaluateTones: fit.fs must be > 0 Hz, got " + ShortNumber(fit.fs, 10));
   if (n < 0) throw UsageError("EvaluateTones: sample count must be >= 0, got " + std::to_string(n));
   const Eigen::Index q = fit.bias.size();
   for (const ToneEstimate& t : fit.tones) {
     if (t.amplitude.size() != q || t.phase_rad.size() != q) {
-      throw InputError("EvaluateTones: tone at " + Num(t.frequency_hz) + " Hz has " +
+      throw InputError("EvaluateTones: tone at " + ShortNumber(t.frequency_hz, 10) + " Hz has " +
                        std::to_string(t.amplitude.size()) + " amplitudes, bias has " +
                        std::to_string(q) + " channels");
     }
