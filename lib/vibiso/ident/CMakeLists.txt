@@ -10,6 +10,7 @@ add_library(vibiso_ident
   tone_fit.cc
   validation.cc
   identify.cc
+  model_groups.cc
   model_file.cc
   identify_stage.cc
 )

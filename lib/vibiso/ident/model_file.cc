@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vibiso/core/error.h"
+#include "vibiso/ident/model_groups.h"
 #include "vibiso/io/atomic_output.h"
 #include "vibiso/io/hdf5_util.h"
 
@@ -17,54 +18,6 @@ Eigen::MatrixXd SideBySide(const std::vector<Eigen::MatrixXd>& blocks, Eigen::In
     out.middleCols(static_cast<Eigen::Index>(i) * cols, cols) = blocks[i];
   }
   return out;
-}
-
-std::vector<Eigen::MatrixXd> Split(const Eigen::MatrixXd& m, Eigen::Index cols, int count) {
-  std::vector<Eigen::MatrixXd> out;
-  for (int i = 0; i < count; ++i) out.push_back(m.middleCols(i * cols, cols));
-  return out;
-}
-
-// One column per channel pair, output-major: column i m + j is output i from input j.
-std::vector<std::string> PairNames(const std::vector<std::string>& out,
-                                   const std::vector<std::string>& in) {
-  std::vector<std::string> names;
-  for (const auto& o : out) {
-    for (const auto& i : in) names.push_back(o + "<-" + i);
-  }
-  return names;
-}
-
-void WriteArx(const h5::Location& where, const std::string& name, const ArxModel& m,
-              const std::string& description) {
-  h5::Group g = where.CreateGroup(name);
-  const Eigen::Index q = m.outputs(), mi = m.inputs();
-  g.WriteMatrix("alpha", SideBySide(m.alpha, q, q));
-  g.WriteMatrix("beta", SideBySide(m.beta, q, mi));
-  g.SetInt("order", m.order());
-  g.SetDouble("dt", m.dt);
-  g.SetString("description", description);
-}
-
-ArxModel ReadArx(const h5::Location& where, const std::string& name, Eigen::Index q,
-                 Eigen::Index m) {
-  h5::Group g = where.OpenGroup(name);
-  const int p = static_cast<int>(g.GetInt("order"));
-  const Eigen::MatrixXd alpha = g.ReadMatrix("alpha");
-  const Eigen::MatrixXd beta = g.ReadMatrix("beta");
-  if (p < 1 || alpha.rows() != q || alpha.cols() != p * q ||
-      (m > 0 && (beta.rows() != q || beta.cols() != p * m))) {
-    throw InputError(g.Where() + ": alpha/beta shapes do not match order " + std::to_string(p) +
-                     " with " + std::to_string(q) + " outputs and " + std::to_string(m) +
-                     " inputs (expected alpha " + std::to_string(q) + " x " +
-                     std::to_string(p * q) + ", beta " + std::to_string(q) + " x " +
-                     std::to_string(p * m) + ")");
-  }
-  ArxModel a;
-  a.dt = g.GetDouble("dt");
-  a.alpha = Split(alpha, q, p);
-  a.beta = m > 0 ? Split(beta, m, p) : std::vector<Eigen::MatrixXd>(p, Eigen::MatrixXd(q, 0));
-  return a;
 }
 
 void SetSeries(const h5::Dataset& d, const std::vector<std::string>& names,
@@ -112,13 +65,14 @@ void WriteClearBox(const h5::File& f, const IdentifyResult& r) {
   g.SetDouble("damping_threshold", cb.modes.threshold_used);
   g.SetDouble("suggested_threshold", cb.modes.suggested_threshold);
   g.SetInt("removed_eigenvalues", cb.disturbance_free.removed_modes);
-  WriteArx(g, "corrupted", cb.corrupted.model,
-           "disturbance-corrupted ARX, eq. (9): y(k) = sum alpha_i y(k-i) + sum beta_i u(k-i); "
-           "alpha = [alpha_1 ... alpha_p] (q x pq), beta = [beta_1 ... beta_p] (q x pm)");
+  WriteArxGroup(
+      g, "corrupted", cb.corrupted.model,
+      "disturbance-corrupted ARX, eq. (9): y(k) = sum alpha_i y(k-i) + sum beta_i u(k-i); "
+      "alpha = [alpha_1 ... alpha_p] (q x pq), beta = [beta_1 ... beta_p] (q x pm)");
   g.OpenGroup("corrupted").WriteVector("residual_rms", cb.corrupted.residual_rms);
-  WriteArx(g, "disturbance_free", cb.disturbance_free.model,
-           "disturbance-free ARX, eq. (15): alpha_bar, beta_bar with the disturbance modes "
-           "removed; same layout as corrupted");
+  WriteArxGroup(g, "disturbance_free", cb.disturbance_free.model,
+                "disturbance-free ARX, eq. (15): alpha_bar, beta_bar with the disturbance modes "
+                "removed; same layout as corrupted");
   h5::Group dfree = g.OpenGroup("disturbance_free");
   dfree.SetDouble("fit_residual", cb.disturbance_free.fit_residual);
   h5::WriteStateSpace(dfree, "reduced", cb.disturbance_free.reduced,
@@ -253,20 +207,9 @@ void WriteFrf(const h5::File& f, const IdentifyResult& r) {
   g.SetDouble("overlap", r.options.welch.overlap);
   g.SetInt("remove_mean", r.options.welch.remove_mean ? 1 : 0);
 
-  h5::Group fg = f.CreateGroup("fir");
-  fg.SetString("description",
-               "FIR model y(k) = sum_j G_j u(k - j): taps row j = G_j flattened output-major");
-  Eigen::MatrixXd taps(fir.length(), q * m);
-  for (Eigen::Index j = 0; j < fir.length(); ++j) {
-    for (Eigen::Index i = 0; i < q; ++i) {
-      for (Eigen::Index k = 0; k < m; ++k)
-        taps(j, i * m + k) = fir.taps[static_cast<size_t>(j)](i, k);
-    }
-  }
-  SetSeries(fg.WriteMatrix("taps", taps), pairs, pair_units, 0, "FIR taps G_j");
-  fg.WriteMatrix("truncation_error", fir.truncation_error);
-  fg.SetDouble("dt", fir.dt);
-  fg.SetInt("filled_bins", fir.filled_bins);
+  WriteFirGroup(f, "fir", fir, pairs, pair_units,
+                "FIR model y(k) = sum_j G_j u(k - j): taps row j = G_j flattened output-major");
+  h5::Group fg = f.OpenGroup("fir");
   WriteValidation(fg, "validation", r.frf->validation);
 }
 
@@ -316,8 +259,8 @@ ModelFile ReadModelFile(const std::string& path) {
   const Eigen::Index m = static_cast<Eigen::Index>(mf.input_names.size());
   if (f.HasGroup("clearbox")) {
     h5::Group g = f.OpenGroup("clearbox");
-    mf.corrupted = ReadArx(g, "corrupted", q, m);
-    mf.disturbance_free = ReadArx(g, "disturbance_free", q, m);
+    mf.corrupted = ReadArxGroup(g, "corrupted", q, m);
+    mf.disturbance_free = ReadArxGroup(g, "disturbance_free", q, m);
     mf.reduced = h5::ReadStateSpace(g.OpenGroup("disturbance_free"), "reduced");
     h5::Dataset eta = g.OpenDataset("eta");
     Signals s;
@@ -351,25 +294,7 @@ ModelFile ReadModelFile(const std::string& path) {
     mf.state_space = h5::ReadStateSpace(g, "model");
     mf.observer_gain = g.ReadMatrix("observer_gain");
   }
-  if (f.HasGroup("fir")) {
-    h5::Group g = f.OpenGroup("fir");
-    const Eigen::MatrixXd taps = g.ReadMatrix("taps");
-    if (taps.cols() != q * m) {
-      throw InputError(g.Where() + "/taps: expected " + std::to_string(q * m) +
-                       " columns (outputs x inputs), found " + std::to_string(taps.cols()));
-    }
-    FirModel fir;
-    fir.dt = g.GetDouble("dt");
-    fir.truncation_error = g.ReadMatrix("truncation_error");
-    for (Eigen::Index j = 0; j < taps.rows(); ++j) {
-      Eigen::MatrixXd gj(q, m);
-      for (Eigen::Index i = 0; i < q; ++i) {
-        for (Eigen::Index k = 0; k < m; ++k) gj(i, k) = taps(j, i * m + k);
-      }
-      fir.taps.push_back(std::move(gj));
-    }
-    mf.fir = std::move(fir);
-  }
+  if (f.HasGroup("fir")) mf.fir = ReadFirGroup(f, "fir", q, m);
   mf.provenance = h5::ReadProvenance(f);
   return mf;
 }
