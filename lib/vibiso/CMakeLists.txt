@@ -1,7 +1,9 @@
-# One library per module; arrows point down: ident -> scenario/plant/dsp/io -> core.
+# One library per module; arrows point down: replay -> control -> ident -> scenario/plant/dsp/io
+# -> core.
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(dsp)
 add_subdirectory(plant)
 add_subdirectory(scenario)
 add_subdirectory(ident)
+add_subdirectory(control)

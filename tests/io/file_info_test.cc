@@ -244,9 +244,9 @@ TEST(DescribeFile, NewerSchemaVersionIsDescribedWithANote) {
 TEST(DescribeFile, OtherVibisoKindIsDescribedFromTheSharedConventions) {
   ScratchDir dir;
   const std::string path = WriteSample(dir);
-  h5::File(path, h5::File::Mode::kModify).SetString("schema", "vibiso.replay");
+  h5::File(path, h5::File::Mode::kModify).SetString("schema", "vibiso.unheard-of");
   const FileInfo info = DescribeFile(path);
-  EXPECT_EQ(info.schema, "vibiso.replay");
+  EXPECT_EQ(info.schema, "vibiso.unheard-of");
   EXPECT_FALSE(info.schema_known);
   EXPECT_THAT(::testing::PrintToString(info.notes), HasSubstr("not known"));
 }

@@ -12,6 +12,9 @@ struct SchemaId {
 inline constexpr SchemaId kLogSchema{"vibiso.log", 1};
 inline constexpr SchemaId kModelSchema{"vibiso.model", 1};
 
-inline constexpr SchemaId kKnownSchemaIds[] = {kLogSchema, kModelSchema};
+inline constexpr SchemaId kFeedforwardSchema{"vibiso.ff", 1};
+inline constexpr SchemaId kReplaySchema{"vibiso.replay", 1};
+inline constexpr SchemaId kKnownSchemaIds[] = {kLogSchema, kModelSchema, kFeedforwardSchema,
+                                               kReplaySchema};
 
 }  // namespace vibiso

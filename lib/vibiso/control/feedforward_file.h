@@ -1,0 +1,71 @@
+// Feedforward files (schema "vibiso.ff", docs/hdf5-schema.md section 4): what `vibiso
+// synthesize` writes and `vibiso replay` runs. A feedforward file holds everything the controller
+// needs, independently of the model file it came from: the method, its resolved options, the
+// controller's internal plant model (the FIR of filtered-x LMS, the disturbance-free ARX of the
+// clear box), and the design figures (the step-size bound of eq. 7). Batch methods add their
+// precomputed signal here too.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vibiso/control/adaptive_basis.h"
+#include "vibiso/control/controller.h"
+#include "vibiso/control/me_lms.h"
+#include "vibiso/control/sine_cosine.h"
+#include "vibiso/core/log.h"
+#include "vibiso/dsp/fir.h"
+#include "vibiso/ident/arx.h"
+
+namespace vibiso {
+
+enum class FeedforwardMethod {
+  kMeLms,          // "melms": multiple-error (filtered-x) LMS, Agrawal & Chen sec. 3.1
+  kSineCosine,     // "sincos": clear box, sine/cosine basis, sec. 3.2.2
+  kAdaptiveBasis,  // "basis": clear box, adaptive basis of delayed eta, sec. 3.2.3
+};
+std::string ToString(FeedforwardMethod method);
+// UsageError listing the names for an unknown one; `what` names the option ("--method").
+FeedforwardMethod FeedforwardMethodFromString(const std::string& name, const std::string& what);
+
+struct FeedforwardDesign {
+  FeedforwardMethod method = FeedforwardMethod::kMeLms;
+  double fs = 0.0;                                            // Hz
+  std::vector<std::string> actuator_names, actuator_units;    // m
+  std::vector<std::string> sensor_names, sensor_units;        // q
+  std::vector<std::string> reference_names, reference_units;  // r (melms only)
+  std::string model_method;  // the model file's method ("clearbox", "okid", "frf")
+
+  // melms: the controller's plant model C (J taps, q x m) after any deliberate model error.
+  std::optional<FirModel> plant_fir;
+  std::string plant_fir_source;  // which model it was made from, for people
+  double model_scale = 1.0;      // deliberate model error applied (control/plant_fir.h)
+  int model_delay = 0;           // samples
+  MeLmsOptions lms;
+  double mu = 0.0;                    // resolved step (ResolveLmsStepSize)
+  std::optional<LmsStepBound> bound;  // eq. (7) on the design log's reference, if one was given
+  std::string bound_log;              // that log's path
+
+  // sincos / basis: the disturbance-free ARX (eq. 15) the controller computes eta with.
+  std::optional<ArxModel> disturbance_free;
+  SineCosineOptions sincos;
+  AdaptiveBasisOptions basis;
+
+  Provenance provenance;
+};
+
+// Writes atomically (temporary beside `path`, renamed when complete); `protect` lists inputs
+// that must not be overwritten (OutputError).
+void WriteFeedforwardFile(const FeedforwardDesign& design, const std::string& path,
+                          const Provenance& provenance,
+                          const std::vector<std::string>& protect = {});
+// Reads and checks (schema name and version, method, shapes). InputError naming file and item.
+FeedforwardDesign ReadFeedforwardFile(const std::string& path);
+
+// The controller a design describes, ready to run from rest. Throws as the controllers'
+// constructors.
+std::unique_ptr<FeedforwardController> MakeController(const FeedforwardDesign& design);
+
+}  // namespace vibiso

@@ -1,0 +1,65 @@
+// `vibiso synthesize` as one library entry point: read the model file (and, for multiple-error
+// LMS, the log whose reference sets the step size), set the controller up and write the
+// feedforward file atomically with provenance.
+//
+//   melms   the plant FIR C of J taps from the model (okid state space, else the clear box's
+//           disturbance-free ARX, else the frf FIR), optionally with a deliberate model error
+//           (scale, delay); mu given, or a fraction of 1 / lambda_max of eq. (7) estimated on
+//           --log's reference. A given mu at or above 1 / lambda_max is refused (UsageError)
+//           unless force_mu; above the (more restrictive) trace bound it is noted.
+//   sincos  the disturbance-free ARX; start frequencies from the model's fitted tones unless
+//           given.
+//   basis   the disturbance-free ARX; delays given or generated (eq. 20 guidelines checked).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vibiso/control/feedforward_file.h"
+
+namespace vibiso {
+
+struct SynthesizeRequest {
+  std::string model;   // MODEL.h5
+  std::string method;  // melms | sincos | basis
+  std::string log;     // --log LOG.h5 ("" = none): the reference record for the LMS step bound
+  std::string output;  // -o FF.h5
+  // melms (unset = the option's default)
+  std::optional<int> taps, plant_taps;
+  std::optional<double> mu, mu_fraction, leakage, normalized_mu;
+  bool normalized = false;
+  std::optional<std::pair<double, double>> error_band;  // --error-band LO:HI, Hz
+  std::optional<int> error_band_sections;
+  bool force_mu = false;       // accept mu >= 1 / lambda_max (to study divergence)
+  std::string plant = "auto";  // which model C comes from: auto | okid | clearbox | fir
+  double model_scale = 1.0;    // deliberate model error (control/plant_fir.h PerturbFir)
+  int model_delay = 0;
+  // sincos / basis
+  std::vector<double> frequencies_hz;  // sincos start frequencies ("" = the model's tones)
+  std::optional<double> forgetting, initial_covariance, update_interval_s;
+  bool no_tracking = false;        // sincos: keep the start frequencies
+  std::vector<int> delays;         // basis (empty = generated)
+  std::optional<int> basis_count;  // basis N (unset = 2 f + 1)
+
+  std::string command_line;
+  bool progress = true;
+};
+
+struct SynthesizeSummary {
+  FeedforwardDesign design;
+  std::string output;
+  std::string description;         // the controller's Describe()
+  std::vector<std::string> notes;  // warnings for people, one line each
+  std::string BriefReport() const;
+  nlohmann::json ToJson() const;
+};
+
+// Resolves the request into a design without writing anything. Throws vibiso::Error.
+FeedforwardDesign DesignFeedforward(const SynthesizeRequest& request,
+                                    std::vector<std::string>* notes);
+// Runs the stage: design, then write the file. Throws vibiso::Error; writes nothing on failure.
+SynthesizeSummary RunSynthesize(const SynthesizeRequest& request);
+
+}  // namespace vibiso

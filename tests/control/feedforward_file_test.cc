@@ -1,0 +1,162 @@
+// Feedforward files: what is written is what is read, and the controller made from the file
+// behaves bit for bit like the one made from the design.
+#include "vibiso/control/feedforward_file.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.h"
+#include "vibiso/core/error.h"
+#include "vibiso/io/hdf5_util.h"
+
+namespace vibiso {
+namespace {
+
+using testing::MatrixNear;
+
+// HDF5 stores float64 exactly; the controllers then run the same arithmetic.
+constexpr double kExact = 0.0;
+
+Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
+  std::mt19937_64 g(seed);
+  std::normal_distribution<double> n(0.0, scale);
+  Eigen::MatrixXd m(r, c);
+  for (Eigen::Index j = 0; j < c; ++j) {
+    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(g);
+  }
+  return m;
+}
+
+FeedforwardDesign BaseDesign(FeedforwardMethod method) {
+  FeedforwardDesign d;
+  d.method = method;
+  d.fs = 1000.0;
+  d.actuator_names = {"u1", "u2"};
+  d.actuator_units = {"V", "V"};
+  d.sensor_names = {"y1", "y2", "y3"};
+  d.sensor_units = {"m/s", "m/s", "m/s"};
+  d.model_method = "clearbox";
+  if (method == FeedforwardMethod::kMeLms) {
+    FirModel fir;
+    fir.dt = 1e-3;
+    for (int j = 0; j < 8; ++j) fir.taps.push_back(Random(3, 2, 10 + j, 0.3));
+    fir.truncation_error = Eigen::MatrixXd::Constant(3, 2, 0.01);
+    d.plant_fir = fir;
+    d.plant_fir_source = "test";
+    d.reference_names = {"x1"};
+    d.reference_units = {"N"};
+    d.lms.taps = 6;
+    d.lms.leakage = 1e-3;
+    d.lms.error_band_low_hz = 50.0;
+    d.lms.error_band_high_hz = 200.0;
+    d.mu = 0.01;
+    d.model_scale = -1.0;
+    d.model_delay = 2;
+    LmsStepBound b;
+    b.lambda_max = 3.0;
+    b.trace = 9.0;
+    b.mu_max_eigen = 1.0 / 3.0;
+    b.mu_max_trace = 1.0 / 9.0;
+    b.samples_used = 100;
+    d.bound = b;
+    d.bound_log = "log.h5";
+  } else {
+    ArxModel a;
+    a.dt = 1e-3;
+    for (int i = 0; i < 3; ++i) {
+      a.alpha.push_back(Random(3, 3, 20 + i, 0.1));
+      a.beta.push_back(Random(3, 2, 30 + i, 0.5));
+    }
+    d.disturbance_free = a;
+    d.sincos.frequencies_hz = {50.0, 120.0};
+    d.sincos.tones = 2;
+    d.sincos.rls.forgetting = 0.99;
+    d.basis.delays = {1, 3, 7};
+    d.basis.count = 3;
+    d.basis.rls.regularization = 1e-4;
+  }
+  return d;
+}
+
+// Runs a controller on a fixed pseudo-random record; returns the commands (N x m).
+Eigen::MatrixXd Drive(FeedforwardController& c) {
+  const Eigen::Index n = 300;
+  const Eigen::MatrixXd y = Random(n, c.sensors(), 5, 1.0);
+  const Eigen::MatrixXd x = Random(n, std::max<Eigen::Index>(c.references(), 1), 6, 1.0);
+  Eigen::MatrixXd u(n, c.actuators());
+  Eigen::VectorXd uk(c.actuators());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    c.Command(x.row(k).head(c.references()).transpose(), uk);
+    c.Observe(y.row(k).transpose(), uk);
+    u.row(k) = uk.transpose();
+  }
+  return u;
+}
+
+class FeedforwardFileRoundTrip : public ::testing::TestWithParam<FeedforwardMethod> {};
+
+TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(GetParam());
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign r = ReadFeedforwardFile(path);
+  EXPECT_EQ(r.method, d.method);
+  EXPECT_EQ(r.actuator_names, d.actuator_names);
+  EXPECT_EQ(r.sensor_units, d.sensor_units);
+  auto a = MakeController(d);
+  auto b = MakeController(r);
+  EXPECT_EQ(a->Describe(), b->Describe());
+  EXPECT_TRUE(MatrixNear(Drive(*b), Drive(*a), kExact));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
+                         ::testing::Values(FeedforwardMethod::kMeLms,
+                                           FeedforwardMethod::kSineCosine,
+                                           FeedforwardMethod::kAdaptiveBasis));
+
+TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign r = ReadFeedforwardFile(path);
+  ASSERT_TRUE(r.bound.has_value());
+  EXPECT_EQ(r.bound->lambda_max, 3.0);
+  EXPECT_EQ(r.bound_log, "log.h5");
+  EXPECT_EQ(r.mu, 0.01);
+  EXPECT_EQ(r.model_scale, -1.0);
+  EXPECT_EQ(r.model_delay, 2);
+  EXPECT_EQ(r.lms.error_band_high_hz, 200.0);
+  EXPECT_TRUE(MatrixNear(r.plant_fir->taps[7], d.plant_fir->taps[7], kExact));
+}
+
+TEST(FeedforwardFile, AModelFileIsRefusedNamingItsSchema) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "not-ff.h5").string();
+  {
+    h5::File f(path, h5::File::Mode::kCreate);
+    h5::WriteHeader(f, "vibiso.model", 1, Provenance{});
+    f.Close();
+  }
+  try {
+    ReadFeedforwardFile(path);
+    FAIL() << "expected an InputError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("vibiso.model"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FeedforwardMethodName, UnknownNameListsTheMethods) {
+  try {
+    FeedforwardMethodFromString("fxlms", "--method");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "--method: expected melms, sincos or basis, got 'fxlms'");
+  }
+}
+
+}  // namespace
+}  // namespace vibiso

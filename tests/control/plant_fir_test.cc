@@ -1,0 +1,257 @@
+#include "vibiso/control/plant_fir.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "ident/arx_test_util.h"
+#include "test_util.h"
+#include "vibiso/core/error.h"
+#include "vibiso/ident/canonical.h"
+#include "vibiso/plant/simulate.h"
+
+namespace vibiso {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::MatrixNear;
+using testing::RandomNormal;
+using testing::RandomStableArx;
+
+// Markov parameters by repeated products vs a^(j-1) b in closed form: a few roundings per tap.
+constexpr double kClosedFormTol = 1e-14;
+// Truncation energy: geometric sums of a few hundred terms vs the closed form, ~1e-16 relative
+// per term; the continuation stops when a block adds < 1e-15 of the energy.
+constexpr double kEnergyTol = 1e-12;
+// ARX recursion vs powers of the canonical companion matrix: the same sums in another order,
+// over 40 taps of a model with spectral radius 0.9 (entries O(10)).
+constexpr double kArxCanonicalTol = 1e-10;
+// FIR convolution vs the state-space recursion on a record shorter than J (the FIR is then exact).
+constexpr double kSimulationTol = 1e-11;
+// Perturbation: scale by s then by 1/s, each a single rounding.
+constexpr double kRoundTripTol = 1e-15;
+
+StateSpace FirstOrder(double a, double b, double c, double d) {
+  StateSpace s;
+  s.A = Eigen::MatrixXd::Constant(1, 1, a);
+  s.B = Eigen::MatrixXd::Constant(1, 1, b);
+  s.C = Eigen::MatrixXd::Constant(1, 1, c);
+  s.D = Eigen::MatrixXd::Constant(1, 1, d);
+  s.dt = 1e-3;
+  return s;
+}
+
+// A chain of n unit delays: y(k) = u(k - n).
+StateSpace DelayChain(int n) {
+  StateSpace s;
+  s.A = Eigen::MatrixXd::Zero(n, n);
+  s.A.bottomLeftCorner(n - 1, n - 1).setIdentity();
+  s.B = Eigen::MatrixXd::Zero(n, 1);
+  s.B(0, 0) = 1.0;
+  s.C = Eigen::MatrixXd::Zero(1, n);
+  s.C(0, n - 1) = 1.0;
+  s.D = Eigen::MatrixXd::Zero(1, 1);
+  s.dt = 1e-3;
+  return s;
+}
+
+TEST(FirFromStateSpace, FirstOrderTapsAreDThenPowersOfA) {
+  const double a = 0.7, b = 2.0, c = -1.5, d = 0.25;
+  const FirModel fir = FirFromStateSpace(FirstOrder(a, b, c, d), 12);
+  ASSERT_EQ(fir.length(), 12);
+  EXPECT_EQ(fir.dt, 1e-3);
+  EXPECT_NEAR(fir.taps[0](0, 0), d, kClosedFormTol);
+  for (int j = 1; j < 12; ++j) {
+    EXPECT_NEAR(fir.taps[j](0, 0), c * std::pow(a, j - 1) * b, kClosedFormTol) << "tap " << j;
+  }
+}
+
+TEST(FirFromStateSpace, TruncationErrorIsTheGeometricTailEnergy) {
+  const double a = 0.8, b = 1.0, c = 1.0, d = 0.5;
+  const int taps = 10;
+  const FirModel fir = FirFromStateSpace(FirstOrder(a, b, c, d), taps);
+  // sum_{n>=J} (c b a^(n-1))^2 = c^2 b^2 a^(2(J-1)) / (1 - a^2); total adds d^2 + c^2 b^2 /
+  // (1-a^2).
+  const double tail = c * c * b * b * std::pow(a, 2 * (taps - 1)) / (1 - a * a);
+  const double total = d * d + c * c * b * b / (1 - a * a);
+  EXPECT_NEAR(fir.truncation_error(0, 0), tail / total, kEnergyTol);
+}
+
+TEST(FirFromStateSpace, MatchesStateSpaceSimulationWithinTheTaps) {
+  std::mt19937_64 rng(7);
+  StateSpace s;
+  s.A = RandomNormal(4, 4, rng);
+  s.A *= 0.9 / s.A.eigenvalues().cwiseAbs().maxCoeff();
+  s.B = RandomNormal(4, 2, rng);
+  s.C = RandomNormal(3, 4, rng);
+  s.D = RandomNormal(3, 2, rng);
+  s.dt = 5e-4;
+  const int taps = 30;
+  const FirModel fir = FirFromStateSpace(s, taps);
+  const Eigen::MatrixXd u = RandomNormal(taps, 2, rng);  // N <= J: the FIR holds all of it
+  EXPECT_TRUE(MatrixNear(SimulateFir(fir, u), SimulateDiscrete(s, u), kSimulationTol));
+}
+
+TEST(FirFromStateSpace, DelayBeyondTheTapsIsAllTruncated) {
+  const FirModel fir = FirFromStateSpace(DelayChain(5), 4);
+  for (const auto& g : fir.taps) EXPECT_EQ(g(0, 0), 0.0);
+  EXPECT_EQ(fir.truncation_error(0, 0), 1.0);
+}
+
+TEST(FirFromStateSpace, DoesNotStopBeforeALongDelayArrives) {
+  // Output zero for the first 40 samples: only the state shows that more is coming.
+  const FirModel fir = FirFromStateSpace(DelayChain(40), 4);
+  EXPECT_EQ(fir.truncation_error(0, 0), 1.0);
+}
+
+TEST(FirFromStateSpace, PairWithoutResponseHasZeroError) {
+  StateSpace s = FirstOrder(0.5, 1.0, 1.0, 0.0);
+  s.B = Eigen::MatrixXd::Zero(1, 1);
+  const FirModel fir = FirFromStateSpace(s, 3);
+  EXPECT_EQ(fir.truncation_error(0, 0), 0.0);
+}
+
+TEST(FirFromStateSpace, RejectsContinuousModelAndTooFewTaps) {
+  StateSpace s = FirstOrder(0.5, 1.0, 1.0, 0.0);
+  try {
+    FirFromStateSpace(s, 0);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_THAT(e.what(), HasSubstr("taps must be >= 1"));
+  }
+  s.dt = 0.0;
+  try {
+    FirFromStateSpace(s, 4);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_THAT(e.what(), HasSubstr("continuous"));
+  }
+}
+
+TEST(FirFromStateSpace, RejectsInvalidModel) {
+  StateSpace s = FirstOrder(0.5, 1.0, 1.0, 0.0);
+  s.C = Eigen::MatrixXd::Zero(1, 2);
+  try {
+    FirFromStateSpace(s, 4);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+  }
+}
+
+TEST(FirFromArx, FirstOrderTapsAreZeroThenPowersOfAlpha) {
+  ArxModel arx;
+  const double a = -0.6, b = 3.0;
+  arx.alpha = {Eigen::MatrixXd::Constant(1, 1, a)};
+  arx.beta = {Eigen::MatrixXd::Constant(1, 1, b)};
+  arx.dt = 2e-3;
+  const FirModel fir = FirFromArx(arx, 10);
+  EXPECT_EQ(fir.dt, 2e-3);
+  EXPECT_EQ(fir.taps[0](0, 0), 0.0);
+  for (int j = 1; j < 10; ++j) {
+    EXPECT_NEAR(fir.taps[j](0, 0), std::pow(a, j - 1) * b, kClosedFormTol) << "tap " << j;
+  }
+  // Tail energy b^2 a^(2(J-1)) / (1 - a^2) over the total b^2 / (1 - a^2).
+  EXPECT_NEAR(fir.truncation_error(0, 0), std::pow(a, 2 * 9), kEnergyTol);
+}
+
+TEST(FirFromArx, EqualsTheCanonicalStateSpaceFir) {
+  std::mt19937_64 rng(11);
+  const ArxModel arx = RandomStableArx(3, 2, 3, 0.9, rng);
+  const FirModel from_arx = FirFromArx(arx, 40);
+  const FirModel from_ss = FirFromStateSpace(ArxCanonical(arx), 40);
+  ASSERT_EQ(from_arx.length(), from_ss.length());
+  for (int j = 0; j < 40; ++j) {
+    EXPECT_TRUE(MatrixNear(from_arx.taps[j], from_ss.taps[j], kArxCanonicalTol)) << "tap " << j;
+  }
+  EXPECT_TRUE(MatrixNear(from_arx.truncation_error, from_ss.truncation_error, kArxCanonicalTol));
+}
+
+TEST(FirFromArx, ShortTapsStillSeeTheLateInputTerms) {
+  // J = 1 < p = 3: the continuation must not stop before beta_3 has entered.
+  ArxModel arx;
+  arx.alpha.assign(3, Eigen::MatrixXd::Zero(1, 1));
+  arx.beta = {Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),
+              Eigen::MatrixXd::Constant(1, 1, 1.0)};
+  const FirModel fir = FirFromArx(arx, 1);
+  EXPECT_EQ(fir.truncation_error(0, 0), 1.0);
+}
+
+TEST(FirFromArx, RejectsArModelAndEmptyModel) {
+  ArxModel ar;
+  ar.alpha = {Eigen::MatrixXd::Constant(1, 1, 0.5)};
+  ar.beta = {Eigen::MatrixXd::Zero(1, 0)};
+  try {
+    FirFromArx(ar, 4);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_THAT(e.what(), HasSubstr("no inputs"));
+  }
+  EXPECT_THROW(FirFromArx(ArxModel{}, 4), Error);
+  std::mt19937_64 rng(1);
+  EXPECT_THROW(FirFromArx(RandomStableArx(2, 1, 1, 0.5, rng), 0), Error);
+}
+
+FirModel RandomFir(int taps, Eigen::Index q, Eigen::Index m, std::mt19937_64& rng) {
+  FirModel fir;
+  fir.dt = 1e-3;
+  for (int j = 0; j < taps; ++j) fir.taps.push_back(RandomNormal(q, m, rng));
+  fir.truncation_error = Eigen::MatrixXd::Constant(q, m, 0.01);
+  return fir;
+}
+
+TEST(PerturbFir, ScalesAndDelaysTheTaps) {
+  std::mt19937_64 rng(3);
+  const FirModel original = RandomFir(8, 2, 3, rng);
+  FirModel fir = original;
+  PerturbFir(&fir, -2.0, 3);
+  ASSERT_EQ(fir.length(), 8);
+  for (int j = 0; j < 3; ++j) EXPECT_TRUE(fir.taps[j].isZero(0.0)) << "tap " << j;
+  for (int j = 3; j < 8; ++j) {
+    EXPECT_TRUE(MatrixNear(fir.taps[j], -2.0 * original.taps[j - 3], 0.0)) << "tap " << j;
+  }
+  EXPECT_TRUE(MatrixNear(fir.truncation_error, original.truncation_error, 0.0));
+}
+
+TEST(PerturbFir, NegativeDelayAdvancesTheTaps) {
+  std::mt19937_64 rng(4);
+  const FirModel original = RandomFir(6, 1, 2, rng);
+  FirModel fir = original;
+  PerturbFir(&fir, 1.0, -2);
+  for (int j = 0; j < 4; ++j) EXPECT_TRUE(MatrixNear(fir.taps[j], original.taps[j + 2], 0.0));
+  for (int j = 4; j < 6; ++j) EXPECT_TRUE(fir.taps[j].isZero(0.0));
+}
+
+TEST(PerturbFir, InverseRestoresAModelWithZeroTail) {
+  std::mt19937_64 rng(5);
+  FirModel original = RandomFir(10, 3, 2, rng);
+  for (int j = 7; j < 10; ++j) original.taps[j].setZero();
+  FirModel fir = original;
+  PerturbFir(&fir, 3.0, 3);
+  PerturbFir(&fir, 1.0 / 3.0, -3);
+  for (int j = 0; j < 10; ++j) {
+    EXPECT_TRUE(MatrixNear(fir.taps[j], original.taps[j], kRoundTripTol)) << "tap " << j;
+  }
+}
+
+TEST(PerturbFir, RejectsDelayAsLongAsTheModel) {
+  std::mt19937_64 rng(6);
+  FirModel fir = RandomFir(4, 1, 1, rng);
+  try {
+    PerturbFir(&fir, 1.0, -4);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_THAT(e.what(), HasSubstr("delay"));
+  }
+  EXPECT_THROW(PerturbFir(nullptr, 1.0, 0), Error);
+  EXPECT_THROW(PerturbFir(&fir, std::nan(""), 0), Error);
+}
+
+}  // namespace
+}  // namespace vibiso
