@@ -1,0 +1,101 @@
+#include "vibiso/replay/replay_file.h"
+
+#include "vibiso/io/atomic_output.h"
+#include "vibiso/io/hdf5_util.h"
+#include "vibiso/io/schemas.h"
+
+namespace vibiso {
+namespace {
+
+void WriteSeries(const h5::Location& where, const std::string& name,
+                 const Eigen::Ref<const Eigen::MatrixXd>& data,
+                 const std::vector<std::string>& names, const std::vector<std::string>& units,
+                 double fs, const std::string& description) {
+  h5::MatrixLayout layout;
+  layout.chunked = true;
+  layout.chunk_rows = 8192;
+  h5::Dataset d = where.WriteMatrix(name, data, layout);
+  d.SetStrings("channel_names", names);
+  d.SetStrings("units", units);
+  d.SetDouble("sample_rate_hz", fs);
+  d.SetString("description", description);
+}
+
+}  // namespace
+
+void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Provenance& provenance,
+                     const std::vector<std::string>& protect) {
+  const Log& log = *r.log;
+  const ClosedLoopResult& loop = *r.loop;
+  const ReplaySummary& s = *r.summary;
+  const FeedforwardDesign& d = *r.design;
+  AtomicOutput out(path, protect);
+  {
+    h5::File f(out.temp_path(), h5::File::Mode::kCreate, path);
+    h5::WriteHeader(f, kReplaySchema.name, kReplaySchema.version, provenance);
+    f.SetString("method", s.method);
+    f.SetString("plant", s.plant_source);
+    f.SetString("status", s.status);
+    f.SetString("divergence", s.divergence);
+    f.SetDouble("diverged_at_s", s.status == "diverged" ? s.diverged_at_s : -1.0);
+    f.SetString("controller", s.controller);
+    f.SetStrings("notes", s.notes);
+    f.SetDouble("sample_rate_hz", s.fs);
+    f.SetInt("n_samples", s.samples);
+
+    WriteSeries(f, "y", loop.y, log.y.names, log.y.units, s.fs,
+                "controlled sensors: plant response to u plus the uncontrolled record");
+    WriteSeries(f, "u", loop.u, d.actuator_names, d.actuator_units, s.fs,
+                "actuator commands as applied (after saturation and rate limits)");
+    WriteSeries(f, "u_command", loop.u_command, d.actuator_names, d.actuator_units, s.fs,
+                "actuator commands as the controller asked for them");
+    WriteSeries(f, "uncontrolled", *r.uncontrolled, log.y.names, log.y.units, s.fs,
+                log.truth ? "sensors without control: truth.disturbance + truth.sensor_noise"
+                          : "sensors without control: y - G u_log with the identified G");
+    if (d.method == FeedforwardMethod::kMeLms && log.x) {
+      WriteSeries(f, "x", log.x->data, log.x->names, log.x->units, s.fs,
+                  "reference the controller filtered");
+    }
+
+    {
+      h5::Group c = f.CreateGroup("controller");
+      c.SetString("method", s.method);
+      c.SetString(
+          "description",
+          "snapshots of the adapted coefficients (order: see docs/hdf5-schema.md, section 5) "
+          "and tracked quantities; row s holds the state after sample round(time_s fs)");
+      c.WriteVector("time_s", loop.snapshot_time_s);
+      c.WriteMatrix("coefficients", loop.coefficients, {true, false, 1024, 0});
+      h5::Dataset tr = c.WriteMatrix("tracked", loop.tracked);
+      tr.SetStrings("channel_names", loop.tracked_names);
+    }
+    {
+      h5::Group m = f.CreateGroup("metrics");
+      m.SetString("json", s.metrics.ToJson().dump());
+      m.SetString("description",
+                  "attenuation metrics (docs/algorithms.md, 'Attenuation metrics'); json holds the "
+                  "whole report with the keys of `vibiso replay --json`");
+      const Eigen::Index block = std::max<Eigen::Index>(
+          1, static_cast<Eigen::Index>(std::llround(s.metrics.envelope_block_s * s.fs)));
+      const Eigen::VectorXd before = PowerEnvelope(*r.uncontrolled, block);
+      const Eigen::VectorXd after = PowerEnvelope(loop.y, block);
+      Eigen::VectorXd t(before.size());
+      for (Eigen::Index b = 0; b < t.size(); ++b)
+        t(b) = (static_cast<double>(b) + 0.5) * block / s.fs;
+      m.WriteVector("envelope_time_s", t);
+      m.WriteVector("envelope_before", before);
+      m.WriteVector("envelope_after", after);
+      const std::string unit = log.y.units.empty() ? "" : log.y.units[0];
+      m.SetString("envelope_unit", unit + "^2");
+      Eigen::VectorXd att(static_cast<Eigen::Index>(s.metrics.steady.sensors.size()));
+      for (Eigen::Index i = 0; i < att.size(); ++i) {
+        att(i) = s.metrics.steady.sensors[static_cast<size_t>(i)].attenuation_db;
+      }
+      m.WriteVector("steady_attenuation_db", att);
+    }
+    f.Close();
+  }
+  out.Commit();
+}
+
+}  // namespace vibiso
