@@ -6,3 +6,6 @@ add_executable(arx_bench arx_bench.cc)
 target_link_libraries(arx_bench PRIVATE vibiso::ident benchmark::benchmark)
 add_executable(arx_fit arx_fit.cc)
 target_link_libraries(arx_fit PRIVATE vibiso::ident)
+add_executable(me_lms_bench me_lms_bench.cc)
+target_link_libraries(me_lms_bench PRIVATE vibiso::control vibiso::replay vibiso::scenario vibiso::plant
+  benchmark::benchmark)
