@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The default study, as far as vibiso goes today: simulate the UQP with a 120 Hz shaker
-# disturbance, describe the log, identify the plant and the disturbance with the clear box, and
-# write a small report under reports/demo/.
+# The default study: simulate the UQP with a 120 Hz shaker disturbance, describe the log,
+# identify the plant and the disturbance with the clear box, set up the three time-domain
+# controllers of Agrawal & Chen 2004 (multiple-error LMS, clear-box sine/cosine, clear-box
+# adaptive basis), replay each against the plant, and write a report under reports/demo/.
 # Usage: scripts/demo.sh VIBISO_BINARY OUTPUT_DIR
 set -euo pipefail
 vibiso="$1"
@@ -11,8 +12,24 @@ mkdir -p "$out"
 "$vibiso" simulate --scenario uqp-120hz --seed 1 -o "$out/log.h5"
 "$vibiso" info "$out/log.h5" > "$out/info.txt"
 "$vibiso" --json info "$out/log.h5" > "$out/info.json"
-# The UQP model has 38 states; one disturbance frequency: eq. (10) gives ARX order 7.
-"$vibiso" identify "$out/log.h5" --plant-order 38 --tones 1 -o "$out/model.h5" 2> "$out/identify.txt"
+# ARX order 20: eq. (10) gives 7 for the 38-state UQP and one tone, which finds the tone; 20
+# gives a disturbance-free model within 2 % of the plant from 20 Hz to 1 kHz, which the clear-box
+# controllers compute eta(k) with (docs/algorithms.md).
+"$vibiso" identify "$out/log.h5" --order 20 -o "$out/model.h5" 2> "$out/identify.txt"
+
+methods="melms sincos basis"
+for m in $methods; do
+  # The LMS adapts on the error band-passed to 80-180 Hz, which keeps the UQP's suspension modes
+  # out of its loop and allows a ten times larger step (docs/algorithms.md, "Multiple-error LMS").
+  extra=()
+  [[ $m == melms ]] && extra=(--log "$out/log.h5" --error-band 80:180 --mu-fraction 0.01)
+  "$vibiso" synthesize "$out/model.h5" --method "$m" "${extra[@]}" -o "$out/ff-$m.h5" \
+    2> "$out/synthesize-$m.txt"
+  "$vibiso" replay --model "$out/model.h5" --ff "$out/ff-$m.h5" --log "$out/log.h5" \
+    -o "$out/replay-$m.h5" 2> "$out/replay-$m.txt"
+  "$vibiso" --json -q replay --model "$out/model.h5" --ff "$out/ff-$m.h5" --log "$out/log.h5" \
+    -o "$out/replay-$m.h5" > "$out/replay-$m.json"
+done
 
 tmp="$out/report.md.tmp.$$"
 {
@@ -23,8 +40,25 @@ tmp="$out/report.md.tmp.$$"
   echo "The ultra quiet platform (cubic Stewart platform, piezo struts, geophones) with a 120 Hz"
   echo "shaker disturbance on the bus and identification excitation on the actuators. The log is"
   echo "identified with the clear box (Agrawal & Chen 2004, sec. 3.2): a disturbance-corrupted"
-  echo "ARX model whose undamped modes are the disturbance. The synthesis, replay and report"
-  echo "stages are not built yet."
+  echo "ARX model whose undamped modes are the disturbance. The three time-domain controllers of"
+  echo "the paper's section 4 are then set up from the model and replayed in closed loop against"
+  echo "the plant with the log's disturbance and sensor noise."
+  echo
+  echo "## Attenuation (steady window, all six geophones)"
+  echo
+  echo "| controller | attenuation dB | residual over noise dB | 120 Hz line reduction dB | line over floor dB | convergence s | actuator peak V |"
+  echo "|---|---|---|---|---|---|---|"
+  for m in $methods; do
+    /usr/bin/python3 - "$out/replay-$m.json" "$m" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+t = j["tones"][0] if j["tones"] else {}
+f = lambda v: "n/a" if v is None else f"{v:.1f}"
+print(f"| {sys.argv[2]} | {f(j['attenuation_db'])} | {f(j['residual_over_noise_db'])} | "
+      f"{f(t.get('tone_reduction_db'))} | {f(t.get('after_over_floor_db'))} | "
+      f"{f(j['convergence_time_s'])} | {j['actuator_peak']:.3f} |")
+PYEOF
+  done
   echo
   echo "## Log summary (\`vibiso info log.h5\`)"
   echo
@@ -32,11 +66,19 @@ tmp="$out/report.md.tmp.$$"
   cat "$out/info.txt"
   echo '```'
   echo
-  echo "## Clear-box identification (\`vibiso identify log.h5 --plant-order 38 --tones 1\`)"
+  echo "## Clear-box identification (\`vibiso identify log.h5 --order 20\`)"
   echo
   echo '```'
   cat "$out/identify.txt"
   echo '```'
+  for m in $methods; do
+    echo
+    echo "## Replay: $m (\`vibiso synthesize model.h5 --method $m\`, \`vibiso replay\`)"
+    echo
+    echo '```'
+    cat "$out/replay-$m.txt"
+    echo '```'
+  done
 } > "$tmp"
 mv "$tmp" "$out/report.md"
-echo "demo: report written to $out/report.md (log: $out/log.h5, model: $out/model.h5)"
+echo "demo: report written to $out/report.md (log, model, feedforward and replay files in $out)"

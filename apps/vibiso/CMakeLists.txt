@@ -4,7 +4,9 @@ add_executable(vibiso
   cmd_ingest.cc
   cmd_info.cc
   cmd_identify.cc
+  cmd_synthesize.cc
+  cmd_replay.cc
 )
 target_link_libraries(vibiso PRIVATE
-  vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
+  vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

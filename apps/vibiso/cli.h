@@ -19,5 +19,7 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags);
 void RegisterIngest(CLI::App& app, GlobalFlags& flags);
 void RegisterInfo(CLI::App& app, GlobalFlags& flags);
 void RegisterIdentify(CLI::App& app, GlobalFlags& flags);
+void RegisterSynthesize(CLI::App& app, GlobalFlags& flags);
+void RegisterReplay(CLI::App& app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterSimulate(app, flags);
   vibiso::cli::RegisterIngest(app, flags);
   vibiso::cli::RegisterIdentify(app, flags);
+  vibiso::cli::RegisterSynthesize(app, flags);
+  vibiso::cli::RegisterReplay(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
 
   try {

@@ -1,0 +1,81 @@
+// vibiso replay: run a feedforward controller in closed loop against a plant (replay file out).
+//   vibiso replay --model MODEL.h5 --ff FF.h5 --log LOG.h5 [options] -o REPLAY.h5
+// Binds flags to ReplayRequest and calls RunReplay (lib/vibiso/replay/replay_stage.h).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "cli.h"
+#include "vibiso/replay/replay_stage.h"
+
+namespace vibiso::cli {
+namespace {
+
+struct ReplayFlags {
+  ReplayRequest request;
+  std::string saturation, rate_limit, window;
+  CLI::Option *o_saturation, *o_rate, *o_window;
+};
+
+void Run(ReplayFlags& f, const GlobalFlags& g) {
+  ReplayRequest& q = f.request;
+  if (f.o_saturation->count() > 0) q.saturation = f.saturation;
+  if (f.o_rate->count() > 0) q.rate_limit = f.rate_limit;
+  if (f.o_window->count() > 0) q.window = f.window;
+  q.command_line = g.command_line;
+  q.progress = !g.quiet;
+  const ReplaySummary s = RunReplay(q);
+  if (g.json) {
+    std::cout << s.ToJson().dump(2) << "\n";
+  } else if (!g.quiet) {
+    std::fputs(s.BriefReport().c_str(), stderr);
+    std::fprintf(stderr, "wrote %s\n", q.output.c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
+  auto f = std::make_shared<ReplayFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "replay", "Run a feedforward controller in closed loop against a plant (replay file out)");
+  sub->add_option("--model", f->request.model, "The model file (vibiso identify's output)")
+      ->required();
+  sub->add_option("--ff", f->request.ff, "The feedforward file (vibiso synthesize's output)")
+      ->required();
+  sub->add_option("--log", f->request.log, "The log whose disturbance is replayed")->required();
+  sub->add_option("--plant", f->request.plant,
+                  "auto (truth for simulated logs, else model), truth (the log's true plant) or "
+                  "model (the identified one)");
+  f->o_saturation = sub->add_option("--saturation", f->saturation,
+                                    "Actuator limit |u| <= V: 'none', one value or one per "
+                                    "actuator (default: the simulated plant's limit)");
+  f->o_rate = sub->add_option("--rate-limit", f->rate_limit,
+                              "Actuator rate limit in units/s: 'none', one value or one per "
+                              "actuator (default none)");
+  f->o_window = sub->add_option("--window", f->window,
+                                "Steady-state window T0:T1 in s (default: after convergence)");
+  sub->add_option("--eval-window", f->request.eval_windows,
+                  "Further named window NAME=T0:T1 to report, repeatable");
+  sub->add_option("--tones", f->request.tones_hz,
+                  "Tone frequencies in Hz for the line reductions, comma-separated (default: the "
+                  "model's tones)")
+      ->delimiter(',');
+  sub->add_option("--snapshot-interval", f->request.snapshot_interval_s,
+                  "Seconds between controller snapshots (default 0.05)");
+  sub->add_option("--divergence-db", f->request.divergence_db,
+                  "Divergence trip: dB above the uncontrolled level over 0.1 s (default 20)");
+  sub->add_option("--adapt-start", f->request.adapt_start_s,
+                  "Adaptation starts at this time, s (default 0)");
+  sub->add_flag("--allow-divergence", f->request.allow_divergence,
+                "Write the record even when the loop diverged (exit 0)");
+  sub->add_option("-o,--output", f->request.output, "Replay file to write (HDF5)")->required();
+  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
+  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  sub->callback([f, &flags]() { Run(*f, flags); });
+}
+
+}  // namespace vibiso::cli
