@@ -4,6 +4,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <optional>
 #include <string>
 
 namespace vibiso::cli {
@@ -13,6 +16,24 @@ struct GlobalFlags {
   bool json = false;         // --json: machine-readable summary on stdout
   std::string command_line;  // argv joined, for provenance
 };
+
+// The value of an option when it was given on the command line (CLI11 binds plain values).
+template <typename T>
+std::optional<T> IfGiven(const CLI::Option* option, const T& value) {
+  return option->count() > 0 ? std::optional<T>(value) : std::nullopt;
+}
+
+// A stage's summary: with --json its ToJson() on stdout; otherwise, unless --quiet, its
+// BriefReport() and "wrote OUTPUT" on stderr.
+template <typename Summary>
+void PrintSummary(const Summary& summary, const GlobalFlags& flags, const std::string& output) {
+  if (flags.json) {
+    std::cout << summary.ToJson().dump(2) << "\n";
+  } else if (!flags.quiet) {
+    std::fputs(summary.BriefReport().c_str(), stderr);
+    std::fprintf(stderr, "wrote %s\n", output.c_str());
+  }
+}
 
 // Each registers one subcommand on `app`; its callback does the work and may throw vibiso::Error.
 void RegisterSimulate(CLI::App& app, GlobalFlags& flags);

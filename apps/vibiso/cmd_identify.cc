@@ -27,11 +27,6 @@ struct IdentifyFlags {
       *o_model_order, *o_fir, *o_segment, *o_overlap;
 };
 
-template <typename T>
-std::optional<T> IfGiven(const CLI::Option* o, const T& v) {
-  return o->count() > 0 ? std::optional<T>(v) : std::nullopt;
-}
-
 void Run(IdentifyFlags& f, const GlobalFlags& g) {
   IdentifyRequest& q = f.request;
   q.method = IfGiven(f.o_method, f.method);

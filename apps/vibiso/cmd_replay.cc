@@ -22,18 +22,12 @@ struct ReplayFlags {
 
 void Run(ReplayFlags& f, const GlobalFlags& g) {
   ReplayRequest& q = f.request;
-  if (f.o_saturation->count() > 0) q.saturation = f.saturation;
-  if (f.o_rate->count() > 0) q.rate_limit = f.rate_limit;
-  if (f.o_window->count() > 0) q.window = f.window;
+  q.saturation = IfGiven(f.o_saturation, f.saturation);
+  q.rate_limit = IfGiven(f.o_rate, f.rate_limit);
+  q.window = IfGiven(f.o_window, f.window);
   q.command_line = g.command_line;
   q.progress = !g.quiet;
-  const ReplaySummary s = RunReplay(q);
-  if (g.json) {
-    std::cout << s.ToJson().dump(2) << "\n";
-  } else if (!g.quiet) {
-    std::fputs(s.BriefReport().c_str(), stderr);
-    std::fprintf(stderr, "wrote %s\n", q.output.c_str());
-  }
+  PrintSummary(RunReplay(q), g, q.output);
 }
 
 }  // namespace

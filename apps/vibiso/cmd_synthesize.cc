@@ -25,11 +25,6 @@ struct SynthesizeFlags {
       *o_normalized_mu, *o_forgetting, *o_initial_cov, *o_update, *o_error_band, *o_error_sections;
 };
 
-template <typename T>
-std::optional<T> IfGiven(const CLI::Option* o, const T& v) {
-  return o->count() > 0 ? std::optional<T>(v) : std::nullopt;
-}
-
 // "LO:HI" in Hz.
 std::pair<double, double> ParseBand(const std::string& text) {
   const size_t colon = text.find(':');
@@ -61,13 +56,7 @@ void Run(SynthesizeFlags& f, const GlobalFlags& g) {
   if (f.o_error_band->count() > 0) q.error_band = ParseBand(f.error_band);
   q.command_line = g.command_line;
   q.progress = !g.quiet;
-  const SynthesizeSummary s = RunSynthesize(q);
-  if (g.json) {
-    std::cout << s.ToJson().dump(2) << "\n";
-  } else if (!g.quiet) {
-    std::fputs(s.BriefReport().c_str(), stderr);
-    std::fprintf(stderr, "wrote %s\n", q.output.c_str());
-  }
+  PrintSummary(RunSynthesize(q), g, q.output);
 }
 
 }  // namespace

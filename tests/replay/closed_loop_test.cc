@@ -77,6 +77,16 @@ StateSpace TwoByTwoPlant() {
   return s;
 }
 
+// y(k) = u(k-1): one state, x(k+1) = u(k), y = x.
+StateSpace OneSampleDelay(double dt) {
+  StateSpace s;
+  s.A = Eigen::MatrixXd::Zero(1, 1);
+  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
+  s.D = Eigen::MatrixXd::Zero(1, 1);
+  s.dt = dt;
+  return s;
+}
+
 Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -160,11 +170,7 @@ TEST(RunClosedLoop, GrowingErrorIsReportedAsDivergenceAndTheCommandZeroed) {
   Eigen::MatrixXd u(n, 1);
   for (Eigen::Index k = 0; k < n; ++k) u(k, 0) = std::pow(1.01, static_cast<double>(k));
   ScriptedController c(u, 1);
-  StateSpace s;
-  s.A = Eigen::MatrixXd::Zero(1, 1);
-  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
-  s.D = Eigen::MatrixXd::Zero(1, 1);
-  s.dt = 1e-3;
+  const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
   p.state_space = s;
   const Eigen::MatrixXd y0 = Eigen::MatrixXd::Constant(n, 1, 1.0);
@@ -185,11 +191,7 @@ TEST(RunClosedLoop, NonFiniteCommandNeverReachesTheRecord) {
   Eigen::MatrixXd u = Eigen::MatrixXd::Ones(50, 1);
   u(20, 0) = std::numeric_limits<double>::quiet_NaN();
   ScriptedController c(u, 1);
-  StateSpace s;
-  s.A = Eigen::MatrixXd::Zero(1, 1);
-  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
-  s.D = Eigen::MatrixXd::Zero(1, 1);
-  s.dt = 1e-3;
+  const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
   p.state_space = s;
   const ClosedLoopResult r =
@@ -204,11 +206,7 @@ TEST(RunClosedLoop, NonFiniteCommandNeverReachesTheRecord) {
 TEST(RunClosedLoop, UnhealthyControllerIsReportedWithItsReason) {
   ScriptedController c(Eigen::MatrixXd::Zero(400, 1), 1);
   c.unhealthy_after_ = 150;
-  StateSpace s;
-  s.A = Eigen::MatrixXd::Zero(1, 1);
-  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
-  s.D = Eigen::MatrixXd::Zero(1, 1);
-  s.dt = 1e-3;
+  const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
   p.state_space = s;
   const ClosedLoopResult r =
@@ -220,11 +218,7 @@ TEST(RunClosedLoop, UnhealthyControllerIsReportedWithItsReason) {
 
 TEST(RunClosedLoop, AdaptationWaitsForTheStartTime) {
   ScriptedController c(Eigen::MatrixXd::Zero(100, 1), 1);
-  StateSpace s;
-  s.A = Eigen::MatrixXd::Zero(1, 1);
-  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
-  s.D = Eigen::MatrixXd::Zero(1, 1);
-  s.dt = 0.01;
+  const StateSpace s = OneSampleDelay(0.01);
   ReplayPlant p;
   p.state_space = s;
   ClosedLoopOptions o;
@@ -236,11 +230,7 @@ TEST(RunClosedLoop, AdaptationWaitsForTheStartTime) {
 TEST(RunClosedLoop, SnapshotsFollowTheInterval) {
   ScriptedController c(Eigen::MatrixXd::Zero(1000, 1), 1);
   ReplayPlant p;
-  StateSpace s;
-  s.A = Eigen::MatrixXd::Zero(1, 1);
-  s.B = s.C = Eigen::MatrixXd::Ones(1, 1);
-  s.D = Eigen::MatrixXd::Zero(1, 1);
-  s.dt = 1e-3;
+  const StateSpace s = OneSampleDelay(1e-3);
   p.state_space = s;
   ClosedLoopOptions o;
   o.snapshot_interval_s = 0.25;

@@ -92,12 +92,7 @@ void ClearBoxAdaptiveBasis::Coefficients(Eigen::Ref<Eigen::VectorXd> out) const 
 }
 
 bool ClearBoxAdaptiveBasis::Healthy(std::string* why) const {
-  if (!regression_.rls().Healthy(why)) return false;
-  if (!last_u_.allFinite()) {
-    if (why != nullptr) *why = "adaptive-basis command is not finite";
-    return false;
-  }
-  return true;
+  return ClearBoxHealthy(regression_, last_u_, "adaptive-basis", why);
 }
 
 std::string ClearBoxAdaptiveBasis::Describe() const {

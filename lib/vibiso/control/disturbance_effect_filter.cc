@@ -141,4 +141,14 @@ void ClearBoxRegression::Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
   ++basis_steps_;
 }
 
+bool ClearBoxHealthy(const ClearBoxRegression& regression, const Eigen::VectorXd& last_u,
+                     const std::string& what, std::string* why) {
+  if (!regression.rls().Healthy(why)) return false;
+  if (!last_u.allFinite()) {
+    if (why != nullptr) *why = what + " command is not finite";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace vibiso

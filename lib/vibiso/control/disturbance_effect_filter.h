@@ -108,4 +108,9 @@ class ClearBoxRegression {
   Eigen::VectorXd eta_, z_;
 };
 
+// A clear-box controller's health (FeedforwardController::Healthy): the regression's RLS state
+// and the last command `last_u` are finite; `what` names the command in the message.
+bool ClearBoxHealthy(const ClearBoxRegression& regression, const Eigen::VectorXd& last_u,
+                     const std::string& what, std::string* why);
+
 }  // namespace vibiso

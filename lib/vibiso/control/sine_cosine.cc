@@ -135,12 +135,7 @@ void ClearBoxSineCosine::Tracked(Eigen::Ref<Eigen::VectorXd> out) const {
 }
 
 bool ClearBoxSineCosine::Healthy(std::string* why) const {
-  if (!regression_.rls().Healthy(why)) return false;
-  if (!last_u_.allFinite()) {
-    if (why != nullptr) *why = "sine/cosine command is not finite";
-    return false;
-  }
-  return true;
+  return ClearBoxHealthy(regression_, last_u_, "sine/cosine", why);
 }
 
 std::string ClearBoxSineCosine::Describe() const {

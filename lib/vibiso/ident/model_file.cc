@@ -10,16 +10,6 @@
 namespace vibiso {
 namespace {
 
-// [M_1 M_2 ... M_p] side by side (q x p c).
-Eigen::MatrixXd SideBySide(const std::vector<Eigen::MatrixXd>& blocks, Eigen::Index rows,
-                           Eigen::Index cols) {
-  Eigen::MatrixXd out(rows, cols * static_cast<Eigen::Index>(blocks.size()));
-  for (size_t i = 0; i < blocks.size(); ++i) {
-    out.middleCols(static_cast<Eigen::Index>(i) * cols, cols) = blocks[i];
-  }
-  return out;
-}
-
 void SetSeries(const h5::Dataset& d, const std::vector<std::string>& names,
                const std::vector<std::string>& units, double fs, const std::string& description) {
   d.SetStrings("channel_names", names);

@@ -5,7 +5,14 @@
 namespace vibiso {
 namespace {
 
-// [M_1 M_2 ... M_p] side by side (q x p c).
+std::vector<Eigen::MatrixXd> Split(const Eigen::MatrixXd& m, Eigen::Index cols, int count) {
+  std::vector<Eigen::MatrixXd> out;
+  for (int i = 0; i < count; ++i) out.push_back(m.middleCols(i * cols, cols));
+  return out;
+}
+
+}  // namespace
+
 Eigen::MatrixXd SideBySide(const std::vector<Eigen::MatrixXd>& blocks, Eigen::Index rows,
                            Eigen::Index cols) {
   Eigen::MatrixXd out(rows, cols * static_cast<Eigen::Index>(blocks.size()));
@@ -14,14 +21,6 @@ Eigen::MatrixXd SideBySide(const std::vector<Eigen::MatrixXd>& blocks, Eigen::In
   }
   return out;
 }
-
-std::vector<Eigen::MatrixXd> Split(const Eigen::MatrixXd& m, Eigen::Index cols, int count) {
-  std::vector<Eigen::MatrixXd> out;
-  for (int i = 0; i < count; ++i) out.push_back(m.middleCols(i * cols, cols));
-  return out;
-}
-
-}  // namespace
 
 std::vector<std::string> PairNames(const std::vector<std::string>& outputs,
                                    const std::vector<std::string>& inputs) {

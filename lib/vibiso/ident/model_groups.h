@@ -18,6 +18,11 @@
 
 namespace vibiso {
 
+// [M_1 M_2 ... M_p] side by side (rows x p cols), the layout of alpha, beta and Markov
+// parameters in the files.
+Eigen::MatrixXd SideBySide(const std::vector<Eigen::MatrixXd>& blocks, Eigen::Index rows,
+                           Eigen::Index cols);
+
 // "<output><-<input>" for every pair, output-major.
 std::vector<std::string> PairNames(const std::vector<std::string>& outputs,
                                    const std::vector<std::string>& inputs);
