@@ -200,4 +200,28 @@ j = json.load(open('$WORK/rep_model.json'))
 assert j['plant'].startswith('identified'), j['plant']
 assert j['attenuation_db'] > 20, j['attenuation_db']
 "
+# --- a recorded log (no truth): the identified plant and y - G u ----------------------------------
+expect_exit 0 "make a recorded copy of the log (no /truth)" -- $PY -c "
+import h5py
+with h5py.File('$WORK/log.h5', 'r') as src, h5py.File('$WORK/recorded.h5', 'w') as dst:
+    for k, v in src.attrs.items():
+        dst.attrs[k] = v
+    for name in src:
+        if name != 'truth':
+            src.copy(name, dst)
+"
+expect_exit 0 "replay sincos on the recorded log" -- "$VIBISO" --json replay --model "$WORK/model.h5" \
+  --ff "$WORK/sincos.h5" --log "$WORK/recorded.h5" -o "$WORK/rep_recorded.h5"
+cp "$WORK/out" "$WORK/rep_recorded.json"
+expect_exit 0 "recorded log: identified plant, y - G u, still attenuates" -- $PY -c "
+import json
+j = json.load(open('$WORK/rep_recorded.json'))
+assert j['plant'].startswith('identified'), j['plant']
+assert any('y - G u' in n for n in j['notes']), j['notes']
+assert j['noise_rms'] is None and j['residual_over_noise_db'] is None, j['noise_rms']
+assert j['attenuation_db'] > 20, j['attenuation_db']
+"
+expect_exit 2 "--plant truth on a recorded log" -- "$VIBISO" replay --model "$WORK/model.h5" \
+  --ff "$WORK/sincos.h5" --log "$WORK/recorded.h5" --plant truth -o "$WORK/bad.h5"
+expect_err_line "--plant truth: .*recorded.h5 is a recorded log" "truth on recorded"
 finish
