@@ -1,5 +1,11 @@
 vibiso_test(NAME replay_metrics_test SOURCES metrics_test.cc LIBS vibiso::replay)
 vibiso_test(NAME replay_closed_loop_test SOURCES closed_loop_test.cc
   LIBS vibiso::replay vibiso::plant)
-vibiso_test(NAME replay_paper_comparison_test SOURCES paper_comparison_test.cc
-  LIBS vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::io)
+# The section 4 comparison shares one expensive set-up (two simulations, an identification, six
+# replays) between its tests, so it runs as one CTest entry rather than one process per test.
+add_executable(replay_paper_comparison_test paper_comparison_test.cc)
+target_link_libraries(replay_paper_comparison_test PRIVATE vibiso::replay vibiso::control
+  vibiso::ident vibiso::scenario vibiso::io GTest::gtest GTest::gtest_main)
+target_include_directories(replay_paper_comparison_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)
+set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600)
