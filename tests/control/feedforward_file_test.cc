@@ -71,10 +71,20 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     d.disturbance_free = a;
     d.sincos.frequencies_hz = {50.0, 120.0};
     d.sincos.tones = 2;
-    d.sincos.rls.forgetting = 0.99;
+    // Every stored option away from its default, so a field the file drops changes the
+    // controller's behaviour (the tracker updates twice within Drive's 0.3 s).
+    d.sincos.rls = {0.99, 0.0, 1e-3, 20.0};  // automatic P_0: automatic_gain is used
+    d.sincos.tracker.update_interval_s = 0.1;
+    d.sincos.tracker.window_s = 0.1;
+    d.sincos.tracker.zero_padding = 2;
+    d.sincos.tracker.min_hz = 20.0;
+    d.sincos.tracker.max_hz = 300.0;
     d.basis.delays = {1, 3, 7};
     d.basis.count = 3;
-    d.basis.rls.regularization = 1e-4;
+    d.basis.frequencies = 1;
+    d.basis.band_hz = 100.0;
+    d.basis.offset = 1;
+    d.basis.rls = {0.98, 0.2, 1e-4, 3.0};
   }
   return d;
 }

@@ -6,7 +6,6 @@
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
-#include "vibiso/ident/canonical.h"
 #include "vibiso/ident/model_file.h"
 #include "vibiso/io/atomic_output.h"
 #include "vibiso/io/checksum.h"

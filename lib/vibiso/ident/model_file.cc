@@ -10,14 +10,6 @@
 namespace vibiso {
 namespace {
 
-void SetSeries(const h5::Dataset& d, const std::vector<std::string>& names,
-               const std::vector<std::string>& units, double fs, const std::string& description) {
-  d.SetStrings("channel_names", names);
-  d.SetStrings("units", units);
-  if (fs > 0) d.SetDouble("sample_rate_hz", fs);
-  d.SetString("description", description);
-}
-
 void WriteValidation(const h5::Location& where, const std::string& name, const Validation& v) {
   h5::Group g = where.CreateGroup(name);
   g.WriteVector("one_step_fit_pct", v.one_step_fit_pct);
@@ -97,8 +89,9 @@ void WriteClearBox(const h5::File& f, const IdentifyResult& r) {
   series.chunked = true;
   series.chunk_rows = 8192;
   h5::Dataset eta = g.WriteMatrix("eta", cb.eta.data, series);
-  SetSeries(eta, cb.eta.names, cb.eta.units, cb.eta.fs,
-            "disturbance effect eta(k), eq. (16); row j is log sample first_sample + j");
+  h5::SetSeriesAttributes(
+      eta, cb.eta.names, cb.eta.units, cb.eta.fs,
+      "disturbance effect eta(k), eq. (16); row j is log sample first_sample + j");
   eta.SetInt("first_sample", cb.corrupted.model.order());
 
   if (cb.tones) {
@@ -185,11 +178,11 @@ void WriteFrf(const h5::File& f, const IdentifyResult& r) {
     for (const auto& iu : r.input_units) pair_units.push_back(ou + "/" + iu);
   }
   g.WriteVector("frequency_hz", e.frequency_hz);
-  SetSeries(g.WriteMatrix("response_real", re), pairs, pair_units, 0, "Re H(f)");
-  SetSeries(g.WriteMatrix("response_imag", im), pairs, pair_units, 0, "Im H(f)");
-  SetSeries(g.WriteMatrix("coherence", e.coherence), r.output_names,
-            std::vector<std::string>(r.output_names.size(), "1"), 0,
-            "multiple coherence of each output with all inputs, [0, 1]");
+  h5::SetSeriesAttributes(g.WriteMatrix("response_real", re), pairs, pair_units, 0, "Re H(f)");
+  h5::SetSeriesAttributes(g.WriteMatrix("response_imag", im), pairs, pair_units, 0, "Im H(f)");
+  h5::SetSeriesAttributes(g.WriteMatrix("coherence", e.coherence), r.output_names,
+                          std::vector<std::string>(r.output_names.size(), "1"), 0,
+                          "multiple coherence of each output with all inputs, [0, 1]");
   g.WriteVector("input_rcond", e.input_rcond);
   g.SetInt("segment_length", e.segment_length);
   g.SetInt("segments", e.segments);

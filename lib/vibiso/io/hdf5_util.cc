@@ -809,6 +809,15 @@ Provenance CompleteProvenance(Provenance p) {
   return p;
 }
 
+void SetSeriesAttributes(const Dataset& d, const std::vector<std::string>& names,
+                         const std::vector<std::string>& units, double fs,
+                         const std::string& description) {
+  d.SetStrings("channel_names", names);
+  d.SetStrings("units", units);
+  if (fs > 0) d.SetDouble("sample_rate_hz", fs);
+  d.SetString("description", description);
+}
+
 void WriteHeader(const File& f, const std::string& schema, int version, const Provenance& p) {
   f.SetString("schema", schema);
   f.SetInt("schema_version", version);

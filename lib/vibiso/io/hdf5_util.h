@@ -256,6 +256,12 @@ Provenance CompleteProvenance(Provenance p);
 // Current time as ISO 8601 UTC with a trailing Z.
 std::string NowUtc();
 
+// The attributes of a time series or a per-channel dataset (section 1, "Time-series datasets"):
+// channel_names, units, sample_rate_hz (only when fs > 0) and description.
+void SetSeriesAttributes(const Dataset& d, const std::vector<std::string>& names,
+                         const std::vector<std::string>& units, double fs,
+                         const std::string& description);
+
 // Writes the root attributes schema, schema_version, vibiso_version, created_utc, command_line,
 // options and the /provenance group (input_paths, input_sha256, hdf5_version).
 void WriteHeader(const File& f, const std::string& schema, int version, const Provenance& p);

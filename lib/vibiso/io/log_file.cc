@@ -45,15 +45,6 @@ void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& block, const ChannelSe
   }
 }
 
-void SetSeriesAttributes(const h5::Dataset& d, const std::vector<std::string>& names,
-                         const std::vector<std::string>& units, double fs,
-                         const std::string& description) {
-  d.SetStrings("channel_names", names);
-  d.SetStrings("units", units);
-  d.SetDouble("sample_rate_hz", fs);
-  d.SetString("description", description);
-}
-
 h5::MatrixLayout SeriesLayout(const LogWriteOptions& o, bool extensible) {
   h5::MatrixLayout l;
   l.chunked = true;
@@ -66,7 +57,7 @@ h5::MatrixLayout SeriesLayout(const LogWriteOptions& o, bool extensible) {
 void WriteSignals(const h5::Location& where, const std::string& name, const Signals& s,
                   const LogWriteOptions& o, const std::string& description) {
   h5::Dataset d = where.WriteMatrix(name, s.data, SeriesLayout(o, false));
-  SetSeriesAttributes(d, s.names, s.units, s.fs, description);
+  h5::SetSeriesAttributes(d, s.names, s.units, s.fs, description);
 }
 
 }  // namespace
@@ -113,12 +104,12 @@ struct LogWriter::Impl {
     LogWriteOptions o = options;
     o.chunk_rows = chunk_rows;
     u = file.CreateMatrix("u", 0, static_cast<int64_t>(cu.size()), SeriesLayout(o, true));
-    SetSeriesAttributes(u, cu.names, cu.units, fs, kDescU);
+    h5::SetSeriesAttributes(u, cu.names, cu.units, fs, kDescU);
     y = file.CreateMatrix("y", 0, static_cast<int64_t>(cy.size()), SeriesLayout(o, true));
-    SetSeriesAttributes(y, cy.names, cy.units, fs, kDescY);
+    h5::SetSeriesAttributes(y, cy.names, cy.units, fs, kDescY);
     if (has_x) {
       x = file.CreateMatrix("x", 0, static_cast<int64_t>(cx.size()), SeriesLayout(o, true));
-      SetSeriesAttributes(x, cx.names, cx.units, fs, kDescX);
+      h5::SetSeriesAttributes(x, cx.names, cx.units, fs, kDescX);
     }
     created = true;
     if (pending > 0) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"

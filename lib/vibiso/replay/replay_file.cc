@@ -14,11 +14,7 @@ void WriteSeries(const h5::Location& where, const std::string& name,
   h5::MatrixLayout layout;
   layout.chunked = true;
   layout.chunk_rows = 8192;
-  h5::Dataset d = where.WriteMatrix(name, data, layout);
-  d.SetStrings("channel_names", names);
-  d.SetStrings("units", units);
-  d.SetDouble("sample_rate_hz", fs);
-  d.SetString("description", description);
+  h5::SetSeriesAttributes(where.WriteMatrix(name, data, layout), names, units, fs, description);
 }
 
 }  // namespace

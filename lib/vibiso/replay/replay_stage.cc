@@ -151,6 +151,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   std::string which = q.plant;
   if (which == "auto") which = log.truth && log.truth->plant ? "truth" : "model";
   ReplayPlant plant;
+  bool identified = false;  // plant is the model file's (reused for y - G u below)
   Eigen::MatrixXd y0;
   Eigen::MatrixXd noise;
   if (which == "truth") {
@@ -163,6 +164,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     plant.source = "true plant (" + q.log + " /truth/plant)";
   } else if (which == "model") {
     plant = PlantFromModel(mf);
+    identified = true;
   } else {
     throw UsageError("--plant: expected auto, truth or model, got '" + q.plant + "'");
   }
@@ -175,7 +177,8 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     }
   } else {
     // The output disturbance as the identified model sees it.
-    const ReplayPlant g = PlantFromModel(mf);
+    ReplayPlant from_model;
+    const ReplayPlant& g = identified ? plant : (from_model = PlantFromModel(mf));
     y0 = log.y.data;
     if (log.u.channels() > 0) y0 -= ResponseTo(g, log.u.data);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
