@@ -6,3 +6,12 @@ vibiso_test(NAME control_clear_box_test
   LIBS vibiso::control vibiso::plant)
 vibiso_test(NAME control_feedforward_file_test SOURCES feedforward_file_test.cc
   LIBS vibiso::control vibiso::io vibiso_hdf5)
+vibiso_test(NAME control_learning_gain_test SOURCES learning_gain_test.cc LIBS vibiso::control)
+vibiso_test(NAME control_partial_cancellation_test SOURCES partial_cancellation_test.cc
+  LIBS vibiso::control)
+target_compile_definitions(control_partial_cancellation_test PRIVATE
+  VIBISO_CONTROL_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
+vibiso_test(NAME control_fdcb_test SOURCES frequency_domain_clear_box_test.cc
+  LIBS vibiso::control vibiso::plant)
+vibiso_test(NAME control_adjoint_rc_test SOURCES adjoint_rc_test.cc
+  LIBS vibiso::control vibiso::plant)

@@ -3,3 +3,5 @@ vibiso_test(NAME dsp_test
   LIBS vibiso::dsp)
 target_compile_definitions(dsp_test PRIVATE
   VIBISO_DSP_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
+vibiso_test(NAME dsp_tone_phasor_test SOURCES tone_phasor_test.cc LIBS vibiso::dsp)
+vibiso_test(NAME dsp_real_fft_test SOURCES real_fft_test.cc LIBS vibiso::dsp)

@@ -9,3 +9,5 @@ target_link_libraries(replay_paper_comparison_test PRIVATE vibiso::replay vibiso
 target_include_directories(replay_paper_comparison_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)
 set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600)
+vibiso_test(NAME replay_repetition_metrics_test SOURCES repetition_metrics_test.cc
+  LIBS vibiso::replay vibiso::control)

@@ -1,5 +1,5 @@
 # control: the cancellation controllers (multiple-error LMS, clear-box sine/cosine and adaptive
-# basis with RLS), the plant FIR they filter through, the feedforward file and the synthesize
+# basis with RLS, the batch frequency-domain clear box and adjoint repetitive control), the plant FIR they filter through, the feedforward file and the synthesize
 # stage.
 add_library(vibiso_control
   plant_fir.cc
@@ -12,9 +12,13 @@ add_library(vibiso_control
   sine_cosine.cc
   adaptive_basis.cc
   feedforward_file.cc
+  learning_gain.cc
+  partial_cancellation.cc
+  frequency_domain_clear_box.cc
+  adjoint_rc.cc
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident nlohmann_json::nlohmann_json
-  PRIVATE vibiso::io vibiso_hdf5)
+  PRIVATE vibiso::io vibiso_hdf5 PkgConfig::NLOPT)

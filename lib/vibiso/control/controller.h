@@ -57,6 +57,10 @@ class FeedforwardController {
   // and reports divergence instead of writing NaNs.
   virtual bool Healthy(std::string* why) const = 0;
 
+  // Batch methods (fdcb, adjoint): the samples in one repetition, repetitions starting at
+  // k = 0, R, 2 R, ...; the replay's per-repetition metrics use it. 0 for per-sample methods.
+  virtual Eigen::Index RepetitionSamples() const { return 0; }
+
   // A few lines for people: method, sizes and the resolved options (step size and its bound,
   // forgetting factor, delays, frequencies, ...).
   virtual std::string Describe() const = 0;

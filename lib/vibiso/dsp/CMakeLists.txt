@@ -5,6 +5,8 @@ add_library(vibiso_dsp
   welch.cc
   frf.cc
   fir.cc
+  tone_phasor.cc
+  real_fft.cc
 )
 add_library(vibiso::dsp ALIAS vibiso_dsp)
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

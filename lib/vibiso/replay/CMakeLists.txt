@@ -3,6 +3,7 @@
 add_library(vibiso_replay
   closed_loop.cc
   metrics.cc
+  repetition_metrics.cc
   replay_file.cc
   replay_stage.cc
 )
