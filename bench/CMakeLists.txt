@@ -9,3 +9,5 @@ target_link_libraries(arx_fit PRIVATE vibiso::ident)
 add_executable(me_lms_bench me_lms_bench.cc)
 target_link_libraries(me_lms_bench PRIVATE vibiso::control vibiso::replay vibiso::scenario vibiso::plant
   benchmark::benchmark)
+add_executable(rc_bench rc_bench.cc)
+target_link_libraries(rc_bench PRIVATE vibiso::control vibiso::dsp benchmark::benchmark)

@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "vibiso/control/synthesize_stage.h"
 #include "vibiso/core/error.h"
+#include "vibiso/core/option_values.h"
 
 namespace vibiso::cli {
 namespace {
@@ -23,22 +24,14 @@ struct SynthesizeFlags {
          initial_covariance = 0, update_interval = 0;
   CLI::Option *o_taps, *o_plant_taps, *o_basis_count, *o_mu, *o_mu_fraction, *o_leakage,
       *o_normalized_mu, *o_forgetting, *o_initial_cov, *o_update, *o_error_band, *o_error_sections;
+  // fdcb / adjoint
+  int batch = 0, settle = 0, period = 0;
+  double learning_gain = 0, magnitude_floor = 0, regularization = 0, adjoint_gain = 0,
+         gain_fraction = 0;
+  std::string u_max;
+  CLI::Option *o_batch, *o_settle, *o_period, *o_learning_gain, *o_magnitude_floor,
+      *o_regularization, *o_adjoint_gain, *o_gain_fraction, *o_u_max;
 };
-
-// "LO:HI" in Hz.
-std::pair<double, double> ParseBand(const std::string& text) {
-  const size_t colon = text.find(':');
-  char* end = nullptr;
-  if (colon != std::string::npos) {
-    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-    const double lo = std::strtod(a.c_str(), &end);
-    if (!a.empty() && *end == '\0') {
-      const double hi = std::strtod(b.c_str(), &end);
-      if (!b.empty() && *end == '\0') return {lo, hi};
-    }
-  }
-  throw UsageError("--error-band: expected LO:HI in Hz, got '" + text + "'");
-}
 
 void Run(SynthesizeFlags& f, const GlobalFlags& g) {
   SynthesizeRequest& q = f.request;
@@ -53,7 +46,19 @@ void Run(SynthesizeFlags& f, const GlobalFlags& g) {
   q.initial_covariance = IfGiven(f.o_initial_cov, f.initial_covariance);
   q.update_interval_s = IfGiven(f.o_update, f.update_interval);
   q.error_band_sections = IfGiven(f.o_error_sections, f.error_band_sections);
-  if (f.o_error_band->count() > 0) q.error_band = ParseBand(f.error_band);
+  if (f.o_error_band->count() > 0) {
+    const auto [lo, hi] = ParseRange(f.error_band, "--error-band", "LO:HI in Hz", false);
+    q.error_band = std::make_pair(*lo, *hi);
+  }
+  q.batch = IfGiven(f.o_batch, f.batch);
+  q.settle = IfGiven(f.o_settle, f.settle);
+  q.period = IfGiven(f.o_period, f.period);
+  q.learning_gain = IfGiven(f.o_learning_gain, f.learning_gain);
+  q.magnitude_floor = IfGiven(f.o_magnitude_floor, f.magnitude_floor);
+  q.regularization = IfGiven(f.o_regularization, f.regularization);
+  q.adjoint_gain = IfGiven(f.o_adjoint_gain, f.adjoint_gain);
+  q.gain_fraction = IfGiven(f.o_gain_fraction, f.gain_fraction);
+  q.u_max = IfGiven(f.o_u_max, f.u_max);
   q.command_line = g.command_line;
   q.progress = !g.quiet;
   PrintSummary(RunSynthesize(q), g, q.output);
@@ -69,7 +74,8 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->required();
   sub->add_option("--method", f->request.method,
                   "melms (multiple-error LMS, needs a reference), sincos (clear box, sine/cosine "
-                  "basis) or basis (clear box, adaptive basis of delayed eta)")
+                  "basis), basis (clear box, adaptive basis of delayed eta), fdcb (batch "
+                  "frequency-domain clear box) or adjoint (adjoint repetitive control)")
       ->required();
   sub->add_option("--log", f->request.log,
                   "melms: the log whose reference sets the step-size bound of eq. (7)");
@@ -77,10 +83,11 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
                               "melms: controller taps I per actuator and "
                               "reference (default 64)");
   f->o_plant_taps =
-      sub->add_option("--plant-taps", f->plant_taps, "melms: plant FIR taps J (default 64)");
+      sub->add_option("--plant-taps", f->plant_taps,
+                      "melms / adjoint: plant FIR taps J (default 64 / the period N)");
   sub->add_option("--plant", f->request.plant,
-                  "melms: model the plant FIR comes from: auto (okid, else clearbox, else fir), "
-                  "okid, clearbox or fir");
+                  "melms / fdcb / adjoint: the model the controller's plant comes from: auto "
+                  "(okid, else clearbox, else fir), okid, clearbox or fir");
   f->o_mu = sub->add_option("--mu", f->mu,
                             "melms: adaptation rate mu of eq. (6) (default: "
                             "--mu-fraction of 1/lambda_max)");
@@ -104,7 +111,9 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--model-delay", f->request.model_delay,
                   "Deliberate model error: plant FIR delayed by this many samples");
   sub->add_option("--frequencies", f->request.frequencies_hz,
-                  "sincos: start frequencies in Hz, comma-separated (default: the model's tones)")
+                  "sincos: start frequencies; fdcb: the controlled frequencies; adjoint: the "
+                  "disturbance frequencies of the prediction; Hz, comma-separated (default: the "
+                  "model's tones)")
       ->delimiter(',');
   f->o_forgetting = sub->add_option("--forgetting", f->forgetting,
                                     "sincos/basis: RLS forgetting factor lambda_f, (0, 1]");
@@ -119,6 +128,41 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->delimiter(',');
   f->o_basis_count = sub->add_option("--basis-count", f->basis_count,
                                      "basis: number N of delayed copies (default 2 f + 1)");
+  f->o_batch = sub->add_option("--batch", f->batch,
+                               "fdcb: measured samples per repetition (default: the shortest "
+                               "holding whole periods of every frequency, 0.1-2 s)");
+  f->o_settle = sub->add_option("--settle", f->settle,
+                                "fdcb: unmeasured samples after each update (default batch / 2)");
+  sub->add_option("--law", f->request.law,
+                  "fdcb: learning law phase (eqs. 32-34, default), svd, reginv or adjoint");
+  f->o_learning_gain = sub->add_option("--learning-gain", f->learning_gain,
+                                       "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma] "
+                                       "(default 0.5)");
+  f->o_magnitude_floor = sub->add_option("--magnitude-floor", f->magnitude_floor,
+                                         "fdcb: eq. (32)'s threshold g0 in plant units, below "
+                                         "which |G| is not normalised (default 0; the paper: 1)");
+  f->o_regularization = sub->add_option("--regularization", f->regularization,
+                                        "fdcb --law reginv: eps relative to sigma_max^2 "
+                                        "(default 1e-3)");
+  sub->add_option("--allocation", f->request.allocation,
+                  "fdcb: limited authority: none (default), yesno (cancel a frequency fully or "
+                  "not) or qp (partial cancellation, eqs. 35-40)");
+  f->o_u_max = sub->add_option("--u-max", f->u_max,
+                               "fdcb: actuator limit for --allocation, one value or one per "
+                               "actuator, comma-separated (input unit)");
+  f->o_period = sub->add_option("--period", f->period,
+                                "adjoint: period N in samples (default fs / f0, the lowest "
+                                "disturbance frequency)");
+  f->o_adjoint_gain = sub->add_option("--adjoint-gain", f->adjoint_gain,
+                                      "adjoint (and fdcb --law adjoint): learning gain b > 0");
+  f->o_gain_fraction = sub->add_option("--gain-fraction", f->gain_fraction,
+                                       "adjoint: b as this fraction of eq. (8)'s bound 1 / sup "
+                                       "sigma_max(G)^2 (default 0.5)");
+  sub->add_option("--form", f->request.form,
+                  "adjoint: causal (eq. 6 sample by sample, default) or batch (once per period "
+                  "by FFT)");
+  sub->add_flag("--force-gain", f->request.force_gain,
+                "fdcb / adjoint: accept a gain the prediction says diverges");
   sub->add_option("-o,--output", f->request.output, "Feedforward file to write (HDF5)")->required();
   sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
   sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");

@@ -37,7 +37,33 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
   d.sensor_names = {"y1", "y2", "y3"};
   d.sensor_units = {"m/s", "m/s", "m/s"};
   d.model_method = "clearbox";
-  if (method == FeedforwardMethod::kMeLms) {
+  if (method == FeedforwardMethod::kFrequencyDomainClearBox) {
+    // Non-square (3 x 2): the svd law; every option away from its default, so a dropped field
+    // changes the commands (50 + 40 samples a repetition: five updates within Drive's 300).
+    FrequencyDomainClearBoxOptions& o = d.fdcb;
+    o.frequencies_hz = {50.0, 125.0};
+    o.batch = 40;
+    o.settle = 10;
+    o.learning.law = LearningLaw::kSvd;
+    o.learning.gain = 0.7;
+    o.learning.magnitude_floor = 0.05;
+    o.allocation = CancellationAllocationRule::kQp;
+    o.u_max = Eigen::Vector2d(0.4, 0.6);
+    o.allocation_start = 2;
+    for (int i = 0; i < 2; ++i) {
+      Eigen::MatrixXcd g(3, 2);
+      g.real() = Random(3, 2, 40 + i, 1.0);
+      g.imag() = Random(3, 2, 50 + i, 1.0);
+      d.plant_response.push_back(g);
+      ConvergencePrediction p;
+      p.frequency_hz = o.frequencies_hz[static_cast<size_t>(i)];
+      p.iteration = AnalyseIteration(g, LearningGain(g, o.learning));
+      d.predictions.push_back(p);
+    }
+    d.plant_response_source = "test";
+    return d;
+  }
+  if (method == FeedforwardMethod::kMeLms || method == FeedforwardMethod::kAdjoint) {
     FirModel fir;
     fir.dt = 1e-3;
     for (int j = 0; j < 8; ++j) fir.taps.push_back(Random(3, 2, 10 + j, 0.3));
@@ -61,6 +87,18 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     b.samples_used = 100;
     d.bound = b;
     d.bound_log = "log.h5";
+    if (method == FeedforwardMethod::kAdjoint) {
+      d.adjoint.period = 20;
+      d.adjoint.taps = 8;
+      d.adjoint.gain = 0.05;
+      d.proposition1 = CheckProposition1(fir, d.adjoint.gain, 65);
+      AdjointConvergencePrediction a = PredictAdjointConvergence(fir, d.adjoint.gain, 50.0);
+      ConvergencePrediction p;
+      p.frequency_hz = 50.0;
+      p.iteration = a.iteration;
+      p.plant_eigenvalues = a.plant_eigenvalues;
+      d.predictions.push_back(p);
+    }
   } else {
     ArxModel a;
     a.dt = 1e-3;
@@ -119,12 +157,24 @@ TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
   auto b = MakeController(r);
   EXPECT_EQ(a->Describe(), b->Describe());
   EXPECT_TRUE(MatrixNear(Drive(*b), Drive(*a), kExact));
+  ASSERT_EQ(r.predictions.size(), d.predictions.size());
+  for (size_t i = 0; i < d.predictions.size(); ++i) {
+    const IterationAnalysis &x = d.predictions[i].iteration, &y = r.predictions[i].iteration;
+    EXPECT_EQ(r.predictions[i].frequency_hz, d.predictions[i].frequency_hz);
+    EXPECT_TRUE(MatrixNear(y.contraction, x.contraction, kExact));
+    EXPECT_TRUE(y.coordinates == x.coordinates);
+    EXPECT_TRUE(y.eigenvalues == x.eigenvalues);
+    EXPECT_TRUE(
+        MatrixNear(r.predictions[i].plant_eigenvalues, d.predictions[i].plant_eigenvalues, kExact));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
                          ::testing::Values(FeedforwardMethod::kMeLms,
                                            FeedforwardMethod::kSineCosine,
-                                           FeedforwardMethod::kAdaptiveBasis));
+                                           FeedforwardMethod::kAdaptiveBasis,
+                                           FeedforwardMethod::kFrequencyDomainClearBox,
+                                           FeedforwardMethod::kAdjoint));
 
 TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   testing::ScratchDir dir;
@@ -164,7 +214,8 @@ TEST(FeedforwardMethodName, UnknownNameListsTheMethods) {
     FeedforwardMethodFromString("fxlms", "--method");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "--method: expected melms, sincos or basis, got 'fxlms'");
+    EXPECT_EQ(std::string(e.what()),
+              "--method: expected melms, sincos, basis, fdcb or adjoint, got 'fxlms'");
   }
 }
 

@@ -3,6 +3,7 @@
 # stage.
 add_library(vibiso_control
   plant_fir.cc
+  model_plant.cc
   band_filter.cc
   me_lms.cc
   rls.cc
@@ -16,9 +17,10 @@ add_library(vibiso_control
   partial_cancellation.cc
   frequency_domain_clear_box.cc
   adjoint_rc.cc
+  batch_design.cc
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident nlohmann_json::nlohmann_json
-  PRIVATE vibiso::io vibiso_hdf5 PkgConfig::NLOPT)
+  PRIVATE vibiso::io vibiso::plant vibiso_hdf5 PkgConfig::NLOPT)

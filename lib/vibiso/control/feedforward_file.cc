@@ -11,7 +11,8 @@
 namespace vibiso {
 namespace {
 
-constexpr const char* kMethodNames[] = {"melms", "sincos", "basis"};
+constexpr const char* kMethodNames[] = {"melms", "sincos", "basis", "fdcb", "adjoint"};
+constexpr int kMethodCount = 5;
 
 Eigen::VectorXd ToVector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -33,6 +34,14 @@ RlsOptions ReadRls(const h5::Group& g) {
   r.regularization = g.GetDouble("regularization");
   r.automatic_gain = g.GetDouble("automatic_gain");
   return r;
+}
+
+std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
+  std::vector<std::string> pair_units;
+  for (const auto& ou : d.sensor_units) {
+    for (const auto& iu : d.actuator_units) pair_units.push_back(ou + "/" + iu);
+  }
+  return pair_units;
 }
 
 void WriteLms(const h5::File& f, const FeedforwardDesign& d) {
@@ -59,12 +68,9 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d) {
   g.SetString("plant_fir_source", d.plant_fir_source);
   g.SetStrings("reference_names", d.reference_names);
   g.SetStrings("reference_units", d.reference_units);
-  std::vector<std::string> pair_units;
-  for (const auto& ou : d.sensor_units) {
-    for (const auto& iu : d.actuator_units) pair_units.push_back(ou + "/" + iu);
-  }
   WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
-                pair_units, "the controller's plant model C, after any deliberate model error");
+                PlantPairUnits(d),
+                "the controller's plant model C, after any deliberate model error");
   if (d.bound) {
     h5::Group b = g.CreateGroup("step_bound");
     b.SetString("description",
@@ -203,15 +209,247 @@ void ReadClearBox(const h5::File& f, FeedforwardDesign* d) {
   }
 }
 
+void WriteLearning(const h5::Group& g, const LearningGainOptions& o) {
+  g.SetString("law", ToString(o.law));
+  g.SetDouble("gain", o.gain);
+  g.SetDouble("magnitude_floor", o.magnitude_floor);
+  g.SetDouble("regularization", o.regularization);
+  g.SetDouble("adjoint_gain", o.adjoint_gain);
+}
+LearningGainOptions ReadLearning(const h5::Group& g) {
+  LearningGainOptions o;
+  try {
+    o.law = LearningLawFromString(g.GetString("law"), g.WhereAttr("law"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  o.gain = g.GetDouble("gain");
+  o.magnitude_floor = g.GetDouble("magnitude_floor");
+  o.regularization = g.GetDouble("regularization");
+  o.adjoint_gain = g.GetDouble("adjoint_gain");
+  return o;
+}
+
+void WriteFdcb(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("fdcb");
+  g.SetString("description",
+              "frequency-domain clear box in batch mode (Agrawal & Chen 2004, sec. 3.3): "
+              "U_i <- U_i + L_i (beta_i D_i - Y_i) per controlled frequency and repetition, L_i "
+              "from the model response G_i (plant_response) by the learning law");
+  const FrequencyDomainClearBoxOptions& o = d.fdcb;
+  g.WriteVector("frequencies_hz", ToVector(o.frequencies_hz)).SetString("units", "Hz");
+  g.SetInt("batch", o.batch);
+  g.SetInt("settle", o.settle);
+  g.SetDouble("min_batch_s", o.min_batch_s);
+  g.SetDouble("max_batch_s", o.max_batch_s);
+  WriteLearning(g, o.learning);
+  g.SetString("allocation", ToString(o.allocation));
+  g.SetInt("allocation_start", o.allocation_start);
+  g.SetDouble("qp_tolerance", o.qp.tolerance);
+  g.SetInt("qp_max_evaluations", o.qp.max_evaluations);
+  if (o.u_max.size() > 0) {
+    g.WriteVector("u_max", o.u_max).SetStrings("units", d.actuator_units);
+  }
+  g.SetString("plant_response_source", d.plant_response_source);
+  WriteComplexMatrices(g, "plant_response", d.plant_response,
+                       PairNames(d.sensor_names, d.actuator_names),
+                       "the model's G_i at frequencies_hz[i], one row per frequency");
+}
+
+void ReadFdcb(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("fdcb");
+  FrequencyDomainClearBoxOptions& o = d->fdcb;
+  o.frequencies_hz = FromVector(g.ReadVector("frequencies_hz"));
+  o.batch = static_cast<int>(g.GetInt("batch"));
+  o.settle = static_cast<int>(g.GetInt("settle"));
+  o.min_batch_s = g.GetDouble("min_batch_s");
+  o.max_batch_s = g.GetDouble("max_batch_s");
+  o.learning = ReadLearning(g);
+  try {
+    o.allocation =
+        CancellationAllocationRuleFromString(g.GetString("allocation"), g.WhereAttr("allocation"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  o.allocation_start = static_cast<int>(g.GetInt("allocation_start"));
+  o.qp.tolerance = g.GetDouble("qp_tolerance");
+  o.qp.max_evaluations = static_cast<int>(g.GetInt("qp_max_evaluations"));
+  if (g.HasDataset("u_max")) o.u_max = g.ReadVector("u_max");
+  d->plant_response_source = g.GetString("plant_response_source");
+  const auto q = static_cast<Eigen::Index>(d->sensor_names.size());
+  const auto m = static_cast<Eigen::Index>(d->actuator_names.size());
+  d->plant_response = ReadComplexMatrices(g, "plant_response", q, m);
+  if (d->plant_response.size() != o.frequencies_hz.size()) {
+    throw InputError(g.Where() + "/plant_response_real: expected one row per frequency (" +
+                     std::to_string(o.frequencies_hz.size()) + "), found " +
+                     std::to_string(d->plant_response.size()));
+  }
+  std::string why;
+  if (!o.IsValid(d->fs, m, &why)) throw InputError(g.Where() + ": " + why);
+}
+
+void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("adjoint");
+  g.SetString("description",
+              "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6): u(t) = u(t - N) - "
+              "b sum_i G_i^T y(t - N + i), G_i the plant_fir taps (J of them)");
+  const AdjointRcOptions& o = d.adjoint;
+  g.SetInt("period", o.period);
+  g.SetDouble("gain", o.gain);
+  g.SetInt("taps", o.taps);
+  g.SetString("form", ToString(o.form));
+  g.SetString("plant_fir_source", d.plant_fir_source);
+  g.SetDouble("model_scale", d.model_scale);
+  g.SetInt("model_delay", d.model_delay);
+  WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+                PlantPairUnits(d),
+                "the controller's plant model G, after any deliberate model error");
+  if (d.proposition1) {
+    const Proposition1Check& p = *d.proposition1;
+    h5::Group c = g.CreateGroup("proposition1");
+    c.SetString("description",
+                "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
+                "b < 1 / sup_w sigma_max(G)^2 (gain_bound)");
+    c.SetDouble("gain", p.gain);
+    c.SetDouble("sup_norm", p.sup_norm);
+    c.SetDouble("worst_frequency_hz", p.worst_frequency_hz);
+    c.SetDouble("sup_gain_squared", p.sup_gain_squared);
+    c.SetDouble("gain_bound", p.gain_bound);
+    c.SetInt("satisfied", p.satisfied ? 1 : 0);
+  }
+}
+
+void ReadAdjoint(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("adjoint");
+  AdjointRcOptions& o = d->adjoint;
+  o.period = static_cast<int>(g.GetInt("period"));
+  o.gain = g.GetDouble("gain");
+  o.taps = static_cast<int>(g.GetInt("taps"));
+  try {
+    o.form = AdjointFormFromString(g.GetString("form"), g.WhereAttr("form"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
+  d->plant_fir_source = g.GetString("plant_fir_source");
+  d->model_scale = g.GetDouble("model_scale");
+  d->model_delay = static_cast<int>(g.GetInt("model_delay"));
+  d->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d->sensor_names.size()),
+                              static_cast<Eigen::Index>(d->actuator_names.size()));
+  if (g.HasGroup("proposition1")) {
+    h5::Group c = g.OpenGroup("proposition1");
+    Proposition1Check p;
+    p.gain = c.GetDouble("gain");
+    p.sup_norm = c.GetDouble("sup_norm");
+    p.worst_frequency_hz = c.GetDouble("worst_frequency_hz");
+    p.sup_gain_squared = c.GetDouble("sup_gain_squared");
+    p.gain_bound = c.GetDouble("gain_bound");
+    p.satisfied = c.GetInt("satisfied") != 0;
+    d->proposition1 = p;
+  }
+}
+
+// /prediction: per frequency row, per direction column.
+void WritePredictions(const h5::File& f, const FeedforwardDesign& d) {
+  if (d.predictions.empty()) return;
+  h5::Group g = f.CreateGroup("prediction");
+  g.SetString("description",
+              "predicted repetition-to-repetition convergence per frequency (row) and direction "
+              "(column): the error iteration E_j = T E_{j-1}, T = I - G L of the controller's "
+              "model; directions are T's eigenvectors, c = coordinates E the decoupled errors");
+  const auto P = static_cast<Eigen::Index>(d.predictions.size());
+  const Eigen::Index q = d.predictions[0].iteration.contraction.size();
+  Eigen::VectorXd freq(P), radius(P), norm(P);
+  Eigen::MatrixXd contraction(P, q), r20(P, q), r40(P, q), plant_eig(P, q);
+  std::vector<Eigen::MatrixXcd> coordinates, directions, eigenvalues;
+  bool have_plant_eig = true;
+  for (Eigen::Index k = 0; k < P; ++k) {
+    const ConvergencePrediction& c = d.predictions[static_cast<size_t>(k)];
+    freq(k) = c.frequency_hz;
+    radius(k) = c.iteration.spectral_radius;
+    norm(k) = c.iteration.norm;
+    contraction.row(k) = c.iteration.contraction.transpose();
+    r20.row(k) = c.iteration.repetitions_to_20db.transpose();
+    r40.row(k) = c.iteration.repetitions_to_40db.transpose();
+    if (c.plant_eigenvalues.size() == q) {
+      plant_eig.row(k) = c.plant_eigenvalues.transpose();
+    } else {
+      have_plant_eig = false;
+    }
+    coordinates.push_back(c.iteration.coordinates);
+    directions.push_back(c.iteration.directions);
+    eigenvalues.push_back(c.iteration.eigenvalues.transpose());
+  }
+  g.WriteVector("frequencies_hz", freq).SetString("units", "Hz");
+  g.WriteVector("spectral_radius", radius);
+  g.WriteVector("norm", norm);
+  g.WriteMatrix("contraction", contraction)
+      .SetString("description", "|eigenvalue of T| per direction: the factor per repetition");
+  g.WriteMatrix("repetitions_to_20db", r20);
+  g.WriteMatrix("repetitions_to_40db", r40);
+  if (have_plant_eig) {
+    g.WriteMatrix("plant_eigenvalues", plant_eig)
+        .SetString("description", "lambda_i(G G^H) at each frequency (Hatonen et al. Table 1)");
+  }
+  WriteComplexMatrices(g, "eigenvalues", eigenvalues, {}, "eigenvalues of T, one row each");
+  WriteComplexMatrices(g, "directions", directions, {}, "T's eigenvectors (columns), q x q");
+  WriteComplexMatrices(g, "coordinates", coordinates, {}, "inverse of directions, q x q");
+}
+
+void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
+  if (!f.HasGroup("prediction")) return;
+  h5::Group g = f.OpenGroup("prediction");
+  const Eigen::VectorXd freq = g.ReadVector("frequencies_hz");
+  const Eigen::VectorXd radius = g.ReadVector("spectral_radius");
+  const Eigen::VectorXd norm = g.ReadVector("norm");
+  const Eigen::MatrixXd contraction = g.ReadMatrix("contraction");
+  const Eigen::MatrixXd r20 = g.ReadMatrix("repetitions_to_20db");
+  const Eigen::MatrixXd r40 = g.ReadMatrix("repetitions_to_40db");
+  const Eigen::Index P = freq.size(), q = static_cast<Eigen::Index>(d->sensor_names.size());
+  if (radius.size() != P || norm.size() != P || contraction.rows() != P ||
+      contraction.cols() != q || r20.rows() != P || r20.cols() != q || r40.rows() != P ||
+      r40.cols() != q) {
+    throw InputError(g.Where() + ": expected " + std::to_string(P) + " rows (frequencies) and " +
+                     std::to_string(q) + " columns (sensors) in every dataset");
+  }
+  Eigen::MatrixXd plant_eig;
+  if (g.HasDataset("plant_eigenvalues")) plant_eig = g.ReadMatrix("plant_eigenvalues");
+  const auto eig = ReadComplexMatrices(g, "eigenvalues", 1, q);
+  const auto dirs = ReadComplexMatrices(g, "directions", q, q);
+  const auto coords = ReadComplexMatrices(g, "coordinates", q, q);
+  if (static_cast<Eigen::Index>(eig.size()) != P || static_cast<Eigen::Index>(dirs.size()) != P ||
+      static_cast<Eigen::Index>(coords.size()) != P) {
+    throw InputError(g.Where() + ": eigenvalues/directions/coordinates need one row per frequency");
+  }
+  for (Eigen::Index k = 0; k < P; ++k) {
+    ConvergencePrediction c;
+    c.frequency_hz = freq(k);
+    c.iteration.spectral_radius = radius(k);
+    c.iteration.norm = norm(k);
+    c.iteration.contraction = contraction.row(k).transpose();
+    c.iteration.repetitions_to_20db = r20.row(k).transpose();
+    c.iteration.repetitions_to_40db = r40.row(k).transpose();
+    c.iteration.eigenvalues = eig[static_cast<size_t>(k)].row(0).transpose();
+    c.iteration.gain_eigenvalues = Eigen::VectorXcd::Ones(q) - c.iteration.eigenvalues;
+    c.iteration.directions = dirs[static_cast<size_t>(k)];
+    c.iteration.coordinates = coords[static_cast<size_t>(k)];
+    if (plant_eig.rows() == P && plant_eig.cols() == q) {
+      c.plant_eigenvalues = plant_eig.row(k).transpose();
+    }
+    d->predictions.push_back(std::move(c));
+  }
+}
+
 }  // namespace
 
 std::string ToString(FeedforwardMethod method) { return kMethodNames[static_cast<int>(method)]; }
 
 FeedforwardMethod FeedforwardMethodFromString(const std::string& name, const std::string& what) {
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < kMethodCount; ++i) {
     if (name == kMethodNames[i]) return static_cast<FeedforwardMethod>(i);
   }
-  throw UsageError(what + ": expected melms, sincos or basis, got '" + name + "'");
+  throw UsageError(what + ": expected melms, sincos, basis, fdcb or adjoint, got '" + name + "'");
 }
 
 void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
@@ -227,11 +465,22 @@ void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
     f.SetStrings("sensor_names", d.sensor_names);
     f.SetStrings("sensor_units", d.sensor_units);
     f.SetString("model_method", d.model_method);
-    if (d.method == FeedforwardMethod::kMeLms) {
-      WriteLms(f, d);
-    } else {
-      WriteClearBox(f, d);
+    switch (d.method) {
+      case FeedforwardMethod::kMeLms:
+        WriteLms(f, d);
+        break;
+      case FeedforwardMethod::kSineCosine:
+      case FeedforwardMethod::kAdaptiveBasis:
+        WriteClearBox(f, d);
+        break;
+      case FeedforwardMethod::kFrequencyDomainClearBox:
+        WriteFdcb(f, d);
+        break;
+      case FeedforwardMethod::kAdjoint:
+        WriteAdjoint(f, d);
+        break;
     }
+    WritePredictions(f, d);
     f.Close();
   }
   out.Commit();
@@ -256,11 +505,22 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   d.sensor_names = f.GetStrings("sensor_names");
   d.sensor_units = f.GetStrings("sensor_units");
   d.model_method = f.GetString("model_method");
-  if (d.method == FeedforwardMethod::kMeLms) {
-    ReadLms(f, &d);
-  } else {
-    ReadClearBox(f, &d);
+  switch (d.method) {
+    case FeedforwardMethod::kMeLms:
+      ReadLms(f, &d);
+      break;
+    case FeedforwardMethod::kSineCosine:
+    case FeedforwardMethod::kAdaptiveBasis:
+      ReadClearBox(f, &d);
+      break;
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      ReadFdcb(f, &d);
+      break;
+    case FeedforwardMethod::kAdjoint:
+      ReadAdjoint(f, &d);
+      break;
   }
+  ReadPredictions(f, &d);
   d.provenance = h5::ReadProvenance(f);
   return d;
 }
@@ -278,6 +538,10 @@ std::unique_ptr<FeedforwardController> MakeController(const FeedforwardDesign& d
       return std::make_unique<ClearBoxSineCosine>(*d.disturbance_free, d.fs, d.sincos);
     case FeedforwardMethod::kAdaptiveBasis:
       return std::make_unique<ClearBoxAdaptiveBasis>(*d.disturbance_free, d.fs, d.basis);
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      return std::make_unique<FrequencyDomainClearBox>(d.plant_response, d.fs, d.fdcb);
+    case FeedforwardMethod::kAdjoint:
+      return std::make_unique<AdjointRepetitiveController>(*d.plant_fir, d.fs, d.adjoint);
   }
   throw UsageError("unknown feedforward method");
 }

@@ -12,7 +12,10 @@
 #include <vector>
 
 #include "vibiso/control/adaptive_basis.h"
+#include "vibiso/control/adjoint_rc.h"
 #include "vibiso/control/controller.h"
+#include "vibiso/control/frequency_domain_clear_box.h"
+#include "vibiso/control/learning_gain.h"
 #include "vibiso/control/me_lms.h"
 #include "vibiso/control/sine_cosine.h"
 #include "vibiso/core/log.h"
@@ -22,13 +25,23 @@
 namespace vibiso {
 
 enum class FeedforwardMethod {
-  kMeLms,          // "melms": multiple-error (filtered-x) LMS, Agrawal & Chen sec. 3.1
-  kSineCosine,     // "sincos": clear box, sine/cosine basis, sec. 3.2.2
-  kAdaptiveBasis,  // "basis": clear box, adaptive basis of delayed eta, sec. 3.2.3
+  kMeLms,                    // "melms": multiple-error (filtered-x) LMS, Agrawal & Chen sec. 3.1
+  kSineCosine,               // "sincos": clear box, sine/cosine basis, sec. 3.2.2
+  kAdaptiveBasis,            // "basis": clear box, adaptive basis of delayed eta, sec. 3.2.3
+  kFrequencyDomainClearBox,  // "fdcb": batch frequency-domain clear box, sec. 3.3 (eqs. 24-40)
+  kAdjoint,                  // "adjoint": adjoint MIMO repetitive control, Hätönen et al. 2007
 };
 std::string ToString(FeedforwardMethod method);
 // UsageError listing the names for an unknown one; `what` names the option ("--method").
 FeedforwardMethod FeedforwardMethodFromString(const std::string& name, const std::string& what);
+
+// The predicted repetition-to-repetition convergence at one frequency of a batch method
+// (control/learning_gain.h): the error iteration T = I - G L of the controller's model.
+struct ConvergencePrediction {
+  double frequency_hz = 0.0;
+  IterationAnalysis iteration;
+  Eigen::VectorXd plant_eigenvalues;  // adjoint: lambda_i(G G^H), the paper's Table 1; else empty
+};
 
 struct FeedforwardDesign {
   FeedforwardMethod method = FeedforwardMethod::kMeLms;
@@ -52,6 +65,17 @@ struct FeedforwardDesign {
   std::optional<ArxModel> disturbance_free;
   SineCosineOptions sincos;
   AdaptiveBasisOptions basis;
+
+  // fdcb: the model's response G_i at the controlled frequencies (f, q x m) and the options.
+  std::vector<Eigen::MatrixXcd> plant_response;
+  std::string plant_response_source;
+  FrequencyDomainClearBoxOptions fdcb;
+  // adjoint: plant_fir above is the controller's G (J taps); the options and eq. (8).
+  AdjointRcOptions adjoint;
+  std::optional<Proposition1Check> proposition1;
+  // fdcb / adjoint: the predicted convergence at each controlled (fdcb) or disturbance (adjoint)
+  // frequency.
+  std::vector<ConvergencePrediction> predictions;
 
   Provenance provenance;
 };

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "vibiso/control/batch_design.h"
+#include "vibiso/control/model_plant.h"
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
@@ -13,53 +15,6 @@
 
 namespace vibiso {
 namespace {
-
-// The plant FIR of the LMS from the model file, by preference: OKID's state space (the paper's
-// route), the clear box's disturbance-free ARX, the frf FIR.
-FirModel PlantFirFromModel(const ModelFile& mf, const std::string& which, int taps,
-                           std::string* source) {
-  const std::string where = mf.path + ": ";
-  auto from_okid = [&] {
-    *source = "OKID state space (" + std::to_string(mf.state_space->states()) + " states)";
-    return FirFromStateSpace(*mf.state_space, taps);
-  };
-  auto from_clearbox = [&] {
-    *source = "disturbance-free ARX (order " + std::to_string(mf.disturbance_free->order()) + ")";
-    return FirFromArx(*mf.disturbance_free, taps);
-  };
-  auto from_fir = [&] {
-    FirModel fir = *mf.fir;
-    *source = "FRF FIR (" + std::to_string(fir.length()) + " taps)";
-    if (fir.length() > taps) {
-      fir.taps.resize(static_cast<size_t>(taps));
-    } else {
-      while (fir.length() < taps)
-        fir.taps.push_back(Eigen::MatrixXd::Zero(fir.taps[0].rows(), fir.taps[0].cols()));
-    }
-    return fir;
-  };
-  if (which == "okid") {
-    if (!mf.state_space) throw InputError(where + "--plant okid: the model file has no okid group");
-    return from_okid();
-  }
-  if (which == "clearbox") {
-    if (!mf.disturbance_free) {
-      throw InputError(where + "--plant clearbox: the model file has no clearbox group");
-    }
-    return from_clearbox();
-  }
-  if (which == "fir") {
-    if (!mf.fir) throw InputError(where + "--plant fir: the model file has no fir group");
-    return from_fir();
-  }
-  if (which != "auto") {
-    throw UsageError("--plant: expected auto, okid, clearbox or fir, got '" + which + "'");
-  }
-  if (mf.state_space) return from_okid();
-  if (mf.disturbance_free) return from_clearbox();
-  if (mf.fir) return from_fir();
-  throw InputError(where + "the model file holds no plant model (okid, clearbox or fir)");
-}
 
 void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                std::vector<std::string>* notes) {
@@ -91,7 +46,9 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
     throw UsageError("--model-delay: expected |delay| < --plant-taps = " +
                      std::to_string(plant_taps) + ", got " + std::to_string(q.model_delay));
   }
-  FirModel fir = PlantFirFromModel(mf, q.plant, plant_taps, &d->plant_fir_source);
+  // By preference OKID's state space (the paper's route), the clear box's ARX, the frf FIR.
+  FirModel fir =
+      PlantFirFromModel(mf, q.plant, plant_taps, {"okid", "clearbox", "fir"}, &d->plant_fir_source);
   if (q.model_scale != 1.0 || q.model_delay != 0) {
     PerturbFir(&fir, q.model_scale, q.model_delay);
     notes->push_back("deliberate model error: plant FIR times " + ShortNumber(q.model_scale) +
@@ -241,6 +198,12 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
     case FeedforwardMethod::kAdaptiveBasis:
       DesignClearBox(q, mf, &d, notes);
       break;
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      DesignFrequencyDomainClearBox(q, mf, &d, notes);
+      break;
+    case FeedforwardMethod::kAdjoint:
+      DesignAdjointRc(q, mf, &d, notes);
+      break;
   }
   return d;
 }
@@ -265,6 +228,7 @@ std::string SynthesizeSummary::BriefReport() const {
   std::ostringstream o;
   o << description;
   if (!description.empty() && description.back() != '\n') o << "\n";
+  o << PredictionTable(design);
   for (const auto& n : notes) o << "note: " << n << "\n";
   return o.str();
 }
@@ -302,6 +266,7 @@ nlohmann::json SynthesizeSummary::ToJson() const {
     }
   }
   AddClearBoxJson(design, &j);
+  if (const nlohmann::json b = BatchDesignJson(design); !b.is_null()) j.update(b);
   return j;
 }
 

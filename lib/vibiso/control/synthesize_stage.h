@@ -10,6 +10,10 @@
 //   sincos  the disturbance-free ARX; start frequencies from the model's fitted tones unless
 //           given.
 //   basis   the disturbance-free ARX; delays given or generated (eq. 20 guidelines checked).
+//   fdcb    the model's frequency response at the controlled frequencies (given, else the
+//           model's fitted tones), the learning law and the allocation (control/batch_design.h).
+//   adjoint the plant FIR (frf FIR by preference), the period N and the gain b with eq. (8)
+//           checked and the per-direction convergence predicted (control/batch_design.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -42,6 +46,20 @@ struct SynthesizeRequest {
   bool no_tracking = false;        // sincos: keep the start frequencies
   std::vector<int> delays;         // basis (empty = generated)
   std::optional<int> basis_count;  // basis N (unset = 2 f + 1)
+  // fdcb (frequencies_hz above: the controlled frequencies; "" = the model's tones)
+  std::optional<int> batch, settle;       // samples
+  std::string law;                        // phase | svd | reginv ("" = phase)
+  std::optional<double> learning_gain;    // gamma
+  std::optional<double> magnitude_floor;  // g0 of eq. (32)
+  std::optional<double> regularization;   // eps of reginv
+  std::string allocation;                 // none | yesno | qp ("" = none)
+  std::optional<std::string> u_max;       // one value or m comma-separated, actuator unit
+  // adjoint (frequencies_hz: the disturbance frequencies for the prediction; plant_taps: J)
+  std::optional<int> period;            // N samples
+  std::optional<double> adjoint_gain;   // b
+  std::optional<double> gain_fraction;  // b as this fraction of eq. (8)'s bound (default 0.5)
+  std::string form;                     // causal | batch ("" = causal)
+  bool force_gain = false;              // accept a b the prediction says diverges
 
   std::string command_line;
   bool progress = true;

@@ -3,6 +3,7 @@ add_library(vibiso_core
   log.cc
   allocator.cc
   format.cc
+  option_values.cc
   progress.cc
   signals.cc
   state_space.cc

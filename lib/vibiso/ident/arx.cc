@@ -1,10 +1,12 @@
 #include "vibiso/ident/arx.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <complex>
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
@@ -320,6 +322,31 @@ Eigen::MatrixXd LaggedResidual(const Eigen::Ref<const Eigen::MatrixXd>& y,
                    theta.middleRows(layout.offset[t], layout.width[t]);
   }
   return e;
+}
+
+Eigen::MatrixXcd ArxFrequencyResponse(const ArxModel& model, double f_hz) {
+  const Eigen::Index q = model.outputs(), m = model.inputs();
+  if (m < 1 || model.order() < 1) {
+    throw InputError("ArxFrequencyResponse: the ARX model has no inputs (or no terms)");
+  }
+  if (!(model.dt > 0)) throw InputError("ArxFrequencyResponse: the ARX model's dt is not set");
+  const std::complex<double> zinv = std::polar(1.0, -2.0 * M_PI * f_hz * model.dt);
+  Eigen::MatrixXcd a = Eigen::MatrixXcd::Identity(q, q);
+  Eigen::MatrixXcd b = Eigen::MatrixXcd::Zero(q, m);
+  std::complex<double> zk = 1.0;
+  for (int i = 0; i < model.order(); ++i) {
+    zk *= zinv;
+    a -= zk * model.alpha[static_cast<size_t>(i)].cast<std::complex<double>>();
+    b += zk * model.beta[static_cast<size_t>(i)].cast<std::complex<double>>();
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
+  const double rcond = lu.rcond();
+  if (!(rcond > 1e-13)) {
+    throw NumericalError("ArxFrequencyResponse: I - sum alpha_i z^-i is singular at " +
+                         std::to_string(f_hz) + " Hz (reciprocal condition " +
+                         std::to_string(rcond) + "): a pole on the unit circle");
+  }
+  return lu.solve(b);
 }
 
 }  // namespace vibiso

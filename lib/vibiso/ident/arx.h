@@ -151,4 +151,10 @@ Eigen::MatrixXd LaggedResidual(const Eigen::Ref<const Eigen::MatrixXd>& y,
                                const std::vector<LagTerm>& terms,
                                const Eigen::Ref<const Eigen::MatrixXd>& theta);
 
+// Frequency response of the ARX model from u to y at f Hz (q x m complex):
+//   G(z) = (I - sum_i alpha_i z^-i)^-1 sum_i beta_i z^-i,   z = e^{i 2 pi f dt}.
+// InputError for a model without inputs or with dt <= 0; NumericalError when I - sum alpha_i
+// z^-i is singular at f (a pole on the unit circle there).
+Eigen::MatrixXcd ArxFrequencyResponse(const ArxModel& model, double f_hz);
+
 }  // namespace vibiso

@@ -110,4 +110,53 @@ FirModel ReadFirGroup(const h5::Location& where, const std::string& name, Eigen:
   return fir;
 }
 
+void WriteComplexMatrices(const h5::Location& where, const std::string& name,
+                          const std::vector<Eigen::MatrixXcd>& matrices,
+                          const std::vector<std::string>& pair_names,
+                          const std::string& description) {
+  const Eigen::Index rows = matrices.empty() ? 0 : matrices[0].rows();
+  const Eigen::Index cols = matrices.empty() ? 0 : matrices[0].cols();
+  Eigen::MatrixXd re(static_cast<Eigen::Index>(matrices.size()), rows * cols);
+  Eigen::MatrixXd im(re.rows(), re.cols());
+  for (size_t k = 0; k < matrices.size(); ++k) {
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        re(static_cast<Eigen::Index>(k), i * cols + j) = matrices[k](i, j).real();
+        im(static_cast<Eigen::Index>(k), i * cols + j) = matrices[k](i, j).imag();
+      }
+    }
+  }
+  for (const char* part : {"_real", "_imag"}) {
+    const bool real = part[1] == 'r';
+    h5::Dataset d = where.WriteMatrix(name + part, real ? re : im);
+    if (!pair_names.empty()) d.SetStrings("channel_names", pair_names);
+    d.SetString("description", description + (real ? " (real part)" : " (imaginary part)"));
+  }
+}
+
+std::vector<Eigen::MatrixXcd> ReadComplexMatrices(const h5::Location& where,
+                                                  const std::string& name, Eigen::Index rows,
+                                                  Eigen::Index cols) {
+  const Eigen::MatrixXd re = where.ReadMatrix(name + "_real");
+  const Eigen::MatrixXd im = where.ReadMatrix(name + "_imag");
+  if (re.cols() != rows * cols || im.rows() != re.rows() || im.cols() != re.cols()) {
+    throw InputError(where.Where() + "/" + name + "_real, _imag: expected " +
+                     std::to_string(rows * cols) + " columns (" + std::to_string(rows) + " x " +
+                     std::to_string(cols) + " entries) in both, found " +
+                     std::to_string(re.rows()) + " x " + std::to_string(re.cols()) + " and " +
+                     std::to_string(im.rows()) + " x " + std::to_string(im.cols()));
+  }
+  std::vector<Eigen::MatrixXcd> out;
+  for (Eigen::Index k = 0; k < re.rows(); ++k) {
+    Eigen::MatrixXcd m(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        m(i, j) = {re(k, i * cols + j), im(k, i * cols + j)};
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 }  // namespace vibiso

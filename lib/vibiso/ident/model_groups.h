@@ -40,4 +40,16 @@ void WriteFirGroup(const h5::Location& where, const std::string& name, const Fir
 FirModel ReadFirGroup(const h5::Location& where, const std::string& name, Eigen::Index q,
                       Eigen::Index m);
 
+// A sequence of complex rows x cols matrices (one per frequency, say) as two float64 datasets
+// <name>_real and <name>_imag, one row per matrix and its entries output-major (column
+// i cols + j is entry (i, j)), with channel_names (the pair names, may be empty) and a
+// description. Read checks the shapes (InputError naming the dataset).
+void WriteComplexMatrices(const h5::Location& where, const std::string& name,
+                          const std::vector<Eigen::MatrixXcd>& matrices,
+                          const std::vector<std::string>& pair_names,
+                          const std::string& description);
+std::vector<Eigen::MatrixXcd> ReadComplexMatrices(const h5::Location& where,
+                                                  const std::string& name, Eigen::Index rows,
+                                                  Eigen::Index cols);
+
 }  // namespace vibiso

@@ -19,6 +19,49 @@ void WriteSeries(const h5::Location& where, const std::string& name,
 
 }  // namespace
 
+namespace {
+
+// /repetitions and /directions (docs/hdf5-schema.md section 5).
+void WriteRepetitions(const h5::File& f, const RepetitionMetrics& r,
+                      const std::vector<DirectionDecay>& dirs) {
+  h5::Group g = f.CreateGroup("repetitions");
+  g.SetString("description",
+              "per repetition r (samples [r R, (r + 1) R)): error RMS, uncontrolled RMS and the "
+              "amplitude |Y_i| (2-norm over sensors) of each controlled tone");
+  g.SetInt("repetition_samples", r.repetition_samples);
+  g.SetDouble("sample_rate_hz", r.fs);
+  g.SetInt("repetitions_to_20db", r.repetitions_to_20db);
+  g.WriteVector("time_s", r.time_s).SetString("units", "s");
+  g.WriteVector("error_rms", r.error_rms);
+  g.WriteVector("uncontrolled_rms", r.uncontrolled_rms);
+  Eigen::VectorXd freqs = Eigen::Map<const Eigen::VectorXd>(
+      r.frequencies_hz.data(), static_cast<Eigen::Index>(r.frequencies_hz.size()));
+  g.WriteVector("frequencies_hz", freqs).SetString("units", "Hz");
+  g.WriteMatrix("tone_residual", r.tone_residual);
+  g.WriteMatrix("tone_uncontrolled", r.tone_uncontrolled);
+  g.WriteVector("final_tone_attenuation_db", r.final_tone_attenuation_db).SetString("units", "dB");
+  if (dirs.empty()) return;
+  h5::Group d = f.CreateGroup("directions");
+  d.SetString("description",
+              "per predicted frequency k (group <k>): |c_i| per repetition along the predicted "
+              "directions (c = coordinates E, /prediction of the feedforward file), and the "
+              "predicted and measured contraction per repetition");
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    const DirectionDecay& x = dirs[k];
+    h5::Group h = d.CreateGroup(std::to_string(k));
+    h.SetDouble("frequency_hz", x.frequency_hz);
+    h.WriteMatrix("magnitude", x.magnitude);
+    h.WriteVector("predicted_contraction", x.predicted_contraction);
+    h.WriteVector("measured_contraction", x.measured_contraction);
+    h.WriteVector("predicted_repetitions_to_20db", x.predicted_repetitions_to_20db);
+    h.WriteVector("measured_repetitions_to_20db", x.measured_repetitions_to_20db);
+    h.WriteVector("observed_repetitions_to_20db", x.observed_repetitions_to_20db);
+    if (x.plant_eigenvalues.size() > 0) h.WriteVector("plant_eigenvalues", x.plant_eigenvalues);
+  }
+}
+
+}  // namespace
+
 void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Provenance& provenance,
                      const std::vector<std::string>& protect) {
   const Log& log = *r.log;
@@ -89,6 +132,7 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
       }
       m.WriteVector("steady_attenuation_db", att);
     }
+    if (s.repetitions) WriteRepetitions(f, *s.repetitions, s.directions);
     f.Close();
   }
   out.Commit();

@@ -6,6 +6,7 @@
 #include "vibiso/control/feedforward_file.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/core/option_values.h"
 #include "vibiso/ident/canonical.h"
 #include "vibiso/ident/model_file.h"
 #include "vibiso/io/atomic_output.h"
@@ -43,49 +44,15 @@ Eigen::MatrixXd ResponseTo(const ReplayPlant& p, const Eigen::MatrixXd& u) {
   return p.state_space ? SimulateDiscrete(*p.state_space, u) : SimulateFir(*p.fir, u);
 }
 
-// "none", one value, or m comma-separated values (>= 0; 0 = none on that actuator).
-Eigen::VectorXd ParseLimits(const std::string& text, Eigen::Index m, const std::string& option) {
-  if (text == "none") return Eigen::VectorXd::Zero(m);
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v) || v < 0) {
-      throw UsageError(option + ": expected 'none', a value >= 0 or " + std::to_string(m) +
-                       " comma-separated values, got '" + text + "'");
-    }
-    values.push_back(v);
-  }
-  if (values.size() == 1) return Eigen::VectorXd::Constant(m, values[0]);
-  if (static_cast<Eigen::Index>(values.size()) != m) {
-    throw UsageError(option + ": expected 1 or " + std::to_string(m) +
-                     " values (one per "
-                     "actuator), got " +
-                     std::to_string(values.size()));
-  }
-  return Eigen::Map<Eigen::VectorXd>(values.data(), m);
-}
-
-double ParseTime(const std::string& text, const std::string& option) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v) || v < 0) {
-    throw UsageError(option + ": expected a time >= 0 in s, got '" + text + "'");
-  }
-  return v;
-}
-
-// "T0:T1" with either side possibly empty (-1 = automatic).
+// "T0:T1" in s with either side possibly empty (-1 = automatic).
 std::pair<double, double> ParseSpan(const std::string& text, const std::string& option) {
-  const size_t colon = text.find(':');
-  if (colon == std::string::npos) {
-    throw UsageError(option + ": expected T0:T1 in seconds (either may be empty), got '" + text +
-                     "'");
+  const auto [t0, t1] = ParseRange(text, option, "T0:T1 in seconds", true);
+  for (const auto& t : {t0, t1}) {
+    if (t && *t < 0) {
+      throw UsageError(option + ": expected times >= 0 s, got '" + text + "'");
+    }
   }
-  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-  return {a.empty() ? -1.0 : ParseTime(a, option), b.empty() ? -1.0 : ParseTime(b, option)};
+  return {t0.value_or(-1.0), t1.value_or(-1.0)};
 }
 
 double ActuatorLimitOfScenario(const LogTruth& truth) {
@@ -94,8 +61,56 @@ double ActuatorLimitOfScenario(const LogTruth& truth) {
   return MakeBuiltinPlant(s.plant.name, s.plant.parameters).actuator_limit;
 }
 
+std::string Repetitions(double r) {
+  return std::isfinite(r) ? std::to_string(static_cast<long long>(r)) : "never";
+}
+
+// For people: the error norm per repetition (the first ten, then every tenth, and the last),
+// the final per-tone attenuation, and per frequency and direction the predicted beside the
+// measured contraction and repetitions to -20 dB.
+std::string RepetitionReport(const RepetitionMetrics& r, const std::vector<DirectionDecay>& dirs) {
+  std::ostringstream o;
+  o << "repetitions: " << r.repetitions << " of " << r.repetition_samples << " samples ("
+    << ShortNumber(r.repetition_samples / r.fs) << " s); error RMS by repetition (uncontrolled "
+    << ShortNumber(r.uncontrolled_rms.size() ? r.uncontrolled_rms(0) : 0.0) << "):\n";
+  for (int k = 0; k < r.repetitions; ++k) {
+    if (k < 10 || k % 10 == 0 || k == r.repetitions - 1) {
+      const double db = 20 * std::log10(r.error_rms(k) / r.uncontrolled_rms(k));
+      o << "  " << k << ": " << ShortNumber(r.error_rms(k)) << " (" << ShortNumber(db) << " dB)\n";
+    }
+  }
+  o << "  -20 dB from repetition "
+    << (r.repetitions_to_20db >= 0 ? std::to_string(r.repetitions_to_20db) : "never") << "\n";
+  for (size_t i = 0; i < r.frequencies_hz.size(); ++i) {
+    o << "tone " << ShortNumber(r.frequencies_hz[i]) << " Hz: final attenuation "
+      << ShortNumber(r.final_tone_attenuation_db(static_cast<Eigen::Index>(i))) << " dB\n";
+  }
+  for (const auto& d : dirs) {
+    o << "directions at " << ShortNumber(d.frequency_hz)
+      << " Hz (predicted / measured contraction per repetition, repetitions to -20 dB):\n";
+    for (Eigen::Index i = 0; i < d.predicted_contraction.size(); ++i) {
+      o << "  " << i + 1 << ":";
+      if (d.plant_eigenvalues.size() == d.predicted_contraction.size()) {
+        o << " lambda " << ShortNumber(d.plant_eigenvalues(i)) << ",";
+      }
+      o << " " << ShortNumber(d.predicted_contraction(i)) << " / "
+        << (std::isfinite(d.measured_contraction(i)) ? ShortNumber(d.measured_contraction(i))
+                                                     : std::string("-"))
+        << ", " << Repetitions(d.predicted_repetitions_to_20db(i)) << " / "
+        << Repetitions(d.measured_repetitions_to_20db(i)) << "\n";
+    }
+  }
+  return o.str();
+}
+
 std::string DivergenceHint(const FeedforwardDesign& d) {
   switch (d.method) {
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      return "check the model's response at the controlled frequencies (synthesize --plant) or "
+             "lower --learning-gain";
+    case FeedforwardMethod::kAdjoint:
+      return "check eq. (8) and the prediction of synthesize, lower --adjoint-gain, or use more "
+             "plant taps (--plant-taps, --period)";
     case FeedforwardMethod::kMeLms:
       return "check the sign and delay of the controller's plant model (synthesize --plant, "
              "--model-scale, --model-delay) or lower mu (now " +
@@ -188,7 +203,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   // Actuator limits.
   ClosedLoopOptions lo;
   if (q.saturation) {
-    lo.limits.saturation = ParseLimits(*q.saturation, m, "--saturation");
+    lo.limits.saturation = ParsePerChannel(*q.saturation, m, "--saturation", true, false);
   } else {
     const double limit = log.truth ? ActuatorLimitOfScenario(*log.truth) : 0.0;
     lo.limits.saturation = Eigen::VectorXd::Constant(m, limit);
@@ -197,7 +212,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
                         " (the simulated plant's actuator limit; --saturation to change)");
     }
   }
-  if (q.rate_limit) lo.limits.rate = ParseLimits(*q.rate_limit, m, "--rate-limit");
+  if (q.rate_limit) lo.limits.rate = ParsePerChannel(*q.rate_limit, m, "--rate-limit", true, false);
   lo.snapshot_interval_s = q.snapshot_interval_s;
   lo.divergence_db = q.divergence_db;
   lo.adapt_start_s = q.adapt_start_s;
@@ -271,6 +286,24 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     throw UsageError(std::string("--window/--eval-window/--tones: ") + e.what());
   }
 
+  const Eigen::Index R = controller->RepetitionSamples();
+  if (R > 0 && loop.y.rows() >= R) {
+    std::vector<double> freqs;
+    for (const auto& p : design.predictions) freqs.push_back(p.frequency_hz);
+    s.repetitions = ComputeRepetitionMetrics(loop.y, y0, fs, static_cast<int>(R), freqs);
+    for (const auto& p : design.predictions) {
+      const DirectionPrediction dp{p.frequency_hz, p.iteration.coordinates, p.iteration.contraction,
+                                   p.plant_eigenvalues};
+      // The noise's own projections set the floor below which a decay is not fitted.
+      double floor = 0.0;
+      if (noise.rows() == loop.y.rows()) {
+        const DirectionDecay n = MeasureDirectionDecay(noise, fs, static_cast<int>(R), dp, 0);
+        floor = 3.0 * n.magnitude.colwise().mean().maxCoeff();
+      }
+      s.directions.push_back(MeasureDirectionDecay(loop.y, fs, static_cast<int>(R), dp, 1, floor));
+    }
+  }
+
   Provenance prov;
   prov.command_line = q.command_line;
   for (const auto& path : inputs) prov.inputs.push_back({path, Sha256File(path)});
@@ -287,6 +320,7 @@ std::string ReplaySummary::BriefReport() const {
   if (!controller.empty() && controller.back() != '\n') o << "\n";
   if (status == "diverged") o << "DIVERGED: " << divergence << "\n";
   o << metrics.BriefReport();
+  if (repetitions) o << RepetitionReport(*repetitions, directions);
   for (const auto& n : notes) o << "note: " << n << "\n";
   return o.str();
 }
@@ -301,6 +335,12 @@ nlohmann::json ReplaySummary::ToJson() const {
   j["diverged_at_s"] =
       status == "diverged" ? nlohmann::json(diverged_at_s) : nlohmann::json(nullptr);
   j["notes"] = notes;
+  if (repetitions) {
+    j["repetitions"] = repetitions->ToJson();
+    nlohmann::json d = nlohmann::json::array();
+    for (const auto& x : directions) d.push_back(x.ToJson());
+    j["directions"] = d;
+  }
   return j;
 }
 

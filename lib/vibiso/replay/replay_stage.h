@@ -15,6 +15,9 @@
 // Actuator limits: saturation from --saturation, else the built-in plant's actuator limit for a
 // simulated log (the UQP's 10 V amplifier command = 50 um piezo stroke), else none; rate limit
 // from --rate-limit (V/s), else none.
+// Batch methods: the per-repetition error norm and tone residuals (replay/repetition_metrics.h)
+// and the measured per-direction decay beside the design's prediction, the noise floor of the
+// fit taken from the log's sensor noise when it has one.
 // Divergence: the loop trips (closed_loop.h); the stage then fails with a NumericalError naming
 // when, why and what to check, and writes nothing, unless allow_divergence (the file is then
 // written with status "diverged").
@@ -27,6 +30,7 @@
 
 #include "vibiso/replay/closed_loop.h"
 #include "vibiso/replay/metrics.h"
+#include "vibiso/replay/repetition_metrics.h"
 
 namespace vibiso {
 
@@ -61,6 +65,10 @@ struct ReplaySummary {
   std::vector<std::string> notes;  // for people, one line each
   Eigen::VectorXd saturation;      // m, as applied (0 = none)
   AttenuationReport metrics;
+  // Batch methods (fdcb, adjoint): per-repetition figures and, per predicted frequency, the
+  // measured decay along the predicted directions beside the prediction.
+  std::optional<RepetitionMetrics> repetitions;
+  std::vector<DirectionDecay> directions;
   std::string BriefReport() const;
   nlohmann::json ToJson() const;
 };
