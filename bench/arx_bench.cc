@@ -12,20 +12,13 @@
 
 #include <random>
 
+#include "bench_util.h"
 #include "vibiso/core/allocator.h"
 #include "vibiso/ident/arx.h"
 
 namespace {
 
-Eigen::MatrixXd Randn(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = normal(rng);
-  }
-  return m;
-}
+using vibiso::bench::Randn;
 
 double GramFlops(Eigen::Index n, int p) {
   const double r = 12.0 * p;

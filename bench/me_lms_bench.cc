@@ -24,6 +24,7 @@
 #include <set>
 #include <string>
 
+#include "bench_util.h"
 #include "vibiso/control/me_lms.h"
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/plant/frequency_response.h"
@@ -35,15 +36,7 @@ namespace {
 
 constexpr double kFs = 2000.0;  // Hz, the UQP rate
 
-Eigen::MatrixXd Randn(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = normal(rng);
-  }
-  return m;
-}
+using vibiso::bench::Randn;
 
 void MeLmsStep(benchmark::State& state, bool normalized) {
   const Eigen::Index m = state.range(0), l = state.range(1);

@@ -18,6 +18,7 @@
 #include <random>
 #include <vector>
 
+#include "bench_util.h"
 #include "vibiso/control/adjoint_rc.h"
 #include "vibiso/control/frequency_domain_clear_box.h"
 #include "vibiso/dsp/real_fft.h"
@@ -32,15 +33,7 @@ constexpr double kFs = 2000.0;  // Hz
 const std::vector<double> kTones = {123 * kFs / kN, 154 * kFs / kN, 195 * kFs / kN, 246 * kFs / kN,
                                     307 * kFs / kN};
 
-Eigen::MatrixXd Randn(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = normal(rng);
-  }
-  return m;
-}
+using vibiso::bench::Randn;
 
 std::vector<Eigen::MatrixXcd> Responses(unsigned seed) {
   std::vector<Eigen::MatrixXcd> g;
@@ -142,8 +135,8 @@ void RunAdjoint(benchmark::State& state, vibiso::AdjointForm form, int taps) {
     benchmark::DoNotOptimize(u.data());
   }
   if (form == vibiso::AdjointForm::kCausal) {
-    state.counters["MMAC_per_s"] = benchmark::Counter(1e-6 * kN * taps * kChannels * kChannels,
-                                                      benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["MMAC_per_s"] = benchmark::Counter(
+        1e-6 * kN * taps * kChannels * kChannels, benchmark::Counter::kIsIterationInvariantRate);
   }
 }
 

@@ -222,14 +222,8 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
                      " (the causal law uses y(t - N + i) for i < J), got " +
                      std::to_string(o.taps));
   }
-  FirModel fir =
-      PlantFirFromModel(mf, q.plant, o.taps, {"okid", "clearbox", "fir"}, &d->plant_fir_source);
-  if (fir.dt <= 0) fir.dt = 1.0 / d->fs;
-  if (q.model_scale != 1.0 || q.model_delay != 0) {
-    PerturbFir(&fir, q.model_scale, q.model_delay);
-    notes->push_back("deliberate model error: plant FIR times " + ShortNumber(q.model_scale) +
-                     ", delayed " + std::to_string(q.model_delay) + " samples");
-  }
+  FirModel fir = PlantFirWithModelError(mf, q.plant, o.taps, q.model_scale, q.model_delay,
+                                        &d->plant_fir_source, notes);
   d->model_scale = q.model_scale;
   d->model_delay = q.model_delay;
   const Proposition1Check unit = CheckProposition1(fir, 1.0);

@@ -4,6 +4,7 @@
 
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/plant/frequency_response.h"
 
@@ -60,6 +61,19 @@ FirModel PlantFirFromModel(const ModelFile& mf, const std::string& which, int ta
     while (fir.length() < taps) {
       fir.taps.push_back(Eigen::MatrixXd::Zero(fir.taps[0].rows(), fir.taps[0].cols()));
     }
+  }
+  return fir;
+}
+
+FirModel PlantFirWithModelError(const ModelFile& mf, const std::string& which, int taps,
+                                double scale, int delay, std::string* source,
+                                std::vector<std::string>* notes) {
+  FirModel fir = PlantFirFromModel(mf, which, taps, {"okid", "clearbox", "fir"}, source);
+  if (fir.dt <= 0) fir.dt = 1.0 / mf.fs;
+  if (scale != 1.0 || delay != 0) {
+    PerturbFir(&fir, scale, delay);
+    notes->push_back("deliberate model error: plant FIR times " + ShortNumber(scale) +
+                     ", delayed " + std::to_string(delay) + " samples");
   }
   return fir;
 }

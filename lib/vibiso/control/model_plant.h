@@ -22,6 +22,13 @@ namespace vibiso {
 FirModel PlantFirFromModel(const ModelFile& model, const std::string& which, int taps,
                            const std::vector<std::string>& preference, std::string* source);
 
+// PlantFirFromModel by preference okid, clearbox, fir, dt set from the model's fs when unknown,
+// with a deliberate model error for robustness studies (control/plant_fir.h PerturbFir: taps
+// times scale, delayed `delay` samples), noted in *notes when there is one.
+FirModel PlantFirWithModelError(const ModelFile& model, const std::string& which, int taps,
+                                double scale, int delay, std::string* source,
+                                std::vector<std::string>* notes);
+
 // G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects.
 std::vector<Eigen::MatrixXcd> PlantResponseFromModel(const ModelFile& model,
                                                      const std::string& which,

@@ -47,13 +47,8 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
                      std::to_string(plant_taps) + ", got " + std::to_string(q.model_delay));
   }
   // By preference OKID's state space (the paper's route), the clear box's ARX, the frf FIR.
-  FirModel fir =
-      PlantFirFromModel(mf, q.plant, plant_taps, {"okid", "clearbox", "fir"}, &d->plant_fir_source);
-  if (q.model_scale != 1.0 || q.model_delay != 0) {
-    PerturbFir(&fir, q.model_scale, q.model_delay);
-    notes->push_back("deliberate model error: plant FIR times " + ShortNumber(q.model_scale) +
-                     ", delayed " + std::to_string(q.model_delay) + " samples");
-  }
+  FirModel fir = PlantFirWithModelError(mf, q.plant, plant_taps, q.model_scale, q.model_delay,
+                                        &d->plant_fir_source, notes);
   d->model_scale = q.model_scale;
   d->model_delay = q.model_delay;
 
