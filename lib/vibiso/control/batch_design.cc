@@ -44,6 +44,15 @@ std::string PredictionTable(const FeedforwardDesign& d) {
     const IterationAnalysis& it = p.iteration;
     s += "prediction at " + ShortNumber(p.frequency_hz) + " Hz: spectral radius " +
          ShortNumber(it.spectral_radius) + ", sigma_max(I - G L) " + ShortNumber(it.norm) + "\n";
+    const Eigen::Index q = it.contraction.size();
+    const bool adjoint_eig = adjoint && p.plant_eigenvalues.size() == q;
+    if (!adjoint_eig && q > 1 && it.contraction.maxCoeff() - it.contraction.minCoeff() < 1e-9) {
+      s += "  all " + std::to_string(q) + " directions: contraction " +
+           ShortNumber(it.contraction(0)) + " per repetition, -20 dB in " +
+           Repetitions(it.repetitions_to_20db(0)) + ", -40 dB in " +
+           Repetitions(it.repetitions_to_40db(0)) + "\n";
+      continue;
+    }
     for (Eigen::Index i = 0; i < it.contraction.size(); ++i) {
       s += "  direction " + std::to_string(i + 1) + ":";
       if (adjoint && p.plant_eigenvalues.size() == it.contraction.size()) {

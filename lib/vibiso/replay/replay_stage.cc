@@ -65,7 +65,7 @@ std::string Repetitions(double r) {
   return std::isfinite(r) ? std::to_string(static_cast<long long>(r)) : "never";
 }
 
-// For people: the error norm per repetition (the first ten, then every tenth, and the last),
+// For people: the error norm per repetition (0-9, then 10, 20, ..., 100, 200, ..., and the last),
 // the final per-tone attenuation, and per frequency and direction the predicted beside the
 // measured contraction and repetitions to -20 dB.
 std::string RepetitionReport(const RepetitionMetrics& r, const std::vector<DirectionDecay>& dirs) {
@@ -74,7 +74,9 @@ std::string RepetitionReport(const RepetitionMetrics& r, const std::vector<Direc
     << ShortNumber(r.repetition_samples / r.fs) << " s); error RMS by repetition (uncontrolled "
     << ShortNumber(r.uncontrolled_rms.size() ? r.uncontrolled_rms(0) : 0.0) << "):\n";
   for (int k = 0; k < r.repetitions; ++k) {
-    if (k < 10 || k % 10 == 0 || k == r.repetitions - 1) {
+    long long step = 1;
+    while (step * 10 <= k) step *= 10;
+    if (k % step == 0 || k == r.repetitions - 1) {
       const double db = 20 * std::log10(r.error_rms(k) / r.uncontrolled_rms(k));
       o << "  " << k << ": " << ShortNumber(r.error_rms(k)) << " (" << ShortNumber(db) << " dB)\n";
     }
