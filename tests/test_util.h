@@ -1,5 +1,6 @@
-// Shared test helpers: one matrix comparison (absolute near zero, relative elsewhere) and a
-// scratch directory that cleans up after itself.
+// Shared test helpers: one matrix comparison (absolute near zero, relative elsewhere), a check
+// that a call throws the right kind of one-line error naming what is wrong, and a scratch
+// directory that cleans up after itself.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 #include <filesystem>
 #include <string>
 
+#include "vibiso/core/error.h"
+
 namespace vibiso::testing {
 
 // |a - b| <= tol * max(1, |b|) element-wise: absolute for entries near zero, relative elsewhere.
@@ -17,8 +20,8 @@ template <typename A, typename B>
 ::testing::AssertionResult MatrixNear(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b,
                                       double tol) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "shape " << a.rows() << "x" << a.cols() << " vs "
-                                         << b.rows() << "x" << b.cols();
+    return ::testing::AssertionFailure()
+           << "shape " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x" << b.cols();
   }
   for (Eigen::Index j = 0; j < a.cols(); ++j) {
     for (Eigen::Index i = 0; i < a.rows(); ++i) {
@@ -31,6 +34,19 @@ template <typename A, typename B>
     }
   }
   return ::testing::AssertionSuccess();
+}
+
+// f() throws a vibiso::Error of `kind` whose one-line message contains `naming`.
+template <typename F>
+void ExpectErrorNaming(F&& f, ErrorKind kind, const std::string& naming) {
+  try {
+    f();
+    ADD_FAILURE() << "no error thrown; expected one naming " << naming;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    EXPECT_NE(std::string(e.what()).find(naming), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "message must be one line";
+  }
 }
 
 // A fresh directory under the system temp dir, removed with everything in it at scope exit.

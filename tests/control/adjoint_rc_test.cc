@@ -589,36 +589,26 @@ TEST(AdjointRc, NonFiniteSensorMakesItUnhealthy) {
   EXPECT_NE(why.find("y"), std::string::npos) << why;
 }
 
-template <typename F>
-void ExpectError(F f, ErrorKind kind, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one naming " << needle;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
-
 TEST(AdjointRc, RejectsBadOptionsNamingThem) {
   std::mt19937_64 rng(115);
   const FirModel fir = RandomFir(2, 6, 1e-3, rng);
   auto make = [&](AdjointRcOptions o) { AdjointRepetitiveController c(fir, 1000.0, o); };
   AdjointRcOptions o = Options(10, 0.1, AdjointForm::kCausal);
   o.period = 1;
-  ExpectError([&] { make(o); }, ErrorKind::kUsage, "adjoint.period");
+  testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.period");
   for (double b : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
     o = Options(10, b, AdjointForm::kCausal);
-    ExpectError([&] { make(o); }, ErrorKind::kUsage, "adjoint.gain");
+    testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.gain");
   }
   o = Options(10, 0.1, AdjointForm::kCausal);
   o.taps = 11;  // J > N
-  ExpectError([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
+  testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
   o.taps = -1;
-  ExpectError([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
+  testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
   o.taps = 8;  // more than the model's 6
-  ExpectError([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
-  ExpectError([] { AdjointFormFromString("fast", "--form"); }, ErrorKind::kUsage, "--form");
+  testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
+  testing::ExpectErrorNaming([] { AdjointFormFromString("fast", "--form"); }, ErrorKind::kUsage,
+                             "--form");
   EXPECT_EQ(AdjointFormFromString(ToString(AdjointForm::kBatch), "x"), AdjointForm::kBatch);
   EXPECT_EQ(AdjointFormFromString(ToString(AdjointForm::kCausal), "x"), AdjointForm::kCausal);
 }
@@ -627,30 +617,34 @@ TEST(AdjointRc, RejectsBadModelsAndCalls) {
   std::mt19937_64 rng(116);
   const FirModel fir = RandomFir(2, 6, 1e-3, rng);
   const AdjointRcOptions o = Options(10, 0.1, AdjointForm::kCausal);
-  ExpectError([&] { AdjointRepetitiveController c(FirModel{}, 1000.0, o); }, ErrorKind::kUsage,
-              "no taps");
-  ExpectError([&] { AdjointRepetitiveController c(fir, 500.0, o); }, ErrorKind::kInput, "500");
-  ExpectError([&] { AdjointRepetitiveController c(fir, 0.0, o); }, ErrorKind::kUsage,
-              "sample rate");
+  testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(FirModel{}, 1000.0, o); },
+                             ErrorKind::kUsage, "no taps");
+  testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(fir, 500.0, o); },
+                             ErrorKind::kInput, "500");
+  testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(fir, 0.0, o); }, ErrorKind::kUsage,
+                             "sample rate");
   FirModel ragged = fir;
   ragged.taps[3] = Eigen::MatrixXd::Zero(2, 3);
-  ExpectError([&] { AdjointRepetitiveController c(ragged, 1000.0, o); }, ErrorKind::kInput,
-              "tap 3");
+  testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(ragged, 1000.0, o); },
+                             ErrorKind::kInput, "tap 3");
   FirModel nonfinite = fir;
   nonfinite.taps[2](0, 0) = std::nan("");
-  ExpectError([&] { AdjointRepetitiveController c(nonfinite, 1000.0, o); }, ErrorKind::kInput,
-              "tap 2");
-  ExpectError([&] { CheckProposition1(fir, 0.0); }, ErrorKind::kUsage, "adjoint.gain");
-  ExpectError([&] { CheckProposition1(fir, 1.0, 1); }, ErrorKind::kUsage, "grid");
+  testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(nonfinite, 1000.0, o); },
+                             ErrorKind::kInput, "tap 2");
+  testing::ExpectErrorNaming([&] { CheckProposition1(fir, 0.0); }, ErrorKind::kUsage,
+                             "adjoint.gain");
+  testing::ExpectErrorNaming([&] { CheckProposition1(fir, 1.0, 1); }, ErrorKind::kUsage, "grid");
   FirModel no_dt = fir;
   no_dt.dt = 0.0;
-  ExpectError([&] { CheckProposition1(no_dt, 1.0); }, ErrorKind::kInput, "dt");
-  ExpectError([&] { PredictAdjointConvergence(fir, 1.0, 600.0); }, ErrorKind::kUsage, "frequency");
+  testing::ExpectErrorNaming([&] { CheckProposition1(no_dt, 1.0); }, ErrorKind::kInput, "dt");
+  testing::ExpectErrorNaming([&] { PredictAdjointConvergence(fir, 1.0, 600.0); }, ErrorKind::kUsage,
+                             "frequency");
   AdjointRepetitiveController causal(fir, 1000.0, o);
-  ExpectError([&] { causal.UpdateBatch(Eigen::MatrixXd::Zero(10, 2)); }, ErrorKind::kUsage,
-              "adjoint.form");
+  testing::ExpectErrorNaming([&] { causal.UpdateBatch(Eigen::MatrixXd::Zero(10, 2)); },
+                             ErrorKind::kUsage, "adjoint.form");
   AdjointRepetitiveController batch(fir, 1000.0, Options(10, 0.1, AdjointForm::kBatch));
-  ExpectError([&] { batch.UpdateBatch(Eigen::MatrixXd::Zero(9, 2)); }, ErrorKind::kInput, "10 x 2");
+  testing::ExpectErrorNaming([&] { batch.UpdateBatch(Eigen::MatrixXd::Zero(9, 2)); },
+                             ErrorKind::kInput, "10 x 2");
 }
 
 }  // namespace

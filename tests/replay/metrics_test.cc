@@ -103,17 +103,6 @@ struct Decay {
   }
 };
 
-template <typename F>
-void ExpectError(F&& f, ErrorKind kind, const std::string& naming) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown; expected one naming " << naming;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    EXPECT_THAT(e.what(), HasSubstr(naming));
-  }
-}
-
 TEST(AttenuationRms, KnownFactorGivesExactlyThatDb) {
   const double fs = 1000.0, g = 0.05;
   const MatrixXd before = Tone(5000, fs, 37.0, 2.0);
@@ -364,13 +353,14 @@ TEST(AttenuationJson, ExactCancellationIsNullNotInfinity) {
 
 TEST(AttenuationErrors, AfterShapeIsNamed) {
   const MatrixXd before = MatrixXd::Ones(1000, 2);
-  ExpectError([&] { ComputeAttenuation(before, MatrixXd::Ones(1000, 1), kNoU, Inputs(100), {}); },
-              ErrorKind::kInput, "after");
+  testing::ExpectErrorNaming(
+      [&] { ComputeAttenuation(before, MatrixXd::Ones(1000, 1), kNoU, Inputs(100), {}); },
+      ErrorKind::kInput, "after");
 }
 
 TEST(AttenuationErrors, NoiseShapeIsNamed) {
   const MatrixXd before = MatrixXd::Ones(1000, 2);
-  ExpectError(
+  testing::ExpectErrorNaming(
       [&] { ComputeAttenuation(before, before, kNoU, Inputs(100), {}, MatrixXd::Ones(999, 2)); },
       ErrorKind::kInput, "noise");
 }
@@ -380,46 +370,48 @@ TEST(AttenuationErrors, SteadyEndOutsideTheRecordIsNamed) {
   AttenuationOptions o;
   o.steady_start_s = 2.0;
   o.steady_end_s = 12.0;
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); }, ErrorKind::kUsage,
-              "steady_end_s");
+  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
+                             ErrorKind::kUsage, "steady_end_s");
 }
 
 TEST(AttenuationErrors, SteadyStartOutsideTheRecordIsNamed) {
   const MatrixXd before = MatrixXd::Ones(1000, 1);
   AttenuationOptions o;
   o.steady_start_s = 10.0;
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); }, ErrorKind::kUsage,
-              "steady_start_s");
+  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
+                             ErrorKind::kUsage, "steady_start_s");
 }
 
 TEST(AttenuationErrors, EvaluationWindowOutsideTheRecordIsNamed) {
   const MatrixXd before = MatrixXd::Ones(1000, 1);
   AttenuationOptions o;
   o.windows.push_back({"ramp", 4.0, 16.0});
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); }, ErrorKind::kUsage,
-              "windows.ramp.end_s");
+  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
+                             ErrorKind::kUsage, "windows.ramp.end_s");
 }
 
 TEST(AttenuationErrors, WindowTooShortForThePsdIsNamed) {
   const MatrixXd before = Tone(1000, 1000.0, 50.0, 1.0);
   AttenuationOptions o;
   o.steady_start_s = 0.95;  // 50 samples < 8 averages of 16
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, Inputs(1000, {50.0}), o); },
-              ErrorKind::kInput, "welch.segment_length");
+  testing::ExpectErrorNaming(
+      [&] { ComputeAttenuation(before, before, kNoU, Inputs(1000, {50.0}), o); }, ErrorKind::kInput,
+      "welch.segment_length");
 }
 
 TEST(AttenuationErrors, ToneAboveNyquistIsNamed) {
   const MatrixXd before = Tone(1000, 1000.0, 50.0, 1.0);
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, Inputs(1000, {600.0}), {}); },
-              ErrorKind::kUsage, "tones");
+  testing::ExpectErrorNaming(
+      [&] { ComputeAttenuation(before, before, kNoU, Inputs(1000, {600.0}), {}); },
+      ErrorKind::kUsage, "tones");
 }
 
 TEST(AttenuationErrors, SensorNameCountIsNamed) {
   const MatrixXd before = Tone(1000, 1000.0, 50.0, 1.0);
   AttenuationInputs in = Inputs(1000);
   in.sensor_names = {"a", "b"};
-  ExpectError([&] { ComputeAttenuation(before, before, kNoU, in, {}); }, ErrorKind::kInput,
-              "sensor_names");
+  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, in, {}); },
+                             ErrorKind::kInput, "sensor_names");
 }
 
 TEST(AttenuationBrief, ListsSensorsTonesConvergenceAndActuators) {

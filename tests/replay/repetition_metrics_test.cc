@@ -319,50 +319,41 @@ TEST(DirectionDecay, AdjointControllerDecaysAsPredicted) {
   }
 }
 
-template <typename F>
-void ExpectError(F f, ErrorKind kind, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one naming " << needle;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
-
 TEST(RepetitionMetrics, RejectsBadArgumentsNamingThem) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(100, 2);
-  ExpectError([&] { ComputeRepetitionMetrics(y, y, 1000.0, 0, {}); }, ErrorKind::kUsage,
-              "repetition_samples");
-  ExpectError([&] { ComputeRepetitionMetrics(y, y, 1000.0, 101, {}); }, ErrorKind::kUsage,
-              "fewer than one whole repetition");
-  ExpectError([&] { ComputeRepetitionMetrics(y, y, 0.0, 10, {}); }, ErrorKind::kUsage, "fs");
-  ExpectError([&] { ComputeRepetitionMetrics(y, Eigen::MatrixXd::Ones(100, 3), 1000.0, 10, {}); },
-              ErrorKind::kInput, "y0");
+  testing::ExpectErrorNaming([&] { ComputeRepetitionMetrics(y, y, 1000.0, 0, {}); },
+                             ErrorKind::kUsage, "repetition_samples");
+  testing::ExpectErrorNaming([&] { ComputeRepetitionMetrics(y, y, 1000.0, 101, {}); },
+                             ErrorKind::kUsage, "fewer than one whole repetition");
+  testing::ExpectErrorNaming([&] { ComputeRepetitionMetrics(y, y, 0.0, 10, {}); },
+                             ErrorKind::kUsage, "fs");
+  testing::ExpectErrorNaming(
+      [&] { ComputeRepetitionMetrics(y, Eigen::MatrixXd::Ones(100, 3), 1000.0, 10, {}); },
+      ErrorKind::kInput, "y0");
   Eigen::MatrixXd bad = y;
   bad(5, 1) = std::nan("");
-  ExpectError([&] { ComputeRepetitionMetrics(bad, y, 1000.0, 10, {}); }, ErrorKind::kInput,
-              "non-finite");
+  testing::ExpectErrorNaming([&] { ComputeRepetitionMetrics(bad, y, 1000.0, 10, {}); },
+                             ErrorKind::kInput, "non-finite");
   EXPECT_THROW(ComputeRepetitionMetrics(y, y, 1000.0, 10, {600.0}), Error);  // above fs / 2
 
   std::mt19937_64 rng(13);
   DecayRecord d = MakeDecay(50, 4, 0.0, rng);
-  ExpectError([&] { MeasureDirectionDecay(d.y, 1000.0, 50, d.prediction, -1); }, ErrorKind::kUsage,
-              "skip");
-  ExpectError([&] { MeasureDirectionDecay(d.y, 1000.0, 50, d.prediction, 1, -1.0); },
-              ErrorKind::kUsage, "floor");
+  testing::ExpectErrorNaming([&] { MeasureDirectionDecay(d.y, 1000.0, 50, d.prediction, -1); },
+                             ErrorKind::kUsage, "skip");
+  testing::ExpectErrorNaming([&] { MeasureDirectionDecay(d.y, 1000.0, 50, d.prediction, 1, -1.0); },
+                             ErrorKind::kUsage, "floor");
   DirectionPrediction wrong = d.prediction;
   wrong.coordinates = Eigen::MatrixXcd::Identity(2, 2);
-  ExpectError([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); }, ErrorKind::kInput,
-              "coordinates");
+  testing::ExpectErrorNaming([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); },
+                             ErrorKind::kInput, "coordinates");
   wrong = d.prediction;
   wrong.contraction = Eigen::VectorXd::Ones(2);
-  ExpectError([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); }, ErrorKind::kInput,
-              "contraction");
+  testing::ExpectErrorNaming([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); },
+                             ErrorKind::kInput, "contraction");
   wrong = d.prediction;
   wrong.plant_eigenvalues = Eigen::VectorXd::Ones(4);
-  ExpectError([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); }, ErrorKind::kInput,
-              "plant_eigenvalues");
+  testing::ExpectErrorNaming([&] { MeasureDirectionDecay(d.y, 1000.0, 50, wrong); },
+                             ErrorKind::kInput, "plant_eigenvalues");
 }
 
 }  // namespace
