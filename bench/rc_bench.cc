@@ -70,9 +70,9 @@ Eigen::MatrixXd ToneRecord(Eigen::Index rows) {
   return y;
 }
 
-void BM_FdcbRepetition(benchmark::State& state) {
-  vibiso::FrequencyDomainClearBox c(Responses(1), kFs, FdcbOptions(false));
-  const Eigen::MatrixXd y = ToneRecord(kN);
+// One repetition (kN samples of Command + Observe on the record y) per benchmark iteration.
+void RunRepetitions(benchmark::State& state, vibiso::FeedforwardController& c,
+                    const Eigen::MatrixXd& y) {
   Eigen::VectorXd u(kChannels), x(0);
   for (auto _ : state) {
     for (Eigen::Index k = 0; k < kN; ++k) {
@@ -81,6 +81,12 @@ void BM_FdcbRepetition(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(u.data());
   }
+}
+
+void BM_FdcbRepetition(benchmark::State& state) {
+  vibiso::FrequencyDomainClearBox c(Responses(1), kFs, FdcbOptions(false));
+  const Eigen::MatrixXd y = ToneRecord(kN);
+  RunRepetitions(state, c, y);
 }
 BENCHMARK(BM_FdcbRepetition)->Unit(benchmark::kMicrosecond);
 
@@ -126,14 +132,7 @@ void RunAdjoint(benchmark::State& state, vibiso::AdjointForm form, int taps) {
   o.form = form;
   vibiso::AdjointRepetitiveController c(Fir(taps), kFs, o);
   const Eigen::MatrixXd y = 1e-3 * Randn(kN, kChannels, 5);
-  Eigen::VectorXd u(kChannels), x(0);
-  for (auto _ : state) {
-    for (Eigen::Index k = 0; k < kN; ++k) {
-      c.Command(x, u);
-      c.Observe(y.row(k).transpose(), u);
-    }
-    benchmark::DoNotOptimize(u.data());
-  }
+  RunRepetitions(state, c, y);
   if (form == vibiso::AdjointForm::kCausal) {
     state.counters["MMAC_per_s"] = benchmark::Counter(
         1e-6 * kN * taps * kChannels * kChannels, benchmark::Counter::kIsIterationInvariantRate);

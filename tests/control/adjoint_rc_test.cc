@@ -189,6 +189,19 @@ AdjointRcOptions Options(int N, double b, AdjointForm form) {
   return o;
 }
 
+// The commands (T x m) the controller gives when it observes the record y (T x q), with the
+// commands fed back as applied: the law alone, no plant.
+Eigen::MatrixXd DriveOpenLoop(FeedforwardController& c, const Eigen::MatrixXd& y) {
+  Eigen::MatrixXd u(y.rows(), c.actuators());
+  Eigen::VectorXd x(0), ut(c.actuators());
+  for (Eigen::Index t = 0; t < y.rows(); ++t) {
+    c.Command(x, ut);
+    u.row(t) = ut.transpose();
+    c.Observe(y.row(t).transpose(), ut);
+  }
+  return u;
+}
+
 TEST(AdjointRc, BatchFormContractsEachDirectionByExactlyOneMinusBLambda) {
   std::mt19937_64 rng(101);
   double worst = 0.0;
@@ -264,13 +277,7 @@ TEST(AdjointRc, CausalCommandIsTheAdjointLawOnThePastErrors) {
   AdjointRepetitiveController c(fir, 1000.0, Options(N, b, AdjointForm::kCausal));
   const int T = 5 * N;
   const Eigen::MatrixXd y = RandomNormal(T, q, rng);
-  Eigen::MatrixXd u(T, q);
-  Eigen::VectorXd x(0), ut(q);
-  for (int t = 0; t < T; ++t) {
-    c.Command(x, ut);
-    u.row(t) = ut.transpose();
-    c.Observe(y.row(t).transpose(), ut);
-  }
+  const Eigen::MatrixXd u = DriveOpenLoop(c, y);
   for (int t = 0; t < T; ++t) {
     // u(t) = u(t - N) - b sum_i G_i^T y(t - N + i), with u, y = 0 before t = 0.
     Eigen::VectorXd expected =
@@ -291,13 +298,7 @@ TEST(AdjointRc, BatchCommandIsTheCircularAdjointLawOnThePreviousPeriod) {
     AdjointRepetitiveController c(fir, 1000.0, Options(N, b, AdjointForm::kBatch));
     const int T = 4 * N;
     const Eigen::MatrixXd y = RandomNormal(T, q, rng);
-    Eigen::MatrixXd u(T, q);
-    Eigen::VectorXd x(0), ut(q);
-    for (int t = 0; t < T; ++t) {
-      c.Command(x, ut);
-      u.row(t) = ut.transpose();
-      c.Observe(y.row(t).transpose(), ut);
-    }
+    const Eigen::MatrixXd u = DriveOpenLoop(c, y);
     for (int t = 0; t < T; ++t) {
       const int p = t / N, tau = t % N;
       // u_p(tau) = u_{p-1}(tau) - b sum_i G_i^T y_{p-1}((tau + i) mod N); u_0 = 0.
