@@ -1,6 +1,6 @@
 vibiso_test(NAME plant_test
   SOURCES c2d_test.cc simulate_test.cc frequency_response_test.cc uqp_test.cc
-          naval_mount_test.cc hampton_test.cc random_mimo_test.cc builtin_test.cc
+          naval_mount_test.cc hampton_test.cc hampton_lq_test.cc random_mimo_test.cc builtin_test.cc
   LIBS vibiso::plant)
 
 # Prints the modal tables quoted in docs/plants.md (not a test; run by hand).

@@ -6,6 +6,7 @@ add_library(vibiso_plant
   uqp.cc
   naval_mount.cc
   hampton.cc
+  hampton_lq.cc
   random_mimo.cc
   builtin.cc
 )
