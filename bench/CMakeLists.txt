@@ -11,3 +11,5 @@ target_link_libraries(me_lms_bench PRIVATE vibiso::control vibiso::replay vibiso
   benchmark::benchmark)
 add_executable(rc_bench rc_bench.cc)
 target_link_libraries(rc_bench PRIVATE vibiso::control vibiso::dsp benchmark::benchmark)
+add_executable(riccati_bench riccati_bench.cc)
+target_link_libraries(riccati_bench PRIVATE vibiso::control benchmark::benchmark)

@@ -11,6 +11,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3>=3.3)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio>=1.5)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile>=1.0.28)
+find_package(LAPACK REQUIRED)  # ordered Schur / QZ (dgees, dgges, dtrsyl) for the Riccati solvers
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt>=2.7)  # SLSQP for the partial-cancellation QP
 if(VIBISO_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED)

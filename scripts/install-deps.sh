@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libfftw3-dev libhdf5-dev libceres-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev
-  libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev
+  libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
   python3 python3-numpy python3-h5py time
 )
 if [[ "${1:-}" == "--peers" ]]; then

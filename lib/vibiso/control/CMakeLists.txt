@@ -18,9 +18,10 @@ add_library(vibiso_control
   frequency_domain_clear_box.cc
   adjoint_rc.cc
   batch_design.cc
+  riccati.cc
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident nlohmann_json::nlohmann_json
-  PRIVATE vibiso::io vibiso::plant vibiso_hdf5 PkgConfig::NLOPT)
+  PRIVATE vibiso::io vibiso::plant vibiso_hdf5 PkgConfig::NLOPT ${LAPACK_LIBRARIES})
