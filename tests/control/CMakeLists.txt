@@ -22,3 +22,5 @@ file(ARCHIVE_EXTRACT INPUT "${PROJECT_SOURCE_DIR}/data/riccati-benchmarks/carex_
 target_compile_definitions(control_riccati_test PRIVATE
   VIBISO_RICCATI_CASES="${PROJECT_SOURCE_DIR}/data/riccati-benchmarks/riccati_cases.json"
   VIBISO_RICCATI_LARGE="${CMAKE_CURRENT_BINARY_DIR}/riccati/carex_large_sparse.json")
+vibiso_test(NAME control_lq_preview_test SOURCES lq_preview_test.cc
+  LIBS vibiso::control vibiso::plant)

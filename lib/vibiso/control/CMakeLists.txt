@@ -19,6 +19,8 @@ add_library(vibiso_control
   adjoint_rc.cc
   batch_design.cc
   riccati.cc
+  lq_preview.cc
+  lq_table1.cc
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
