@@ -6,6 +6,7 @@ add_executable(vibiso
   cmd_identify.cc
   cmd_synthesize.cc
   cmd_replay.cc
+  cmd_lqff.cc
 )
 target_link_libraries(vibiso PRIVATE
   vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core

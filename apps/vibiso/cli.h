@@ -42,5 +42,6 @@ void RegisterInfo(CLI::App& app, GlobalFlags& flags);
 void RegisterIdentify(CLI::App& app, GlobalFlags& flags);
 void RegisterSynthesize(CLI::App& app, GlobalFlags& flags);
 void RegisterReplay(CLI::App& app, GlobalFlags& flags);
+void RegisterLqff(CLI::App& app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

@@ -36,8 +36,9 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
   auto f = std::make_shared<ReplayFlags>();
   CLI::App* sub = app.add_subcommand(
       "replay", "Run a feedforward controller in closed loop against a plant (replay file out)");
-  sub->add_option("--model", f->request.model, "The model file (vibiso identify's output)")
-      ->required();
+  sub->add_option("--model", f->request.model,
+                  "The model file (vibiso identify's output); needed for --plant model and "
+                  "recorded logs");
   sub->add_option("--ff", f->request.ff, "The feedforward file (vibiso synthesize's output)")
       ->required();
   sub->add_option("--log", f->request.log, "The log whose disturbance is replayed")->required();

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterIdentify(app, flags);
   vibiso::cli::RegisterSynthesize(app, flags);
   vibiso::cli::RegisterReplay(app, flags);
+  vibiso::cli::RegisterLqff(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
 
   try {

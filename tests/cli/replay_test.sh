@@ -165,7 +165,7 @@ expect_exit 2 "delays breaking eq. (20)" -- \
 expect_err_line "--delays: .*20c" "bad delays"
 expect_exit 2 "unknown method" -- \
   "$VIBISO" synthesize "$WORK/model.h5" --method fxlms -o "$WORK/bad.h5"
-expect_err_line "--method: expected melms, sincos, basis, fdcb or adjoint, got 'fxlms'" "unknown method"
+expect_err_line "--method: expected melms, sincos, basis, fdcb, adjoint or lqff, got 'fxlms'" "unknown method"
 expect_exit 3 "a log given as the model" -- \
   "$VIBISO" synthesize "$WORK/log.h5" --method sincos -o "$WORK/bad.h5"
 expect_err_line "log.h5" "log as model"

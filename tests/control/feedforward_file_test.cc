@@ -215,7 +215,7 @@ TEST(FeedforwardMethodName, UnknownNameListsTheMethods) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--method: expected melms, sincos, basis, fdcb or adjoint, got 'fxlms'");
+              "--method: expected melms, sincos, basis, fdcb, adjoint or lqff, got 'fxlms'");
   }
 }
 

@@ -21,6 +21,8 @@ add_library(vibiso_control
   riccati.cc
   lq_preview.cc
   lq_table1.cc
+  lqff_controller.cc
+  lqff_stage.cc
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)

@@ -61,6 +61,11 @@ class FeedforwardController {
   // k = 0, R, 2 R, ...; the replay's per-repetition metrics use it. 0 for per-sample methods.
   virtual Eigen::Index RepetitionSamples() const { return 0; }
 
+  // Which sensors the replay's divergence test sums (weights, sensors() entries; empty = all
+  // alike). A controller whose sensors are not all error signals says so here (lqff: the
+  // relative position is rattle space, not an error).
+  virtual Eigen::VectorXd DivergenceWeights() const { return {}; }
+
   // A few lines for people: method, sizes and the resolved options (step size and its bound,
   // forgetting factor, delays, frequencies, ...).
   virtual std::string Describe() const = 0;

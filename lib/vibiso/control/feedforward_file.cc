@@ -11,8 +11,8 @@
 namespace vibiso {
 namespace {
 
-constexpr const char* kMethodNames[] = {"melms", "sincos", "basis", "fdcb", "adjoint"};
-constexpr int kMethodCount = 5;
+constexpr const char* kMethodNames[] = {"melms", "sincos", "basis", "fdcb", "adjoint", "lqff"};
+constexpr int kMethodCount = 6;
 
 Eigen::VectorXd ToVector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -441,6 +441,154 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
   }
 }
 
+
+// /lqff: the design (continuous or discrete) and its digital implementation at fs.
+void WriteLqff(const h5::File& f, const FeedforwardDesign& d) {
+  const LqffRecord& r = *d.lqff;
+  h5::Group g = f.CreateGroup("lqff");
+  g.SetString("description",
+              "LQR feedback + optimal preview feedforward (Hampton et al. 1992, eqs. 33, 35, 41): "
+              "u = -K x + sum_r Kf_r f^(r), f = E w; the design model x' = A x + B u + E w with "
+              "cost 1/2 int(x' W1 x + u' W3 u)");
+  g.SetString("model", r.model);
+  g.SetString("model_description", r.model_description);
+  std::vector<std::string> names;
+  Eigen::VectorXd values(static_cast<Eigen::Index>(r.parameters.size()));
+  Eigen::Index i = 0;
+  for (const auto& [name, value] : r.parameters) {
+    names.push_back(name);
+    values(i++) = value;
+  }
+  g.SetStrings("parameter_names", names);
+  g.WriteVector("parameter_values", values);
+  g.SetStrings("state_names", r.state_names);
+  g.SetStrings("state_units", r.state_units);
+  g.SetString("input_name", r.input_name);
+  g.SetString("input_unit", r.input_unit);
+  g.SetString("disturbance_name", r.disturbance_name);
+  g.SetString("disturbance_unit", r.disturbance_unit);
+  g.WriteMatrix("A", r.A);
+  g.WriteMatrix("B", r.B);
+  g.WriteMatrix("E", r.E);
+  g.WriteMatrix("W1", r.W1);
+  g.WriteMatrix("W3", r.W3);
+  g.SetInt("discrete_design", r.discrete_design ? 1 : 0);
+  g.WriteMatrix("P", r.P);
+  g.WriteMatrix("K", r.K);
+  g.SetInt("derivatives", static_cast<int64_t>(r.feedforward.size()) - 1);
+  for (size_t k = 0; k < r.feedforward.size(); ++k) {
+    g.WriteMatrix("Kf_" + std::to_string(k), r.feedforward[k]);
+  }
+  g.WriteVector("poles_real", r.poles.real());
+  g.WriteVector("poles_imag", r.poles.imag());
+  g.SetDouble("relative_residual", r.relative_residual);
+  g.SetDouble("schur_relative_residual", r.schur_relative_residual);
+  g.SetInt("newton_steps", r.newton_steps);
+  g.SetDouble("dc_gain_reduction", r.dc_gain_reduction);
+  h5::Group b = g.CreateGroup("bode");
+  b.SetString("description",
+              "transmissibility |x_e / d| from the wall to the experiment (equal to the "
+              "acceleration ratio): open loop, LQR alone, LQR + feedforward; 1 = no isolation");
+  b.WriteVector("frequency_hz", r.bode_frequency_hz);
+  b.WriteVector("open_loop", r.bode_open_loop);
+  b.WriteVector("lqr", r.bode_lqr);
+  b.WriteVector("lqr_ff", r.bode_lqr_ff);
+  const LqffControllerData& c = r.controller;
+  h5::Group h = g.CreateGroup("implementation");
+  h.SetString("description",
+              "the digital controller at sample_rate_hz: ZOH model (Ad, Bd, Ed), gains K and g "
+              "(feedforward on w and its backward differences), steady-state Kalman predictor "
+              "L on the sensors y = Cy x + Dy u + Fy w; command = current_row x + current_input u");
+  h.SetDouble("dt", c.dt);
+  h.WriteMatrix("Ad", c.Ad);
+  h.WriteMatrix("Bd", c.Bd);
+  h.WriteMatrix("Ed", c.Ed);
+  h.WriteVector("K", c.K.transpose());
+  h.WriteVector("g", c.g);
+  h.WriteMatrix("L", c.L);
+  h.WriteMatrix("Cy", c.Cy);
+  h.WriteVector("Dy", c.Dy);
+  h.WriteVector("Fy", c.Fy);
+  h.WriteVector("current_row", c.current_row.transpose());
+  h.SetDouble("current_input", c.current_input);
+  h.SetInt("current_state", c.current_state);
+  h.SetDouble("process_noise", r.process_noise);
+  h.SetDouble("input_noise", r.input_noise);
+  h.WriteVector("sensor_noise", r.sensor_noise);
+}
+
+void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("lqff");
+  LqffRecord r;
+  r.model = g.GetString("model");
+  r.model_description = g.GetString("model_description");
+  const std::vector<std::string> names = g.GetStrings("parameter_names");
+  const Eigen::VectorXd values = g.ReadVector("parameter_values");
+  if (static_cast<Eigen::Index>(names.size()) != values.size()) {
+    throw InputError(g.Where() + ": parameter_names and parameter_values differ in length");
+  }
+  for (size_t i = 0; i < names.size(); ++i) r.parameters[names[i]] = values(static_cast<Eigen::Index>(i));
+  r.state_names = g.GetStrings("state_names");
+  r.state_units = g.GetStrings("state_units");
+  r.input_name = g.GetString("input_name");
+  r.input_unit = g.GetString("input_unit");
+  r.disturbance_name = g.GetString("disturbance_name");
+  r.disturbance_unit = g.GetString("disturbance_unit");
+  r.A = g.ReadMatrix("A");
+  r.B = g.ReadMatrix("B");
+  r.E = g.ReadMatrix("E");
+  r.W1 = g.ReadMatrix("W1");
+  r.W3 = g.ReadMatrix("W3");
+  r.discrete_design = g.GetInt("discrete_design") != 0;
+  r.P = g.ReadMatrix("P");
+  r.K = g.ReadMatrix("K");
+  const int64_t derivatives = g.GetInt("derivatives");
+  if (derivatives < 0 || derivatives > 64) {
+    throw InputError(g.WhereAttr("derivatives") + " must be between 0 and 64");
+  }
+  for (int64_t k = 0; k <= derivatives; ++k) r.feedforward.push_back(g.ReadMatrix("Kf_" + std::to_string(k)));
+  const Eigen::VectorXd pr = g.ReadVector("poles_real"), pi = g.ReadVector("poles_imag");
+  if (pr.size() != pi.size()) throw InputError(g.Where() + ": poles_real and poles_imag differ in length");
+  r.poles = pr.cast<std::complex<double>>() + std::complex<double>(0, 1) * pi.cast<std::complex<double>>();
+  r.relative_residual = g.GetDouble("relative_residual");
+  r.schur_relative_residual = g.GetDouble("schur_relative_residual");
+  r.newton_steps = static_cast<int>(g.GetInt("newton_steps"));
+  r.dc_gain_reduction = g.GetDouble("dc_gain_reduction");
+  h5::Group b = g.OpenGroup("bode");
+  r.bode_frequency_hz = b.ReadVector("frequency_hz");
+  r.bode_open_loop = b.ReadVector("open_loop");
+  r.bode_lqr = b.ReadVector("lqr");
+  r.bode_lqr_ff = b.ReadVector("lqr_ff");
+  h5::Group h = g.OpenGroup("implementation");
+  LqffControllerData& c = r.controller;
+  c.dt = h.GetDouble("dt");
+  c.Ad = h.ReadMatrix("Ad");
+  c.Bd = h.ReadMatrix("Bd");
+  c.Ed = h.ReadMatrix("Ed");
+  c.K = h.ReadVector("K").transpose();
+  c.g = h.ReadVector("g");
+  c.L = h.ReadMatrix("L");
+  c.Cy = h.ReadMatrix("Cy");
+  c.Dy = h.ReadVector("Dy");
+  c.Fy = h.ReadVector("Fy");
+  c.current_row = h.ReadVector("current_row").transpose();
+  c.current_input = h.GetDouble("current_input");
+  c.current_state = static_cast<Eigen::Index>(h.GetInt("current_state"));
+  r.process_noise = h.GetDouble("process_noise");
+  r.input_noise = h.GetDouble("input_noise");
+  r.sensor_noise = h.ReadVector("sensor_noise");
+  std::string why;
+  if (!c.IsValid(&why)) throw InputError(h.Where() + ": " + why);
+  if (std::abs(c.dt * d->fs - 1.0) > 1e-9) {
+    throw InputError(h.WhereAttr("dt") + " disagrees with the file's sample_rate_hz");
+  }
+  if (c.Cy.rows() != static_cast<Eigen::Index>(d->sensor_names.size()) ||
+      d->actuator_names.size() != 1) {
+    throw InputError(h.Where() + ": expected one actuator and Cy rows = the sensors");
+  }
+  d->lqff = std::move(r);
+}
+
 }  // namespace
 
 std::string ToString(FeedforwardMethod method) { return kMethodNames[static_cast<int>(method)]; }
@@ -449,7 +597,8 @@ FeedforwardMethod FeedforwardMethodFromString(const std::string& name, const std
   for (int i = 0; i < kMethodCount; ++i) {
     if (name == kMethodNames[i]) return static_cast<FeedforwardMethod>(i);
   }
-  throw UsageError(what + ": expected melms, sincos, basis, fdcb or adjoint, got '" + name + "'");
+  throw UsageError(what + ": expected melms, sincos, basis, fdcb, adjoint or lqff, got '" + name +
+                   "'");
 }
 
 void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
@@ -478,6 +627,9 @@ void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
         break;
       case FeedforwardMethod::kAdjoint:
         WriteAdjoint(f, d);
+        break;
+      case FeedforwardMethod::kLqff:
+        WriteLqff(f, d);
         break;
     }
     WritePredictions(f, d);
@@ -519,6 +671,9 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
     case FeedforwardMethod::kAdjoint:
       ReadAdjoint(f, &d);
       break;
+    case FeedforwardMethod::kLqff:
+      ReadLqff(f, &d);
+      break;
   }
   ReadPredictions(f, &d);
   d.provenance = h5::ReadProvenance(f);
@@ -542,6 +697,8 @@ std::unique_ptr<FeedforwardController> MakeController(const FeedforwardDesign& d
       return std::make_unique<FrequencyDomainClearBox>(d.plant_response, d.fs, d.fdcb);
     case FeedforwardMethod::kAdjoint:
       return std::make_unique<AdjointRepetitiveController>(*d.plant_fir, d.fs, d.adjoint);
+    case FeedforwardMethod::kLqff:
+      return std::make_unique<LqffController>(d.lqff->controller);
   }
   throw UsageError("unknown feedforward method");
 }

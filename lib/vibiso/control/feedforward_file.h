@@ -6,6 +6,7 @@
 // precomputed signal here too.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "vibiso/control/controller.h"
 #include "vibiso/control/frequency_domain_clear_box.h"
 #include "vibiso/control/learning_gain.h"
+#include "vibiso/control/lqff_controller.h"
 #include "vibiso/control/me_lms.h"
 #include "vibiso/control/sine_cosine.h"
 #include "vibiso/core/log.h"
@@ -30,6 +32,7 @@ enum class FeedforwardMethod {
   kAdaptiveBasis,            // "basis": clear box, adaptive basis of delayed eta, sec. 3.2.3
   kFrequencyDomainClearBox,  // "fdcb": batch frequency-domain clear box, sec. 3.3 (eqs. 24-40)
   kAdjoint,                  // "adjoint": adjoint MIMO repetitive control, Hätönen et al. 2007
+  kLqff,                     // "lqff": LQR + preview feedforward, Hampton et al. 1992
 };
 std::string ToString(FeedforwardMethod method);
 // UsageError listing the names for an unknown one; `what` names the option ("--method").
@@ -41,6 +44,28 @@ struct ConvergencePrediction {
   double frequency_hz = 0.0;
   IterationAnalysis iteration;
   Eigen::VectorXd plant_eigenvalues;  // adjoint: lambda_i(G G^H), the paper's Table 1; else empty
+};
+
+// lqff: the continuous (or discrete) design of `vibiso lqff` and its digital implementation.
+struct LqffRecord {
+  std::string model, model_description;  // plant/hampton_lq.h name and paragraph
+  std::map<std::string, double> parameters;  // SI
+  std::vector<std::string> state_names, state_units;
+  std::string input_name, input_unit, disturbance_name, disturbance_unit;
+  Eigen::MatrixXd A, B, E, W1, W3;  // the design model and weights
+  bool discrete_design = false;     // DARE on the ZOH model instead of the CARE of eq. (33)
+  Eigen::MatrixXd P, K;             // Riccati solution and feedback gain (u = -K x)
+  std::vector<Eigen::MatrixXd> feedforward;  // Kf_r, r = 0..R (eq. 35)
+  Eigen::VectorXcd poles;           // closed-loop eigenvalues of the design (s, or z if discrete)
+  double relative_residual = 0.0, schur_relative_residual = 0.0;
+  int newton_steps = 0;
+  double dc_gain_reduction = 0.0;   // Table I's factor for this design (NaN when undefined)
+  // Transmissibility |x_e / d| from wall to experiment (= acceleration ratio): open loop, LQR,
+  // LQR + feedforward.
+  Eigen::VectorXd bode_frequency_hz, bode_open_loop, bode_lqr, bode_lqr_ff;
+  double process_noise = 0.0, input_noise = 0.0;  // the predictor's noise model
+  Eigen::VectorXd sensor_noise;
+  LqffControllerData controller;
 };
 
 struct FeedforwardDesign {
@@ -76,6 +101,8 @@ struct FeedforwardDesign {
   // fdcb / adjoint: the predicted convergence at each controlled (fdcb) or disturbance (adjoint)
   // frequency.
   std::vector<ConvergencePrediction> predictions;
+  // lqff: the design and its implementation at fs.
+  std::optional<LqffRecord> lqff;
 
   Provenance provenance;
 };

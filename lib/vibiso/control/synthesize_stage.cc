@@ -199,6 +199,9 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
     case FeedforwardMethod::kAdjoint:
       DesignAdjointRc(q, mf, &d, notes);
       break;
+    case FeedforwardMethod::kLqff:
+      throw UsageError("--method lqff: the LQR + preview design comes from a model of the "
+                       "paper, not from a model file; use vibiso lqff");
   }
   return d;
 }

@@ -170,6 +170,12 @@ ClosedLoopResult RunClosedLoop(const ReplayPlant& plant,
   Eigen::VectorXd xk(r), uc(m), ua(m), u_prev = Eigen::VectorXd::Zero(m), yk(q), gy(q);
   Eigen::VectorXd limited = Eigen::VectorXd::Zero(m);
   double block_y = 0.0, block_y0 = 0.0;
+  const Eigen::VectorXd divergence_weights = controller.DivergenceWeights();
+  if (divergence_weights.size() != 0 && divergence_weights.size() != q) {
+    throw UsageError(controller.method() + ": divergence weights for " +
+                     std::to_string(divergence_weights.size()) + " sensors, the plant has " +
+                     std::to_string(q));
+  }
   bool diverged = false;
   Eigen::Index snap = 0;
 
@@ -223,8 +229,13 @@ ClosedLoopResult RunClosedLoop(const ReplayPlant& plant,
     out.y.row(k) = yk.transpose();
     u_prev = ua;
 
-    block_y += yk.squaredNorm();
-    block_y0 += y0.row(k).squaredNorm();
+    if (divergence_weights.size() == 0) {
+      block_y += yk.squaredNorm();
+      block_y0 += y0.row(k).squaredNorm();
+    } else {
+      block_y += divergence_weights.dot(yk.cwiseAbs2());
+      block_y0 += divergence_weights.dot(y0.row(k).transpose().cwiseAbs2());
+    }
     if ((k + 1) % block == 0 || k + 1 == n) {
       std::string why;
       if (!diverged && !controller.Healthy(&why)) {

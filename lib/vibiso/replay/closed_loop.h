@@ -13,7 +13,8 @@
 // from rest at k = 0.
 //
 // Divergence: the mean square of y over blocks of divergence_block_s is compared with that of
-// y0 over the same block (summed over sensors); a block more than divergence_db above it (blocks
+// y0 over the same block (summed over sensors, weighted by the controller's
+// DivergenceWeights() when it gives them); a block more than divergence_db above it (blocks
 // where y0 is exactly zero are not tested), or a
 // controller that reports itself unhealthy (non-finite state), or a non-finite command, is a
 // divergence. The controller is then frozen and its command zeroed for the rest of the run

@@ -121,6 +121,9 @@ std::string DivergenceHint(const FeedforwardDesign& d) {
     case FeedforwardMethod::kAdaptiveBasis:
       return "check the disturbance-free model against the plant, or raise the forgetting "
              "factor";
+    case FeedforwardMethod::kLqff:
+      return "check that the design's model (vibiso lqff --model) is the log's plant, or design "
+             "for the log's rate with --discrete";
   }
   return "";
 }
@@ -129,14 +132,21 @@ std::string DivergenceHint(const FeedforwardDesign& d) {
 
 ReplaySummary RunReplay(const ReplayRequest& q) {
   if (q.output.empty()) throw UsageError("-o: expected the replay file to write (REPLAY.h5)");
-  if (q.model.empty()) throw UsageError("--model: expected the model file (MODEL.h5)");
   if (q.ff.empty()) throw UsageError("--ff: expected the feedforward file (FF.h5)");
   if (q.log.empty()) throw UsageError("--log: expected the log to replay (LOG.h5)");
-  const std::vector<std::string> inputs = {q.model, q.ff, q.log};
+  std::vector<std::string> inputs = {q.ff, q.log};
+  if (!q.model.empty()) inputs.push_back(q.model);
   CheckOutputPath(q.output, inputs);
 
   const Log log = ReadLog(q.log);
-  const ModelFile mf = ReadModelFile(q.model);
+  // The model file is needed for the identified plant (--plant model, recorded logs) and gives
+  // the tones the metrics report; a simulated log replayed on its true plant can do without.
+  std::optional<ModelFile> mf;
+  if (!q.model.empty()) mf = ReadModelFile(q.model);
+  auto model_file = [&](const std::string& why) -> const ModelFile& {
+    if (!mf) throw UsageError("--model: expected the model file (MODEL.h5): " + why);
+    return *mf;
+  };
   const FeedforwardDesign design = ReadFeedforwardFile(q.ff);
   const double fs = log.fs();
   auto same_fs = [&](double other, const std::string& what) {
@@ -145,7 +155,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
                        " Hz differs from the log's " + ShortNumber(fs) + " Hz (" + q.log + ")");
     }
   };
-  same_fs(mf.fs, q.model);
+  if (mf) same_fs(mf->fs, q.model);
   same_fs(design.fs, q.ff);
   const Eigen::Index q_out = log.y.channels();
   const Eigen::Index m = static_cast<Eigen::Index>(design.actuator_names.size());
@@ -180,7 +190,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     plant.state_space = *log.truth->plant;
     plant.source = "true plant (" + q.log + " /truth/plant)";
   } else if (which == "model") {
-    plant = PlantFromModel(mf);
+    plant = PlantFromModel(model_file("--plant model replays on the identified plant"));
     identified = true;
   } else {
     throw UsageError("--plant: expected auto, truth or model, got '" + q.plant + "'");
@@ -195,7 +205,10 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   } else {
     // The output disturbance as the identified model sees it.
     ReplayPlant from_model;
-    const ReplayPlant& g = identified ? plant : (from_model = PlantFromModel(mf));
+    const ReplayPlant& g =
+        identified ? plant
+                   : (from_model = PlantFromModel(model_file(
+                          "a recorded log's uncontrolled record is y - G u with G identified")));
     y0 = log.y.data;
     if (log.u.channels() > 0) y0 -= ResponseTo(g, log.u.data);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
@@ -264,7 +277,9 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   in.saturated_fraction = loop.saturated_fraction;
   in.tone_hz = q.tones_hz;
   if (in.tone_hz.empty()) {
-    for (const auto& t : mf.tones) in.tone_hz.push_back(t.frequency_hz);
+    if (mf) {
+      for (const auto& t : mf->tones) in.tone_hz.push_back(t.frequency_hz);
+    }
   }
   AttenuationOptions ao;
   if (q.window) std::tie(ao.steady_start_s, ao.steady_end_s) = ParseSpan(*q.window, "--window");

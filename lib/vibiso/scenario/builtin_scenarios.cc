@@ -127,7 +127,7 @@ duty = 0.1
 )"},
       {"sdof-microgravity", R"(name = "sdof-microgravity"
 summary = "Hampton et al. 1992 single mass, micro-g station tones 0.1-8.5 Hz + broadband, 20 min"
-description = "Space-station base (wall) acceleration at about the level of the station's microgravity requirement (1.8 micro-g below 0.1 Hz, f x 18 micro-g above): tones at 0.1 Hz (low structural modes, 2 micro-g), 1 Hz (crew exercise, 30 micro-g), 3.2 Hz (structure, 50 micro-g) and 8.5 Hz (pumps and fans, 100 micro-g), plus 10 micro-g RMS broadband from 0.1 to 10 Hz (the vibratory range). The isolator's suspension resonance is near 0.05 Hz (a 20 s period) and so lightly damped (0.03 %) that it rings for hours: the record is 1200 s (60 periods) at a modest fs = 50 Hz (the band ends at 10 Hz), with no settle time. A small white current (10 uA RMS) excites the actuator for identification."
+description = "Space-station base (wall) acceleration at about the level of the station's microgravity requirement (1.8 micro-g below 0.1 Hz, f x 18 micro-g above): tones at 0.1 Hz (low structural modes, 2 micro-g), 1 Hz (crew exercise, 30 micro-g), 3.2 Hz (structure, 50 micro-g) and 8.5 Hz (pumps and fans, 100 micro-g), plus 10 micro-g RMS broadband from 0.1 to 10 Hz (the vibratory range). The isolator's suspension resonance is near 0.05 Hz (a 20 s period) and so lightly damped (0.03 %) that it rings for hours: the record is 1200 s (60 periods) at a modest fs = 50 Hz (the band ends at 10 Hz), with no settle time. A small white current (10 uA RMS) excites the actuator for identification, and a station accelerometer records the wall acceleration (/x) for preview feedforward."
 duration_s = 1200.0
 seed = 1
 settle_s = 0.0
@@ -159,6 +159,9 @@ band_hz = [0.1, 10.0]
 [excitation]
 type = "white"
 rms = 1e-5            # A: 0.22 mN RMS on the 45 kg experiment
+
+[reference]
+type = "drive"        # a station accelerometer on the wall: the preview signal of vibiso lqff
 )"},
       {"random-mimo-small", R"(name = "random-mimo-small"
 summary = "Small random MIMO plant (4 states, 2 in, 2 out), 50 Hz tone + noise, white excitation, 2 s"

@@ -1,0 +1,127 @@
+// vibiso lqff: LQR feedback + optimal preview feedforward for microgravity isolation
+// (Hampton et al. 1992).
+//   vibiso lqff --model sdof|sdof-relative|sdof-accel|two-mass-accel|two-mass-loadcell
+//               [--w11 ..] [--w22 ..] [--w3 ..] [--rho ..] [--derivatives R] [--discrete]
+//               [--fs HZ | --log LOG.h5] -o DESIGN.h5
+//   vibiso lqff --table1 [-o table.csv]
+// Binds flags to LqffRequest and calls RunLqff (lib/vibiso/control/lqff_stage.h).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "vibiso/control/lqff_stage.h"
+#include "vibiso/core/error.h"
+#include "vibiso/core/option_values.h"
+
+namespace vibiso::cli {
+namespace {
+
+struct LqffFlags {
+  LqffRequest request;
+  double w11 = 0, w22 = 0, w3 = 0, rho = 0, fs = 0, sensor_noise = 0;
+  std::string bode;
+  std::vector<std::string> params;
+  CLI::Option *o_w11, *o_w22, *o_w3, *o_rho, *o_fs, *o_sensor_noise, *o_w1, *o_bode;
+};
+
+void Run(LqffFlags& f, const GlobalFlags& g) {
+  LqffRequest& q = f.request;
+  q.w11 = IfGiven(f.o_w11, f.w11);
+  q.w22 = IfGiven(f.o_w22, f.w22);
+  q.w3 = IfGiven(f.o_w3, f.w3);
+  q.rho = IfGiven(f.o_rho, f.rho);
+  q.fs = IfGiven(f.o_fs, f.fs);
+  q.sensor_noise = IfGiven(f.o_sensor_noise, f.sensor_noise);
+  if (f.o_bode->count() > 0) {
+    const auto [lo, hi] = ParseRange(f.bode, "--bode", "LO:HI in Hz", false);
+    q.bode_lo_hz = *lo;
+    q.bode_hi_hz = *hi;
+  }
+  for (const std::string& p : f.params) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--param: expected NAME=VALUE, got '" + p + "'");
+    }
+    try {
+      size_t used = 0;
+      const double v = std::stod(p.substr(eq + 1), &used);
+      if (used != p.size() - eq - 1) throw std::invalid_argument("trailing");
+      q.parameters[p.substr(0, eq)] = v;
+    } catch (const std::exception&) {
+      throw UsageError("--param " + p + ": expected a number after '='");
+    }
+  }
+  if (q.table1) {
+    q.table1_csv = q.output;
+    q.output.clear();
+  }
+  q.command_line = g.command_line;
+  const LqffSummary s = RunLqff(q);
+  if (g.json) {
+    std::cout << s.ToJson().dump(2) << "\n";
+  } else if (!g.quiet) {
+    std::fputs(s.BriefReport().c_str(), stderr);
+    if (!s.output.empty()) std::fprintf(stderr, "wrote %s\n", s.output.c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
+  auto f = std::make_shared<LqffFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "lqff",
+      "LQR + optimal preview feedforward for microgravity isolation (Hampton et al. 1992): "
+      "design file out, or --table1");
+  sub->add_option("--model", f->request.model,
+                  "sdof (eq. 3, absolute states), sdof-relative, sdof-accel (eqs. 5-8, "
+                  "acceleration weighting), two-mass-accel (eqs. 9-10) or two-mass-loadcell "
+                  "(eq. 11)");
+  sub->add_option("--param", f->params,
+                  "Model parameter override NAME=VALUE in SI units (repeatable; docs/plants.md "
+                  "lists the names)");
+  f->o_w11 = sub->add_option("--w11", f->w11, "State weight on the first state (per m^2)");
+  f->o_w22 = sub->add_option("--w22", f->w22, "State weight on the second state (per (m/s)^2)");
+  f->o_w3 = sub->add_option("--w3", f->w3, "Control weight W3 (> 0)");
+  f->o_rho = sub->add_option("--rho", f->rho,
+                             "Acceleration weight rho_1 of eq. 7 (sdof-accel, two-mass models)");
+  f->o_w1 = sub->add_option("--w1", f->request.w1_diagonal,
+                            "The whole diagonal of W1, comma-separated (one entry per state)")
+                ->delimiter(',');
+  sub->add_flag("--paper-units", f->request.paper_units,
+                "Weights are per ft^2 and (ft/s)^2, as in the paper's Table I");
+  sub->add_option("--derivatives", f->request.derivatives,
+                  "Feedforward terms on f, f', ..., f^(R) of eq. 35 (default 0: eq. 41)");
+  sub->add_flag("--discrete", f->request.discrete,
+                "Design for the sample rate: DARE on the zero-order-hold model (Q = W1 dt, "
+                "R = W3 dt) and the discrete preview gain");
+  sub->add_flag("--feedback-only", f->request.feedback_only,
+                "Run the LQR feedback alone in the digital controller (for comparison)");
+  f->o_fs = sub->add_option("--fs", f->fs,
+                            "Sample rate of the digital controller, Hz (default: the log's, "
+                            "else 50)");
+  sub->add_option("--log", f->request.log,
+                  "A log to take the rate, the sensor names and the sensor noise from");
+  f->o_sensor_noise = sub->add_option("--sensor-noise", f->sensor_noise,
+                                      "Sensor noise RMS for the state predictor (default: the "
+                                      "log's truth, else 1e-6)");
+  sub->add_option("--process-noise", f->request.process_noise,
+                  "RMS of what the measured disturbance w misses, in w's unit (default 1e-6)");
+  sub->add_option("--input-noise", f->request.input_noise,
+                  "RMS of the actuator's input uncertainty for the predictor (default 1e-6)");
+  f->o_bode = sub->add_option("--bode", f->bode,
+                              "Frequency range of the transmissibility curves, LO:HI in Hz "
+                              "(default 1e-4:10)");
+  sub->add_option("--bode-points", f->request.bode_points, "Points of those curves (default 200)");
+  sub->add_flag("--table1", f->request.table1,
+                "Reproduce Table I of the paper beside its printed values (-o writes a CSV)");
+  sub->add_option("-o,--output", f->request.output, "Design file to write (HDF5)");
+  sub->add_flag("-q,--quiet", flags.quiet, "No informational messages on stderr");
+  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  sub->callback([f, &flags] { Run(*f, flags); });
+}
+
+}  // namespace vibiso::cli
