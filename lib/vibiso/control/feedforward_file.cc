@@ -441,7 +441,6 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
   }
 }
 
-
 // /lqff: the design (continuous or discrete) and its digital implementation at fs.
 void WriteLqff(const h5::File& f, const FeedforwardDesign& d) {
   const LqffRecord& r = *d.lqff;
@@ -527,7 +526,8 @@ void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
   if (static_cast<Eigen::Index>(names.size()) != values.size()) {
     throw InputError(g.Where() + ": parameter_names and parameter_values differ in length");
   }
-  for (size_t i = 0; i < names.size(); ++i) r.parameters[names[i]] = values(static_cast<Eigen::Index>(i));
+  for (size_t i = 0; i < names.size(); ++i)
+    r.parameters[names[i]] = values(static_cast<Eigen::Index>(i));
   r.state_names = g.GetStrings("state_names");
   r.state_units = g.GetStrings("state_units");
   r.input_name = g.GetString("input_name");
@@ -546,10 +546,13 @@ void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
   if (derivatives < 0 || derivatives > 64) {
     throw InputError(g.WhereAttr("derivatives") + " must be between 0 and 64");
   }
-  for (int64_t k = 0; k <= derivatives; ++k) r.feedforward.push_back(g.ReadMatrix("Kf_" + std::to_string(k)));
+  for (int64_t k = 0; k <= derivatives; ++k)
+    r.feedforward.push_back(g.ReadMatrix("Kf_" + std::to_string(k)));
   const Eigen::VectorXd pr = g.ReadVector("poles_real"), pi = g.ReadVector("poles_imag");
-  if (pr.size() != pi.size()) throw InputError(g.Where() + ": poles_real and poles_imag differ in length");
-  r.poles = pr.cast<std::complex<double>>() + std::complex<double>(0, 1) * pi.cast<std::complex<double>>();
+  if (pr.size() != pi.size())
+    throw InputError(g.Where() + ": poles_real and poles_imag differ in length");
+  r.poles = pr.cast<std::complex<double>>() +
+            std::complex<double>(0, 1) * pi.cast<std::complex<double>>();
   r.relative_residual = g.GetDouble("relative_residual");
   r.schur_relative_residual = g.GetDouble("schur_relative_residual");
   r.newton_steps = static_cast<int>(g.GetInt("newton_steps"));

@@ -28,14 +28,14 @@
 namespace vibiso {
 
 struct LqffControllerData {
-  double dt = 0.0;                  // s, 1 / fs
-  Eigen::MatrixXd Ad, Bd, Ed;       // n x n, n x 1, n x 1 (ZOH of A, B, E)
-  Eigen::RowVectorXd K;             // 1 x n feedback gain (continuous design or DLQR)
-  Eigen::VectorXd g;                // R + 1 feedforward gains on w, w', ..., w^(R) (A or A/s per ...)
-  Eigen::MatrixXd L;                // n x q predictor gain
-  Eigen::MatrixXd Cy;               // q x n sensor model
-  Eigen::VectorXd Dy, Fy;           // q: sensors' dependence on u_d and on w
-  Eigen::RowVectorXd current_row;   // 1 x n
+  double dt = 0.0;             // s, 1 / fs
+  Eigen::MatrixXd Ad, Bd, Ed;  // n x n, n x 1, n x 1 (ZOH of A, B, E)
+  Eigen::RowVectorXd K;        // 1 x n feedback gain (continuous design or DLQR)
+  Eigen::VectorXd g;           // R + 1 feedforward gains on w, w', ..., w^(R) (A or A/s per ...)
+  Eigen::MatrixXd L;           // n x q predictor gain
+  Eigen::MatrixXd Cy;          // q x n sensor model
+  Eigen::VectorXd Dy, Fy;      // q: sensors' dependence on u_d and on w
+  Eigen::RowVectorXd current_row;  // 1 x n
   double current_input = 1.0;
   // The state index that is the actuator current (sdof-accel), or -1.
   Eigen::Index current_state = -1;

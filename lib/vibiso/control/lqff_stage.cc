@@ -20,7 +20,7 @@
 namespace vibiso {
 namespace {
 
-constexpr double kDefaultFs = 50.0;      // Hz: the sdof-microgravity scenario's rate
+constexpr double kDefaultFs = 50.0;  // Hz: the sdof-microgravity scenario's rate
 constexpr double kDefaultSensorNoise = 1e-6;
 
 void CheckPositive(double v, const std::string& option) {
@@ -138,7 +138,8 @@ LqffSummary RunLqff(const LqffRequest& q) {
     const Log log = ReadLog(q.log);
     if (!q.fs) fs = log.fs();
     if (log.y.channels() != 2) {
-      throw InputError(q.log + ": lqff replays on the experiment-acceleration and "
+      throw InputError(q.log +
+                       ": lqff replays on the experiment-acceleration and "
                        "relative-position sensors (2 channels), the log has " +
                        std::to_string(log.y.channels()));
     }
@@ -170,8 +171,9 @@ LqffSummary RunLqff(const LqffRequest& q) {
 
   LqPreviewOptions po;
   po.derivatives = q.derivatives;
-  const LqPreviewDesign design = q.discrete ? DesignDiscreteLqPreview(Ad, Bd, W1 * dt, W3 * dt, dt, po)
-                                            : DesignLqPreview(model.A, model.B, W1, W3, po);
+  const LqPreviewDesign design = q.discrete
+                                     ? DesignDiscreteLqPreview(Ad, Bd, W1 * dt, W3 * dt, dt, po)
+                                     : DesignLqPreview(model.A, model.B, W1, W3, po);
   s.K = design.lqr.K;
   s.feedforward = design.feedforward;
   s.poles = design.lqr.closed_loop_poles;
@@ -247,8 +249,9 @@ LqffSummary RunLqff(const LqffRequest& q) {
   s.dc_gain_reduction = DcGainReduction(design, model.E.col(0), model.position_row);
   TransmissibilityCurve bode;
   if (!q.discrete) {
-    bode = ComputeTransmissibility(design, model.E.col(0), model.wall_polynomial, model.position_row,
-                                   model.position_wall, q.bode_lo_hz, q.bode_hi_hz, q.bode_points);
+    bode =
+        ComputeTransmissibility(design, model.E.col(0), model.wall_polynomial, model.position_row,
+                                model.position_wall, q.bode_lo_hz, q.bode_hi_hz, q.bode_points);
   } else {
     s.notes.push_back("discrete design: no continuous transmissibility curve is written");
   }
@@ -328,7 +331,7 @@ std::string LqffSummary::BriefReport() const {
     << " design, implemented at " << ShortNumber(fs) << " Hz\n";
   o << "  K =";
   for (Eigen::Index i = 0; i < K.cols(); ++i) o << " " << ShortNumber(K(0, i), 5);
-  o << "   (u = -K x; states " ;
+  o << "   (u = -K x; states ";
   for (size_t i = 0; i < state_names.size(); ++i) o << (i ? ", " : "") << state_names[i];
   o << ")\n";
   for (size_t r = 0; r < feedforward.size(); ++r) {
@@ -354,7 +357,9 @@ std::string LqffSummary::BriefReport() const {
 
 nlohmann::json LqffSummary::ToJson() const {
   nlohmann::json j;
-  auto nan_to_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  auto nan_to_null = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
   if (!table1.empty()) {
     j["table1"] = nlohmann::json::array();
     for (const Table1Entry& e : table1) {

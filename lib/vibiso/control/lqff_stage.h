@@ -36,16 +36,17 @@ struct LqffRequest {
   // Implement the LQR feedback alone (feedforward gains zeroed), for the comparison the paper
   // makes; the design file still records the feedforward gains.
   bool feedback_only = false;
-  std::optional<double> fs;         // Hz; else the log's, else 50 Hz (sdof-microgravity's rate)
-  std::string log;                  // optional: a log to take fs, the sensor names and noise from
-  double process_noise = 1e-6;      // sigma_w, in w's unit (m/s^2 for acceleration disturbances)
-  double input_noise = 1e-6;        // sigma_u, in the design input's unit
-  std::optional<double> sensor_noise;  // sigma_y per sensor; else the log's truth noise RMS, else 1e-6
+  std::optional<double> fs;     // Hz; else the log's, else 50 Hz (sdof-microgravity's rate)
+  std::string log;              // optional: a log to take fs, the sensor names and noise from
+  double process_noise = 1e-6;  // sigma_w, in w's unit (m/s^2 for acceleration disturbances)
+  double input_noise = 1e-6;    // sigma_u, in the design input's unit
+  std::optional<double>
+      sensor_noise;  // sigma_y per sensor; else the log's truth noise RMS, else 1e-6
   double bode_lo_hz = 1e-4, bode_hi_hz = 10.0;
   int bode_points = 200;
-  std::string output;               // -o design.h5 (may be empty with table1)
-  bool table1 = false;              // reproduce Table I instead of designing
-  std::string table1_csv;           // --table1 -o table.csv
+  std::string output;      // -o design.h5 (may be empty with table1)
+  bool table1 = false;     // reproduce Table I instead of designing
+  std::string table1_csv;  // --table1 -o table.csv
   std::string command_line;
 };
 
@@ -53,18 +54,18 @@ struct LqffSummary {
   std::string model, output;
   bool discrete = false;
   double fs = 0.0;
-  Eigen::MatrixXd K;                          // m x n
-  std::vector<Eigen::MatrixXd> feedforward;   // Kf_r
-  Eigen::VectorXd feedforward_on_w;           // g_r = Kf_r E
-  Eigen::VectorXcd poles, sampled_poles;      // continuous (or z for discrete) and z at fs
+  Eigen::MatrixXd K;                         // m x n
+  std::vector<Eigen::MatrixXd> feedforward;  // Kf_r
+  Eigen::VectorXd feedforward_on_w;          // g_r = Kf_r E
+  Eigen::VectorXcd poles, sampled_poles;     // continuous (or z for discrete) and z at fs
   double relative_residual = 0.0, schur_relative_residual = 0.0;
   int newton_steps = 0;
   double eigenvector_difference = 0.0;
-  double dc_gain_reduction = 0.0;             // NaN when the model's DC gain is zero
-  double observer_spectral_radius = 0.0;      // of Ad - L Cy
+  double dc_gain_reduction = 0.0;         // NaN when the model's DC gain is zero
+  double observer_spectral_radius = 0.0;  // of Ad - L Cy
   std::vector<std::string> state_names;
   std::vector<std::string> notes;
-  std::vector<Table1Entry> table1;            // --table1
+  std::vector<Table1Entry> table1;  // --table1
   double table1_worst_relative_error = 0.0;
   std::string BriefReport() const;
   nlohmann::json ToJson() const;
