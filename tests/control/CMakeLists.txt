@@ -16,11 +16,11 @@ vibiso_test(NAME control_fdcb_test SOURCES frequency_domain_clear_box_test.cc
 vibiso_test(NAME control_adjoint_rc_test SOURCES adjoint_rc_test.cc
   LIBS vibiso::control vibiso::plant)
 vibiso_test(NAME control_riccati_test SOURCES riccati_test.cc LIBS vibiso::control)
+vibiso_test(NAME control_lq_preview_test SOURCES lq_preview_test.cc lqff_controller_test.cc
+  LIBS vibiso::control vibiso::plant)
 # The large CAREX cases are committed compressed; unpacked into the build tree at configure time.
 file(ARCHIVE_EXTRACT INPUT "${PROJECT_SOURCE_DIR}/data/riccati-benchmarks/carex_large_sparse.json.tar.gz"
   DESTINATION "${CMAKE_CURRENT_BINARY_DIR}/riccati")
 target_compile_definitions(control_riccati_test PRIVATE
   VIBISO_RICCATI_CASES="${PROJECT_SOURCE_DIR}/data/riccati-benchmarks/riccati_cases.json"
   VIBISO_RICCATI_LARGE="${CMAKE_CURRENT_BINARY_DIR}/riccati/carex_large_sparse.json")
-vibiso_test(NAME control_lq_preview_test SOURCES lq_preview_test.cc
-  LIBS vibiso::control vibiso::plant)

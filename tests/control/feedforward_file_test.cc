@@ -63,6 +63,60 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     d.plant_response_source = "test";
     return d;
   }
+  if (method == FeedforwardMethod::kLqff) {
+    // One actuator (the current), two sensors, a random 3-state design; every recorded field set.
+    d.actuator_names = {"i"};
+    d.actuator_units = {"A"};
+    d.sensor_names = {"a_e", "x_rel"};
+    d.sensor_units = {"m/s^2", "m"};
+    d.model_method = "hampton";
+    LqffRecord r;
+    r.model = "sdof";
+    r.model_description = "test";
+    r.parameters = {{"m", 45.0}, {"k", 4.4}};
+    r.state_names = {"x1", "x2", "x3"};
+    r.state_units = {"m", "m/s", "A"};
+    r.input_name = "i";
+    r.input_unit = "A";
+    r.disturbance_name = "a_w";
+    r.disturbance_unit = "m/s^2";
+    r.A = Random(3, 3, 60, 1.0);
+    r.B = Random(3, 1, 61, 1.0);
+    r.E = Random(3, 1, 62, 1.0);
+    r.W1 = Eigen::Matrix3d::Identity();
+    r.W3 = Eigen::MatrixXd::Constant(1, 1, 0.5);
+    r.discrete_design = true;
+    r.P = Random(3, 3, 63, 1.0);
+    r.K = Random(1, 3, 64, 1.0);
+    r.feedforward = {Random(1, 3, 65, 1.0), Random(1, 3, 66, 1.0)};
+    r.poles = Eigen::Vector3cd({-1.0, 0.5}, {-1.0, -0.5}, {-2.0, 0.0});
+    r.relative_residual = 1e-15;
+    r.schur_relative_residual = 1e-13;
+    r.newton_steps = 1;
+    r.dc_gain_reduction = 0.25;
+    r.bode_frequency_hz = Eigen::Vector2d(0.1, 1.0);
+    r.bode_open_loop = Eigen::Vector2d(1.0, 2.0);
+    r.bode_lqr = Eigen::Vector2d(0.1, 0.2);
+    r.bode_lqr_ff = Eigen::Vector2d(0.01, 0.3);
+    r.process_noise = 1e-6;
+    r.input_noise = 2e-6;
+    r.sensor_noise = Eigen::Vector2d(1e-5, 1e-7);
+    LqffControllerData& c = r.controller;
+    c.dt = 1.0 / d.fs;
+    c.Ad = 0.3 * Random(3, 3, 67, 1.0);
+    c.Bd = Random(3, 1, 68, 0.1);
+    c.Ed = Random(3, 1, 69, 0.1);
+    c.K = Random(1, 3, 70, 1.0);
+    c.g = Random(2, 1, 71, 1.0);
+    c.L = Random(3, 2, 72, 0.1);
+    c.Cy = Random(2, 3, 73, 1.0);
+    c.Dy = Random(2, 1, 74, 1.0);
+    c.Fy = Random(2, 1, 75, 1.0);
+    c.current_row = Random(1, 3, 76, 1.0);
+    c.current_input = 0.7;
+    d.lqff = r;
+    return d;
+  }
   if (method == FeedforwardMethod::kMeLms || method == FeedforwardMethod::kAdjoint) {
     FirModel fir;
     fir.dt = 1e-3;
@@ -174,7 +228,7 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
                                            FeedforwardMethod::kSineCosine,
                                            FeedforwardMethod::kAdaptiveBasis,
                                            FeedforwardMethod::kFrequencyDomainClearBox,
-                                           FeedforwardMethod::kAdjoint));
+                                           FeedforwardMethod::kAdjoint, FeedforwardMethod::kLqff));
 
 TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   testing::ScratchDir dir;
@@ -190,6 +244,45 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   EXPECT_EQ(r.model_delay, 2);
   EXPECT_EQ(r.lms.error_band_high_hz, 200.0);
   EXPECT_TRUE(MatrixNear(r.plant_fir->taps[7], d.plant_fir->taps[7], kExact));
+}
+
+TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  ASSERT_TRUE(got.lqff.has_value());
+  const LqffRecord &r = *got.lqff, &e = *d.lqff;
+  EXPECT_EQ(r.model, e.model);
+  EXPECT_EQ(r.parameters, e.parameters);
+  EXPECT_EQ(r.state_names, e.state_names);
+  EXPECT_EQ(r.state_units, e.state_units);
+  EXPECT_EQ(r.disturbance_unit, e.disturbance_unit);
+  EXPECT_TRUE(MatrixNear(r.A, e.A, kExact));
+  EXPECT_TRUE(MatrixNear(r.W3, e.W3, kExact));
+  EXPECT_EQ(r.discrete_design, e.discrete_design);
+  EXPECT_TRUE(MatrixNear(r.P, e.P, kExact));
+  ASSERT_EQ(r.feedforward.size(), e.feedforward.size());
+  EXPECT_TRUE(MatrixNear(r.feedforward[1], e.feedforward[1], kExact));
+  EXPECT_TRUE(r.poles == e.poles);
+  EXPECT_EQ(r.newton_steps, e.newton_steps);
+  EXPECT_EQ(r.dc_gain_reduction, e.dc_gain_reduction);
+  EXPECT_TRUE(MatrixNear(r.bode_lqr_ff, e.bode_lqr_ff, kExact));
+  EXPECT_TRUE(MatrixNear(r.sensor_noise, e.sensor_noise, kExact));
+  EXPECT_EQ(r.input_noise, e.input_noise);
+  EXPECT_EQ(r.controller.current_input, e.controller.current_input);
+  EXPECT_EQ(r.controller.current_state, e.controller.current_state);
+}
+
+TEST(FeedforwardFile, LqffImplementationAtAnotherRateIsRefused) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
+  d.lqff->controller.dt = 2.0 / d.fs;
+  WriteFeedforwardFile(d, path, Provenance{});
+  testing::ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput,
+                             "disagrees with the file's sample_rate_hz");
 }
 
 TEST(FeedforwardFile, AModelFileIsRefusedNamingItsSchema) {

@@ -584,6 +584,31 @@ TEST(SolveDareComplex, EmbeddingSolutionIsHermitianAndSolvesTheComplexEquation) 
   EXPECT_TRUE(MatrixNear(e.X, Ex, kEmbeddingTol));
 }
 
+TEST(SolveCare, FallsBackToTheUnbalancedProblemWhenBalancingTipsTheSubspace) {
+  // The peers' random CARE at n = 200, m = 6 (bench/riccati_bench.cc's own draw): ||X|| ~ 1e15
+  // and U11's reciprocal condition ~ 1e-17. The balanced subspace gives a non-stabilising X here;
+  // the unbalanced one stabilises, and Newton takes it to a relative residual ~ 2e-4.
+  constexpr int n = 200, m = 6;
+  auto randn = [](int r, int c, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal;
+    MatrixXd M(r, c);
+    for (int j = 0; j < c; ++j) {
+      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
+    }
+    return M;
+  };
+  const MatrixXd A = randn(n, n, 1) / std::sqrt(static_cast<double>(n)), B = randn(n, m, 2);
+  const MatrixXd Q = MatrixXd::Identity(n, n), R = MatrixXd::Identity(m, m);
+  const vibiso::RiccatiResult r = vibiso::SolveCare(A, B, Q, R);
+  EXPECT_FALSE(r.balanced);
+  EXPECT_LT(r.closed_loop_poles.real().maxCoeff(), 0.0);
+  // Far from 1e-10, but two to three orders below what scipy and Octave leave on such a case
+  // (docs/performance.md); the limit is double precision's, not the method's.
+  EXPECT_LT(r.relative_residual, 1e-2);
+  EXPECT_LT(r.relative_residual, r.schur_relative_residual);
+}
+
 TEST(SolveCare, RejectsUnstabilisableSystemNamingU11) {
   // A = 1 unstable and B = 0: the stable subspace of H is [0; 1], U11 = 0.
   ExpectErrorNaming(
@@ -592,6 +617,18 @@ TEST(SolveCare, RejectsUnstabilisableSystemNamingU11) {
                   MatrixXd::Ones(1, 1));
       },
       ErrorKind::kNumerical, "U11");
+}
+
+TEST(SolveCare, RejectsAnUncontrollableUnstableModeInsteadOfReturningNaN) {
+  // A = diag(1, -1), B = [0; 1]: the unstable mode is out of B's reach, so there is no
+  // stabilising X; the answer must be an error, never a non-finite X.
+  MatrixXd A = MatrixXd::Zero(2, 2);
+  A(0, 0) = 1.0;
+  A(1, 1) = -1.0;
+  MatrixXd B = MatrixXd::Zero(2, 1);
+  B(1, 0) = 1.0;
+  ExpectErrorNaming([&] { SolveCare(A, B, MatrixXd::Identity(2, 2), MatrixXd::Ones(1, 1)); },
+                    ErrorKind::kNumerical, "stabilising");
 }
 
 TEST(SolveCare, RejectsImaginaryAxisEigenvalues) {

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -432,12 +433,16 @@ MatrixXd DareResidual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, co
   return res;
 }
 
-RiccatiResult SolveCare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
-                        const RiccatiOptions& options) {
-  Prepared p = Prepare(A, B, Q, R, S, options, "SolveCare", false);
+namespace {
+
+// One attempt at the CARE, with or without balancing; `p` is scaled in place, so it is a copy.
+// With `balance`, a Schur solution that does not stabilise is given up at once (Kleinman's
+// refinement needs a stabilising start): the unbalanced attempt follows.
+RiccatiResult CareBySchur(const Mat& A, const Mat& B, Prepared p, bool balance,
+                          const RiccatiOptions& options) {
   const Index n = p.n;
   VectorXd d = VectorXd::Ones(n);
-  if (options.balance) d = BalanceSymplectic(p.F, p.G, p.Hq);
+  if (balance) d = BalanceSymplectic(p.F, p.G, p.Hq);
 
   MatrixXd H(2 * n, 2 * n);
   H << p.F, -p.G, -p.Hq, -p.F.transpose();
@@ -474,6 +479,11 @@ RiccatiResult SolveCare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, 
   RiccatiResult r;
   const MatrixXd Xb = SubspaceSolution(U, n, &r.condition_u11, "SolveCare");
   r.X = d.asDiagonal() * Xb * d.asDiagonal();
+  if (balance) {
+    r.closed_loop_poles = Eigenvalues(A - B * CareGain(p, B, r.X));
+    r.relative_residual = RelativeResidual(CareResidual(A, B, p.Q, p.R, p.S, r.X), r.X);
+    CheckStabilising(r, false, "SolveCare");
+  }
 
   auto residual = [&](const MatrixXd& X) { return CareResidual(A, B, p.Q, p.R, p.S, X); };
   auto candidate = [&](const MatrixXd& X, const MatrixXd& res, MatrixXd* Xn) {
@@ -491,13 +501,13 @@ RiccatiResult SolveCare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, 
   return r;
 }
 
-RiccatiResult SolveDare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
-                        const RiccatiOptions& options) {
-  Prepared p = Prepare(A, B, Q, R, S, options, "SolveDare", true);
+// One attempt at the DARE, with or without balancing (needs R^-1 to form G: with a singular R
+// the data are used as they are).
+RiccatiResult DareByQz(const Mat& A, const Mat& B, Prepared p, bool balance,
+                       const RiccatiOptions& options) {
   const Index n = p.n, m = p.m;
-  // Balancing needs R^-1 (to form G); with a singular R the data are used as they are.
   VectorXd d = VectorXd::Ones(n);
-  if (options.balance && p.r_definite) d = BalanceSymplectic(p.F, p.G, p.Hq);
+  if (balance && p.r_definite) d = BalanceSymplectic(p.F, p.G, p.Hq);
   const VectorXd di = d.cwiseInverse();
   // The state x~ = D x: A~ = D A D^-1, B~ = D B, Q~ = D^-1 Q D^-1, S~ = D^-1 S, X = D X~ D.
   const MatrixXd As = d.asDiagonal() * A * di.asDiagonal();
@@ -574,6 +584,53 @@ RiccatiResult SolveDare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, 
   r.closed_loop_poles = Eigenvalues(A - B * r.K);
   CheckStabilising(r, true, "SolveDare");
   return r;
+}
+
+// Balancing usually makes the subspace better conditioned, but not always: near the limit of
+// double precision (||X|| ~ 1e15, U11 with reciprocal condition ~ 1e-17) the balanced subspace
+// can tip into an X that does not stabilise while the unbalanced one does. So when the balanced
+// attempt fails for numerical reasons or leaves a relative residual above kRetryAbove, the
+// unbalanced one is tried too and the better stabilising answer kept; if both fail, the
+// balanced attempt's error is the one reported.
+constexpr double kRetryAbove = 1e-8;
+
+template <typename Attempt>
+RiccatiResult BalancedThenPlain(bool balance, Attempt attempt) {
+  if (!balance) return attempt(false);
+  std::optional<RiccatiResult> first;
+  std::optional<Error> first_error;
+  try {
+    first = attempt(true);
+    first->balanced = true;
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kNumerical) throw;
+    first_error = e;
+  }
+  if (first && first->relative_residual <= kRetryAbove) return *first;
+  try {
+    RiccatiResult second = attempt(false);
+    if (!first || second.relative_residual < first->relative_residual) return second;
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kNumerical) throw;
+    if (!first) throw *first_error;
+  }
+  return *first;
+}
+
+}  // namespace
+
+RiccatiResult SolveCare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
+                        const RiccatiOptions& options) {
+  const Prepared p = Prepare(A, B, Q, R, S, options, "SolveCare", false);
+  return BalancedThenPlain(options.balance,
+                           [&](bool balance) { return CareBySchur(A, B, p, balance, options); });
+}
+
+RiccatiResult SolveDare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& S,
+                        const RiccatiOptions& options) {
+  const Prepared p = Prepare(A, B, Q, R, S, options, "SolveDare", true);
+  return BalancedThenPlain(options.balance && p.r_definite,
+                           [&](bool balance) { return DareByQz(A, B, p, balance, options); });
 }
 
 // The embedding E(M) = [Re M, -Im M; Im M, Re M] is an injective real-algebra homomorphism with

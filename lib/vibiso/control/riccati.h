@@ -28,6 +28,10 @@
 //         Hewer for DARE): X <- X + t N with N the solution of the Lyapunov / Stein equation of
 //         the current closed loop driven by the residual; repeated while the relative residual
 //         falls, up to max_newton_steps. The result is never worse than the Schur solution.
+//   Fallback: when the balanced attempt fails for numerical reasons or leaves a relative
+//         residual above 1e-8, the unbalanced one is tried too and the better stabilising answer
+//         kept (balancing can tip a problem at the edge of double precision, ||X|| ~ 1e15, into
+//         a non-stabilising subspace); RiccatiResult::balanced says which was kept.
 //   The returned X always stabilises (NumericalError otherwise). A tiny condition_u11 (~ 1 /
 //   ||X||) flags an ill-conditioned problem: judge relative_residual before trusting X.
 // Complex Hermitian DARE (three of the benchmark cases) is solved through its real embedding
@@ -59,6 +63,7 @@ struct RiccatiResult {
   double max_abs_residual = 0.0;  // max |residual(X)_ij| (the criterion scipy's tests use)
   int newton_steps = 0;           // taken
   double condition_u11 = 0.0;     // reciprocal condition estimate of U11 (small = ill-posed)
+  bool balanced = false;          // the kept solution came from the balanced problem
 };
 
 // Throws UsageError for shapes that disagree, non-finite entries, Q or R not symmetric (relative
