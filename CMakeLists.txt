@@ -10,6 +10,7 @@ option(VIBISO_BUILD_TESTS "Build the GoogleTest suite and CLI tests" ON)
 option(VIBISO_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(VIBISO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIBISO_ASSERTIONS "Keep assert() active in optimised builds" ON)
+option(VIBISO_BUILD_TOOLS "Build the by-hand tools that no test runs (tests/plant/plant_modes)" ON)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -27,6 +28,7 @@ if(VIBISO_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/BuildSpeed.cmake)  # precompiled headers; -O0 test sources under sanitizers
 
 configure_file(lib/vibiso/core/version.h.in ${CMAKE_BINARY_DIR}/generated/vibiso/core/version.h @ONLY)
 

@@ -5,9 +5,11 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 ifeq ($(SANITIZE),1)
 BUILD_DIR ?= build-asan
 # -O1 with line tables: full sanitizer coverage and readable stack traces, at about half the
-# compile time of -O2 -g on the Eigen-heavy sources.
+# compile time of -O2 -g on the Eigen-heavy sources (the test sources compile at -O0 here: see
+# cmake/BuildSpeed.cmake). The by-hand tools no test runs are left out of this build (they are
+# built in the other).
 CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIBISO_SANITIZE=ON \
-               "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
+               "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DVIBISO_BUILD_TOOLS=OFF
 else
 BUILD_DIR ?= build
 CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release

@@ -1,4 +1,6 @@
 include(GoogleTest)
+# -O0 for the test sources in the sanitizer build (cmake/BuildSpeed.cmake says why).
+add_compile_options(${VIBISO_TEST_COMPILE_OPTIONS})
 
 # vibiso_test(NAME <target> SOURCES <files...> LIBS <targets...>): one gtest binary per module
 # file group, discovered into CTest. Tests may read data/ (VIBISO_DATA_DIR) and ../shared/data
@@ -11,6 +13,7 @@ function(vibiso_test)
   target_compile_definitions(${T_NAME} PRIVATE
     VIBISO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     VIBISO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  vibiso_use_pch(${T_NAME} TEST)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
 endfunction()
 

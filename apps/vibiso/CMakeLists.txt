@@ -8,6 +8,7 @@ add_executable(vibiso
   cmd_replay.cc
   cmd_lqff.cc
 )
+vibiso_use_pch(vibiso LIB)
 target_link_libraries(vibiso PRIVATE
   vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

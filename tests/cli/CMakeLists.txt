@@ -9,5 +9,7 @@ foreach(cmd simulate ingest info identify replay batch lqff)
   add_test(NAME cli_${cmd}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_test.sh $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR}
             ${extra_args})
-  set_tests_properties(cli_${cmd} PROPERTIES TIMEOUT 300)
+  # COST: these scripts are the longest entries; ctest starts the costliest first, so they run
+  # beside the unit tests instead of after them.
+  set_tests_properties(cli_${cmd} PROPERTIES TIMEOUT 300 COST 50)
 endforeach()

@@ -4,5 +4,7 @@ vibiso_test(NAME plant_test
   LIBS vibiso::plant)
 
 # Prints the modal tables quoted in docs/plants.md (not a test; run by hand).
-add_executable(plant_modes plant_modes.cc)
-target_link_libraries(plant_modes PRIVATE vibiso::plant)
+if(VIBISO_BUILD_TOOLS)
+  add_executable(plant_modes plant_modes.cc)
+  target_link_libraries(plant_modes PRIVATE vibiso::plant)
+endif()

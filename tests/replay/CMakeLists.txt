@@ -7,7 +7,9 @@ add_executable(replay_paper_comparison_test paper_comparison_test.cc)
 target_link_libraries(replay_paper_comparison_test PRIVATE vibiso::replay vibiso::control
   vibiso::ident vibiso::scenario vibiso::io GTest::gtest GTest::gtest_main)
 target_include_directories(replay_paper_comparison_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+vibiso_use_pch(replay_paper_comparison_test TEST)
 add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)
-set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600)
+# COST: one of the longest entries; ctest starts the costliest first, so it does not end the run.
+set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600 COST 60)
 vibiso_test(NAME replay_repetition_metrics_test SOURCES repetition_metrics_test.cc
   LIBS vibiso::replay vibiso::control)

@@ -26,6 +26,7 @@ add_library(vibiso_control
   synthesize_stage.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
+vibiso_use_pch(vibiso_control LIB)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident nlohmann_json::nlohmann_json
   PRIVATE vibiso::io vibiso::plant vibiso_hdf5 PkgConfig::NLOPT ${LAPACK_LIBRARIES})

@@ -10,6 +10,7 @@ add_library(vibiso_core
   toml_text.cc
 )
 add_library(vibiso::core ALIAS vibiso_core)
+vibiso_use_pch(vibiso_core LIB)
 target_include_directories(vibiso_core PUBLIC
   ${PROJECT_SOURCE_DIR}/lib
   ${CMAKE_BINARY_DIR}/generated)

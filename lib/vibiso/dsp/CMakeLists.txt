@@ -9,4 +9,5 @@ add_library(vibiso_dsp
   real_fft.cc
 )
 add_library(vibiso::dsp ALIAS vibiso_dsp)
+vibiso_use_pch(vibiso_dsp LIB)
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

@@ -15,6 +15,7 @@ add_library(vibiso_ident
   identify_stage.cc
 )
 add_library(vibiso::ident ALIAS vibiso_ident)
+vibiso_use_pch(vibiso_ident LIB)
 target_link_libraries(vibiso_ident
   PUBLIC vibiso::core vibiso::dsp nlohmann_json::nlohmann_json
   PRIVATE vibiso::io vibiso_hdf5 vibiso::scenario tomlplusplus::tomlplusplus Ceres::ceres)

@@ -13,6 +13,7 @@ add_library(vibiso_io
   ingest.cc
 )
 add_library(vibiso::io ALIAS vibiso_io)
+vibiso_use_pch(vibiso_io LIB)
 target_link_libraries(vibiso_io
   PUBLIC vibiso::core nlohmann_json::nlohmann_json
   PRIVATE vibiso_hdf5 OpenSSL::Crypto PkgConfig::MATIO PkgConfig::SNDFILE fmt::fmt)

@@ -11,4 +11,5 @@ add_library(vibiso_plant
   builtin.cc
 )
 add_library(vibiso::plant ALIAS vibiso_plant)
+vibiso_use_pch(vibiso_plant LIB)
 target_link_libraries(vibiso_plant PUBLIC vibiso::core PRIVATE fmt::fmt)

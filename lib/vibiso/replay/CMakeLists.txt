@@ -8,6 +8,7 @@ add_library(vibiso_replay
   replay_stage.cc
 )
 add_library(vibiso::replay ALIAS vibiso_replay)
+vibiso_use_pch(vibiso_replay LIB)
 target_link_libraries(vibiso_replay
   PUBLIC vibiso::core vibiso::dsp vibiso::control nlohmann_json::nlohmann_json
   PRIVATE vibiso::io vibiso_hdf5 vibiso::ident vibiso::plant vibiso::scenario)

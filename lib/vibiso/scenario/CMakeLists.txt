@@ -8,6 +8,7 @@ add_library(vibiso_scenario
   simulate_scenario.cc
 )
 add_library(vibiso::scenario ALIAS vibiso_scenario)
+vibiso_use_pch(vibiso_scenario LIB)
 target_link_libraries(vibiso_scenario
   PUBLIC vibiso::core vibiso::plant
   PRIVATE vibiso::io tomlplusplus::tomlplusplus fmt::fmt)

@@ -1,0 +1,61 @@
+# Build-time helpers that change how fast vibiso builds, never what it builds.
+#
+# VIBISO_PCH (default ON): the standard, Eigen and (for tests) GoogleTest headers
+# that most translation units include are parsed once per build into two precompiled headers,
+# one for the libraries and the app and one for the test executables, and every target reuses
+# one of them (REUSE_FROM), so the flags match by construction. The sanitizer build has its own
+# build tree and so its own PCH. The PCH is force-included: a source that forgets an #include
+# still compiles with it, so every source keeps including what it uses; -DVIBISO_PCH=OFF builds
+# without it (and shows any such omission).
+#
+# Measured and left out: lld or gold instead of GNU ld (the same CPU time on these links), one
+# test binary per module (links are about 2% of either build), Ninja instead of make (a 2-core
+# schedule of the measured compile times finishes at the same time).
+
+option(VIBISO_PCH "Precompile the common standard, Eigen and GoogleTest headers" ON)
+
+# Measured per translation unit (g++ 12, -O3): parsing <Eigen/Core> with the standard headers
+# costs about 1.7 s, loading it precompiled about 0.6 s; <gtest/gtest.h> adds about 1.5 s parsed.
+# nlohmann/json.hpp and gmock are left out: loading them precompiled costs every unit more than
+# parsing them costs the few units that include them.
+set(VIBISO_PCH_LIB_HEADERS
+  <algorithm> <cassert> <cmath> <complex> <cstdint> <cstdio> <cstring> <functional> <limits>
+  <memory> <optional> <random> <sstream> <string> <utility> <vector>
+  <Eigen/Core> <Eigen/Dense>)
+set(VIBISO_PCH_TEST_HEADERS ${VIBISO_PCH_LIB_HEADERS} <gtest/gtest.h>)
+
+# The sanitizer build compiles the test sources (not the libraries they test) at -O0: half the
+# compile time of -O1 under ASan+UBSan, the same test run time (the work is in the libraries),
+# and nothing the sanitizers check is optimised away. tests/CMakeLists.txt applies it.
+set(VIBISO_TEST_COMPILE_OPTIONS "")
+if(VIBISO_SANITIZE)
+  set(VIBISO_TEST_COMPILE_OPTIONS -O0)
+endif()
+
+if(VIBISO_PCH)
+  # Two object libraries that own the precompiled headers; their one source is empty.
+  set(_vibiso_pch_stub "${CMAKE_BINARY_DIR}/generated/pch_stub.cc")
+  file(CONFIGURE OUTPUT "${_vibiso_pch_stub}"
+    CONTENT "// Compiled only so that its target owns the shared precompiled header.\n")
+  add_library(vibiso_pch_lib OBJECT "${_vibiso_pch_stub}")
+  target_link_libraries(vibiso_pch_lib PRIVATE Eigen3::Eigen)
+  target_precompile_headers(vibiso_pch_lib PRIVATE ${VIBISO_PCH_LIB_HEADERS})
+  if(VIBISO_BUILD_TESTS)
+    add_library(vibiso_pch_test OBJECT "${_vibiso_pch_stub}")
+    target_link_libraries(vibiso_pch_test PRIVATE Eigen3::Eigen GTest::gtest)
+    target_compile_options(vibiso_pch_test PRIVATE ${VIBISO_TEST_COMPILE_OPTIONS})
+    target_precompile_headers(vibiso_pch_test PRIVATE ${VIBISO_PCH_TEST_HEADERS})
+  endif()
+endif()
+
+# vibiso_use_pch(<target> LIB|TEST): <target> reuses the library or the test PCH.
+function(vibiso_use_pch target kind)
+  if(NOT VIBISO_PCH)
+    return()
+  endif()
+  if(kind STREQUAL "TEST")
+    target_precompile_headers(${target} REUSE_FROM vibiso_pch_test)
+  else()
+    target_precompile_headers(${target} REUSE_FROM vibiso_pch_lib)
+  endif()
+endfunction()
