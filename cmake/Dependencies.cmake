@@ -27,3 +27,11 @@ if(NOT TARGET vibiso_hdf5)
   target_link_libraries(vibiso_hdf5 INTERFACE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
   target_compile_definitions(vibiso_hdf5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 endif()
+
+# gnuplot (Debian gnuplot-nox) draws the figures of `vibiso report` at run time; it is found on
+# PATH when the report runs (or $VIBISO_GNUPLOT), so the build only warns when it is missing.
+find_program(VIBISO_GNUPLOT_PROGRAM gnuplot)
+if(NOT VIBISO_GNUPLOT_PROGRAM)
+  message(WARNING "gnuplot not found: `vibiso report` needs it at run time (Debian package "
+                  "gnuplot-nox, scripts/install-deps.sh); its tests skip the rendering checks")
+endif()

@@ -7,8 +7,9 @@ add_executable(vibiso
   cmd_synthesize.cc
   cmd_replay.cc
   cmd_lqff.cc
+  cmd_report.cc
 )
 vibiso_use_pch(vibiso LIB)
 target_link_libraries(vibiso PRIVATE
-  vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
+  vibiso::report vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -43,5 +43,6 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags);
 void RegisterSynthesize(CLI::App& app, GlobalFlags& flags);
 void RegisterReplay(CLI::App& app, GlobalFlags& flags);
 void RegisterLqff(CLI::App& app, GlobalFlags& flags);
+void RegisterReport(CLI::App& app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

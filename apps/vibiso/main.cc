@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterSynthesize(app, flags);
   vibiso::cli::RegisterReplay(app, flags);
   vibiso::cli::RegisterLqff(app, flags);
+  vibiso::cli::RegisterReport(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
 
   try {

@@ -1,0 +1,57 @@
+// vibiso report: a report folder (HTML, Markdown, SVG/PDF figures, CSV/TeX tables) from replay,
+// model and feedforward files.
+//   vibiso report FILE.h5 [FILE.h5 ...] [--title T] [--no-pdf] [--table1] -o DIR
+// Binds flags to ReportRequest and calls RunReport (lib/vibiso/report/report_stage.h).
+#include <memory>
+#include <string>
+
+#include "cli.h"
+#include "vibiso/report/report_stage.h"
+
+namespace vibiso::cli {
+namespace {
+
+struct ReportFlags {
+  ReportRequest request;
+  bool no_pdf = false;
+};
+
+void Run(ReportFlags& f, const GlobalFlags& g) {
+  ReportRequest& q = f.request;
+  q.pdf = !f.no_pdf;
+  q.command_line = g.command_line;
+  q.progress = !g.quiet && !g.json;
+  PrintSummary(RunReport(q), g, q.output);
+}
+
+}  // namespace
+
+void RegisterReport(CLI::App& app, GlobalFlags& flags) {
+  auto f = std::make_shared<ReportFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "report",
+      "Write a report folder (HTML, Markdown, figures, tables) from replay, model and "
+      "feedforward files");
+  sub->add_option("inputs", f->request.inputs,
+                  "Replay, model and ff files (vibiso replay / identify / synthesize / lqff "
+                  "outputs), shown in this order");
+  sub->add_option("--title", f->request.title, "Report title (default 'vibiso report')");
+  sub->add_flag("--no-pdf", f->no_pdf, "Write SVG figures only (no PDF)");
+  sub->add_flag("--table1", f->request.table1,
+                "Add Table I of Hampton et al. 1992 reproduced beside the paper's values");
+  sub->add_option("--max-run-figures", f->request.max_run_figures,
+                  "Per-run figures and tables for at most this many replay files (default 6); "
+                  "the comparison table always has every run");
+  sub->add_option("--max-points", f->request.max_points,
+                  "Points per plotted time history after min/max decimation (default 4000)");
+  sub->add_option("--max-psd-sensors", f->request.max_psd_sensors,
+                  "PSD figures per run for the first N sensors (default 6)");
+  sub->add_option("-o,--output", f->request.output,
+                  "Report folder to write (replaced atomically if it holds an earlier report)")
+      ->required();
+  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
+  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  sub->callback([f, &flags]() { Run(*f, flags); });
+}
+
+}  // namespace vibiso::cli

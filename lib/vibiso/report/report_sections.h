@@ -1,0 +1,65 @@
+// The content of a report: from the inputs read by report/report_inputs.h to the document
+// blocks (report/report_html.h), the figures (report/figure.h) and the tables
+// (report/report_tables.h). No I/O: report_stage.h writes what this builds.
+//
+// Sections, in order (docs/report.md lists every figure and table and the fields it comes
+// from): Overview; Attenuation / Comparison of runs (table `attenuation`, one row per replay;
+// figure `attenuation-per-run` for two or more runs); Run <name> for each run read with its time
+// series (sensor, tone, actuator, convergence and eigenvalue tables; PSD, time history, RMS
+// envelope, repetitions, predicted-vs-measured directions and actuator figures); Identified
+// model <name> (mode table, damping vs frequency, Agrawal & Chen 2004 Fig. 5); Feedforward
+// design <name> (lqff Bode, gains, poles; fdcb/adjoint prediction and G G* eigenvalues);
+// Table I (Hampton et al. 1992) with --table1; Provenance.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vibiso/report/figure.h"
+#include "vibiso/report/report_html.h"
+#include "vibiso/report/report_inputs.h"
+#include "vibiso/report/report_tables.h"
+
+namespace vibiso {
+
+struct ReportInputs {
+  // `name` is the input's unique file stem (figure and table names start with it).
+  struct Run {
+    std::string name;
+    ReplayInput in;  // in.series is set for the runs shown in detail (the first few)
+  };
+  struct Model {
+    std::string name;
+    ModelInput in;
+  };
+  struct Design {
+    std::string name;
+    FeedforwardInput in;
+  };
+  std::vector<Run> runs;
+  std::vector<Model> models;
+  std::vector<Design> designs;
+  std::vector<InputProvenance> provenance;  // every input, in command-line order
+};
+
+struct ReportContentOptions {
+  std::string title;         // "" = "vibiso report"
+  std::string command_line;  // the report's own, for the provenance section
+  std::string created_utc;   // ISO 8601
+  bool table1 = false;       // add Hampton et al. 1992 Table I
+  int max_run_figures = 6;   // as ReportRequest (for the overview's note)
+  int max_points = 4000;     // points per plotted time history, >= 16
+  int max_psd_sensors = 6;   // PSD figures per run
+};
+
+struct ReportContent {
+  ReportDocument doc;
+  std::vector<Figure> figures;  // unique names, in report order
+  std::vector<Table> tables;    // unique names, in report order
+};
+
+// Builds the whole report. Throws UsageError for a figure or table that fails its Check() (a
+// bug), InputError when a replay's series are unusable (Welch on non-finite data).
+ReportContent BuildReportContent(const ReportInputs& inputs, const ReportContentOptions& options);
+
+}  // namespace vibiso

@@ -1,0 +1,116 @@
+#include "vibiso/report/report_html.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "vibiso/core/error.h"
+
+namespace vibiso {
+namespace {
+
+// A trimmed SVG as gnuplot 5.4 writes it (declaration, namespaces, ids in both quote styles).
+constexpr const char* kSvg =
+    "<?xml version=\"1.0\" encoding=\"utf-8\"  standalone=\"no\"?>\n"
+    "<svg \n viewBox=\"0 0 400 300\"\n xmlns=\"http://www.w3.org/2000/svg\"\n"
+    " xmlns:xlink=\"http://www.w3.org/1999/xlink\"\n>\n<title>Gnuplot</title>\n"
+    "<g id=\"gnuplot_canvas\">\n<defs>\n<circle id='gpPt5' r='1'/>\n"
+    "<use xlink:href='#gpPt5' id='gpPt6'/>\n<filter id='textbox'/></defs>\n"
+    "<text style=\"filter:url(#textbox)\">x</text>\n<g id=\"gnuplot_plot_1\"></g>\n"
+    "<g id=\"gnuplot_plot_1\"></g>\n</g>\n</svg>\n";
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(HtmlEscape, EscapesMarkup) {
+  EXPECT_EQ(HtmlEscape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+}
+
+TEST(MarkdownEscape, EscapesMarkdownSyntax) {
+  EXPECT_EQ(MarkdownEscape("strut_1 | *x* [a]"), "strut\\_1 \\| \\*x\\* \\[a\\]");
+}
+
+TEST(PrepareInlineSvg, DropsDeclarationAndNamespaces) {
+  const std::string s = PrepareInlineSvg(kSvg, "fig", "label");
+  EXPECT_EQ(s.find("<?xml"), std::string::npos);
+  EXPECT_EQ(s.rfind("<svg", 0), 0u);
+  EXPECT_EQ(s.find("http"), std::string::npos);
+  EXPECT_NE(s.find("aria-label=\"label\""), std::string::npos);
+}
+
+TEST(PrepareInlineSvg, PrefixesIdsAndReferences) {
+  const std::string s = PrepareInlineSvg(kSvg, "fig", "label");
+  EXPECT_NE(s.find("id=\"fig-gnuplot_canvas\""), std::string::npos);
+  EXPECT_NE(s.find("id='fig-gpPt5'"), std::string::npos);
+  EXPECT_NE(s.find("xlink:href='#fig-gpPt5'"), std::string::npos);
+  EXPECT_NE(s.find("url(#fig-textbox)"), std::string::npos);
+  EXPECT_EQ(Count(s, "id="), Count(s, "id=\"fig-") + Count(s, "id='fig-"));
+}
+
+TEST(PrepareInlineSvg, MakesRepeatedIdsUnique) {
+  const std::string s = PrepareInlineSvg(kSvg, "fig", "label");
+  EXPECT_EQ(Count(s, "id=\"fig-gnuplot_plot_1\""), 1);
+  EXPECT_EQ(Count(s, "id=\"fig-gnuplot_plot_1-2\""), 1);
+}
+
+TEST(PrepareInlineSvg, RejectsTextWithoutSvg) {
+  EXPECT_THROW(PrepareInlineSvg("<html/>", "fig", ""), Error);
+}
+
+ReportDocument Doc() {
+  ReportDocument d;
+  d.title = "A <study>";
+  d.generated = "today";
+  ReportBlock h;
+  h.kind = ReportBlock::Kind::kHeading;
+  h.text = "Runs & more";
+  d.blocks.push_back(h);
+  ReportBlock f;
+  f.kind = ReportBlock::Kind::kFigure;
+  f.figure_name = "psd";
+  f.figure_caption = "PSD of y_1";
+  d.blocks.push_back(f);
+  ReportBlock t;
+  t.kind = ReportBlock::Kind::kTable;
+  t.table.name = "att";
+  t.table.caption = "attenuation";
+  t.table.columns = {{"run", "", 0}, {"attenuation", "dB", 3}};
+  t.table.rows = {{TableCell::Text("r|1"), TableCell::Number(20.123)}};
+  d.blocks.push_back(t);
+  return d;
+}
+
+TEST(RenderHtml, InlinesFiguresAndLinksFiles) {
+  const std::string html = RenderHtml(Doc(), {{"psd", kSvg}}, true);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html.find("<title>A &lt;study&gt;</title>"), std::string::npos);
+  EXPECT_EQ(Count(html, "<svg"), 1);
+  EXPECT_NE(html.find("href=\"figures/psd.svg\""), std::string::npos);
+  EXPECT_NE(html.find("href=\"figures/psd.pdf\""), std::string::npos);
+  EXPECT_NE(html.find("href=\"tables/att.csv\""), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"num\">20.1</td>"), std::string::npos);
+  EXPECT_NE(html.find("<h2 id=\"runs-more\">Runs &amp; more</h2>"), std::string::npos);
+  EXPECT_EQ(html.find("http"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+}
+
+TEST(RenderHtml, LeavesOutPdfLinksWithoutPdf) {
+  const std::string html = RenderHtml(Doc(), {{"psd", kSvg}}, false);
+  EXPECT_EQ(html.find(".pdf"), std::string::npos);
+}
+
+TEST(RenderMarkdown, LinksFiguresAndTables) {
+  const std::string md = RenderMarkdown(Doc(), true, true);
+  EXPECT_EQ(md.rfind("# A \\<study\\>", 0), 0u);
+  EXPECT_NE(md.find("![Figure 1](figures/psd.svg)"), std::string::npos);
+  EXPECT_NE(md.find("([CSV](tables/att.csv), [TeX](tables/att.tex))"), std::string::npos);
+  EXPECT_NE(md.find("| run | attenuation [dB] |\n| --- | ---: |\n| r\\|1 | 20.1 |"),
+            std::string::npos)
+      << md;
+}
+
+}  // namespace
+}  // namespace vibiso
