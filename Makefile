@@ -1,4 +1,5 @@
-# vibiso: thin wrapper around CMake. `make demo`, `make test`, `make bench`, `make clean`.
+# vibiso: thin wrapper around CMake. `make demo`, `make test`, `make bench`, `make pipelines`,
+# `make clean`.
 # SANITIZE=1 builds into build-asan with AddressSanitizer + UndefinedBehaviorSanitizer.
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
@@ -18,7 +19,7 @@ CMAKE_FLAGS += -DVIBISO_ASSERTIONS=ON
 
 VIBISO := $(BUILD_DIR)/apps/vibiso/vibiso
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo pipelines bench clean
 
 all: build
 
@@ -34,8 +35,13 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# The default study (pipelines/uqp-fixed-tone) into reports/demo/.
 demo: build
 	@scripts/demo.sh $(VIBISO) reports/demo
+
+# Every study of pipelines/ (pipelines/README.md) into reports/<study>/.
+pipelines: build
+	$(MAKE) -C pipelines -j $(JOBS) all VIBISO=$(CURDIR)/$(VIBISO)
 
 bench: CMAKE_FLAGS += -DVIBISO_BUILD_BENCH=ON
 bench: build

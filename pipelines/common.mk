@@ -1,0 +1,70 @@
+# Shared definitions of the vibiso studies, included by every pipelines/<study>/Makefile as
+#   include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+# after the study has set STUDY. See pipelines/README.md.
+#
+# Variables (set on the command line, e.g. make VIBISO=... RUN='srun -n1 -c1' -j64):
+#   VIBISO         the vibiso binary for every stage (default: <project>/build/apps/vibiso/vibiso)
+#   VIBISO_REPORT  the binary for the `vibiso report` step (default: $(VIBISO))
+#   RUN            a launcher put in front of EVERY vibiso call (default: empty), e.g.
+#                  RUN='srun -n1 -c1' sends each job through Slurm
+#   VIBISO_FLAGS   global vibiso flags of every call (default: --quiet; empty shows the summaries)
+#   REPORT_FLAGS   extra `vibiso report` flags, e.g. --no-pdf
+#   OUT            the report folder (default: <project>/reports/$(STUDY)); a relative path is
+#                  taken relative to the project root
+#   WORK           the study's logs, models, feedforward and replay files (default: $(OUT)-work;
+#                  kept outside OUT because `vibiso report` replaces the whole OUT folder)
+#   DURATION       if set, overrides the study file's duration_s (seconds) of every simulation
+# Relative VIBISO/VIBISO_REPORT paths are also taken relative to the project root.
+#
+# Every rule has all its inputs as prerequisites: the binary, the study file, the files it
+# reads. vibiso writes each output under a temporary name and renames it when complete, so an
+# interrupted run leaves no file that looks finished, and make -j is safe. Make variables are
+# not prerequisites: after changing one (DURATION, a method option), run make clean or make -B.
+
+PIPELINES := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
+ROOT := $(patsubst %/,%,$(dir $(PIPELINES)))
+STUDY_DIR := $(PIPELINES)/$(STUDY)
+
+# $(call rootpath,P): P if absolute, else P relative to the project root.
+rootpath = $(if $(filter /%,$(1)),$(1),$(ROOT)/$(1))
+
+VIBISO ?= build/apps/vibiso/vibiso
+override VIBISO := $(call rootpath,$(VIBISO))
+VIBISO_REPORT ?= $(VIBISO)
+override VIBISO_REPORT := $(call rootpath,$(VIBISO_REPORT))
+RUN ?=
+VIBISO_FLAGS ?= --quiet
+REPORT_FLAGS ?=
+# OUT, WORK and DURATION are taken from the command line only: an environment variable of the
+# same name (clusters often export WORK) must not redirect, or let `make clean` remove, a folder.
+$(foreach v,OUT WORK DURATION,$(if $(filter environment%,$(origin $(v))),$(eval undefine $(v))))
+OUT ?= reports/$(STUDY)
+override OUT := $(abspath $(call rootpath,$(OUT)))
+WORK ?= $(OUT)-work
+override WORK := $(abspath $(call rootpath,$(WORK)))
+# `make clean` removes OUT and WORK: refuse folders that hold anything else.
+$(foreach d,$(OUT) $(WORK),$(if $(filter / $(ROOT) $(PIPELINES) $(STUDY_DIR) $(ROOT)/reports,$(d))$(filter $(d)/%,$(ROOT)),\
+  $(error OUT/WORK = $(d): expected a folder of its own for the study's outputs)))
+ifeq ($(OUT),$(WORK))
+$(error WORK = OUT = $(OUT): `vibiso report` replaces OUT as a whole, so WORK must be another folder)
+endif
+DURATION ?=
+
+# The simulate flags every study uses: the optional duration override.
+SIM_FLAGS = $(if $(DURATION),--duration $(DURATION))
+
+# Shorthands for recipes: one vibiso call, with the launcher and the global flags.
+VB = $(RUN) $(VIBISO) $(VIBISO_FLAGS)
+VB_REPORT = $(RUN) $(VIBISO_REPORT) $(VIBISO_FLAGS)
+
+.DEFAULT_GOAL := all
+.DELETE_ON_ERROR:
+.SUFFIXES:
+
+$(WORK):
+	mkdir -p $@
+
+# A missing binary is a clear error rather than "no rule to make target".
+$(sort $(VIBISO) $(VIBISO_REPORT)):
+	@echo "vibiso binary $@ not found: build it (make build at the project root) or pass VIBISO=PATH" >&2
+	@exit 2

@@ -1,0 +1,61 @@
+# Study naval-mount-adjoint: Hatonen et al. 2007. Adjoint MIMO repetitive control (eq. 6) on
+# the naval mount converges slowly; the reason is the spread of the eigenvalues of G G* at the
+# disturbance harmonics (Table 1): each direction contracts by |1 - b lambda_i| per period, and
+# b is bounded by the largest lambda (Proposition 1). Three designs from one identification:
+#   adjoint-paper  the paper's gain b = 8e-5 (ADJ_GAIN)
+#   adjoint-bound  b at half of the Proposition-1 bound (vibiso's default): the fast directions
+#                  converge in a few periods, the slow ones still need hundreds of thousands
+#   svd            the faster variant: the frequency-domain clear box's svd learning law at the
+#                  same harmonics, which normalises every direction (contraction 1 - gamma)
+#
+#   study.toml -> log.h5 -> model.h5 -> ff-<design>.h5 -> replay-<design>.h5 -> OUT/index.html
+# The report also reads ff-adjoint-paper.h5 for the predicted convergence and Table 1.
+#
+# Study parameters beyond the scenario:
+#   HARMONICS  the disturbance frequencies, Hz
+#   PERIOD     the repetition period of the adjoint law, samples (400 = 10 periods of 60 Hz at
+#              2400 Hz: the plant's impulse response fits in the 400 Markov parameters)
+#   ADJ_GAIN   the paper's adjoint gain b
+#   DESIGNS    the designs compared; SYN_<design> their `vibiso synthesize` options
+#   TITLE      the report's title
+# Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk.
+STUDY := naval-mount-adjoint
+include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+
+HARMONICS ?= 60,120,180
+PERIOD ?= 400
+ADJ_GAIN ?= 8e-5
+DESIGNS ?= adjoint-paper adjoint-bound svd
+SYN_adjoint-paper ?= --method adjoint --frequencies $(HARMONICS) --period $(PERIOD) --adjoint-gain $(ADJ_GAIN)
+SYN_adjoint-bound ?= --method adjoint --frequencies $(HARMONICS) --period $(PERIOD) --gain-fraction 0.5
+SYN_svd ?= --method fdcb --law svd --frequencies $(HARMONICS)
+TITLE ?= naval-mount-adjoint: adjoint repetitive control, its eigenvalue spread, and the svd law (Hatonen et al. 2007)
+
+STUDY_FILE := $(STUDY_DIR)/study.toml
+LOG := $(WORK)/log.h5
+MODEL := $(WORK)/model.h5
+FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
+REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
+PREDICTION := $(filter $(WORK)/ff-adjoint-paper.h5,$(FFS))
+REPORT := $(OUT)/index.html
+
+.PHONY: all clean
+all: $(REPORT)
+
+$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
+	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+
+$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
+	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+
+$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
+	$(VB) synthesize $(MODEL) $(SYN_$*) -o $@
+
+$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
+	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) -o $@
+
+$(REPORT): $(MODEL) $(PREDICTION) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
+	$(VB_REPORT) report $(MODEL) $(PREDICTION) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+
+clean:
+	rm -rf $(OUT) $(WORK)

@@ -1,0 +1,69 @@
+# Study uqp-five-tones: the batch frequency-domain clear box (Agrawal & Chen 2004, section 3.3,
+# Fig. 10) on five shaker tones, with full actuator authority, then the limited-authority study
+# at U_MAX: the full design simply clipped by the actuators, each frequency cancelled fully or
+# not (yes/no), and partial cancellation by the QP of eqs. 35-40.
+#
+#   study.toml -> log.h5 -> model.h5 -> ff-<design>.h5 -> replay-<case>.h5 -> OUT/index.html
+#
+# Study parameters beyond the scenario:
+#   U_MAX        the actuator limit of the saturation study, V (full cancellation needs a
+#                worst-case command of about 0.7 V on strut 1)
+#   SYN_FLAGS    `vibiso synthesize` options common to every design (default: the method's
+#                defaults: phase-cancellation law, learning gain 0.5, whole-period batch)
+#   CASES        the replays: full (full authority, the UQP's 10 V amplifiers), clipped (the
+#                full design against actuators saturating at U_MAX), yesno, qp
+#   FF_<case>    the design each case replays (fdcb = no allocation, yesno, qp)
+#   SAT_<case>   its `vibiso replay` saturation option
+#   TITLE        the report's title
+# Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk.
+STUDY := uqp-five-tones
+include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+
+U_MAX ?= 0.35
+SYN_FLAGS ?=
+CASES ?= full clipped yesno qp
+FF_full ?= fdcb
+FF_clipped ?= fdcb
+FF_yesno ?= yesno
+FF_qp ?= qp
+SAT_full ?=
+SAT_clipped ?= --saturation $(U_MAX)
+SAT_yesno ?= --saturation $(U_MAX)
+SAT_qp ?= --saturation $(U_MAX)
+TITLE ?= uqp-five-tones: frequency-domain clear box (Fig. 10) and partial cancellation at u_max = $(U_MAX) V
+
+# The designs: fdcb (allocation none) and the two allocations at U_MAX.
+ALLOC_fdcb := none
+ALLOC_yesno := yesno --u-max $(U_MAX)
+ALLOC_qp := qp --u-max $(U_MAX)
+
+STUDY_FILE := $(STUDY_DIR)/study.toml
+LOG := $(WORK)/log.h5
+MODEL := $(WORK)/model.h5
+DESIGNS := $(sort $(foreach c,$(CASES),$(FF_$(c))))
+FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
+REPLAYS := $(CASES:%=$(WORK)/replay-%.h5)
+REPORT := $(OUT)/index.html
+
+.PHONY: all clean
+all: $(REPORT)
+
+$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
+	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+
+$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
+	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+
+$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
+	$(VB) synthesize $(MODEL) --method fdcb --allocation $(ALLOC_$*) $(SYN_FLAGS) -o $@
+
+# Each case's design is a prerequisite of its replay only.
+$(foreach c,$(CASES),$(eval $(WORK)/replay-$(c).h5: $(WORK)/ff-$(FF_$(c)).h5))
+$(REPLAYS): $(WORK)/replay-%.h5: $(MODEL) $(LOG) $(VIBISO)
+	$(VB) replay --model $(MODEL) --ff $(WORK)/ff-$(FF_$*).h5 --log $(LOG) $(SAT_$*) -o $@
+
+$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
+	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+
+clean:
+	rm -rf $(OUT) $(WORK)

@@ -1,0 +1,56 @@
+# Study uqp-fixed-tone: the three time-domain controllers of Agrawal & Chen 2004, section 4
+# (multiple-error LMS, clear-box sine/cosine, clear-box adaptive basis) on the UQP with one
+# 120 Hz shaker tone, each set up from one clear-box identification and replayed in closed loop
+# against the plant. `make demo` at the project root runs this study into reports/demo/.
+#
+#   study.toml -> log.h5 -> model.h5 -> ff-<method>.h5 -> replay-<method>.h5 -> OUT/index.html
+#
+# Study parameters beyond the scenario (the scenario and the identification options are in
+# study.toml):
+#   METHODS      the controllers compared
+#   SYN_<m>      extra `vibiso synthesize` options of controller m. The LMS adapts on the error
+#                band-passed to 80-180 Hz, which keeps the UQP's suspension modes out of its
+#                loop and allows a ten times larger step (docs/algorithms.md, "Multiple-error
+#                LMS"); the clear-box methods use their defaults.
+#   REPLAY_FLAGS extra `vibiso replay` options of every replay
+#   TITLE        the report's title
+# Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk.
+STUDY := uqp-fixed-tone
+include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+
+METHODS ?= melms sincos basis
+SYN_melms ?= --log $(WORK)/log.h5 --error-band 80:180 --mu-fraction 0.01
+SYN_sincos ?=
+SYN_basis ?=
+REPLAY_FLAGS ?=
+TITLE ?= uqp-fixed-tone: multiple-error LMS and the time-domain clear box on a 120 Hz tone
+
+STUDY_FILE := $(STUDY_DIR)/study.toml
+LOG := $(WORK)/log.h5
+MODEL := $(WORK)/model.h5
+FFS := $(METHODS:%=$(WORK)/ff-%.h5)
+REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
+REPORT := $(OUT)/index.html
+
+.PHONY: all clean
+all: $(REPORT)
+
+$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
+	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+
+$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
+	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+
+# melms reads the log's reference for its step-size bound (eq. 7).
+$(WORK)/ff-melms.h5: $(LOG)
+$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
+	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
+
+$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
+	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) $(REPLAY_FLAGS) -o $@
+
+$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
+	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+
+clean:
+	rm -rf $(OUT) $(WORK)

@@ -1,0 +1,62 @@
+# Study uqp-varying-frequency: Agrawal & Chen 2004, Figs. 6-9. The plant and the 120 Hz tone
+# are identified from an identification run (identification.toml); the three time-domain
+# controllers are set up from that model and replayed on the varying-frequency run (study.toml:
+# 100 Hz, a 40 Hz/s ramp to 140 Hz, 140 Hz). The paper's finding: the clear-box sine/cosine
+# method, which re-estimates the frequency once per second, loses the ramp (Fig. 8); the
+# adaptive basis follows it (Fig. 9); the LMS with its drive reference lies between (Fig. 7).
+#
+#   identification.toml -> id-log.h5 -> model.h5 --.
+#   study.toml -> log.h5 ---------------------------+-> ff-<m>.h5 -> replay-<m>.h5 -> OUT/index.html
+#
+# Study parameters beyond the scenarios:
+#   METHODS      the controllers compared
+#   SYN_<m>      extra `vibiso synthesize` options of controller m (LMS: step from the varying
+#                log's reference, error band 80-180 Hz as in uqp-fixed-tone)
+#   REPLAY_FLAGS extra `vibiso replay` options: the line metrics at the two held frequencies, and
+#                the evaluation windows of the hold (2-4 s), the ramp (4-6 s) and the end (8-12 s)
+#   TITLE        the report's title
+# Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk. DURATION applies to
+# both runs; keep it >= 12 s or drop the windows it cuts (REPLAY_FLAGS).
+STUDY := uqp-varying-frequency
+include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+
+METHODS ?= melms sincos basis
+SYN_melms ?= --log $(WORK)/log.h5 --error-band 80:180 --mu-fraction 0.01
+SYN_sincos ?=
+SYN_basis ?=
+REPLAY_FLAGS ?= --tones 100,140 --eval-window hold=2:4 --eval-window ramp=4:6 --eval-window late=8:12
+TITLE ?= uqp-varying-frequency: a 40 Hz/s frequency ramp (Agrawal & Chen 2004, Figs. 6-9)
+
+ID_FILE := $(STUDY_DIR)/identification.toml
+STUDY_FILE := $(STUDY_DIR)/study.toml
+ID_LOG := $(WORK)/id-log.h5
+LOG := $(WORK)/log.h5
+MODEL := $(WORK)/model.h5
+FFS := $(METHODS:%=$(WORK)/ff-%.h5)
+REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
+REPORT := $(OUT)/index.html
+
+.PHONY: all clean
+all: $(REPORT)
+
+$(ID_LOG): $(ID_FILE) $(VIBISO) | $(WORK)
+	$(VB) simulate --scenario $(ID_FILE) $(SIM_FLAGS) -o $@
+
+$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
+	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+
+$(MODEL): $(ID_LOG) $(ID_FILE) $(VIBISO)
+	$(VB) identify $(ID_LOG) --config $(ID_FILE) -o $@
+
+$(WORK)/ff-melms.h5: $(LOG)
+$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
+	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
+
+$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
+	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) $(REPLAY_FLAGS) -o $@
+
+$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
+	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+
+clean:
+	rm -rf $(OUT) $(WORK)
