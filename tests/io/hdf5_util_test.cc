@@ -9,6 +9,7 @@
 
 #include "test_util.h"
 #include "vibiso/core/error.h"
+#include "vibiso/core/version.h"
 
 namespace vibiso::h5 {
 namespace {
@@ -306,6 +307,21 @@ TEST(Hdf5Conventions, CheckSchemaAcceptsTheSupportedRange) {
   EXPECT_THAT(ErrorOf([&] { CheckSchema(f, "vibiso.test", 1); }), HasSubstr("newer vibiso"));
   EXPECT_THAT(ErrorOf([&] { CheckSchema(f, "vibiso.log", 1); }),
               HasSubstr("schema is 'vibiso.test', expected 'vibiso.log'"));
+}
+
+TEST(Hdf5Conventions, HeaderFillsInTheVersionAndTimeWhenTheCallerLeftThemEmpty) {
+  ScratchDir dir;
+  const std::string path = dir.File("h.h5");
+  {
+    File f(path, File::Mode::kCreate);
+    WriteHeader(f, "vibiso.test", 1, Provenance{});
+  }
+  File f(path, File::Mode::kRead);
+  EXPECT_EQ(f.GetString("vibiso_version"), kVersion);
+  const std::string t = f.GetString("created_utc");
+  ASSERT_EQ(t.size(), 20u) << t;  // 2024-05-01T12:34:56Z
+  EXPECT_EQ(t[10], 'T');
+  EXPECT_EQ(t.back(), 'Z');
 }
 
 }  // namespace

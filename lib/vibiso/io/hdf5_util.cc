@@ -818,7 +818,9 @@ void SetSeriesAttributes(const Dataset& d, const std::vector<std::string>& names
   d.SetString("description", description);
 }
 
-void WriteHeader(const File& f, const std::string& schema, int version, const Provenance& p) {
+void WriteHeader(const File& f, const std::string& schema, int version, const Provenance& given) {
+  // Every writer gets the version and the time, whether or not its caller filled them in.
+  const Provenance p = CompleteProvenance(given);
   f.SetString("schema", schema);
   f.SetInt("schema_version", version);
   f.SetString("vibiso_version", p.vibiso_version);

@@ -263,7 +263,8 @@ void SetSeriesAttributes(const Dataset& d, const std::vector<std::string>& names
                          const std::string& description);
 
 // Writes the root attributes schema, schema_version, vibiso_version, created_utc, command_line,
-// options and the /provenance group (input_paths, input_sha256, hdf5_version).
+// options and the /provenance group (input_paths, input_sha256, hdf5_version). An empty
+// vibiso_version or created_utc is filled in (CompleteProvenance).
 void WriteHeader(const File& f, const std::string& schema, int version, const Provenance& p);
 
 // Checks the root `schema` attribute is `expected` and `schema_version` is 1 .. `supported`;

@@ -259,7 +259,6 @@ void LogWriter::SetTruth(const LogTruth& truth) {
   WriteSignals(g, "disturbance", truth.disturbance, m.options, kDescDisturbance);
   if (has_noise) WriteSignals(g, "sensor_noise", truth.sensor_noise, m.options, kDescNoise);
   if (truth.plant) {
-    const StateSpace& p = *truth.plant;
     h5::WriteStateSpace(g, "plant", *truth.plant,
                         "true discrete plant from u to y: x(k+1) = A x(k) + B u(k), "
                         "y(k) = C x(k) + D u(k)");
