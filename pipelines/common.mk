@@ -56,6 +56,12 @@ SIM_FLAGS = $(if $(DURATION),--duration $(DURATION))
 # Shorthands for recipes: one vibiso call, with the launcher and the global flags.
 VB = $(RUN) $(VIBISO) $(VIBISO_FLAGS)
 VB_REPORT = $(RUN) $(VIBISO_REPORT) $(VIBISO_FLAGS)
+# The two first stages every study shares, as recipes; each study keeps its own rule line, so
+# its prerequisites stay explicit:
+#   LOG: SCENARIO.toml $(VIBISO) | $(WORK)         -> $(SIMULATE)
+#   MODEL: LOG IDENTIFY.toml $(VIBISO)              -> $(IDENTIFY)  (options from the toml)
+SIMULATE = $(VB) simulate --scenario $< $(SIM_FLAGS) -o $@
+IDENTIFY = $(VB) identify $< --config $(word 2,$^) -o $@
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
@@ -68,3 +74,7 @@ $(WORK):
 $(sort $(VIBISO) $(VIBISO_REPORT)):
 	@echo "vibiso binary $@ not found: build it (make build at the project root) or pass VIBISO=PATH" >&2
 	@exit 2
+
+.PHONY: clean
+clean:
+	rm -rf $(OUT) $(WORK)

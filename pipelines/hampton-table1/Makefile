@@ -41,7 +41,7 @@ DESIGN_FILES := $(DESIGNS:%=$(WORK)/design-%.h5)
 REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(TABLE1) $(REPORT)
 
 $(TABLE1): $(VIBISO) | $(WORK)
@@ -51,7 +51,7 @@ $(SDOF): $(VIBISO) | $(WORK)
 	$(VB) lqff --model sdof $(TABLE1_WEIGHTS) -o $@
 
 $(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 # The implementation runs at the log's rate.
 $(DESIGN_FILES): $(WORK)/design-%.h5: $(LOG) $(VIBISO)
@@ -63,6 +63,3 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/design-%.h5 $(LOG) $(VIBISO)
 
 $(REPORT): $(SDOF) $(DESIGN_FILES) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(SDOF) $(DESIGN_FILES) $(REPLAYS) --table1 --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)

@@ -39,14 +39,14 @@ REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 PREDICTION := $(filter $(WORK)/ff-adjoint-paper.h5,$(FFS))
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(REPORT)
 
 $(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 $(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+	$(IDENTIFY)
 
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) $(SYN_$*) -o $@
@@ -56,6 +56,3 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
 
 $(REPORT): $(MODEL) $(PREDICTION) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(MODEL) $(PREDICTION) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)

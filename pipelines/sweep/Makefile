@@ -47,7 +47,7 @@ MODELS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(call model,$(n),$(z)
 REPLAYS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(foreach c,$(CONTROLLERS),$(call replay,$(n),$(z),$(c)))))
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(REPORT)
 
 $(LOGS): $(WORK)/log-n%.h5: $(STUDY_FILE) $(VIBISO) | $(WORK)
@@ -73,6 +73,3 @@ $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(foreach c,$(CONTROLLERS),$(eva
 
 $(REPORT): $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)

@@ -45,14 +45,14 @@ FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(CASES:%=$(WORK)/replay-%.h5)
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(REPORT)
 
 $(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 $(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+	$(IDENTIFY)
 
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method fdcb --allocation $(ALLOC_$*) $(SYN_FLAGS) -o $@
@@ -64,6 +64,3 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(MODEL) $(LOG) $(VIBISO)
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)

@@ -32,14 +32,14 @@ FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(REPORT)
 
 $(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 $(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(VB) identify $(LOG) --config $(STUDY_FILE) -o $@
+	$(IDENTIFY)
 
 # melms reads the log's reference for its step-size bound (eq. 7).
 $(WORK)/ff-melms.h5: $(LOG)
@@ -51,6 +51,3 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)

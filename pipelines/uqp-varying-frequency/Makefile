@@ -36,17 +36,17 @@ FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 REPORT := $(OUT)/index.html
 
-.PHONY: all clean
+.PHONY: all
 all: $(REPORT)
 
 $(ID_LOG): $(ID_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(ID_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 $(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(VB) simulate --scenario $(STUDY_FILE) $(SIM_FLAGS) -o $@
+	$(SIMULATE)
 
 $(MODEL): $(ID_LOG) $(ID_FILE) $(VIBISO)
-	$(VB) identify $(ID_LOG) --config $(ID_FILE) -o $@
+	$(IDENTIFY)
 
 $(WORK)/ff-melms.h5: $(LOG)
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
@@ -57,6 +57,3 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
-
-clean:
-	rm -rf $(OUT) $(WORK)
