@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "vibiso/io/checksum.h"
-#include "vibiso/io/ingest.h"
-#include "vibiso/io/table_reader.h"
+#include "vibiso/files/checksum.h"
+#include "vibiso/files/ingest/ingest.h"
+#include "vibiso/files/ingest/table_reader.h"
 
 namespace {
 

@@ -25,11 +25,11 @@
 #include <string>
 
 #include "bench_util.h"
-#include "vibiso/control/me_lms.h"
+#include "vibiso/control/adaptive/me_lms.h"
 #include "vibiso/control/plant_fir.h"
+#include "vibiso/files/scenario_file.h"
 #include "vibiso/plant/frequency_response.h"
 #include "vibiso/replay/closed_loop.h"
-#include "vibiso/scenario/builtin_scenarios.h"
 #include "vibiso/scenario/simulate_scenario.h"
 
 namespace {

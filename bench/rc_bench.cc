@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "vibiso/control/adjoint_rc.h"
-#include "vibiso/control/frequency_domain_clear_box.h"
+#include "vibiso/control/batch/adjoint_rc.h"
+#include "vibiso/control/batch/frequency_domain_clear_box.h"
 #include "vibiso/dsp/real_fft.h"
 #include "vibiso/dsp/tone_phasor.h"
 

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "bench_util.h"
-#include "vibiso/control/riccati.h"
+#include "vibiso/control/lq/riccati.h"
 #include "vibiso/core/error.h"
 
 namespace {

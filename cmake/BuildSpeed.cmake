@@ -12,6 +12,24 @@
 # test binary per module (links are about 2% of either build), Ninja instead of make (a 2-core
 # schedule of the measured compile times finishes at the same time).
 
+# ccache (Debian package ccache; scripts/install-deps.sh installs it), when it is on the PATH and
+# VIBISO_CCACHE is ON (the default): every compile goes through it. CCACHE_BASEDIR is the source
+# tree, so the paths it hashes are relative to it: a fresh clone in another folder, with its build
+# tree inside it as `make` puts it (build/, build-asan/), hits the cache the earlier clone filled.
+# The sloppiness settings let it cache the units that use the precompiled header (their hash then
+# covers the header's text, not its time stamps). The cache is ccache's own (~/.cache/ccache, or
+# $CCACHE_DIR); `ccache -s` shows its hits.
+option(VIBISO_CCACHE "Compile through ccache when it is installed" ON)
+find_program(VIBISO_CCACHE_PROGRAM ccache)
+if(VIBISO_CCACHE AND VIBISO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(_vibiso_ccache ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}"
+      "CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime"
+      ${VIBISO_CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_vibiso_ccache})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_vibiso_ccache})
+  set(VIBISO_USING_CCACHE ON)
+endif()
+
 option(VIBISO_PCH "Precompile the common standard, Eigen and GoogleTest headers" ON)
 
 # Measured per translation unit (g++ 12, -O3): parsing <Eigen/Core> with the standard headers
@@ -33,6 +51,11 @@ if(VIBISO_SANITIZE)
 endif()
 
 if(VIBISO_PCH)
+  # With ccache, GCC must keep the precompiled header's #pragma in the preprocessed text, or
+  # ccache refuses every unit that uses it ("could not use precompiled header").
+  if(VIBISO_USING_CCACHE OR CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+    add_compile_options(-fpch-preprocess)
+  endif()
   # Two object libraries that own the precompiled headers; their one source is empty.
   set(_vibiso_pch_stub "${CMAKE_BINARY_DIR}/generated/pch_stub.cc")
   file(CONFIGURE OUTPUT "${_vibiso_pch_stub}"

@@ -20,7 +20,7 @@ if(VIBISO_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED)
 endif()
 
-# HDF5's FindHDF5 gives variables; wrap them in one imported target so only io/ links it.
+# HDF5's FindHDF5 gives variables; wrap them in one imported target so only files/ links it.
 if(NOT TARGET vibiso_hdf5)
   add_library(vibiso_hdf5 INTERFACE)
   target_include_directories(vibiso_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -11,5 +11,6 @@ add_executable(vibiso
 )
 vibiso_use_pch(vibiso LIB)
 target_link_libraries(vibiso PRIVATE
-  vibiso::report vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant vibiso::io vibiso::core
+  vibiso::stages vibiso::files vibiso::report vibiso::replay vibiso::control vibiso::ident
+  vibiso::scenario vibiso::plant vibiso::core
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -2,7 +2,7 @@
 //   vibiso identify LOG.h5 --method clearbox|okid|frf [--order P] [--plant-order N] [--tones F]
 //                   [--damping-threshold Z|auto] [--fir-taps J] [--config study.toml]
 //                   [--validate other.h5] -o MODEL.h5
-// Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/ident/identify_stage.h).
+// Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli.h"
-#include "vibiso/ident/identify_stage.h"
+#include "vibiso/stages/identify_stage.h"
 
 namespace vibiso::cli {
 namespace {

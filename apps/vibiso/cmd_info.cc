@@ -4,7 +4,7 @@
 #include <string>
 
 #include "cli.h"
-#include "vibiso/io/file_info.h"
+#include "vibiso/files/file_info.h"
 
 namespace vibiso::cli {
 

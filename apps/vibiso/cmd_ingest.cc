@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
-#include "vibiso/io/ingest.h"
+#include "vibiso/files/ingest/ingest.h"
 
 namespace vibiso::cli {
 namespace {

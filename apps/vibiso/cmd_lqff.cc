@@ -4,7 +4,7 @@
 //               [--w11 ..] [--w22 ..] [--w3 ..] [--rho ..] [--derivatives R] [--discrete]
 //               [--fs HZ | --log LOG.h5] -o DESIGN.h5
 //   vibiso lqff --table1 [-o table.csv]
-// Binds flags to LqffRequest and calls RunLqff (lib/vibiso/control/lqff_stage.h).
+// Binds flags to LqffRequest and calls RunLqff (lib/vibiso/stages/lqff_stage.h).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "cli.h"
-#include "vibiso/control/lqff_stage.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/option_values.h"
+#include "vibiso/stages/lqff_stage.h"
 
 namespace vibiso::cli {
 namespace {

@@ -1,6 +1,6 @@
 // vibiso replay: run a feedforward controller in closed loop against a plant (replay file out).
 //   vibiso replay --model MODEL.h5 --ff FF.h5 --log LOG.h5 [options] -o REPLAY.h5
-// Binds flags to ReplayRequest and calls RunReplay (lib/vibiso/replay/replay_stage.h).
+// Binds flags to ReplayRequest and calls RunReplay (lib/vibiso/stages/replay_stage.h).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "cli.h"
-#include "vibiso/replay/replay_stage.h"
+#include "vibiso/stages/replay_stage.h"
 
 namespace vibiso::cli {
 namespace {

@@ -1,12 +1,12 @@
 // vibiso report: a report folder (HTML, Markdown, SVG/PDF figures, CSV/TeX tables) from replay,
 // model and feedforward files.
 //   vibiso report FILE.h5 [FILE.h5 ...] [--title T] [--no-pdf] [--table1] -o DIR
-// Binds flags to ReportRequest and calls RunReport (lib/vibiso/report/report_stage.h).
+// Binds flags to ReportRequest and calls RunReport (lib/vibiso/stages/report_stage.h).
 #include <memory>
 #include <string>
 
 #include "cli.h"
-#include "vibiso/report/report_stage.h"
+#include "vibiso/stages/report_stage.h"
 
 namespace vibiso::cli {
 namespace {

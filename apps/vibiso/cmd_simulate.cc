@@ -14,8 +14,9 @@
 
 #include "cli.h"
 #include "vibiso/core/error.h"
-#include "vibiso/scenario/builtin_scenarios.h"
+#include "vibiso/files/scenario_file.h"
 #include "vibiso/scenario/simulate_scenario.h"
+#include "vibiso/stages/simulate_stage.h"
 
 namespace vibiso::cli {
 namespace {

@@ -1,6 +1,6 @@
 // vibiso synthesize: set a cancellation controller up from a model file (feedforward file out).
 //   vibiso synthesize MODEL.h5 --method melms|sincos|basis [--log LOG.h5] [options] -o FF.h5
-// Binds flags to SynthesizeRequest and calls RunSynthesize (lib/vibiso/control/synthesize_stage.h).
+// Binds flags to SynthesizeRequest and calls RunSynthesize (lib/vibiso/stages/synthesize_stage.h).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,9 +9,9 @@
 #include <string>
 
 #include "cli.h"
-#include "vibiso/control/synthesize_stage.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/option_values.h"
+#include "vibiso/stages/synthesize_stage.h"
 
 namespace vibiso::cli {
 namespace {

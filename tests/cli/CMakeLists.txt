@@ -4,7 +4,7 @@
 foreach(cmd simulate ingest info identify replay batch lqff pipelines report)
   set(extra_args)
   if(cmd STREQUAL "info")
-    set(extra_args $<TARGET_FILE:io_write_sample_log>)
+    set(extra_args $<TARGET_FILE:files_write_sample_log>)
   endif()
   add_test(NAME cli_${cmd}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_test.sh $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR}

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # End-to-end test of `vibiso info`, plus the h5py contract check of the log format.
 #   info_test.sh VIBISO SRC [SAMPLE_LOG_WRITER]
-# The sample-log writer (tests/io/write_sample_log.cc, target io_write_sample_log) is the third
+# The sample-log writer (tests/files/write_sample_log.cc, target files_write_sample_log) is the third
 # argument, else $VIBISO_SAMPLE_LOG_WRITER, else found in the build tree beside the binary.
 source "$(dirname "$0")/lib.sh" "$@"
 PY=/usr/bin/python3
 
-WRITER="${3:-${VIBISO_SAMPLE_LOG_WRITER:-$(dirname "$VIBISO")/../../tests/io/io_write_sample_log}}"
+WRITER="${3:-${VIBISO_SAMPLE_LOG_WRITER:-$(dirname "$VIBISO")/../../tests/files/files_write_sample_log}}"
 if [[ ! -x "$WRITER" ]]; then
-  fail "sample-log writer not found at $WRITER (build target io_write_sample_log)"
+  fail "sample-log writer not found at $WRITER (build target files_write_sample_log)"
   finish
   exit 1
 fi
@@ -17,12 +17,12 @@ fi
 expect_exit 0 "write sample log" -- "$WRITER" "$WORK/sample.h5"
 expect_exit 0 "write output-only sample log" -- "$WRITER" "$WORK/outonly.h5" --output-only
 expect_exit 0 "write compressed sample log" -- "$WRITER" "$WORK/packed.h5" --compression 6
-expect_exit 0 "h5py reads the log as documented" -- $PY "$SRC/tests/io/read_log_h5py.py" "$WORK/sample.h5"
+expect_exit 0 "h5py reads the log as documented" -- $PY "$SRC/tests/files/read_log_h5py.py" "$WORK/sample.h5"
 expect_exit 0 "h5py reads the output-only log (N x 0 /u)" -- \
-  $PY "$SRC/tests/io/read_log_h5py.py" "$WORK/outonly.h5" --output-only
-expect_exit 0 "h5py reads the compressed log" -- $PY "$SRC/tests/io/read_log_h5py.py" "$WORK/packed.h5"
+  $PY "$SRC/tests/files/read_log_h5py.py" "$WORK/outonly.h5" --output-only
+expect_exit 0 "h5py reads the compressed log" -- $PY "$SRC/tests/files/read_log_h5py.py" "$WORK/packed.h5"
 expect_exit 1 "the h5py check can fail (wrong expectation)" -- \
-  $PY "$SRC/tests/io/read_log_h5py.py" "$WORK/outonly.h5"
+  $PY "$SRC/tests/files/read_log_h5py.py" "$WORK/outonly.h5"
 
 # --- text output -----------------------------------------------------------------------------
 before=$(sha256sum "$WORK/sample.h5")

@@ -10,13 +10,13 @@
 
 #include "test_util.h"
 #include "vibiso/core/error.h"
+#include "vibiso/files/log_file.h"
+#include "vibiso/files/model_file.h"
+#include "vibiso/files/scenario_file.h"
 #include "vibiso/ident/canonical.h"
-#include "vibiso/ident/identify_stage.h"
-#include "vibiso/ident/model_file.h"
-#include "vibiso/io/log_file.h"
 #include "vibiso/plant/frequency_response.h"
-#include "vibiso/scenario/builtin_scenarios.h"
 #include "vibiso/scenario/simulate_scenario.h"
+#include "vibiso/stages/identify_stage.h"
 
 namespace vibiso {
 namespace {
@@ -263,20 +263,6 @@ TEST(IdentifyOptions, StudyTableSetsOptionsAndRejectsUnknownKeys) {
     EXPECT_EQ(e.kind(), ErrorKind::kInput);
     EXPECT_NE(std::string(e.what()).find("ordr"), std::string::npos) << e.what();
   }
-}
-
-// The options written as provenance read back to the same options.
-TEST(IdentifyOptions, TomlRoundTrips) {
-  IdentifyOptions o;
-  o.method = IdentifyMethod::kFrf;
-  o.order = 9;
-  o.welch.segment_length = 256;
-  o.welch.overlap = 0.25;
-  o.fir_taps = 100;
-  o.automatic_threshold = true;
-  IdentifyOptions back;
-  ApplyIdentifyToml(o.ToToml(), "provenance", &back);
-  EXPECT_EQ(back.ToToml(), o.ToToml());
 }
 
 TEST(ModelFile, RoundTripsTheClearBoxModel) {

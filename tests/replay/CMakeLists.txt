@@ -5,7 +5,7 @@ vibiso_test(NAME replay_closed_loop_test SOURCES closed_loop_test.cc
 # replays) between its tests, so it runs as one CTest entry rather than one process per test.
 add_executable(replay_paper_comparison_test paper_comparison_test.cc)
 target_link_libraries(replay_paper_comparison_test PRIVATE vibiso::replay vibiso::control
-  vibiso::ident vibiso::scenario vibiso::io GTest::gtest GTest::gtest_main)
+  vibiso::ident vibiso::scenario vibiso::files vibiso::stages GTest::gtest GTest::gtest_main)
 target_include_directories(replay_paper_comparison_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 vibiso_use_pch(replay_paper_comparison_test TEST)
 add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)

@@ -12,12 +12,12 @@
 #include <string>
 
 #include "test_util.h"
-#include "vibiso/control/synthesize_stage.h"
-#include "vibiso/ident/identify_stage.h"
-#include "vibiso/io/log_file.h"
-#include "vibiso/replay/replay_stage.h"
-#include "vibiso/scenario/builtin_scenarios.h"
+#include "vibiso/files/log_file.h"
+#include "vibiso/files/scenario_file.h"
 #include "vibiso/scenario/simulate_scenario.h"
+#include "vibiso/stages/identify_stage.h"
+#include "vibiso/stages/replay_stage.h"
+#include "vibiso/stages/synthesize_stage.h"
 
 namespace vibiso {
 namespace {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "test_util.h"
-#include "vibiso/control/adjoint_rc.h"
-#include "vibiso/control/learning_gain.h"
+#include "vibiso/control/batch/adjoint_rc.h"
+#include "vibiso/control/batch/learning_gain.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -33,7 +33,7 @@ constexpr double kRoundingFloor = 1e-6;
 // 0.018 (0.6), 0.029 (0.3); the tolerances leave a margin of about 3.
 constexpr double kNoisySlowTol = 0.002;
 // The adjoint controller's causal form in a per-sample loop contracts by |1 - b lambda_i| only to
-// first order in b (control/adjoint_rc.h; tests/control/adjoint_rc_test.cc measures 0.012 at
+// first order in b (control/adjoint_rc.h; tests/control/batch/adjoint_rc_test.cc measures 0.012 at
 // b = 0.3 / lambda_max per period); the fit over the periods here: worst 0.008 measured.
 constexpr double kAdjointCausalTol = 0.03;
 constexpr double kNoisyFastTol = 0.08;

@@ -1,4 +1,3 @@
 vibiso_test(NAME report_test
   SOURCES figure_test.cc gnuplot_test.cc report_tables_test.cc report_html_test.cc
-          report_stage_test.cc
-  LIBS vibiso::report vibiso::io vibiso_hdf5)
+  LIBS vibiso::report)

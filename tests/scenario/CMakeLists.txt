@@ -1,3 +1,3 @@
 vibiso_test(NAME scenario_test
-  SOURCES disturbance_test.cc excitation_test.cc scenario_test.cc simulate_scenario_test.cc
-  LIBS vibiso::scenario vibiso::plant vibiso::io)
+  SOURCES disturbance_test.cc excitation_test.cc simulate_scenario_test.cc
+  LIBS vibiso::scenario vibiso::plant vibiso::files vibiso::stages)

@@ -10,12 +10,13 @@
 #include "spectrum_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
-#include "vibiso/io/log_file.h"
+#include "vibiso/files/log_file.h"
+#include "vibiso/files/scenario_file.h"
 #include "vibiso/plant/builtin.h"
 #include "vibiso/plant/c2d.h"
 #include "vibiso/plant/frequency_response.h"
 #include "vibiso/plant/simulate.h"
-#include "vibiso/scenario/builtin_scenarios.h"
+#include "vibiso/stages/simulate_stage.h"
 
 namespace vibiso {
 namespace {

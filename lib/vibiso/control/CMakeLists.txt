@@ -1,32 +1,32 @@
-# control: the cancellation controllers (multiple-error LMS, clear-box sine/cosine and adaptive
-# basis with RLS, the batch frequency-domain clear box and adjoint repetitive control), the plant FIR they filter through, the feedforward file and the synthesize
-# stage.
+# control: the cancellation controllers, by family, and the feedforward design that holds any of
+# them (feedforward_design.h). In-memory types only.
+#   adaptive/  time-domain adaptive: multiple-error LMS, RLS, clear-box sine/cosine and adaptive
+#              basis, frequency tracking (Agrawal & Chen 2004 sec. 3.1-3.2)
+#   batch/     batch repetitive: learning laws, partial-cancellation QP, frequency-domain clear
+#              box (sec. 3.3), adjoint MIMO repetitive control (Hätönen et al. 2007)
+#   lq/        Riccati equations, LQR + optimal preview (Hampton et al. 1992), Table I
 add_library(vibiso_control
   plant_fir.cc
-  model_plant.cc
-  band_filter.cc
-  me_lms.cc
-  rls.cc
-  disturbance_effect_filter.cc
-  basis_delays.cc
-  frequency_tracker.cc
-  sine_cosine.cc
-  adaptive_basis.cc
-  feedforward_file.cc
-  learning_gain.cc
-  partial_cancellation.cc
-  frequency_domain_clear_box.cc
-  adjoint_rc.cc
-  batch_design.cc
-  riccati.cc
-  lq_preview.cc
-  lq_table1.cc
-  lqff_controller.cc
-  lqff_stage.cc
-  synthesize_stage.cc
+  adaptive/band_filter.cc
+  adaptive/me_lms.cc
+  adaptive/rls.cc
+  adaptive/disturbance_effect_filter.cc
+  adaptive/basis_delays.cc
+  adaptive/frequency_tracker.cc
+  adaptive/sine_cosine.cc
+  adaptive/adaptive_basis.cc
+  batch/learning_gain.cc
+  batch/partial_cancellation.cc
+  batch/frequency_domain_clear_box.cc
+  batch/adjoint_rc.cc
+  lq/riccati.cc
+  lq/lq_preview.cc
+  lq/lq_table1.cc
+  lq/lqff_controller.cc
+  feedforward_design.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
 vibiso_use_pch(vibiso_control LIB)
 target_link_libraries(vibiso_control
-  PUBLIC vibiso::core vibiso::dsp vibiso::ident nlohmann_json::nlohmann_json
-  PRIVATE vibiso::io vibiso::plant vibiso_hdf5 PkgConfig::NLOPT ${LAPACK_LIBRARIES})
+  PUBLIC vibiso::core vibiso::dsp vibiso::ident
+  PRIVATE PkgConfig::NLOPT ${LAPACK_LIBRARIES})

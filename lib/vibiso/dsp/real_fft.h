@@ -1,7 +1,7 @@
 // Real-to-complex and complex-to-real DFTs of one length over several columns, with the FFTW
 // plans made once at construction (FFTW stays PRIVATE to the dsp module: this class is how the
 // modules above it get a planned FFT). Used by the batch form of the adjoint repetitive
-// controller (control/adjoint_rc.h), once per period.
+// controller (control/batch/adjoint_rc.h), once per period.
 //
 //   Forward:  X(k, c) = sum_{t=0..n-1} x(t, c) e^{-i 2 pi k t / n},        k = 0 .. n/2
 //   Inverse:  x(t, c) = (1/n) sum_{k=0..n-1} X(k, c) e^{+i 2 pi k t / n},  with X(n-k) = conj X(k)

@@ -12,12 +12,16 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "vibiso/core/fields.h"
+
 namespace vibiso {
 
 enum class WindowKind { kRectangular, kHann, kHamming, kBlackmanHarris };
 
 // "rectangular", "hann", "hamming", "blackman-harris".
 std::string ToString(WindowKind kind);
+template <>
+struct EnumCount<WindowKind> : std::integral_constant<int, 4> {};
 // Inverse of ToString; throws UsageError naming `option` and the accepted names otherwise.
 WindowKind WindowKindFromString(const std::string& name, const std::string& option);
 

@@ -11,7 +11,6 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
-#include "vibiso/core/toml_text.h"
 #include "vibiso/ident/canonical.h"
 
 namespace vibiso {
@@ -347,31 +346,6 @@ bool IdentifyOptions::IsValid(std::string* why) const {
     return fail("tone_max_iterations must be >= 1, got " + std::to_string(tone_fit.max_iterations));
   }
   return true;
-}
-
-std::string IdentifyOptions::ToToml() const {
-  std::ostringstream s;
-  s << "[identify]\n";
-  s << "method = " << TomlQuote(ToString(method)) << "\n";
-  s << "order = " << order << "\n";
-  s << "plant_order = " << plant_order_bound << "\n";
-  s << "tones = " << tone_bound << "\n";
-  if (automatic_threshold) {
-    s << "damping_threshold = \"auto\"\n";
-  } else {
-    s << "damping_threshold = " << ShortNumber(damping_threshold) << "\n";
-  }
-  s << "solver = " << TomlQuote(ToString(solver)) << "\n";
-  s << "refine_tones = " << (refine_tones ? "true" : "false") << "\n";
-  s << "tone_max_iterations = " << tone_fit.max_iterations << "\n";
-  s << "model_order = " << model_order << "\n";
-  s << "segment_length = " << welch.segment_length << "\n";
-  s << "overlap = " << ShortNumber(welch.overlap) << "\n";
-  s << "window = " << TomlQuote(ToString(welch.window)) << "\n";
-  s << "remove_mean = " << (welch.remove_mean ? "true" : "false") << "\n";
-  s << "fir_taps = " << fir_taps << "\n";
-  s << "whiteness_lags = " << whiteness_lags << "\n";
-  return s.str();
 }
 
 IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool progress_on) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/core/fields.h"
 #include "vibiso/core/log.h"
 #include "vibiso/core/signals.h"
 #include "vibiso/core/state_space.h"
@@ -42,6 +43,10 @@ std::string ToString(IdentifyMethod method);
 IdentifyMethod IdentifyMethodFromString(const std::string& name, const std::string& option);
 std::string ToString(ArxSolver solver);  // "cholesky", "qr", "auto"
 ArxSolver ArxSolverFromString(const std::string& name, const std::string& option);
+template <>
+struct EnumCount<IdentifyMethod> : std::integral_constant<int, 3> {};
+template <>
+struct EnumCount<ArxSolver> : std::integral_constant<int, 3> {};
 
 struct IdentifyOptions {
   IdentifyMethod method = IdentifyMethod::kClearBox;
@@ -74,8 +79,36 @@ struct IdentifyOptions {
 
   // Checks ranges; on failure sets *why naming the option (CLI spelling) and returns false.
   bool IsValid(std::string* why) const;
-  // The options as a TOML [identify] table (every field explicit), for provenance.
-  std::string ToToml() const;
+
+  // The field list (core/fields.h): the keys of a study file's [identify] table, the provenance
+  // written into model files and the options of `vibiso identify --json`.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("method", &method, {"", "clearbox, okid or frf"});
+    a->Visit("order", &order,
+             {"", "clear box ARX order p / OKID observer order; 0 = automatic", AtLeast(0)});
+    a->Visit("plant_order", &plant_order_bound,
+             {"", "upper bound n on the plant order, for eq. (10)", AtLeast(0)});
+    a->Visit("tones", &tone_bound, {"", "upper bound f on the number of tones", AtLeast(0)});
+    a->Visit("damping_threshold", NumberOrAuto{&damping_threshold, &automatic_threshold},
+             {"", "modes below this damping ratio are disturbances, or auto (largest gap)",
+              FieldRange{0.0, 1.0, true, false}});
+    a->Visit("solver", &solver, {"", "ARX least squares: auto, cholesky or qr"});
+    a->Visit("refine_tones", &refine_tones, {"", "refine each tone on eta (Ceres)"});
+    a->Visit("tone_max_iterations", &tone_fit.max_iterations,
+             {"", "tone refinement iterations", AtLeast(1)});
+    a->Visit("model_order", &model_order,
+             {"", "OKID: ERA order n; 0 = from the Hankel gap", AtLeast(0)});
+    a->Visit("segment_length", &welch.segment_length,
+             {"samples", "frf: Welch segment; 0 = automatic", AtLeast(0)});
+    a->Visit("overlap", &welch.overlap,
+             {"", "frf: Welch segment overlap", FieldRange{0.0, 1.0, false, true}});
+    a->Visit("window", &welch.window, {"", "frf: Welch window"});
+    a->Visit("remove_mean", &welch.remove_mean, {"", "frf: remove each segment's mean"});
+    a->Visit("fir_taps", &fir_taps, {"samples", "frf: FIR length J; 0 = segment / 2", AtLeast(0)});
+    a->Visit("whiteness_lags", &whiteness_lags,
+             {"", "residual autocorrelation lags checked", AtLeast(1)});
+  }
 };
 
 // Disturbance tones at the sensors, from the tone fit on eta: eta = Abar(q) d with

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "vibiso/control/learning_gain.h"
+#include "vibiso/control/batch/learning_gain.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/dsp/tone_phasor.h"

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
-#include "vibiso/io/checksum.h"
-#include "vibiso/io/hdf5_util.h"
-#include "vibiso/io/schemas.h"
+#include "vibiso/files/checksum.h"
+#include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/schemas.h"
 
 namespace vibiso {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "vibiso/control/lq_table1.h"
+#include "vibiso/control/lq/lq_table1.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/version.h"
 #include "vibiso/dsp/welch.h"

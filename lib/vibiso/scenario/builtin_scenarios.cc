@@ -218,18 +218,4 @@ const std::string& BuiltinScenarioText(const std::string& name) {
                    " (or give a .toml file)");
 }
 
-Scenario ResolveBuiltinScenario(const std::string& name,
-                                const std::vector<ScenarioOverride>& overrides) {
-  return ResolveScenario(BuiltinScenarioText(name), "builtin:" + name, overrides, name);
-}
-
-std::vector<BuiltinScenarioInfo> ListBuiltinScenarios() {
-  std::vector<BuiltinScenarioInfo> out;
-  for (const auto& name : BuiltinScenarioNames()) {
-    const Scenario s = ResolveBuiltinScenario(name);
-    out.push_back({s.name, s.plant.name, s.plant.fs_hz, s.duration_s, s.summary});
-  }
-  return out;
-}
-
 }  // namespace vibiso

@@ -16,24 +16,9 @@
 
 namespace vibiso {
 
-struct BuiltinScenarioInfo {
-  std::string name;
-  std::string plant;
-  double fs_hz = 0.0;
-  double duration_s = 0.0;
-  std::string summary;
-};
-
 std::vector<std::string> BuiltinScenarioNames();
 
 // The TOML text of a built-in scenario; UsageError listing the names for an unknown one.
 const std::string& BuiltinScenarioText(const std::string& name);
-
-// Each built-in scenario, resolved (so fs and duration are the effective values).
-std::vector<BuiltinScenarioInfo> ListBuiltinScenarios();
-
-// A built-in scenario resolved with overrides (origin "builtin:<name>").
-Scenario ResolveBuiltinScenario(const std::string& name,
-                                const std::vector<ScenarioOverride>& overrides = {});
 
 }  // namespace vibiso

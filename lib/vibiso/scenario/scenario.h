@@ -65,14 +65,6 @@ struct ScenarioOverride {
   std::string label;
 };
 
-// Parses, applies the overrides in order, checks and resolves. `origin` names the text in error
-// messages: a file path, or "builtin:<name>". `default_name` is used when the text has no
-// top-level name (e.g. the file's stem). Throws InputError / UsageError as described above
-// (UsageError also for an unknown plant or plant parameter set by an override).
-Scenario ResolveScenario(const std::string& toml_text, const std::string& origin,
-                         const std::vector<ScenarioOverride>& overrides = {},
-                         const std::string& default_name = "");
-
 // The resolved scenario as TOML, every key explicit, in schema order, numbers written so they
 // read back to the same double.
 std::string ScenarioToToml(const Scenario& scenario);

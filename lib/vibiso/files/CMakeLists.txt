@@ -1,0 +1,32 @@
+# files: every file format vibiso reads or writes, and nothing else. The only module that links
+# HDF5, matio, libsndfile, OpenSSL and toml++.
+#   HDF5 schemas (docs/hdf5-schema.md): log_file, model_file (+ model_groups), feedforward_file,
+#     replay_file, on hdf5_util; file_info describes any of them
+#   ingest/: recorded CSV/.dat, .mat and WAV into a log
+#   study files: toml_tree (checked TOML reading), scenario_file
+#   atomic_output (temporary beside the target, renamed when complete), checksum (SHA-256)
+add_library(vibiso_files
+  atomic_output.cc
+  checksum.cc
+  hdf5_util.cc
+  log_file.cc
+  file_info.cc
+  model_groups.cc
+  model_file.cc
+  feedforward_file.cc
+  replay_file.cc
+  toml_tree.cc
+  field_toml.cc
+  scenario_file.cc
+  ingest/table_reader.cc
+  ingest/mat_reader.cc
+  ingest/wav_reader.cc
+  ingest/ingest.cc
+)
+add_library(vibiso::files ALIAS vibiso_files)
+vibiso_use_pch(vibiso_files LIB)
+target_link_libraries(vibiso_files
+  PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario
+         nlohmann_json::nlohmann_json
+  PRIVATE vibiso_hdf5 vibiso::plant OpenSSL::Crypto PkgConfig::MATIO PkgConfig::SNDFILE fmt::fmt
+          tomlplusplus::tomlplusplus)

@@ -1,0 +1,673 @@
+#include "vibiso/files/feedforward_file.h"
+
+#include <cmath>
+
+#include "vibiso/core/error.h"
+#include "vibiso/files/atomic_output.h"
+#include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/model_groups.h"
+#include "vibiso/files/schemas.h"
+
+namespace vibiso {
+namespace {
+
+Eigen::VectorXd ToVector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+std::vector<double> FromVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+void WriteRls(const h5::Group& g, const RlsOptions& r) {
+  g.SetDouble("forgetting", r.forgetting);
+  g.SetDouble("initial_covariance", r.initial_covariance);
+  g.SetDouble("regularization", r.regularization);
+  g.SetDouble("automatic_gain", r.automatic_gain);
+}
+RlsOptions ReadRls(const h5::Group& g) {
+  RlsOptions r;
+  r.forgetting = g.GetDouble("forgetting");
+  r.initial_covariance = g.GetDouble("initial_covariance");
+  r.regularization = g.GetDouble("regularization");
+  r.automatic_gain = g.GetDouble("automatic_gain");
+  return r;
+}
+
+std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
+  std::vector<std::string> pair_units;
+  for (const auto& ou : d.sensor_units) {
+    for (const auto& iu : d.actuator_units) pair_units.push_back(ou + "/" + iu);
+  }
+  return pair_units;
+}
+
+void WriteLms(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("melms");
+  g.SetString(
+      "description",
+      "multiple-error LMS (Agrawal & Chen 2004, eqs. 1-7): controller FIR of `taps` taps per "
+      "actuator and reference; plant_fir is the controller's plant model C");
+  const MeLmsOptions& o = d.lms;
+  g.SetInt("taps", o.taps);
+  g.SetDouble("mu", d.mu);
+  g.SetDouble("mu_option", o.mu);
+  g.SetDouble("mu_fraction", o.mu_fraction);
+  g.SetDouble("leakage", o.leakage);
+  g.SetInt("normalized", o.normalized ? 1 : 0);
+  g.SetDouble("normalized_mu", o.normalized_mu);
+  g.SetDouble("delta", o.delta);
+  g.SetInt("bound_samples", o.bound_samples);
+  g.SetDouble("error_band_low_hz", o.error_band_low_hz);
+  g.SetDouble("error_band_high_hz", o.error_band_high_hz);
+  g.SetInt("error_band_sections", o.error_band_sections);
+  g.SetDouble("model_scale", d.model_scale);
+  g.SetInt("model_delay", d.model_delay);
+  g.SetString("plant_fir_source", d.plant_fir_source);
+  g.SetStrings("reference_names", d.reference_names);
+  g.SetStrings("reference_units", d.reference_units);
+  WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+                PlantPairUnits(d),
+                "the controller's plant model C, after any deliberate model error");
+  if (d.bound) {
+    h5::Group b = g.CreateGroup("step_bound");
+    b.SetString("description",
+                "eq. (7): lambda_max and trace of the filtered-reference correlation matrix R on "
+                "the design log's reference; 0 < mu < 1/lambda_max");
+    b.SetDouble("lambda_max", d.bound->lambda_max);
+    b.SetDouble("trace", d.bound->trace);
+    b.SetDouble("mu_max_eigen", d.bound->mu_max_eigen);
+    b.SetDouble("mu_max_trace", d.bound->mu_max_trace);
+    b.SetInt("samples_used", d.bound->samples_used);
+    b.SetString("log", d.bound_log);
+  }
+}
+
+void ReadLms(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("melms");
+  MeLmsOptions& o = d->lms;
+  o.taps = static_cast<int>(g.GetInt("taps"));
+  d->mu = g.GetDouble("mu");
+  o.mu = g.GetDouble("mu_option");
+  o.mu_fraction = g.GetDouble("mu_fraction");
+  o.leakage = g.GetDouble("leakage");
+  o.normalized = g.GetInt("normalized") != 0;
+  o.normalized_mu = g.GetDouble("normalized_mu");
+  o.delta = g.GetDouble("delta");
+  o.bound_samples = g.GetInt("bound_samples");
+  o.error_band_low_hz = g.GetDouble("error_band_low_hz");
+  o.error_band_high_hz = g.GetDouble("error_band_high_hz");
+  o.error_band_sections = static_cast<int>(g.GetInt("error_band_sections"));
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
+  d->model_scale = g.GetDouble("model_scale");
+  d->model_delay = static_cast<int>(g.GetInt("model_delay"));
+  d->plant_fir_source = g.GetString("plant_fir_source");
+  d->reference_names = g.GetStrings("reference_names");
+  d->reference_units = g.GetStrings("reference_units");
+  d->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d->sensor_names.size()),
+                              static_cast<Eigen::Index>(d->actuator_names.size()));
+  if (g.HasGroup("step_bound")) {
+    h5::Group b = g.OpenGroup("step_bound");
+    LmsStepBound sb;
+    sb.lambda_max = b.GetDouble("lambda_max");
+    sb.trace = b.GetDouble("trace");
+    sb.mu_max_eigen = b.GetDouble("mu_max_eigen");
+    sb.mu_max_trace = b.GetDouble("mu_max_trace");
+    sb.samples_used = b.GetInt("samples_used");
+    d->bound = sb;
+    d->bound_log = b.GetString("log");
+  }
+}
+
+void WriteBasisOptions(const h5::Group& g, const AdaptiveBasisOptions& o) {
+  h5::Group b = g.CreateGroup("basis");
+  b.SetString("description", "adaptive basis of delayed eta, eq. (19); delays in samples");
+  Eigen::VectorXd delays(static_cast<Eigen::Index>(o.delays.size()));
+  for (size_t i = 0; i < o.delays.size(); ++i) delays(static_cast<Eigen::Index>(i)) = o.delays[i];
+  b.WriteVector("delays", delays);
+  b.SetInt("count", o.count);
+  b.SetInt("frequencies", o.frequencies);
+  b.SetDouble("band_hz", o.band_hz);
+  b.SetInt("offset", o.offset);
+  WriteRls(b, o.rls);
+}
+
+void ReadBasisOptions(const h5::Group& g, FeedforwardDesign* d) {
+  h5::Group b = g.OpenGroup("basis");
+  AdaptiveBasisOptions& o = d->basis;
+  const Eigen::VectorXd delays = b.ReadVector("delays");
+  o.delays.clear();
+  for (Eigen::Index i = 0; i < delays.size(); ++i) {
+    if (delays(i) != std::round(delays(i))) {
+      throw InputError(b.Where() + "/delays: expected whole numbers of samples");
+    }
+    o.delays.push_back(static_cast<int>(delays(i)));
+  }
+  o.count = static_cast<int>(b.GetInt("count"));
+  o.frequencies = static_cast<int>(b.GetInt("frequencies"));
+  o.band_hz = b.GetDouble("band_hz");
+  o.offset = static_cast<int>(b.GetInt("offset"));
+  o.rls = ReadRls(b);
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(b.Where() + ": " + why);
+}
+
+void WriteClearBox(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("clearbox");
+  g.SetString("description",
+              "time-domain clear box (Agrawal & Chen 2004, sec. 3.2): the disturbance-free ARX "
+              "computes eta(k) (eq. 16); u_f = Psi b(k) with Psi by RLS on eq. (17)");
+  WriteArxGroup(g, "disturbance_free", *d.disturbance_free,
+                "disturbance-free ARX, eq. (15): alpha = [alpha_1 ... alpha_p] (q x pq), beta = "
+                "[beta_1 ... beta_p] (q x pm)");
+  if (d.method == FeedforwardMethod::kSineCosine) {
+    const SineCosineOptions& o = d.sincos;
+    h5::Group s = g.CreateGroup("sincos");
+    s.SetString("description", "sine/cosine basis at the tracked frequencies, eq. (18)");
+    s.WriteVector("frequencies_hz", ToVector(o.frequencies_hz));
+    s.SetInt("tones", o.tones);
+    s.SetInt("track", o.track ? 1 : 0);
+    WriteRls(s, o.rls);
+    s.SetDouble("update_interval_s", o.tracker.update_interval_s);
+    s.SetDouble("window_s", o.tracker.window_s);
+    s.SetInt("zero_padding", o.tracker.zero_padding);
+    s.SetDouble("min_hz", o.tracker.min_hz);
+    s.SetDouble("max_hz", o.tracker.max_hz);
+    s.SetDouble("min_separation_hz", o.tracker.min_separation_hz);
+    s.SetInt("refine", o.tracker.refine ? 1 : 0);
+  } else {
+    WriteBasisOptions(g, d.basis);
+  }
+}
+
+void ReadClearBox(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("clearbox");
+  d->disturbance_free =
+      ReadArxGroup(g, "disturbance_free", static_cast<Eigen::Index>(d->sensor_names.size()),
+                   static_cast<Eigen::Index>(d->actuator_names.size()));
+  std::string why;
+  if (d->method == FeedforwardMethod::kSineCosine) {
+    h5::Group s = g.OpenGroup("sincos");
+    SineCosineOptions& o = d->sincos;
+    o.frequencies_hz = FromVector(s.ReadVector("frequencies_hz"));
+    o.tones = static_cast<int>(s.GetInt("tones"));
+    o.track = s.GetInt("track") != 0;
+    o.rls = ReadRls(s);
+    o.tracker.update_interval_s = s.GetDouble("update_interval_s");
+    o.tracker.window_s = s.GetDouble("window_s");
+    o.tracker.zero_padding = static_cast<int>(s.GetInt("zero_padding"));
+    o.tracker.min_hz = s.GetDouble("min_hz");
+    o.tracker.max_hz = s.GetDouble("max_hz");
+    o.tracker.min_separation_hz = s.GetDouble("min_separation_hz");
+    o.tracker.refine = s.GetInt("refine") != 0;
+    if (!o.IsValid(d->fs, &why)) throw InputError(s.Where() + ": " + why);
+  } else {
+    ReadBasisOptions(g, d);
+  }
+}
+
+void WriteLearning(const h5::Group& g, const LearningGainOptions& o) {
+  g.SetString("law", ToString(o.law));
+  g.SetDouble("gain", o.gain);
+  g.SetDouble("magnitude_floor", o.magnitude_floor);
+  g.SetDouble("regularization", o.regularization);
+  g.SetDouble("adjoint_gain", o.adjoint_gain);
+}
+LearningGainOptions ReadLearning(const h5::Group& g) {
+  LearningGainOptions o;
+  try {
+    o.law = LearningLawFromString(g.GetString("law"), g.WhereAttr("law"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  o.gain = g.GetDouble("gain");
+  o.magnitude_floor = g.GetDouble("magnitude_floor");
+  o.regularization = g.GetDouble("regularization");
+  o.adjoint_gain = g.GetDouble("adjoint_gain");
+  return o;
+}
+
+void WriteFdcb(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("fdcb");
+  g.SetString("description",
+              "frequency-domain clear box in batch mode (Agrawal & Chen 2004, sec. 3.3): "
+              "U_i <- U_i + L_i (beta_i D_i - Y_i) per controlled frequency and repetition, L_i "
+              "from the model response G_i (plant_response) by the learning law");
+  const FrequencyDomainClearBoxOptions& o = d.fdcb;
+  g.WriteVector("frequencies_hz", ToVector(o.frequencies_hz)).SetString("units", "Hz");
+  g.SetInt("batch", o.batch);
+  g.SetInt("settle", o.settle);
+  g.SetDouble("min_batch_s", o.min_batch_s);
+  g.SetDouble("max_batch_s", o.max_batch_s);
+  WriteLearning(g, o.learning);
+  g.SetString("allocation", ToString(o.allocation));
+  g.SetInt("allocation_start", o.allocation_start);
+  g.SetDouble("qp_tolerance", o.qp.tolerance);
+  g.SetInt("qp_max_evaluations", o.qp.max_evaluations);
+  if (o.u_max.size() > 0) {
+    g.WriteVector("u_max", o.u_max).SetStrings("units", d.actuator_units);
+  }
+  g.SetString("plant_response_source", d.plant_response_source);
+  WriteComplexMatrices(g, "plant_response", d.plant_response,
+                       PairNames(d.sensor_names, d.actuator_names),
+                       "the model's G_i at frequencies_hz[i], one row per frequency");
+}
+
+void ReadFdcb(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("fdcb");
+  FrequencyDomainClearBoxOptions& o = d->fdcb;
+  o.frequencies_hz = FromVector(g.ReadVector("frequencies_hz"));
+  o.batch = static_cast<int>(g.GetInt("batch"));
+  o.settle = static_cast<int>(g.GetInt("settle"));
+  o.min_batch_s = g.GetDouble("min_batch_s");
+  o.max_batch_s = g.GetDouble("max_batch_s");
+  o.learning = ReadLearning(g);
+  try {
+    o.allocation =
+        CancellationAllocationRuleFromString(g.GetString("allocation"), g.WhereAttr("allocation"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  o.allocation_start = static_cast<int>(g.GetInt("allocation_start"));
+  o.qp.tolerance = g.GetDouble("qp_tolerance");
+  o.qp.max_evaluations = static_cast<int>(g.GetInt("qp_max_evaluations"));
+  if (g.HasDataset("u_max")) o.u_max = g.ReadVector("u_max");
+  d->plant_response_source = g.GetString("plant_response_source");
+  const auto q = static_cast<Eigen::Index>(d->sensor_names.size());
+  const auto m = static_cast<Eigen::Index>(d->actuator_names.size());
+  d->plant_response = ReadComplexMatrices(g, "plant_response", q, m);
+  if (d->plant_response.size() != o.frequencies_hz.size()) {
+    throw InputError(g.Where() + "/plant_response_real: expected one row per frequency (" +
+                     std::to_string(o.frequencies_hz.size()) + "), found " +
+                     std::to_string(d->plant_response.size()));
+  }
+  std::string why;
+  if (!o.IsValid(d->fs, m, &why)) throw InputError(g.Where() + ": " + why);
+}
+
+void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.CreateGroup("adjoint");
+  g.SetString("description",
+              "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6): u(t) = u(t - N) - "
+              "b sum_i G_i^T y(t - N + i), G_i the plant_fir taps (J of them)");
+  const AdjointRcOptions& o = d.adjoint;
+  g.SetInt("period", o.period);
+  g.SetDouble("gain", o.gain);
+  g.SetInt("taps", o.taps);
+  g.SetString("form", ToString(o.form));
+  g.SetString("plant_fir_source", d.plant_fir_source);
+  g.SetDouble("model_scale", d.model_scale);
+  g.SetInt("model_delay", d.model_delay);
+  WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+                PlantPairUnits(d),
+                "the controller's plant model G, after any deliberate model error");
+  if (d.proposition1) {
+    const Proposition1Check& p = *d.proposition1;
+    h5::Group c = g.CreateGroup("proposition1");
+    c.SetString("description",
+                "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
+                "b < 1 / sup_w sigma_max(G)^2 (gain_bound)");
+    c.SetDouble("gain", p.gain);
+    c.SetDouble("sup_norm", p.sup_norm);
+    c.SetDouble("worst_frequency_hz", p.worst_frequency_hz);
+    c.SetDouble("sup_gain_squared", p.sup_gain_squared);
+    c.SetDouble("gain_bound", p.gain_bound);
+    c.SetInt("satisfied", p.satisfied ? 1 : 0);
+  }
+}
+
+void ReadAdjoint(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("adjoint");
+  AdjointRcOptions& o = d->adjoint;
+  o.period = static_cast<int>(g.GetInt("period"));
+  o.gain = g.GetDouble("gain");
+  o.taps = static_cast<int>(g.GetInt("taps"));
+  try {
+    o.form = AdjointFormFromString(g.GetString("form"), g.WhereAttr("form"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
+  d->plant_fir_source = g.GetString("plant_fir_source");
+  d->model_scale = g.GetDouble("model_scale");
+  d->model_delay = static_cast<int>(g.GetInt("model_delay"));
+  d->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d->sensor_names.size()),
+                              static_cast<Eigen::Index>(d->actuator_names.size()));
+  if (g.HasGroup("proposition1")) {
+    h5::Group c = g.OpenGroup("proposition1");
+    Proposition1Check p;
+    p.gain = c.GetDouble("gain");
+    p.sup_norm = c.GetDouble("sup_norm");
+    p.worst_frequency_hz = c.GetDouble("worst_frequency_hz");
+    p.sup_gain_squared = c.GetDouble("sup_gain_squared");
+    p.gain_bound = c.GetDouble("gain_bound");
+    p.satisfied = c.GetInt("satisfied") != 0;
+    d->proposition1 = p;
+  }
+}
+
+// /prediction: per frequency row, per direction column.
+void WritePredictions(const h5::File& f, const FeedforwardDesign& d) {
+  if (d.predictions.empty()) return;
+  h5::Group g = f.CreateGroup("prediction");
+  g.SetString("description",
+              "predicted repetition-to-repetition convergence per frequency (row) and direction "
+              "(column): the error iteration E_j = T E_{j-1}, T = I - G L of the controller's "
+              "model; directions are T's eigenvectors, c = coordinates E the decoupled errors");
+  const auto P = static_cast<Eigen::Index>(d.predictions.size());
+  const Eigen::Index q = d.predictions[0].iteration.contraction.size();
+  Eigen::VectorXd freq(P), radius(P), norm(P);
+  Eigen::MatrixXd contraction(P, q), r20(P, q), r40(P, q), plant_eig(P, q);
+  std::vector<Eigen::MatrixXcd> coordinates, directions, eigenvalues;
+  bool have_plant_eig = true;
+  for (Eigen::Index k = 0; k < P; ++k) {
+    const ConvergencePrediction& c = d.predictions[static_cast<size_t>(k)];
+    freq(k) = c.frequency_hz;
+    radius(k) = c.iteration.spectral_radius;
+    norm(k) = c.iteration.norm;
+    contraction.row(k) = c.iteration.contraction.transpose();
+    r20.row(k) = c.iteration.repetitions_to_20db.transpose();
+    r40.row(k) = c.iteration.repetitions_to_40db.transpose();
+    if (c.plant_eigenvalues.size() == q) {
+      plant_eig.row(k) = c.plant_eigenvalues.transpose();
+    } else {
+      have_plant_eig = false;
+    }
+    coordinates.push_back(c.iteration.coordinates);
+    directions.push_back(c.iteration.directions);
+    eigenvalues.push_back(c.iteration.eigenvalues.transpose());
+  }
+  g.WriteVector("frequencies_hz", freq).SetString("units", "Hz");
+  g.WriteVector("spectral_radius", radius);
+  g.WriteVector("norm", norm);
+  g.WriteMatrix("contraction", contraction)
+      .SetString("description", "|eigenvalue of T| per direction: the factor per repetition");
+  g.WriteMatrix("repetitions_to_20db", r20);
+  g.WriteMatrix("repetitions_to_40db", r40);
+  if (have_plant_eig) {
+    g.WriteMatrix("plant_eigenvalues", plant_eig)
+        .SetString("description", "lambda_i(G G^H) at each frequency (Hatonen et al. Table 1)");
+  }
+  WriteComplexMatrices(g, "eigenvalues", eigenvalues, {}, "eigenvalues of T, one row each");
+  WriteComplexMatrices(g, "directions", directions, {}, "T's eigenvectors (columns), q x q");
+  WriteComplexMatrices(g, "coordinates", coordinates, {}, "inverse of directions, q x q");
+}
+
+void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
+  if (!f.HasGroup("prediction")) return;
+  h5::Group g = f.OpenGroup("prediction");
+  const Eigen::VectorXd freq = g.ReadVector("frequencies_hz");
+  const Eigen::VectorXd radius = g.ReadVector("spectral_radius");
+  const Eigen::VectorXd norm = g.ReadVector("norm");
+  const Eigen::MatrixXd contraction = g.ReadMatrix("contraction");
+  const Eigen::MatrixXd r20 = g.ReadMatrix("repetitions_to_20db");
+  const Eigen::MatrixXd r40 = g.ReadMatrix("repetitions_to_40db");
+  const Eigen::Index P = freq.size(), q = static_cast<Eigen::Index>(d->sensor_names.size());
+  if (radius.size() != P || norm.size() != P || contraction.rows() != P ||
+      contraction.cols() != q || r20.rows() != P || r20.cols() != q || r40.rows() != P ||
+      r40.cols() != q) {
+    throw InputError(g.Where() + ": expected " + std::to_string(P) + " rows (frequencies) and " +
+                     std::to_string(q) + " columns (sensors) in every dataset");
+  }
+  Eigen::MatrixXd plant_eig;
+  if (g.HasDataset("plant_eigenvalues")) plant_eig = g.ReadMatrix("plant_eigenvalues");
+  const auto eig = ReadComplexMatrices(g, "eigenvalues", 1, q);
+  const auto dirs = ReadComplexMatrices(g, "directions", q, q);
+  const auto coords = ReadComplexMatrices(g, "coordinates", q, q);
+  if (static_cast<Eigen::Index>(eig.size()) != P || static_cast<Eigen::Index>(dirs.size()) != P ||
+      static_cast<Eigen::Index>(coords.size()) != P) {
+    throw InputError(g.Where() + ": eigenvalues/directions/coordinates need one row per frequency");
+  }
+  for (Eigen::Index k = 0; k < P; ++k) {
+    ConvergencePrediction c;
+    c.frequency_hz = freq(k);
+    c.iteration.spectral_radius = radius(k);
+    c.iteration.norm = norm(k);
+    c.iteration.contraction = contraction.row(k).transpose();
+    c.iteration.repetitions_to_20db = r20.row(k).transpose();
+    c.iteration.repetitions_to_40db = r40.row(k).transpose();
+    c.iteration.eigenvalues = eig[static_cast<size_t>(k)].row(0).transpose();
+    c.iteration.gain_eigenvalues = Eigen::VectorXcd::Ones(q) - c.iteration.eigenvalues;
+    c.iteration.directions = dirs[static_cast<size_t>(k)];
+    c.iteration.coordinates = coords[static_cast<size_t>(k)];
+    if (plant_eig.rows() == P && plant_eig.cols() == q) {
+      c.plant_eigenvalues = plant_eig.row(k).transpose();
+    }
+    d->predictions.push_back(std::move(c));
+  }
+}
+
+// /lqff: the design (continuous or discrete) and its digital implementation at fs.
+void WriteLqff(const h5::File& f, const FeedforwardDesign& d) {
+  const LqffRecord& r = *d.lqff;
+  h5::Group g = f.CreateGroup("lqff");
+  g.SetString("description",
+              "LQR feedback + optimal preview feedforward (Hampton et al. 1992, eqs. 33, 35, 41): "
+              "u = -K x + sum_r Kf_r f^(r), f = E w; the design model x' = A x + B u + E w with "
+              "cost 1/2 int(x' W1 x + u' W3 u)");
+  g.SetString("model", r.model);
+  g.SetString("model_description", r.model_description);
+  std::vector<std::string> names;
+  Eigen::VectorXd values(static_cast<Eigen::Index>(r.parameters.size()));
+  Eigen::Index i = 0;
+  for (const auto& [name, value] : r.parameters) {
+    names.push_back(name);
+    values(i++) = value;
+  }
+  g.SetStrings("parameter_names", names);
+  g.WriteVector("parameter_values", values);
+  g.SetStrings("state_names", r.state_names);
+  g.SetStrings("state_units", r.state_units);
+  g.SetString("input_name", r.input_name);
+  g.SetString("input_unit", r.input_unit);
+  g.SetString("disturbance_name", r.disturbance_name);
+  g.SetString("disturbance_unit", r.disturbance_unit);
+  g.WriteMatrix("A", r.A);
+  g.WriteMatrix("B", r.B);
+  g.WriteMatrix("E", r.E);
+  g.WriteMatrix("W1", r.W1);
+  g.WriteMatrix("W3", r.W3);
+  g.SetInt("discrete_design", r.discrete_design ? 1 : 0);
+  g.WriteMatrix("P", r.P);
+  g.WriteMatrix("K", r.K);
+  g.SetInt("derivatives", static_cast<int64_t>(r.feedforward.size()) - 1);
+  for (size_t k = 0; k < r.feedforward.size(); ++k) {
+    g.WriteMatrix("Kf_" + std::to_string(k), r.feedforward[k]);
+  }
+  g.WriteVector("poles_real", r.poles.real());
+  g.WriteVector("poles_imag", r.poles.imag());
+  g.SetDouble("relative_residual", r.relative_residual);
+  g.SetDouble("schur_relative_residual", r.schur_relative_residual);
+  g.SetInt("newton_steps", r.newton_steps);
+  g.SetDouble("dc_gain_reduction", r.dc_gain_reduction);
+  h5::Group b = g.CreateGroup("bode");
+  b.SetString("description",
+              "transmissibility |x_e / d| from the wall to the experiment (equal to the "
+              "acceleration ratio): open loop, LQR alone, LQR + feedforward; 1 = no isolation");
+  b.WriteVector("frequency_hz", r.bode_frequency_hz);
+  b.WriteVector("open_loop", r.bode_open_loop);
+  b.WriteVector("lqr", r.bode_lqr);
+  b.WriteVector("lqr_ff", r.bode_lqr_ff);
+  const LqffControllerData& c = r.controller;
+  h5::Group h = g.CreateGroup("implementation");
+  h.SetString("description",
+              "the digital controller at sample_rate_hz: ZOH model (Ad, Bd, Ed), gains K and g "
+              "(feedforward on w and its backward differences), steady-state Kalman predictor "
+              "L on the sensors y = Cy x + Dy u + Fy w; command = current_row x + current_input u");
+  h.SetDouble("dt", c.dt);
+  h.WriteMatrix("Ad", c.Ad);
+  h.WriteMatrix("Bd", c.Bd);
+  h.WriteMatrix("Ed", c.Ed);
+  h.WriteVector("K", c.K.transpose());
+  h.WriteVector("g", c.g);
+  h.WriteMatrix("L", c.L);
+  h.WriteMatrix("Cy", c.Cy);
+  h.WriteVector("Dy", c.Dy);
+  h.WriteVector("Fy", c.Fy);
+  h.WriteVector("current_row", c.current_row.transpose());
+  h.SetDouble("current_input", c.current_input);
+  h.SetInt("current_state", c.current_state);
+  h.SetDouble("process_noise", r.process_noise);
+  h.SetDouble("input_noise", r.input_noise);
+  h.WriteVector("sensor_noise", r.sensor_noise);
+}
+
+void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
+  h5::Group g = f.OpenGroup("lqff");
+  LqffRecord r;
+  r.model = g.GetString("model");
+  r.model_description = g.GetString("model_description");
+  const std::vector<std::string> names = g.GetStrings("parameter_names");
+  const Eigen::VectorXd values = g.ReadVector("parameter_values");
+  if (static_cast<Eigen::Index>(names.size()) != values.size()) {
+    throw InputError(g.Where() + ": parameter_names and parameter_values differ in length");
+  }
+  for (size_t i = 0; i < names.size(); ++i)
+    r.parameters[names[i]] = values(static_cast<Eigen::Index>(i));
+  r.state_names = g.GetStrings("state_names");
+  r.state_units = g.GetStrings("state_units");
+  r.input_name = g.GetString("input_name");
+  r.input_unit = g.GetString("input_unit");
+  r.disturbance_name = g.GetString("disturbance_name");
+  r.disturbance_unit = g.GetString("disturbance_unit");
+  r.A = g.ReadMatrix("A");
+  r.B = g.ReadMatrix("B");
+  r.E = g.ReadMatrix("E");
+  r.W1 = g.ReadMatrix("W1");
+  r.W3 = g.ReadMatrix("W3");
+  r.discrete_design = g.GetInt("discrete_design") != 0;
+  r.P = g.ReadMatrix("P");
+  r.K = g.ReadMatrix("K");
+  const int64_t derivatives = g.GetInt("derivatives");
+  if (derivatives < 0 || derivatives > 64) {
+    throw InputError(g.WhereAttr("derivatives") + " must be between 0 and 64");
+  }
+  for (int64_t k = 0; k <= derivatives; ++k)
+    r.feedforward.push_back(g.ReadMatrix("Kf_" + std::to_string(k)));
+  const Eigen::VectorXd pr = g.ReadVector("poles_real"), pi = g.ReadVector("poles_imag");
+  if (pr.size() != pi.size())
+    throw InputError(g.Where() + ": poles_real and poles_imag differ in length");
+  r.poles = pr.cast<std::complex<double>>() +
+            std::complex<double>(0, 1) * pi.cast<std::complex<double>>();
+  r.relative_residual = g.GetDouble("relative_residual");
+  r.schur_relative_residual = g.GetDouble("schur_relative_residual");
+  r.newton_steps = static_cast<int>(g.GetInt("newton_steps"));
+  r.dc_gain_reduction = g.GetDouble("dc_gain_reduction");
+  h5::Group b = g.OpenGroup("bode");
+  r.bode_frequency_hz = b.ReadVector("frequency_hz");
+  r.bode_open_loop = b.ReadVector("open_loop");
+  r.bode_lqr = b.ReadVector("lqr");
+  r.bode_lqr_ff = b.ReadVector("lqr_ff");
+  h5::Group h = g.OpenGroup("implementation");
+  LqffControllerData& c = r.controller;
+  c.dt = h.GetDouble("dt");
+  c.Ad = h.ReadMatrix("Ad");
+  c.Bd = h.ReadMatrix("Bd");
+  c.Ed = h.ReadMatrix("Ed");
+  c.K = h.ReadVector("K").transpose();
+  c.g = h.ReadVector("g");
+  c.L = h.ReadMatrix("L");
+  c.Cy = h.ReadMatrix("Cy");
+  c.Dy = h.ReadVector("Dy");
+  c.Fy = h.ReadVector("Fy");
+  c.current_row = h.ReadVector("current_row").transpose();
+  c.current_input = h.GetDouble("current_input");
+  c.current_state = static_cast<Eigen::Index>(h.GetInt("current_state"));
+  r.process_noise = h.GetDouble("process_noise");
+  r.input_noise = h.GetDouble("input_noise");
+  r.sensor_noise = h.ReadVector("sensor_noise");
+  std::string why;
+  if (!c.IsValid(&why)) throw InputError(h.Where() + ": " + why);
+  if (std::abs(c.dt * d->fs - 1.0) > 1e-9) {
+    throw InputError(h.WhereAttr("dt") + " disagrees with the file's sample_rate_hz");
+  }
+  if (c.Cy.rows() != static_cast<Eigen::Index>(d->sensor_names.size()) ||
+      d->actuator_names.size() != 1) {
+    throw InputError(h.Where() + ": expected one actuator and Cy rows = the sensors");
+  }
+  d->lqff = std::move(r);
+}
+
+}  // namespace
+
+void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
+                          const Provenance& provenance, const std::vector<std::string>& protect) {
+  AtomicOutput out(path, protect);
+  {
+    h5::File f(out.temp_path(), h5::File::Mode::kCreate, path);
+    h5::WriteHeader(f, kFeedforwardSchema.name, kFeedforwardSchema.version, provenance);
+    f.SetString("method", ToString(d.method));
+    f.SetDouble("sample_rate_hz", d.fs);
+    f.SetStrings("actuator_names", d.actuator_names);
+    f.SetStrings("actuator_units", d.actuator_units);
+    f.SetStrings("sensor_names", d.sensor_names);
+    f.SetStrings("sensor_units", d.sensor_units);
+    f.SetString("model_method", d.model_method);
+    switch (d.method) {
+      case FeedforwardMethod::kMeLms:
+        WriteLms(f, d);
+        break;
+      case FeedforwardMethod::kSineCosine:
+      case FeedforwardMethod::kAdaptiveBasis:
+        WriteClearBox(f, d);
+        break;
+      case FeedforwardMethod::kFrequencyDomainClearBox:
+        WriteFdcb(f, d);
+        break;
+      case FeedforwardMethod::kAdjoint:
+        WriteAdjoint(f, d);
+        break;
+      case FeedforwardMethod::kLqff:
+        WriteLqff(f, d);
+        break;
+    }
+    WritePredictions(f, d);
+    f.Close();
+  }
+  out.Commit();
+}
+
+FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
+  h5::File f(path, h5::File::Mode::kRead);
+  h5::CheckSchema(f, kFeedforwardSchema.name, kFeedforwardSchema.version);
+  FeedforwardDesign d;
+  const std::string method = f.GetString("method");
+  try {
+    d.method = FeedforwardMethodFromString(method, f.WhereAttr("method"));
+  } catch (const Error& e) {
+    throw InputError(e.what());
+  }
+  d.fs = f.GetDouble("sample_rate_hz");
+  if (!(d.fs > 0) || !std::isfinite(d.fs)) {
+    throw InputError(f.WhereAttr("sample_rate_hz") + " must be a positive number of Hz");
+  }
+  d.actuator_names = f.GetStrings("actuator_names");
+  d.actuator_units = f.GetStrings("actuator_units");
+  d.sensor_names = f.GetStrings("sensor_names");
+  d.sensor_units = f.GetStrings("sensor_units");
+  d.model_method = f.GetString("model_method");
+  switch (d.method) {
+    case FeedforwardMethod::kMeLms:
+      ReadLms(f, &d);
+      break;
+    case FeedforwardMethod::kSineCosine:
+    case FeedforwardMethod::kAdaptiveBasis:
+      ReadClearBox(f, &d);
+      break;
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      ReadFdcb(f, &d);
+      break;
+    case FeedforwardMethod::kAdjoint:
+      ReadAdjoint(f, &d);
+      break;
+    case FeedforwardMethod::kLqff:
+      ReadLqff(f, &d);
+      break;
+  }
+  ReadPredictions(f, &d);
+  d.provenance = h5::ReadProvenance(f);
+  return d;
+}
+
+}  // namespace vibiso

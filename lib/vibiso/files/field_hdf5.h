@@ -1,0 +1,121 @@
+// Options structs (core/fields.h) as HDF5 attributes of a group, for the vibiso file schemas
+// (docs/hdf5-schema.md): numbers as float64 or int64 attributes, booleans as int 0/1, enums and
+// strings as strings, lists as float64 datasets, a NumberOrAuto as the number plus the int
+// attribute <name>_auto. WriteFields writes every field; ReadFields reads every field, failing
+// with the file, group and attribute when one is missing, of the wrong type, or outside the
+// field's range.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "vibiso/core/error.h"
+#include "vibiso/core/fields.h"
+#include "vibiso/core/format.h"
+#include "vibiso/files/hdf5_util.h"
+
+namespace vibiso::h5 {
+
+class AttributeFieldWriter {
+ public:
+  explicit AttributeFieldWriter(const Group* group) : g_(group) {}
+  template <typename T>
+  void Visit(std::string_view name, T* value, const FieldInfo& info) {
+    const std::string n(name);
+    if constexpr (std::is_enum_v<T>) {
+      g_->SetString(n, ToString(*value));
+    } else if constexpr (std::is_same_v<T, bool>) {
+      g_->SetInt(n, *value ? 1 : 0);
+    } else if constexpr (std::is_integral_v<T>) {
+      g_->SetInt(n, static_cast<int64_t>(*value));
+    } else if constexpr (std::is_floating_point_v<T>) {
+      g_->SetDouble(n, *value);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      g_->SetString(n, *value);
+    } else {
+      Eigen::VectorXd v(static_cast<Eigen::Index>(value->size()));
+      for (size_t i = 0; i < value->size(); ++i) v(static_cast<Eigen::Index>(i)) = (*value)[i];
+      Dataset d = g_->WriteVector(n, v);
+      if (!info.unit.empty()) d.SetString("units", std::string(info.unit));
+    }
+  }
+  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo&) {
+    g_->SetDouble(std::string(name), *value.value);
+    g_->SetInt(std::string(name) + "_auto", *value.automatic ? 1 : 0);
+  }
+
+ private:
+  const Group* g_;
+};
+
+class AttributeFieldReader {
+ public:
+  explicit AttributeFieldReader(const Group* group) : g_(group) {}
+  template <typename T>
+  void Visit(std::string_view name, T* value, const FieldInfo& info) {
+    const std::string n(name);
+    if constexpr (std::is_enum_v<T>) {
+      const std::string s = g_->GetString(n);
+      if (!EnumFromName(s, value)) {
+        throw InputError(g_->WhereAttr(n) + ": expected " + JoinChoices(EnumNames<T>()) +
+                         ", got '" + s + "'");
+      }
+    } else if constexpr (std::is_same_v<T, bool>) {
+      const int64_t v = g_->GetInt(n);
+      if (v != 0 && v != 1) throw InputError(g_->WhereAttr(n) + ": expected 0 or 1");
+      *value = v != 0;
+    } else if constexpr (std::is_integral_v<T>) {
+      const int64_t v = g_->GetInt(n);
+      Check(n, static_cast<double>(v), info);
+      *value = static_cast<T>(v);
+    } else if constexpr (std::is_floating_point_v<T>) {
+      *value = g_->GetDouble(n);
+      Check(n, *value, info);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      *value = g_->GetString(n);
+    } else {
+      const Eigen::VectorXd v = g_->ReadVector(n);
+      value->clear();
+      for (Eigen::Index i = 0; i < v.size(); ++i) {
+        Check(n, v(i), info);
+        if constexpr (std::is_integral_v<typename T::value_type>) {
+          if (v(i) != std::round(v(i))) {
+            throw InputError(g_->Where() + "/" + n + ": expected whole numbers");
+          }
+        }
+        value->push_back(static_cast<typename T::value_type>(v(i)));
+      }
+    }
+  }
+  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info) {
+    *value.automatic = g_->GetInt(std::string(name) + "_auto") != 0;
+    *value.value = g_->GetDouble(std::string(name));
+    if (!*value.automatic) Check(std::string(name), *value.value, info);
+  }
+
+ private:
+  void Check(const std::string& name, double v, const FieldInfo& info) const {
+    if (!info.range.Contains(v)) {
+      throw InputError(g_->WhereAttr(name) + ": expected " + info.range.Text() +
+                       (info.unit.empty() ? "" : " " + std::string(info.unit)) + ", got " +
+                       ShortNumber(v, 15));
+    }
+  }
+  const Group* g_;
+};
+
+template <typename Options>
+void WriteFields(const Group& group, const Options& options) {
+  AttributeFieldWriter w(&group);
+  const_cast<Options&>(options).Serialize(&w);  // the writer only reads
+}
+
+template <typename Options>
+void ReadFields(const Group& group, Options* options) {
+  AttributeFieldReader r(&group);
+  options->Serialize(&r);
+}
+
+}  // namespace vibiso::h5

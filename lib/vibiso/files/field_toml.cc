@@ -1,0 +1,33 @@
+#include "vibiso/files/field_toml.h"
+
+namespace vibiso {
+
+scenario_internal::Range TomlFieldReader::RangeOf(const FieldInfo& info) const {
+  return scenario_internal::Range{info.range.lo, info.range.hi, info.range.lo_open,
+                                  info.range.hi_open, std::string(info.unit)};
+}
+
+void TomlFieldReader::Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info) {
+  auto& r = *table_;
+  if (const toml::node* t = r.Node(name); t != nullptr && t->is_string()) {
+    if (r.String(name, "") != "auto") {
+      r.Fail(name, "expected a number in " + RangeOf(info).Text() + " or \"auto\"");
+    }
+    *value.automatic = true;
+  } else if (t != nullptr) {
+    *value.value = r.Number(name, *value.value, RangeOf(info));
+    *value.automatic = false;
+  } else {
+    r.Allow(name);
+  }
+}
+
+void TomlFieldWriter::Visit(std::string_view name, NumberOrAuto value, const FieldInfo&) {
+  if (*value.automatic) {
+    out_->insert(name, "auto");
+  } else {
+    out_->insert(name, *value.value);
+  }
+}
+
+}  // namespace vibiso

@@ -1,0 +1,591 @@
+#include "vibiso/files/ingest/ingest.h"
+
+#include <sys/stat.h>
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string_view>
+
+#include "vibiso/core/error.h"
+#include "vibiso/core/progress.h"
+#include "vibiso/core/toml_text.h"
+#include "vibiso/files/atomic_output.h"
+#include "vibiso/files/checksum.h"
+#include "vibiso/files/ingest/mat_reader.h"
+#include "vibiso/files/ingest/wav_reader.h"
+
+namespace vibiso {
+namespace {
+
+enum class Format { kText, kMat, kWav };
+
+std::string Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return std::string(s);
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Extension(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return Lower(path.substr(dot + 1));
+}
+
+bool IsNone(const std::string& spec) {
+  const std::string t = Lower(Trim(spec));
+  return t.empty() || t == "none";
+}
+
+// Splits "a, b,c" into trimmed tokens; an empty token is a usage error.
+std::vector<std::string> SplitList(const std::string& spec, const std::string& option) {
+  std::vector<std::string> out;
+  size_t i = 0;
+  while (true) {
+    const size_t j = spec.find(',', i);
+    std::string tok = Trim(std::string_view(spec).substr(i, j == std::string::npos ? j : j - i));
+    if (tok.empty()) {
+      throw UsageError(option + ": empty entry in '" + spec +
+                       "' (expected a comma-separated list)");
+    }
+    out.push_back(std::move(tok));
+    if (j == std::string::npos) break;
+    i = j + 1;
+  }
+  return out;
+}
+
+bool ParsePositive(std::string_view s, int* out) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  }
+  long long v = 0;
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || v > 1000000000) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+// "3" or "3-5" -> [first, last] (1-based). False if the text is neither.
+bool ParseIndexOrRange(const std::string& tok, int* first, int* last) {
+  const size_t dash = tok.find('-');
+  if (dash == std::string::npos) {
+    if (!ParsePositive(tok, first)) return false;
+    *last = *first;
+    return true;
+  }
+  return ParsePositive(Trim(std::string_view(tok).substr(0, dash)), first) &&
+         ParsePositive(Trim(std::string_view(tok).substr(dash + 1)), last);
+}
+
+std::string AvailableColumns(const std::vector<std::string>& names, int columns) {
+  if (names.empty()) {
+    return "the file has " + std::to_string(columns) + (columns == 1 ? " column" : " columns") +
+           " and no header, so use indices 1.." + std::to_string(columns);
+  }
+  std::string s = "available: ";
+  const int shown = std::min(columns, 24);
+  for (int c = 0; c < shown; ++c) {
+    if (c) s += ", ";
+    s += std::to_string(c + 1) + " '" + names[c] + "'";
+  }
+  if (shown < columns) s += ", ... (" + std::to_string(columns) + " columns)";
+  return s;
+}
+
+std::string TomlList(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + TomlQuote(v[i]);
+  return s + "]";
+}
+
+// Shortest text that reads back as the same double, as a TOML float.
+std::string TomlDouble(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string HumanDouble(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+// One selected channel: where it comes from in the file, and what it is called in the log.
+struct Channel {
+  int column = -1;       // text / WAV: 0-based column of the file
+  std::string variable;  // .mat: variable name
+  int var_col = 0;       // .mat: 0-based column of the variable
+  std::string name;
+  std::string label;  // for messages
+};
+
+struct Selection {
+  std::vector<Channel> u, y, x;
+  bool has_x = false;
+};
+
+// Rejects a column used twice (within a group or across groups).
+class DuplicateCheck {
+ public:
+  explicit DuplicateCheck(std::string file) : file_(std::move(file)) {}
+  void Add(const std::string& key, const std::string& label, const std::string& option) {
+    auto [it, fresh] = seen_.emplace(key, option);
+    if (!fresh) {
+      throw UsageError(file_ + ": " + label + " is selected twice (" +
+                       (it->second == option ? "in " + option : it->second + " and " + option) +
+                       "); each column can be only one channel");
+    }
+  }
+
+ private:
+  std::string file_;
+  std::map<std::string, std::string> seen_;
+};
+
+std::vector<Channel> TableChannels(const std::string& spec, const std::string& option,
+                                   const std::string& prefix, const std::string& file,
+                                   const std::vector<std::string>& names, int columns,
+                                   DuplicateCheck* dup) {
+  std::vector<Channel> out;
+  const std::vector<int> cols = ParseColumnList(spec, names, columns, option, file);
+  for (size_t i = 0; i < cols.size(); ++i) {
+    Channel ch;
+    ch.column = cols[i];
+    const bool named = !names.empty() && !names[cols[i]].empty();
+    ch.name = named ? names[cols[i]] : prefix + std::to_string(i + 1);
+    ch.label =
+        "column " + std::to_string(cols[i] + 1) + (named ? " ('" + names[cols[i]] + "')" : "");
+    dup->Add("c" + std::to_string(cols[i]), ch.label, option);
+    out.push_back(std::move(ch));
+  }
+  return out;
+}
+
+std::vector<Channel> MatChannels(const std::string& spec, const std::string& option,
+                                 const MatReader& mat, DuplicateCheck* dup) {
+  std::vector<Channel> out;
+  if (IsNone(spec)) return out;
+  for (const std::string& tok : SplitList(spec, option)) {
+    const size_t colon = tok.find(':');
+    const std::string var = Trim(std::string_view(tok).substr(0, colon));
+    const MatVariable* v = mat.Find(var);
+    if (v == nullptr) {
+      throw UsageError(mat.path() + ": " + option + ": no variable '" + var +
+                       "'; the file has: " + mat.ListVariables());
+    }
+    if (!v->IsSignal() || v->rows * v->cols == 0) {
+      throw UsageError(mat.path() + ": " + option + ": variable " + v->Describe() +
+                       " is not a non-empty real numeric N x 1 or N x k array");
+    }
+    const int k = static_cast<int>(v->channels());
+    int first = 1, last = k;
+    if (colon != std::string::npos) {
+      const std::string cols = Trim(std::string_view(tok).substr(colon + 1));
+      if (!ParseIndexOrRange(cols, &first, &last) || first < 1 || last > k || first > last) {
+        throw UsageError(mat.path() + ": " + option + ": '" + tok + "': expected " + var +
+                         ":COL or " + var + ":A-B with columns in 1.." + std::to_string(k) +
+                         " (the variable is " + std::to_string(v->rows) + "x" +
+                         std::to_string(v->cols) + "; rows are samples)");
+      }
+    }
+    for (int c = first; c <= last; ++c) {
+      Channel ch;
+      ch.variable = var;
+      ch.var_col = c - 1;
+      ch.name = k == 1 ? var : var + "_" + std::to_string(c);
+      ch.label = k == 1 ? "variable '" + var + "'" : "'" + var + ":" + std::to_string(c) + "'";
+      dup->Add(var + ":" + std::to_string(c - 1), ch.label, option);
+      out.push_back(std::move(ch));
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> GroupUnits(const std::vector<std::string>& list, const std::string& all,
+                                    size_t n, const std::string& option) {
+  if (list.empty()) return std::vector<std::string>(n, all);
+  if (list.size() == 1) return std::vector<std::string>(n, list[0]);
+  if (list.size() == n) return list;
+  throw UsageError(option + ": " + std::to_string(list.size()) + " units given for " +
+                   std::to_string(n) + (n == 1 ? " channel" : " channels") +
+                   "; give one unit for the whole group or one per channel");
+}
+
+ChannelSet MakeSet(const std::vector<Channel>& ch, const std::vector<std::string>& units) {
+  ChannelSet s;
+  for (const auto& c : ch) s.names.push_back(c.name);
+  s.units = units;
+  return s;
+}
+
+// A number of Hz, or nothing when the text is not a number.
+std::optional<double> ParseHz(const std::string& text) {
+  const std::string t = Trim(text);
+  double v = 0;
+  const char* b = t.data();
+  const char* e = b + t.size();
+  if (b < e && *b == '+') ++b;
+  auto r = std::from_chars(b, e, v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != e) return std::nullopt;
+  return v;
+}
+
+void CheckHz(double fs, const std::string& text) {
+  if (!(fs > 0) || !std::isfinite(fs)) {
+    throw UsageError("--fs: expected a positive sample rate in Hz, got '" + text + "'");
+  }
+}
+
+std::string ResolvedToml(const IngestOptions& o, const IngestResult& r) {
+  std::string s = IngestOptionsToml(o);
+  s += "\n[ingest.resolved]\n";
+  s += "format = " + TomlQuote(r.format) + "\n";
+  s += "format_detail = " + TomlQuote(r.format_detail) + "\n";
+  s += "fs_hz = " + TomlDouble(r.fs) + "\n";
+  s += "input_names = " + TomlList(r.u.names) + "\n";
+  s += "output_names = " + TomlList(r.y.names) + "\n";
+  if (r.x) s += "reference_names = " + TomlList(r.x->names) + "\n";
+  return s;
+}
+
+}  // namespace
+
+bool IngestOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (input.empty()) return fail("ingest: no input file given");
+  if (output.empty()) return fail("-o: no output file given");
+  if (Trim(outputs).empty() || IsNone(outputs)) {
+    return fail("--outputs: at least one sensor column is required");
+  }
+  if (Trim(inputs).empty()) {
+    return fail("--inputs: give the actuator columns, or 'none' for an output-only record");
+  }
+  std::string w;
+  if (!table.IsValid(&w)) return fail(w);
+  if (!write.IsValid(&w)) return fail(w);
+  return true;
+}
+
+std::vector<int> ParseColumnList(const std::string& spec, const std::vector<std::string>& names,
+                                 int columns, const std::string& option, const std::string& file) {
+  std::vector<int> out;
+  if (IsNone(spec)) return out;
+  for (const std::string& tok : SplitList(spec, option)) {
+    bool found = false;
+    for (size_t c = 0; c < names.size(); ++c) {
+      if (names[c] == tok) {
+        out.push_back(static_cast<int>(c));
+        found = true;
+        break;
+      }
+    }
+    if (found) continue;
+    int first = 0, last = 0;
+    if (!ParseIndexOrRange(tok, &first, &last)) {
+      throw UsageError(file + ": " + option + ": no column '" + tok + "'; " +
+                       AvailableColumns(names, columns));
+    }
+    if (first < 1 || last > columns || first > last) {
+      throw UsageError(file + ": " + option + ": column " + tok + " is out of range; " +
+                       AvailableColumns(names, columns));
+    }
+    for (int c = first; c <= last; ++c) out.push_back(c - 1);
+  }
+  return out;
+}
+
+std::vector<std::string> SplitUnitList(const std::string& text) {
+  std::vector<std::string> out;
+  if (Trim(text).empty()) return out;
+  size_t i = 0;
+  while (true) {
+    const size_t j = text.find(',', i);
+    out.push_back(Trim(std::string_view(text).substr(i, j == std::string::npos ? j : j - i)));
+    if (j == std::string::npos) break;
+    i = j + 1;
+  }
+  return out;
+}
+
+std::string IngestOptionsToml(const IngestOptions& o) {
+  std::string s = "[ingest]\n";
+  s += "input = " + TomlQuote(o.input) + "\n";
+  s += "output = " + TomlQuote(o.output) + "\n";
+  s += "fs = " + TomlQuote(o.fs) + "\n";
+  s += "inputs = " + TomlQuote(o.inputs) + "\n";
+  s += "outputs = " + TomlQuote(o.outputs) + "\n";
+  s += "reference = " + TomlQuote(o.reference) + "\n";
+  s += "units = " + TomlQuote(o.units) + "\n";
+  s += "input_units = " + TomlList(o.input_units) + "\n";
+  s += "output_units = " + TomlList(o.output_units) + "\n";
+  s += "reference_units = " + TomlList(o.reference_units) + "\n";
+  s += "delimiter = " + TomlQuote(ToString(o.table.delimiter)) + "\n";
+  s += "header = " + TomlQuote(ToString(o.table.header)) + "\n";
+  s += "chunk_rows = " + std::to_string(o.write.chunk_rows) + "\n";
+  s += "compression = " + std::to_string(o.write.compression) + "\n";
+  return s;
+}
+
+std::string IngestResult::BriefReport() const {
+  std::string s = output + ": " + std::to_string(rows) + " rows x (" + std::to_string(u.size()) +
+                  " u, " + std::to_string(y.size()) + " y";
+  if (x) s += ", " + std::to_string(x->size()) + " x";
+  s += ") at " + HumanDouble(fs) + " Hz (" + HumanDouble(duration_s) + " s) from " + input + " (" +
+       format_detail + ")";
+  return s;
+}
+
+IngestResult Ingest(const IngestOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError(why);
+  const std::string& in = o.input;
+
+  struct stat st {};
+  if (stat(in.c_str(), &st) != 0) throw InputError(in + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(in + ": is a directory, expected a data file");
+  if (o.output == in || SameFile(in, o.output)) {
+    throw OutputError(o.output + ": output path is the same file as input " + in +
+                      "; choose another -o so the input is not overwritten");
+  }
+
+  IngestResult r;
+  r.input = in;
+  r.output = o.output;
+  r.bytes_read = static_cast<int64_t>(st.st_size);
+
+  const std::string ext = Extension(in);
+  Format format = Format::kText;
+  if (LooksLikeMatFile(in)) {
+    format = Format::kMat;
+  } else if (LooksLikeSoundFile(in)) {
+    format = Format::kWav;
+  } else if (ext == "mat") {
+    throw InputError(in +
+                     ": not a MATLAB v5/v7.3 MAT-file (no 'MATLAB ... MAT-file' header; v4 "
+                     "files are not supported, re-save with save -v7 or -v7.3)");
+  } else if (ext == "wav" || ext == "flac" || ext == "aif" || ext == "aiff") {
+    throw InputError(in + ": not a sound file (no RIFF/WAVE, AIFF or FLAC signature)");
+  } else if (st.st_size >= 8) {
+    std::FILE* f = std::fopen(in.c_str(), "rb");
+    unsigned char sig[8] = {};
+    if (f) {
+      (void)std::fread(sig, 1, sizeof(sig), f);
+      std::fclose(f);
+    }
+    if (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0) {
+      throw InputError(in +
+                       ": is an HDF5 file (a vibiso log already?), expected CSV, .dat, "
+                       ".mat or WAV");
+    }
+  }
+
+  // Open the source and resolve the columns against it.
+  std::unique_ptr<TableReader> table;
+  std::unique_ptr<MatReader> mat;
+  std::unique_ptr<WavReader> wav;
+  Selection sel;
+  DuplicateCheck dup(in);
+  double fs = 0;
+  const std::optional<double> fs_number = ParseHz(o.fs);
+  const bool has_x = !IsNone(o.reference);
+
+  if (format == Format::kText) {
+    table = std::make_unique<TableReader>(in, o.table);
+    const auto& names = table->column_names();
+    const int cols = table->columns();
+    sel.u = TableChannels(o.inputs, "--inputs", "u", in, names, cols, &dup);
+    sel.y = TableChannels(o.outputs, "--outputs", "y", in, names, cols, &dup);
+    if (has_x) sel.x = TableChannels(o.reference, "--reference", "x", in, names, cols, &dup);
+    r.format = "text";
+    r.format_detail = std::string(table->delimiter() == Delimiter::kComma       ? "comma"
+                                  : table->delimiter() == Delimiter::kSemicolon ? "semicolon"
+                                  : table->delimiter() == Delimiter::kTab       ? "tab"
+                                                                                : "whitespace") +
+                      "-separated text, " + (table->has_header() ? "header" : "no header") + ", " +
+                      std::to_string(cols) + (cols == 1 ? " column" : " columns");
+    if (Trim(o.fs).empty()) {
+      throw UsageError("--fs: required for text input (" + in +
+                       " does not record its sample rate); give it in Hz");
+    }
+    if (!fs_number) {
+      throw UsageError("--fs: expected a positive sample rate in Hz, got '" + o.fs + "'");
+    }
+    fs = *fs_number;
+    CheckHz(fs, o.fs);
+  } else if (format == Format::kMat) {
+    mat = std::make_unique<MatReader>(in);
+    sel.u = MatChannels(o.inputs, "--inputs", *mat, &dup);
+    sel.y = MatChannels(o.outputs, "--outputs", *mat, &dup);
+    if (has_x) sel.x = MatChannels(o.reference, "--reference", *mat, &dup);
+    r.format = "mat";
+    r.format_detail = "MAT-file v" + mat->version();
+    if (Trim(o.fs).empty()) {
+      throw UsageError(
+          "--fs: required for .mat input: a rate in Hz or the name of a scalar "
+          "variable holding it (variables: " +
+          mat->ListVariables() + ")");
+    }
+    if (fs_number) {
+      fs = *fs_number;
+    } else {
+      const std::string var = Trim(o.fs);
+      const MatVariable* v = mat->Find(var);
+      if (v == nullptr || !v->IsSignal() || v->rows != 1 || v->cols != 1) {
+        throw UsageError("--fs: '" + o.fs + "' is neither a number of Hz nor a numeric scalar " +
+                         "variable of " + in + " (variables: " + mat->ListVariables() + ")");
+      }
+      fs = mat->ReadScalar(var);
+      if (!(fs > 0) || !std::isfinite(fs)) {
+        throw InputError(in + ": variable '" + var + "' = " + HumanDouble(fs) +
+                         " is not a positive sample rate in Hz");
+      }
+    }
+    CheckHz(fs, o.fs);
+  } else {
+    wav = std::make_unique<WavReader>(in);
+    std::vector<std::string> none;
+    const int cols = wav->channels();
+    sel.u = TableChannels(o.inputs, "--inputs", "u", in, none, cols, &dup);
+    sel.y = TableChannels(o.outputs, "--outputs", "y", in, none, cols, &dup);
+    if (has_x) sel.x = TableChannels(o.reference, "--reference", "x", in, none, cols, &dup);
+    r.format = "wav";
+    r.format_detail = wav->format_name() + ", " + wav->encoding_name() + ", " +
+                      std::to_string(cols) + (cols == 1 ? " channel" : " channels");
+    fs = wav->fs();
+    if (!Trim(o.fs).empty()) {
+      if (!fs_number) {
+        throw UsageError("--fs: expected a positive sample rate in Hz, got '" + o.fs + "'");
+      }
+      CheckHz(*fs_number, o.fs);
+      if (std::abs(*fs_number - fs) > 1e-9 * fs) {
+        throw UsageError("--fs " + Trim(o.fs) + " disagrees with the sample rate of " + in + " (" +
+                         HumanDouble(fs) + " Hz); leave --fs out to use the file's rate");
+      }
+    }
+  }
+  sel.has_x = has_x;
+  if (sel.y.empty()) throw UsageError("--outputs: at least one sensor column is required");
+
+  r.fs = fs;
+  r.u = MakeSet(sel.u, GroupUnits(o.input_units, o.units, sel.u.size(), "--input-units"));
+  r.y = MakeSet(sel.y, GroupUnits(o.output_units, o.units, sel.y.size(), "--output-units"));
+  if (has_x) {
+    r.x = MakeSet(sel.x, GroupUnits(o.reference_units, o.units, sel.x.size(), "--reference-units"));
+  } else if (!o.reference_units.empty()) {
+    throw UsageError("--reference-units: given, but there is no --reference");
+  }
+
+  // Channel names within a group must be unique (two header columns may share a name).
+  for (const auto* group : {&sel.u, &sel.y, &sel.x}) {
+    std::map<std::string, const Channel*> names;
+    for (const auto& c : *group) {
+      auto [it, fresh] = names.emplace(c.name, &c);
+      if (!fresh) {
+        throw InputError(in + ": " + it->second->label + " and " + c.label +
+                         " have the same name; a log needs unique channel names");
+      }
+    }
+  }
+
+  const int m = static_cast<int>(sel.u.size());
+  const int q = static_cast<int>(sel.y.size());
+  const int nx = static_cast<int>(sel.x.size());
+  const int width = m + q + nx;
+
+  Provenance prov;
+  prov.command_line = o.command_line;
+  prov.inputs.push_back({in, Sha256File(in)});
+  r.input_sha256 = prov.inputs.back().sha256;
+  prov.options = ResolvedToml(o, r);
+
+  const Eigen::Index block_rows = static_cast<Eigen::Index>(o.write.chunk_rows);
+  Eigen::MatrixXd block(block_rows, width);
+  LogWriter writer(o.output, fs, r.u, r.y, r.x, prov, o.write, {in});
+  auto append = [&](Eigen::Index n) {
+    auto rows = block.topRows(n);
+    writer.Append(rows.leftCols(m), rows.middleCols(m, q), rows.rightCols(nx));
+  };
+  std::vector<const Channel*> ordered;
+  for (const auto* group : {&sel.u, &sel.y, &sel.x}) {
+    for (const auto& c : *group) ordered.push_back(&c);
+  }
+
+  if (table || wav) {
+    const int file_cols = table ? table->columns() : wav->channels();
+    std::vector<int> dest(static_cast<size_t>(file_cols), -1);
+    for (int j = 0; j < width; ++j) dest[ordered[j]->column] = j;
+    Progress progress("ingest " + in, table ? table->file_size() : wav->frames(), o.progress);
+    while (true) {
+      const Eigen::Index n = table ? table->ReadBlock(block, dest) : wav->ReadBlock(block, dest);
+      if (n == 0) break;
+      append(n);
+      r.rows += n;
+      progress.Update(table ? table->bytes_consumed() : wav->frames_read());
+    }
+    progress.Finish();
+    if (r.rows == 0) {
+      if (table) {
+        throw InputError(in + ": header only, no data rows after line " +
+                         std::to_string(table->line_number()));
+      }
+      throw InputError(in + ": the sound file holds no samples");
+    }
+  } else {
+    // matio reads a variable whole; each selected variable is loaded once and then streamed
+    // into the log block by block.
+    std::map<std::string, Eigen::MatrixXd> vars;
+    Eigen::Index n_rows = -1;
+    std::string first_var;
+    for (const Channel* c : ordered) {
+      if (vars.count(c->variable)) continue;
+      Eigen::MatrixXd v = mat->ReadSignal(c->variable);
+      if (n_rows >= 0 && v.rows() != n_rows) {
+        throw InputError(in + ": variable '" + c->variable + "' has " + std::to_string(v.rows()) +
+                         " samples but '" + first_var + "' has " + std::to_string(n_rows) +
+                         "; all selected variables must have the same length");
+      }
+      if (n_rows < 0) {
+        n_rows = v.rows();
+        first_var = c->variable;
+      }
+      vars.emplace(c->variable, std::move(v));
+    }
+    std::vector<const Eigen::MatrixXd*> src;
+    for (const Channel* c : ordered) src.push_back(&vars.at(c->variable));
+    Progress progress("ingest " + in, n_rows, o.progress);
+    for (Eigen::Index k = 0; k < n_rows; k += block_rows) {
+      const Eigen::Index n = std::min(block_rows, n_rows - k);
+      for (int j = 0; j < width; ++j) {
+        block.col(j).head(n) = src[j]->col(ordered[j]->var_col).segment(k, n);
+      }
+      append(n);
+      r.rows += n;
+      progress.Update(r.rows);
+    }
+    progress.Finish();
+  }
+
+  r.duration_s = static_cast<double>(r.rows) / fs;
+  writer.Close();
+  return r;
+}
+
+}  // namespace vibiso

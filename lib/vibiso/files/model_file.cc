@@ -1,0 +1,285 @@
+#include "vibiso/files/model_file.h"
+
+#include <cmath>
+
+#include "vibiso/core/error.h"
+#include "vibiso/files/atomic_output.h"
+#include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/model_groups.h"
+
+namespace vibiso {
+namespace {
+
+void WriteValidation(const h5::Location& where, const std::string& name, const Validation& v) {
+  h5::Group g = where.CreateGroup(name);
+  g.WriteVector("one_step_fit_pct", v.one_step_fit_pct);
+  g.WriteVector("free_run_fit_pct", v.free_run_fit_pct);
+  g.WriteVector("whiteness_max_abs", v.whiteness.max_abs);
+  g.WriteVector("whiteness_outside", v.whiteness.outside.cast<double>());
+  g.SetString("one_step", v.one_step_note);
+  g.SetString("free_run", v.free_run_note);
+  g.SetInt("first_sample", v.first_sample);
+  g.SetInt("whiteness_lags", v.whiteness.lags);
+  g.SetDouble("whiteness_band", v.whiteness.band);
+  g.SetString("description",
+              "fit % = 100 (1 - |y - yhat| / |y - mean y|) per output over samples first_sample.."
+              "N-1; whiteness: lags of the one-step residual autocorrelation outside "
+              "+-whiteness_band");
+}
+
+Eigen::MatrixXd RowsOf(const std::vector<ToneEstimate>& tones, Eigen::VectorXd ToneEstimate::*field,
+                       Eigen::Index q) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(tones.size()), q);
+  for (size_t t = 0; t < tones.size(); ++t) m.row(static_cast<Eigen::Index>(t)) = tones[t].*field;
+  return m;
+}
+
+void WriteClearBox(const h5::File& f, const IdentifyResult& r) {
+  const ClearBoxResult& cb = *r.clearbox;
+  h5::Group g = f.CreateGroup("clearbox");
+  g.SetString("description",
+              "clear-box identification (Agrawal & Chen 2004, sec. 3.2): disturbance-corrupted "
+              "ARX, its modes, the disturbance-free ARX and the disturbance effect eta");
+  g.SetInt("order", cb.corrupted.model.order());
+  g.SetInt("order_eq10", cb.order_from_eq10);
+  g.SetString("solver", ToString(cb.corrupted.solver_used));
+  g.SetDouble("condition", cb.corrupted.condition);
+  g.SetDouble("damping_threshold", cb.modes.threshold_used);
+  g.SetDouble("suggested_threshold", cb.modes.suggested_threshold);
+  g.SetInt("removed_eigenvalues", cb.disturbance_free.removed_modes);
+  WriteArxGroup(
+      g, "corrupted", cb.corrupted.model,
+      "disturbance-corrupted ARX, eq. (9): y(k) = sum alpha_i y(k-i) + sum beta_i u(k-i); "
+      "alpha = [alpha_1 ... alpha_p] (q x pq), beta = [beta_1 ... beta_p] (q x pm)");
+  g.OpenGroup("corrupted").WriteVector("residual_rms", cb.corrupted.residual_rms);
+  WriteArxGroup(g, "disturbance_free", cb.disturbance_free.model,
+                "disturbance-free ARX, eq. (15): alpha_bar, beta_bar with the disturbance modes "
+                "removed; same layout as corrupted");
+  h5::Group dfree = g.OpenGroup("disturbance_free");
+  dfree.SetDouble("fit_residual", cb.disturbance_free.fit_residual);
+  h5::WriteStateSpace(dfree, "reduced", cb.disturbance_free.reduced,
+                      "disturbance-free model in real modal form (disturbance modes removed)");
+
+  h5::Group modes = g.CreateGroup("modes");
+  const auto& ms = cb.modes.modes;
+  const Eigen::Index n = static_cast<Eigen::Index>(ms.size());
+  Eigen::VectorXd fr(n), zeta(n), mag(n), dist(n), zr(n), zi(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Mode& m = ms[static_cast<size_t>(i)];
+    fr(i) = m.frequency_hz;
+    zeta(i) = m.damping_ratio;
+    mag(i) = m.magnitude;
+    dist(i) = m.disturbance ? 1.0 : 0.0;
+    zr(i) = m.z.real();
+    zi(i) = m.z.imag();
+  }
+  modes.WriteVector("frequency_hz", fr);
+  modes.WriteVector("damping_ratio", zeta);
+  modes.WriteVector("magnitude", mag);
+  modes.WriteVector("disturbance", dist);
+  modes.WriteVector("z_real", zr);
+  modes.WriteVector("z_imag", zi);
+  modes.SetString("description",
+                  "every eigenvalue z of the canonical A_p (both members of a complex pair), "
+                  "sorted by frequency: frequency_hz = |ln z| fs / 2 pi (Hz), damping_ratio = "
+                  "-Re(ln z) / |ln z|, magnitude = |Omega_i| |Gamma_i| (output per input unit), "
+                  "disturbance = 1 when damping_ratio < damping_threshold");
+
+  h5::MatrixLayout series;
+  series.chunked = true;
+  series.chunk_rows = 8192;
+  h5::Dataset eta = g.WriteMatrix("eta", cb.eta.data, series);
+  h5::SetSeriesAttributes(
+      eta, cb.eta.names, cb.eta.units, cb.eta.fs,
+      "disturbance effect eta(k), eq. (16); row j is log sample first_sample + j");
+  eta.SetInt("first_sample", cb.corrupted.model.order());
+
+  if (cb.tones) {
+    const ToneFitResult& t = *cb.tones;
+    const Eigen::Index nt = static_cast<Eigen::Index>(t.tones.size());
+    const Eigen::Index q = static_cast<Eigen::Index>(r.output_names.size());
+    h5::Group tg = g.CreateGroup("tones");
+    Eigen::VectorXd f(nt), fse(nt), start(nt), conv(nt);
+    Eigen::MatrixXd samp(nt, q), sph(nt, q);
+    for (Eigen::Index i = 0; i < nt; ++i) {
+      const ToneEstimate& e = t.tones[static_cast<size_t>(i)];
+      f(i) = e.frequency_hz;
+      fse(i) = e.frequency_se_hz;
+      start(i) = e.start_hz;
+      conv(i) = e.converged ? 1.0 : 0.0;
+      samp.row(i) = cb.sensor_tones[static_cast<size_t>(i)].amplitude.transpose();
+      sph.row(i) = cb.sensor_tones[static_cast<size_t>(i)].phase_rad.transpose();
+    }
+    tg.WriteVector("frequency_hz", f);
+    tg.WriteVector("frequency_se_hz", fse);
+    tg.WriteVector("start_hz", start);
+    tg.WriteVector("converged", conv);
+    tg.WriteMatrix("eta_amplitude", RowsOf(t.tones, &ToneEstimate::amplitude, q));
+    tg.WriteMatrix("eta_amplitude_se", RowsOf(t.tones, &ToneEstimate::amplitude_se, q));
+    tg.WriteMatrix("eta_phase_rad", RowsOf(t.tones, &ToneEstimate::phase_rad, q));
+    tg.WriteMatrix("eta_phase_se_rad", RowsOf(t.tones, &ToneEstimate::phase_se_rad, q));
+    tg.WriteMatrix("sensor_amplitude", samp);
+    tg.WriteMatrix("sensor_phase_rad", sph);
+    tg.WriteVector("eta_bias", t.bias);
+    tg.WriteVector("eta_bias_se", t.bias_se);
+    tg.WriteVector("eta_residual_rms", t.residual_rms);
+    tg.SetStrings("channel_names", r.output_names);
+    tg.SetStrings("units", r.output_units);
+    tg.SetInt("iterations", t.iterations);
+    tg.SetString("termination", t.termination);
+    tg.SetString("description",
+                 "tones fitted to eta (Ceres): eta_c(k) = b_c + sum_t A_tc cos(2 pi f_t k / fs + "
+                 "phi_tc), rows = tones, columns = outputs; eta_* phases at eta row 0, sensor_* "
+                 "(the tone referred to the sensors, Abar(e^iw)^-1 eta) at log sample 0");
+  }
+  WriteValidation(g, "validation", cb.validation);
+}
+
+void WriteOkid(const h5::File& f, const IdentifyResult& r) {
+  const OkidResult& o = r.okid->okid;
+  h5::Group g = f.CreateGroup("okid");
+  g.SetString("description",
+              "OKID/ERA: x(k+1) = A x + B u + K (y - C x - D u) is the identified observer");
+  g.SetInt("order", o.order);
+  g.SetString("order_rule", o.order_rule);
+  g.SetInt("observer_order", o.observer_order);
+  g.SetDouble("condition", o.condition);
+  h5::WriteStateSpace(g, "model", o.model, "identified discrete state space (ERA)");
+  g.WriteMatrix("observer_gain", o.observer_gain);
+  g.WriteVector("singular_values", o.singular_values);
+  const Eigen::Index q = o.model.outputs(), m = o.model.inputs();
+  g.WriteMatrix("markov", SideBySide(o.markov, q, m));
+  g.WriteMatrix("gain_markov", SideBySide(o.gain_markov, q, q));
+  g.WriteMatrix("observer_markov", SideBySide(o.observer_markov, q, m + q));
+  g.WriteVector("residual_rms", o.residual_rms);
+  WriteValidation(g, "validation", r.okid->validation);
+}
+
+void WriteFrf(const h5::File& f, const IdentifyResult& r) {
+  const FrfEstimate& e = r.frf->frf;
+  const FirModel& fir = r.frf->fir;
+  const Eigen::Index nf = e.frequency_hz.size(), q = e.outputs(), m = e.inputs();
+  h5::Group g = f.CreateGroup("frf");
+  g.SetString("description",
+              "H1 frequency response y(f) = H(f) u(f) by Welch averaging, with multiple "
+              "coherence; columns i m + j = output i from input j");
+  Eigen::MatrixXd re(nf, q * m), im(nf, q * m);
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    for (Eigen::Index i = 0; i < q; ++i) {
+      for (Eigen::Index j = 0; j < m; ++j) {
+        re(k, i * m + j) = e.response[static_cast<size_t>(k)](i, j).real();
+        im(k, i * m + j) = e.response[static_cast<size_t>(k)](i, j).imag();
+      }
+    }
+  }
+  const auto pairs = PairNames(r.output_names, r.input_names);
+  std::vector<std::string> pair_units;
+  for (const auto& ou : r.output_units) {
+    for (const auto& iu : r.input_units) pair_units.push_back(ou + "/" + iu);
+  }
+  g.WriteVector("frequency_hz", e.frequency_hz);
+  h5::SetSeriesAttributes(g.WriteMatrix("response_real", re), pairs, pair_units, 0, "Re H(f)");
+  h5::SetSeriesAttributes(g.WriteMatrix("response_imag", im), pairs, pair_units, 0, "Im H(f)");
+  h5::SetSeriesAttributes(g.WriteMatrix("coherence", e.coherence), r.output_names,
+                          std::vector<std::string>(r.output_names.size(), "1"), 0,
+                          "multiple coherence of each output with all inputs, [0, 1]");
+  g.WriteVector("input_rcond", e.input_rcond);
+  g.SetInt("segment_length", e.segment_length);
+  g.SetInt("segments", e.segments);
+  g.SetString("window", ToString(r.options.welch.window));
+  g.SetDouble("overlap", r.options.welch.overlap);
+  g.SetInt("remove_mean", r.options.welch.remove_mean ? 1 : 0);
+
+  WriteFirGroup(f, "fir", fir, pairs, pair_units,
+                "FIR model y(k) = sum_j G_j u(k - j): taps row j = G_j flattened output-major");
+  h5::Group fg = f.OpenGroup("fir");
+  WriteValidation(fg, "validation", r.frf->validation);
+}
+
+}  // namespace
+
+void WriteModelFile(const IdentifyResult& r, const std::string& path, const Provenance& provenance,
+                    const std::vector<std::string>& protect) {
+  AtomicOutput out(path, protect);
+  {
+    h5::File f(out.temp_path(), h5::File::Mode::kCreate, path);
+    h5::WriteHeader(f, kModelSchemaName, kModelSchemaVersion, provenance);
+    f.SetString("method", ToString(r.method));
+    f.SetDouble("sample_rate_hz", r.fs);
+    f.SetInt("n_samples", r.samples);
+    f.SetStrings("input_names", r.input_names);
+    f.SetStrings("input_units", r.input_units);
+    f.SetStrings("output_names", r.output_names);
+    f.SetStrings("output_units", r.output_units);
+    f.SetStrings("notes", r.notes);
+    if (r.clearbox) WriteClearBox(f, r);
+    if (r.okid) WriteOkid(f, r);
+    if (r.frf) WriteFrf(f, r);
+    if (r.cross_validation) {
+      WriteValidation(f, "cross_validation", r.cross_validation->validation);
+      f.OpenGroup("cross_validation").SetString("log", r.cross_validation->path);
+    }
+    f.Close();
+  }
+  out.Commit();
+}
+
+ModelFile ReadModelFile(const std::string& path) {
+  h5::File f(path, h5::File::Mode::kRead);
+  h5::CheckSchema(f, kModelSchemaName, kModelSchemaVersion);
+  ModelFile mf;
+  mf.path = path;
+  mf.method = f.GetString("method");
+  mf.fs = f.GetDouble("sample_rate_hz");
+  if (!(mf.fs > 0) || !std::isfinite(mf.fs)) {
+    throw InputError(f.WhereAttr("sample_rate_hz") + " must be a positive number of Hz");
+  }
+  mf.input_names = f.GetStrings("input_names");
+  mf.input_units = f.GetStrings("input_units");
+  mf.output_names = f.GetStrings("output_names");
+  mf.output_units = f.GetStrings("output_units");
+  const Eigen::Index q = static_cast<Eigen::Index>(mf.output_names.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(mf.input_names.size());
+  if (f.HasGroup("clearbox")) {
+    h5::Group g = f.OpenGroup("clearbox");
+    mf.corrupted = ReadArxGroup(g, "corrupted", q, m);
+    mf.disturbance_free = ReadArxGroup(g, "disturbance_free", q, m);
+    mf.reduced = h5::ReadStateSpace(g.OpenGroup("disturbance_free"), "reduced");
+    h5::Dataset eta = g.OpenDataset("eta");
+    Signals s;
+    s.data = eta.ReadMatrix();
+    s.fs = mf.fs;
+    s.names = mf.output_names;
+    s.units = mf.output_units;
+    s.Validate(eta.Where());
+    mf.eta_first_sample = eta.GetInt("first_sample");
+    mf.eta = std::move(s);
+    if (g.HasGroup("tones")) {
+      h5::Group tg = g.OpenGroup("tones");
+      const Eigen::VectorXd fr = tg.ReadVector("frequency_hz");
+      const Eigen::MatrixXd amp = tg.ReadMatrix("sensor_amplitude");
+      const Eigen::MatrixXd ph = tg.ReadMatrix("sensor_phase_rad");
+      if (amp.rows() != fr.size() || ph.rows() != fr.size() || amp.cols() != q || ph.cols() != q) {
+        throw InputError(tg.Where() + ": sensor_amplitude/sensor_phase_rad must be " +
+                         std::to_string(fr.size()) + " x " + std::to_string(q));
+      }
+      for (Eigen::Index t = 0; t < fr.size(); ++t) {
+        SensorTone st;
+        st.frequency_hz = fr(t);
+        st.amplitude = amp.row(t).transpose();
+        st.phase_rad = ph.row(t).transpose();
+        mf.tones.push_back(std::move(st));
+      }
+    }
+  }
+  if (f.HasGroup("okid")) {
+    h5::Group g = f.OpenGroup("okid");
+    mf.state_space = h5::ReadStateSpace(g, "model");
+    mf.observer_gain = g.ReadMatrix("observer_gain");
+  }
+  if (f.HasGroup("fir")) mf.fir = ReadFirGroup(f, "fir", q, m);
+  mf.provenance = h5::ReadProvenance(f);
+  return mf;
+}
+
+}  // namespace vibiso

@@ -1,0 +1,57 @@
+// Model files (schema "vibiso.model", docs/hdf5-schema.md): what `vibiso identify` writes and
+// the synthesis and replay stages read.
+//
+// Plain float64 datasets and attributes through files/hdf5_util.h, so h5py and MATLAB read them
+// without vibiso. Matrix polynomials are stored side by side: alpha (q x p q) holds
+// [alpha_1 alpha_2 ... alpha_p], beta (q x p m) holds [beta_1 ... beta_p] (h5py shapes). A q x m
+// quantity per frequency or tap is a 2-D dataset with one column per channel pair, ordered
+// output-major (column i m + j is output i from input j) and named "<output><-<input>".
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vibiso/core/log.h"
+#include "vibiso/core/signals.h"
+#include "vibiso/core/state_space.h"
+#include "vibiso/dsp/fir.h"
+#include "vibiso/files/schemas.h"
+#include "vibiso/ident/arx.h"
+#include "vibiso/ident/identify.h"
+
+namespace vibiso {
+
+inline constexpr const char* kModelSchemaName = kModelSchema.name;
+inline constexpr int kModelSchemaVersion = kModelSchema.version;
+
+// Writes the result atomically (temporary beside `path`, renamed when complete). `protect`
+// lists input paths that must not be overwritten (OutputError if path is one of them).
+void WriteModelFile(const IdentifyResult& result, const std::string& path,
+                    const Provenance& provenance, const std::vector<std::string>& protect = {});
+
+// What a later stage needs from a model file.
+struct ModelFile {
+  std::string path;
+  std::string method;  // "clearbox", "okid", "frf"
+  double fs = 0.0;
+  std::vector<std::string> input_names, input_units, output_names, output_units;
+  // clearbox
+  std::optional<ArxModel> corrupted, disturbance_free;
+  std::optional<StateSpace> reduced;  // disturbance-free model in real modal form
+  std::optional<Signals> eta;         // disturbance effect, eq. (16)
+  Eigen::Index eta_first_sample = 0;  // eta row j is log sample eta_first_sample + j
+  std::vector<SensorTone> tones;      // fitted tones at the sensors
+  // okid
+  std::optional<StateSpace> state_space;
+  Eigen::MatrixXd observer_gain;
+  // frf
+  std::optional<FirModel> fir;
+  Provenance provenance;
+};
+
+// Reads and checks a model file (schema name and version, shapes). Throws InputError naming
+// the file and dataset at fault.
+ModelFile ReadModelFile(const std::string& path);
+
+}  // namespace vibiso

@@ -1,0 +1,36 @@
+// The outcome of one closed-loop replay (what `vibiso replay` prints, returns as JSON and stores
+// in the replay file, files/replay_file.h): status, the controller, the actuator limits applied,
+// the attenuation report (replay/metrics.h) and, for batch methods, the per-repetition figures
+// and per-direction decay (replay/repetition_metrics.h).
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vibiso/replay/metrics.h"
+#include "vibiso/replay/repetition_metrics.h"
+
+namespace vibiso {
+
+struct ReplaySummary {
+  std::string method, plant_source, output, status;  // status "ok" | "diverged"
+  double fs = 0.0;
+  Eigen::Index samples = 0;
+  std::string controller;  // Describe()
+  std::string divergence;  // when diverged
+  double diverged_at_s = 0.0;
+  std::vector<std::string> notes;  // for people, one line each
+  Eigen::VectorXd saturation;      // m, as applied (0 = none)
+  AttenuationReport metrics;
+  // Batch methods (fdcb, adjoint): per-repetition figures and, per predicted frequency, the
+  // measured decay along the predicted directions beside the prediction.
+  std::optional<RepetitionMetrics> repetitions;
+  std::vector<DirectionDecay> directions;
+  std::string BriefReport() const;
+  nlohmann::json ToJson() const;
+};
+
+}  // namespace vibiso

@@ -1,0 +1,39 @@
+// The controller's plant model from a model file (files/model_file.h): the impulse response
+// (FIR) the LMS filters its reference through and the adjoint law runs backwards, and the
+// frequency response at the controlled frequencies the frequency-domain clear box learns with.
+//
+// `which` names the model: okid (the state space of OKID), clearbox (the disturbance-free ARX
+// of eq. 15), fir (the FRF-derived FIR), or auto: the first present in `preference` order.
+// InputError naming the file when the requested one is absent; UsageError for an unknown name
+// (naming --plant).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "vibiso/dsp/fir.h"
+#include "vibiso/files/model_file.h"
+
+namespace vibiso {
+
+// J = taps. A FIR from the model file is truncated or zero-padded to J taps. *source says which
+// model it came from, for people.
+FirModel PlantFirFromModel(const ModelFile& model, const std::string& which, int taps,
+                           const std::vector<std::string>& preference, std::string* source);
+
+// PlantFirFromModel by preference okid, clearbox, fir, dt set from the model's fs when unknown,
+// with a deliberate model error for robustness studies (control/plant_fir.h PerturbFir: taps
+// times scale, delayed `delay` samples), noted in *notes when there is one.
+FirModel PlantFirWithModelError(const ModelFile& model, const std::string& which, int taps,
+                                double scale, int delay, std::string* source,
+                                std::vector<std::string>* notes);
+
+// G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects.
+std::vector<Eigen::MatrixXcd> PlantResponseFromModel(const ModelFile& model,
+                                                     const std::string& which,
+                                                     const std::vector<double>& frequencies_hz,
+                                                     const std::vector<std::string>& preference,
+                                                     std::string* source);
+
+}  // namespace vibiso

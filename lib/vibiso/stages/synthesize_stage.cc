@@ -1,0 +1,272 @@
+#include "vibiso/stages/synthesize_stage.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "vibiso/control/plant_fir.h"
+#include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
+#include "vibiso/files/atomic_output.h"
+#include "vibiso/files/checksum.h"
+#include "vibiso/files/log_file.h"
+#include "vibiso/files/model_file.h"
+#include "vibiso/stages/batch_design.h"
+#include "vibiso/stages/model_plant.h"
+
+namespace vibiso {
+namespace {
+
+void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
+               std::vector<std::string>* notes) {
+  MeLmsOptions& o = d->lms;
+  if (q.taps) o.taps = *q.taps;
+  if (q.mu) o.mu = *q.mu;
+  if (q.mu_fraction) o.mu_fraction = *q.mu_fraction;
+  if (q.leakage) o.leakage = *q.leakage;
+  o.normalized = q.normalized;
+  if (q.normalized_mu) o.normalized_mu = *q.normalized_mu;
+  if (q.error_band) {
+    o.error_band_low_hz = q.error_band->first;
+    o.error_band_high_hz = q.error_band->second;
+  }
+  if (q.error_band_sections) o.error_band_sections = *q.error_band_sections;
+  o.Validate();
+  if (o.weighted() && !(o.error_band_high_hz < mf.fs / 2)) {
+    throw UsageError("--error-band: the upper edge must be below fs/2 = " + ShortNumber(mf.fs / 2) +
+                     " Hz, got " + ShortNumber(o.error_band_high_hz));
+  }
+  const int plant_taps = q.plant_taps.value_or(64);
+  if (plant_taps < 1)
+    throw UsageError("--plant-taps: expected J >= 1, got " + std::to_string(plant_taps));
+  if (!std::isfinite(q.model_scale) || q.model_scale == 0.0) {
+    throw UsageError("--model-scale: expected a finite non-zero factor, got " +
+                     ShortNumber(q.model_scale));
+  }
+  if (q.model_delay <= -plant_taps || q.model_delay >= plant_taps) {
+    throw UsageError("--model-delay: expected |delay| < --plant-taps = " +
+                     std::to_string(plant_taps) + ", got " + std::to_string(q.model_delay));
+  }
+  // By preference OKID's state space (the paper's route), the clear box's ARX, the frf FIR.
+  FirModel fir = PlantFirWithModelError(mf, q.plant, plant_taps, q.model_scale, q.model_delay,
+                                        &d->plant_fir_source, notes);
+  d->model_scale = q.model_scale;
+  d->model_delay = q.model_delay;
+
+  const bool step_given = o.normalized || o.mu > 0;
+  if (q.log.empty()) {
+    if (!step_given) {
+      throw UsageError(
+          "melms: the step size needs --log LOG.h5 (its reference sets the bound of eq. 7) or an "
+          "explicit --mu (or --normalized)");
+    }
+    d->reference_names.clear();
+  } else {
+    const Log log = ReadLog(q.log);
+    if (!log.x || log.x->channels() == 0) {
+      throw InputError(q.log +
+                       ": melms needs a reference (dataset /x) correlated with the "
+                       "disturbance; this log has none");
+    }
+    if (std::abs(log.fs() - mf.fs) > 1e-9 * mf.fs) {
+      throw InputError(q.log + ": sample rate " + ShortNumber(log.fs()) +
+                       " Hz differs from the "
+                       "model's " +
+                       ShortNumber(mf.fs) + " Hz (" + mf.path + ")");
+    }
+    d->reference_names = log.x->names;
+    d->reference_units = log.x->units;
+    d->bound = EstimateLmsStepBound(fir, WeightedReference(o, mf.fs, log.x->data), o.taps,
+                                    o.bound_samples);
+    d->bound_log = q.log;
+  }
+  if (!step_given && !d->bound) {
+    throw UsageError("melms: no step bound could be estimated; give --mu");
+  }
+  d->mu = d->bound ? ResolveLmsStepSize(o, *d->bound) : (o.normalized ? o.normalized_mu : o.mu);
+  if (d->bound && !o.normalized) {
+    if (d->mu >= d->bound->mu_max_eigen) {
+      const std::string msg =
+          "--mu " + ShortNumber(d->mu) +
+          " is at or above the bound 1/lambda_max = " + ShortNumber(d->bound->mu_max_eigen) +
+          " of eq. (7) for " + q.log;
+      if (!q.force_mu) throw UsageError(msg + " (expect divergence; --force-mu to run it anyway)");
+      notes->push_back(msg + ": forced, expect divergence");
+    } else if (d->mu >= d->bound->mu_max_trace) {
+      notes->push_back("mu " + ShortNumber(d->mu) + " is above the trace bound 1/tr(R) = " +
+                       ShortNumber(d->bound->mu_max_trace) +
+                       " (below 1/lambda_max = " + ShortNumber(d->bound->mu_max_eigen) + ")");
+    }
+  }
+  d->plant_fir = std::move(fir);
+}
+
+void DesignClearBox(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
+                    std::vector<std::string>* notes) {
+  if (!mf.disturbance_free) {
+    throw InputError(q.model + ": " + ToString(d->method) +
+                     " needs a clear-box model (the "
+                     "disturbance-free ARX of `vibiso identify --method clearbox`); this one is " +
+                     mf.method);
+  }
+  if (!q.log.empty()) notes->push_back("--log is not used by " + ToString(d->method));
+  d->disturbance_free = *mf.disturbance_free;
+  if (d->disturbance_free->dt <= 0) d->disturbance_free->dt = 1.0 / mf.fs;
+  std::vector<double> model_tones;
+  for (const auto& t : mf.tones) model_tones.push_back(t.frequency_hz);
+  if (d->method == FeedforwardMethod::kSineCosine) {
+    SineCosineOptions& o = d->sincos;
+    o.frequencies_hz = q.frequencies_hz.empty() ? model_tones : q.frequencies_hz;
+    if (o.frequencies_hz.empty()) {
+      throw InputError(q.model +
+                       ": sincos needs start frequencies: the model has no fitted "
+                       "tones; give --frequencies");
+    }
+    o.tones = static_cast<int>(o.frequencies_hz.size());
+    if (q.forgetting) o.rls.forgetting = *q.forgetting;
+    if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
+    if (q.update_interval_s) {
+      o.tracker.update_interval_s = *q.update_interval_s;
+      o.tracker.window_s = *q.update_interval_s;
+    }
+    o.track = !q.no_tracking;
+    std::string why;
+    if (!o.IsValid(mf.fs, &why)) throw UsageError(why);
+  } else {
+    AdaptiveBasisOptions& o = d->basis;
+    o.frequencies = std::max<int>(1, static_cast<int>(model_tones.size()));
+    if (q.basis_count) o.count = *q.basis_count;
+    if (q.forgetting) o.rls.forgetting = *q.forgetting;
+    if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
+    if (!q.delays.empty()) {
+      o.delays = q.delays;
+      const BasisDelayCheck c = CheckBasisDelays(o.delays);
+      if (!c.ok()) throw UsageError("--delays: " + c.message);
+    } else {
+      const int n = o.count > 0 ? o.count : DefaultBasisCount(o.frequencies);
+      BasisDelayOptions g;
+      g.band_hz = o.band_hz;
+      g.fs_hz = mf.fs;
+      g.offset = o.offset;
+      o.delays = GenerateBasisDelays(n, g);
+    }
+    o.count = static_cast<int>(o.delays.size());
+    std::string why;
+    if (!o.IsValid(&why)) throw UsageError(why);
+  }
+}
+
+void AddClearBoxJson(const FeedforwardDesign& d, nlohmann::json* j) {
+  if (d.method == FeedforwardMethod::kSineCosine) {
+    (*j)["frequencies_hz"] = d.sincos.frequencies_hz;
+    (*j)["forgetting"] = d.sincos.rls.forgetting;
+    (*j)["tracking"] = d.sincos.track;
+    (*j)["update_interval_s"] = d.sincos.tracker.update_interval_s;
+  } else if (d.method == FeedforwardMethod::kAdaptiveBasis) {
+    (*j)["delays"] = d.basis.delays;
+    (*j)["forgetting"] = d.basis.rls.forgetting;
+  }
+  if (d.disturbance_free) (*j)["arx_order"] = d.disturbance_free->order();
+}
+
+}  // namespace
+
+FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std::string>* notes) {
+  FeedforwardDesign d;
+  d.method = FeedforwardMethodFromString(q.method, "--method");
+  const ModelFile mf = ReadModelFile(q.model);
+  d.fs = mf.fs;
+  d.actuator_names = mf.input_names;
+  d.actuator_units = mf.input_units;
+  d.sensor_names = mf.output_names;
+  d.sensor_units = mf.output_units;
+  d.model_method = mf.method;
+  if (mf.input_names.empty()) {
+    throw InputError(q.model +
+                     ": the model has no inputs (an output-only AR model): there is "
+                     "no actuator to synthesise a signal for");
+  }
+  switch (d.method) {
+    case FeedforwardMethod::kMeLms:
+      DesignLms(q, mf, &d, notes);
+      break;
+    case FeedforwardMethod::kSineCosine:
+    case FeedforwardMethod::kAdaptiveBasis:
+      DesignClearBox(q, mf, &d, notes);
+      break;
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      DesignFrequencyDomainClearBox(q, mf, &d, notes);
+      break;
+    case FeedforwardMethod::kAdjoint:
+      DesignAdjointRc(q, mf, &d, notes);
+      break;
+    case FeedforwardMethod::kLqff:
+      throw UsageError(
+          "--method lqff: the LQR + preview design comes from a model of the "
+          "paper, not from a model file; use vibiso lqff");
+  }
+  return d;
+}
+
+SynthesizeSummary RunSynthesize(const SynthesizeRequest& q) {
+  if (q.output.empty()) throw UsageError("-o: expected the feedforward file to write (FF.h5)");
+  std::vector<std::string> inputs = {q.model};
+  if (!q.log.empty()) inputs.push_back(q.log);
+  CheckOutputPath(q.output, inputs);
+  SynthesizeSummary s;
+  s.design = DesignFeedforward(q, &s.notes);
+  s.description = MakeController(s.design)->Describe();
+  Provenance prov;
+  prov.command_line = q.command_line;
+  for (const auto& in : inputs) prov.inputs.push_back({in, Sha256File(in)});
+  WriteFeedforwardFile(s.design, q.output, prov, inputs);
+  s.output = q.output;
+  return s;
+}
+
+std::string SynthesizeSummary::BriefReport() const {
+  std::ostringstream o;
+  o << description;
+  if (!description.empty() && description.back() != '\n') o << "\n";
+  o << PredictionTable(design);
+  for (const auto& n : notes) o << "note: " << n << "\n";
+  return o.str();
+}
+
+nlohmann::json SynthesizeSummary::ToJson() const {
+  nlohmann::json j;
+  j["method"] = ToString(design.method);
+  j["output"] = output;
+  j["sample_rate_hz"] = design.fs;
+  j["actuators"] = design.actuator_names;
+  j["sensors"] = design.sensor_names;
+  j["notes"] = notes;
+  if (design.method == FeedforwardMethod::kMeLms) {
+    j["taps"] = design.lms.taps;
+    j["plant_taps"] = design.plant_fir ? design.plant_fir->length() : 0;
+    j["plant_source"] = design.plant_fir_source;
+    j["references"] = design.reference_names;
+    j["mu"] = design.mu;
+    j["normalized"] = design.lms.normalized;
+    j["leakage"] = design.lms.leakage;
+    j["error_band_hz"] = design.lms.weighted() ? nlohmann::json{design.lms.error_band_low_hz,
+                                                                design.lms.error_band_high_hz}
+                                               : nlohmann::json(nullptr);
+    j["model_scale"] = design.model_scale;
+    j["model_delay"] = design.model_delay;
+    if (design.bound) {
+      j["step_bound"] = {{"lambda_max", design.bound->lambda_max},
+                         {"trace", design.bound->trace},
+                         {"mu_max_eigen", design.bound->mu_max_eigen},
+                         {"mu_max_trace", design.bound->mu_max_trace},
+                         {"samples_used", design.bound->samples_used},
+                         {"log", design.bound_log}};
+    } else {
+      j["step_bound"] = nullptr;
+    }
+  }
+  AddClearBoxJson(design, &j);
+  if (const nlohmann::json b = BatchDesignJson(design); !b.is_null()) j.update(b);
+  return j;
+}
+
+}  // namespace vibiso

@@ -1,0 +1,169 @@
+// AtomicOutput: the temporary lives beside the target, is removed unless committed, and an
+// output that names one of the inputs (however spelled) is refused before anything is written.
+#include "vibiso/files/atomic_output.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "test_util.h"
+#include "vibiso/core/error.h"
+
+namespace vibiso {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using vibiso::testing::ScratchDir;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+size_t CountFiles(const ScratchDir& dir) {
+  size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++n;
+  return n;
+}
+
+// Expects construction to throw OutputError mentioning `part`.
+void ExpectRefused(const std::string& target, const std::vector<std::string>& inputs,
+                   const std::string& part) {
+  try {
+    AtomicOutput out(target, inputs);
+    ADD_FAILURE() << "accepted " << target;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
+    EXPECT_THAT(e.what(), HasSubstr(part));
+  }
+}
+
+TEST(AtomicOutput, TemporaryIsBesideTheTarget) {
+  ScratchDir dir;
+  AtomicOutput out(dir.File("out.h5"));
+  EXPECT_EQ(fs::path(out.temp_path()).parent_path(), dir.path());
+  EXPECT_NE(out.temp_path(), out.target());
+  EXPECT_EQ(out.temp_path().rfind(dir.File("out.h5") + ".tmp.", 0), 0u);
+}
+
+TEST(AtomicOutput, CommitRenamesTheTemporaryOntoTheTarget) {
+  ScratchDir dir;
+  const std::string target = dir.File("out.txt");
+  {
+    AtomicOutput out(target);
+    std::ofstream(out.temp_path()) << "complete";
+    EXPECT_FALSE(fs::exists(target));
+    out.Commit();
+  }
+  EXPECT_EQ(Slurp(target), "complete");
+  EXPECT_EQ(CountFiles(dir), 1u);
+}
+
+TEST(AtomicOutput, DestroyedWithoutCommitRemovesTheTemporary) {
+  ScratchDir dir;
+  {
+    AtomicOutput out(dir.File("out.txt"));
+    std::ofstream(out.temp_path()) << "partial";
+    EXPECT_EQ(CountFiles(dir), 1u);
+  }
+  EXPECT_EQ(CountFiles(dir), 0u);
+}
+
+TEST(AtomicOutput, ExistingTargetIsKeptUntilCommitAndReplacedByIt) {
+  ScratchDir dir;
+  const std::string target = dir.File("out.txt");
+  std::ofstream(target) << "old";
+  {
+    AtomicOutput out(target);
+    std::ofstream(out.temp_path()) << "new";
+    EXPECT_EQ(Slurp(target), "old");
+  }
+  EXPECT_EQ(Slurp(target), "old") << "an uncommitted output must not touch the target";
+  {
+    AtomicOutput out(target);
+    std::ofstream(out.temp_path()) << "new";
+    out.Commit();
+  }
+  EXPECT_EQ(Slurp(target), "new");
+}
+
+TEST(AtomicOutput, TwoOutputsForTheSameTargetGetDifferentTemporaries) {
+  ScratchDir dir;
+  AtomicOutput a(dir.File("out.h5"));
+  AtomicOutput b(dir.File("out.h5"));
+  EXPECT_NE(a.temp_path(), b.temp_path());
+}
+
+TEST(AtomicOutput, RefusesOutputEqualToAnInput) {
+  ScratchDir dir;
+  const std::string in = dir.File("log.h5");
+  std::ofstream(in) << "input";
+  ExpectRefused(in, {dir.File("other.h5"), in}, "same file as input");
+  EXPECT_EQ(Slurp(in), "input");
+}
+
+TEST(AtomicOutput, RefusesOutputThatIsAnInputThroughASymlink) {
+  ScratchDir dir;
+  const std::string in = dir.File("log.h5");
+  std::ofstream(in) << "input";
+  fs::create_symlink(in, dir.File("alias.h5"));
+  ExpectRefused(dir.File("alias.h5"), {in}, "same file as input");
+  ExpectRefused(in, {dir.File("alias.h5")}, "same file as input");
+  EXPECT_EQ(Slurp(in), "input");
+}
+
+TEST(AtomicOutput, RefusesOutputThatIsAnInputSpelledDifferently) {
+  ScratchDir dir;
+  fs::create_directory(dir.path() / "sub");
+  const std::string in = dir.File("sub/log.h5");
+  std::ofstream(in) << "input";
+  ExpectRefused(dir.File("sub/../sub/./log.h5"), {in}, "same file as input");
+}
+
+TEST(AtomicOutput, RefusesOutputThatIsAnInputThroughAHardLink) {
+  ScratchDir dir;
+  const std::string in = dir.File("log.h5");
+  std::ofstream(in) << "input";
+  fs::create_hard_link(in, dir.File("hard.h5"));
+  ExpectRefused(dir.File("hard.h5"), {in}, "same file as input");
+}
+
+TEST(AtomicOutput, AcceptsAnInputThatDoesNotExistYet) {
+  ScratchDir dir;
+  EXPECT_NO_THROW(AtomicOutput(dir.File("out.h5"), {dir.File("missing.csv")}));
+}
+
+TEST(AtomicOutput, RefusesADirectoryTarget) {
+  ScratchDir dir;
+  ExpectRefused(dir.path().string(), {}, "is a directory");
+}
+
+TEST(AtomicOutput, RefusesATargetInAMissingDirectory) {
+  ScratchDir dir;
+  ExpectRefused(dir.File("no/such/dir/out.h5"), {}, "does not exist");
+}
+
+TEST(AtomicOutput, RefusesAnEmptyTarget) { ExpectRefused("", {}, "empty"); }
+
+TEST(AtomicOutput, CommitFailureIsAnOutputError) {
+  ScratchDir dir;
+  AtomicOutput out(dir.File("out.txt"));
+  // No temporary was written, so the rename has nothing to move.
+  try {
+    out.Commit();
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
+    EXPECT_THAT(e.what(), HasSubstr(dir.File("out.txt")));
+  }
+}
+
+}  // namespace
+}  // namespace vibiso

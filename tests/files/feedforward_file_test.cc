@@ -1,0 +1,316 @@
+// Feedforward files: what is written is what is read, and the controller made from the file
+// behaves bit for bit like the one made from the design.
+#include "vibiso/files/feedforward_file.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.h"
+#include "vibiso/core/error.h"
+#include "vibiso/files/hdf5_util.h"
+
+namespace vibiso {
+namespace {
+
+using testing::MatrixNear;
+
+// HDF5 stores float64 exactly; the controllers then run the same arithmetic.
+constexpr double kExact = 0.0;
+
+Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
+  std::mt19937_64 g(seed);
+  std::normal_distribution<double> n(0.0, scale);
+  Eigen::MatrixXd m(r, c);
+  for (Eigen::Index j = 0; j < c; ++j) {
+    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(g);
+  }
+  return m;
+}
+
+FeedforwardDesign BaseDesign(FeedforwardMethod method) {
+  FeedforwardDesign d;
+  d.method = method;
+  d.fs = 1000.0;
+  d.actuator_names = {"u1", "u2"};
+  d.actuator_units = {"V", "V"};
+  d.sensor_names = {"y1", "y2", "y3"};
+  d.sensor_units = {"m/s", "m/s", "m/s"};
+  d.model_method = "clearbox";
+  if (method == FeedforwardMethod::kFrequencyDomainClearBox) {
+    // Non-square (3 x 2): the svd law; every option away from its default, so a dropped field
+    // changes the commands (50 + 40 samples a repetition: five updates within Drive's 300).
+    FrequencyDomainClearBoxOptions& o = d.fdcb;
+    o.frequencies_hz = {50.0, 125.0};
+    o.batch = 40;
+    o.settle = 10;
+    o.learning.law = LearningLaw::kSvd;
+    o.learning.gain = 0.7;
+    o.learning.magnitude_floor = 0.05;
+    o.allocation = CancellationAllocationRule::kQp;
+    o.u_max = Eigen::Vector2d(0.4, 0.6);
+    o.allocation_start = 2;
+    for (int i = 0; i < 2; ++i) {
+      Eigen::MatrixXcd g(3, 2);
+      g.real() = Random(3, 2, 40 + i, 1.0);
+      g.imag() = Random(3, 2, 50 + i, 1.0);
+      d.plant_response.push_back(g);
+      ConvergencePrediction p;
+      p.frequency_hz = o.frequencies_hz[static_cast<size_t>(i)];
+      p.iteration = AnalyseIteration(g, LearningGain(g, o.learning));
+      d.predictions.push_back(p);
+    }
+    d.plant_response_source = "test";
+    return d;
+  }
+  if (method == FeedforwardMethod::kLqff) {
+    // One actuator (the current), two sensors, a random 3-state design; every recorded field set.
+    d.actuator_names = {"i"};
+    d.actuator_units = {"A"};
+    d.sensor_names = {"a_e", "x_rel"};
+    d.sensor_units = {"m/s^2", "m"};
+    d.model_method = "hampton";
+    LqffRecord r;
+    r.model = "sdof";
+    r.model_description = "test";
+    r.parameters = {{"m", 45.0}, {"k", 4.4}};
+    r.state_names = {"x1", "x2", "x3"};
+    r.state_units = {"m", "m/s", "A"};
+    r.input_name = "i";
+    r.input_unit = "A";
+    r.disturbance_name = "a_w";
+    r.disturbance_unit = "m/s^2";
+    r.A = Random(3, 3, 60, 1.0);
+    r.B = Random(3, 1, 61, 1.0);
+    r.E = Random(3, 1, 62, 1.0);
+    r.W1 = Eigen::Matrix3d::Identity();
+    r.W3 = Eigen::MatrixXd::Constant(1, 1, 0.5);
+    r.discrete_design = true;
+    r.P = Random(3, 3, 63, 1.0);
+    r.K = Random(1, 3, 64, 1.0);
+    r.feedforward = {Random(1, 3, 65, 1.0), Random(1, 3, 66, 1.0)};
+    r.poles = Eigen::Vector3cd({-1.0, 0.5}, {-1.0, -0.5}, {-2.0, 0.0});
+    r.relative_residual = 1e-15;
+    r.schur_relative_residual = 1e-13;
+    r.newton_steps = 1;
+    r.dc_gain_reduction = 0.25;
+    r.bode_frequency_hz = Eigen::Vector2d(0.1, 1.0);
+    r.bode_open_loop = Eigen::Vector2d(1.0, 2.0);
+    r.bode_lqr = Eigen::Vector2d(0.1, 0.2);
+    r.bode_lqr_ff = Eigen::Vector2d(0.01, 0.3);
+    r.process_noise = 1e-6;
+    r.input_noise = 2e-6;
+    r.sensor_noise = Eigen::Vector2d(1e-5, 1e-7);
+    LqffControllerData& c = r.controller;
+    c.dt = 1.0 / d.fs;
+    c.Ad = 0.3 * Random(3, 3, 67, 1.0);
+    c.Bd = Random(3, 1, 68, 0.1);
+    c.Ed = Random(3, 1, 69, 0.1);
+    c.K = Random(1, 3, 70, 1.0);
+    c.g = Random(2, 1, 71, 1.0);
+    c.L = Random(3, 2, 72, 0.1);
+    c.Cy = Random(2, 3, 73, 1.0);
+    c.Dy = Random(2, 1, 74, 1.0);
+    c.Fy = Random(2, 1, 75, 1.0);
+    c.current_row = Random(1, 3, 76, 1.0);
+    c.current_input = 0.7;
+    d.lqff = r;
+    return d;
+  }
+  if (method == FeedforwardMethod::kMeLms || method == FeedforwardMethod::kAdjoint) {
+    FirModel fir;
+    fir.dt = 1e-3;
+    for (int j = 0; j < 8; ++j) fir.taps.push_back(Random(3, 2, 10 + j, 0.3));
+    fir.truncation_error = Eigen::MatrixXd::Constant(3, 2, 0.01);
+    d.plant_fir = fir;
+    d.plant_fir_source = "test";
+    d.reference_names = {"x1"};
+    d.reference_units = {"N"};
+    d.lms.taps = 6;
+    d.lms.leakage = 1e-3;
+    d.lms.error_band_low_hz = 50.0;
+    d.lms.error_band_high_hz = 200.0;
+    d.mu = 0.01;
+    d.model_scale = -1.0;
+    d.model_delay = 2;
+    LmsStepBound b;
+    b.lambda_max = 3.0;
+    b.trace = 9.0;
+    b.mu_max_eigen = 1.0 / 3.0;
+    b.mu_max_trace = 1.0 / 9.0;
+    b.samples_used = 100;
+    d.bound = b;
+    d.bound_log = "log.h5";
+    if (method == FeedforwardMethod::kAdjoint) {
+      d.adjoint.period = 20;
+      d.adjoint.taps = 8;
+      d.adjoint.gain = 0.05;
+      d.proposition1 = CheckProposition1(fir, d.adjoint.gain, 65);
+      AdjointConvergencePrediction a = PredictAdjointConvergence(fir, d.adjoint.gain, 50.0);
+      ConvergencePrediction p;
+      p.frequency_hz = 50.0;
+      p.iteration = a.iteration;
+      p.plant_eigenvalues = a.plant_eigenvalues;
+      d.predictions.push_back(p);
+    }
+  } else {
+    ArxModel a;
+    a.dt = 1e-3;
+    for (int i = 0; i < 3; ++i) {
+      a.alpha.push_back(Random(3, 3, 20 + i, 0.1));
+      a.beta.push_back(Random(3, 2, 30 + i, 0.5));
+    }
+    d.disturbance_free = a;
+    d.sincos.frequencies_hz = {50.0, 120.0};
+    d.sincos.tones = 2;
+    // Every stored option away from its default, so a field the file drops changes the
+    // controller's behaviour (the tracker updates twice within Drive's 0.3 s).
+    d.sincos.rls = {0.99, 0.0, 1e-3, 20.0};  // automatic P_0: automatic_gain is used
+    d.sincos.tracker.update_interval_s = 0.1;
+    d.sincos.tracker.window_s = 0.1;
+    d.sincos.tracker.zero_padding = 2;
+    d.sincos.tracker.min_hz = 20.0;
+    d.sincos.tracker.max_hz = 300.0;
+    d.basis.delays = {1, 3, 7};
+    d.basis.count = 3;
+    d.basis.frequencies = 1;
+    d.basis.band_hz = 100.0;
+    d.basis.offset = 1;
+    d.basis.rls = {0.98, 0.2, 1e-4, 3.0};
+  }
+  return d;
+}
+
+// Runs a controller on a fixed pseudo-random record; returns the commands (N x m).
+Eigen::MatrixXd Drive(FeedforwardController& c) {
+  const Eigen::Index n = 300;
+  const Eigen::MatrixXd y = Random(n, c.sensors(), 5, 1.0);
+  const Eigen::MatrixXd x = Random(n, std::max<Eigen::Index>(c.references(), 1), 6, 1.0);
+  Eigen::MatrixXd u(n, c.actuators());
+  Eigen::VectorXd uk(c.actuators());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    c.Command(x.row(k).head(c.references()).transpose(), uk);
+    c.Observe(y.row(k).transpose(), uk);
+    u.row(k) = uk.transpose();
+  }
+  return u;
+}
+
+class FeedforwardFileRoundTrip : public ::testing::TestWithParam<FeedforwardMethod> {};
+
+TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(GetParam());
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign r = ReadFeedforwardFile(path);
+  EXPECT_EQ(r.method, d.method);
+  EXPECT_EQ(r.actuator_names, d.actuator_names);
+  EXPECT_EQ(r.sensor_units, d.sensor_units);
+  auto a = MakeController(d);
+  auto b = MakeController(r);
+  EXPECT_EQ(a->Describe(), b->Describe());
+  EXPECT_TRUE(MatrixNear(Drive(*b), Drive(*a), kExact));
+  ASSERT_EQ(r.predictions.size(), d.predictions.size());
+  for (size_t i = 0; i < d.predictions.size(); ++i) {
+    const IterationAnalysis &x = d.predictions[i].iteration, &y = r.predictions[i].iteration;
+    EXPECT_EQ(r.predictions[i].frequency_hz, d.predictions[i].frequency_hz);
+    EXPECT_TRUE(MatrixNear(y.contraction, x.contraction, kExact));
+    EXPECT_TRUE(y.coordinates == x.coordinates);
+    EXPECT_TRUE(y.eigenvalues == x.eigenvalues);
+    EXPECT_TRUE(
+        MatrixNear(r.predictions[i].plant_eigenvalues, d.predictions[i].plant_eigenvalues, kExact));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
+                         ::testing::Values(FeedforwardMethod::kMeLms,
+                                           FeedforwardMethod::kSineCosine,
+                                           FeedforwardMethod::kAdaptiveBasis,
+                                           FeedforwardMethod::kFrequencyDomainClearBox,
+                                           FeedforwardMethod::kAdjoint, FeedforwardMethod::kLqff));
+
+TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign r = ReadFeedforwardFile(path);
+  ASSERT_TRUE(r.bound.has_value());
+  EXPECT_EQ(r.bound->lambda_max, 3.0);
+  EXPECT_EQ(r.bound_log, "log.h5");
+  EXPECT_EQ(r.mu, 0.01);
+  EXPECT_EQ(r.model_scale, -1.0);
+  EXPECT_EQ(r.model_delay, 2);
+  EXPECT_EQ(r.lms.error_band_high_hz, 200.0);
+  EXPECT_TRUE(MatrixNear(r.plant_fir->taps[7], d.plant_fir->taps[7], kExact));
+}
+
+TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  ASSERT_TRUE(got.lqff.has_value());
+  const LqffRecord &r = *got.lqff, &e = *d.lqff;
+  EXPECT_EQ(r.model, e.model);
+  EXPECT_EQ(r.parameters, e.parameters);
+  EXPECT_EQ(r.state_names, e.state_names);
+  EXPECT_EQ(r.state_units, e.state_units);
+  EXPECT_EQ(r.disturbance_unit, e.disturbance_unit);
+  EXPECT_TRUE(MatrixNear(r.A, e.A, kExact));
+  EXPECT_TRUE(MatrixNear(r.W3, e.W3, kExact));
+  EXPECT_EQ(r.discrete_design, e.discrete_design);
+  EXPECT_TRUE(MatrixNear(r.P, e.P, kExact));
+  ASSERT_EQ(r.feedforward.size(), e.feedforward.size());
+  EXPECT_TRUE(MatrixNear(r.feedforward[1], e.feedforward[1], kExact));
+  EXPECT_TRUE(r.poles == e.poles);
+  EXPECT_EQ(r.newton_steps, e.newton_steps);
+  EXPECT_EQ(r.dc_gain_reduction, e.dc_gain_reduction);
+  EXPECT_TRUE(MatrixNear(r.bode_lqr_ff, e.bode_lqr_ff, kExact));
+  EXPECT_TRUE(MatrixNear(r.sensor_noise, e.sensor_noise, kExact));
+  EXPECT_EQ(r.input_noise, e.input_noise);
+  EXPECT_EQ(r.controller.current_input, e.controller.current_input);
+  EXPECT_EQ(r.controller.current_state, e.controller.current_state);
+}
+
+TEST(FeedforwardFile, LqffImplementationAtAnotherRateIsRefused) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
+  d.lqff->controller.dt = 2.0 / d.fs;
+  WriteFeedforwardFile(d, path, Provenance{});
+  testing::ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput,
+                             "disagrees with the file's sample_rate_hz");
+}
+
+TEST(FeedforwardFile, AModelFileIsRefusedNamingItsSchema) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "not-ff.h5").string();
+  {
+    h5::File f(path, h5::File::Mode::kCreate);
+    h5::WriteHeader(f, "vibiso.model", 1, Provenance{});
+    f.Close();
+  }
+  try {
+    ReadFeedforwardFile(path);
+    FAIL() << "expected an InputError";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("vibiso.model"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FeedforwardMethodName, UnknownNameListsTheMethods) {
+  try {
+    FeedforwardMethodFromString("fxlms", "--method");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--method: expected melms, sincos, basis, fdcb, adjoint or lqff, got 'fxlms'");
+  }
+}
+
+}  // namespace
+}  // namespace vibiso

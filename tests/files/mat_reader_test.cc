@@ -1,0 +1,167 @@
+#include "vibiso/files/ingest/mat_reader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "ingest_test_util.h"
+#include "test_util.h"
+#include "vibiso/core/error.h"
+
+namespace vibiso {
+namespace {
+
+using testing::BitEqual;
+using ::testing::HasSubstr;
+using testing::MatVar;
+using testing::ScratchDir;
+using testing::WriteMat;
+
+// Doubles go through matio unchanged, and integer/single classes widen to double exactly.
+constexpr double kExactTol = 0.0;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::vector<double> RandomValues(size_t n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d(0.0, 3.0);
+  std::vector<double> v(n);
+  for (auto& x : v) x = d(rng);
+  return v;
+}
+
+struct Version {
+  mat_ft ft;
+  matio_compression compression;
+  const char* label;
+  const char* version;
+};
+const Version kVersions[] = {{MAT_FT_MAT5, MAT_COMPRESSION_NONE, "v5", "5"},
+                             {MAT_FT_MAT5, MAT_COMPRESSION_ZLIB, "v7 (compressed v5)", "5"},
+                             {MAT_FT_MAT73, MAT_COMPRESSION_NONE, "v7.3", "7.3"}};
+
+TEST(MatReader, ListsVariablesWithShapeAndClassWithoutLoadingThem) {
+  ScratchDir dir;
+  for (const auto& ver : kVersions) {
+    const std::string p = dir.File(std::string("l") + ver.version + ".mat");
+    WriteMat(p, ver.ft,
+             {{"y", 100, 2, MAT_C_DOUBLE, RandomValues(200, 1)},
+              {"Fs", 1, 1, MAT_C_DOUBLE, {2048.0}},
+              {"counts", 50, 1, MAT_C_INT16, std::vector<double>(50, 3.0)}},
+             ver.compression);
+    MatReader r(p);
+    EXPECT_EQ(r.version(), ver.version) << ver.label;
+    ASSERT_EQ(r.variables().size(), 3u) << ver.label;
+    const MatVariable* y = r.Find("y");
+    ASSERT_NE(y, nullptr);
+    EXPECT_EQ(y->rows, 100);
+    EXPECT_EQ(y->cols, 2);
+    EXPECT_EQ(y->class_name, "double");
+    EXPECT_TRUE(y->IsSignal());
+    EXPECT_EQ(r.Find("counts")->class_name, "int16") << ver.label;
+    EXPECT_EQ(r.Find("nope"), nullptr);
+    EXPECT_THAT(r.ListVariables(), HasSubstr("y (100x2 double)"));
+  }
+}
+
+TEST(MatReader, DoubleMatrixReadsBackBitExactInEveryVersion) {
+  ScratchDir dir;
+  const std::vector<double> v = RandomValues(3 * 500, 2);
+  const Eigen::MatrixXd want = Eigen::Map<const Eigen::MatrixXd>(v.data(), 500, 3);
+  for (const auto& ver : kVersions) {
+    const std::string p = dir.File(std::string(ver.label).substr(0, 2) + ver.version + ".mat");
+    WriteMat(p, ver.ft, {{"data", 500, 3, MAT_C_DOUBLE, v}}, ver.compression);
+    EXPECT_TRUE(BitEqual(MatReader(p).ReadSignal("data"), want)) << ver.label;
+  }
+  EXPECT_EQ(kExactTol, 0.0);
+}
+
+TEST(MatReader, RowVectorIsReadAsOneColumn) {
+  ScratchDir dir;
+  const std::vector<double> v = RandomValues(64, 3);
+  WriteMat(dir.File("r.mat"), MAT_FT_MAT5, {{"u", 1, 64, MAT_C_DOUBLE, v}});
+  MatReader r(dir.File("r.mat"));
+  EXPECT_EQ(r.Find("u")->samples(), 64);
+  EXPECT_EQ(r.Find("u")->channels(), 1);
+  const Eigen::MatrixXd m = r.ReadSignal("u");
+  ASSERT_EQ(m.rows(), 64);
+  ASSERT_EQ(m.cols(), 1);
+  EXPECT_TRUE(BitEqual(m, Eigen::Map<const Eigen::MatrixXd>(v.data(), 64, 1)));
+}
+
+TEST(MatReader, IntegerAndSingleClassesWidenExactly) {
+  ScratchDir dir;
+  std::vector<double> ints = {-32768, -1, 0, 1, 12345, 32767};
+  std::vector<double> singles = {0.1f, -2.5f, 1e-20f, 3.4e38f, 0.0f, 7.0f};
+  for (const auto& ver : {kVersions[0], kVersions[2]}) {
+    const std::string p = dir.File(std::string("c") + ver.version + ".mat");
+    WriteMat(p, ver.ft,
+             {{"i16", 6, 1, MAT_C_INT16, ints},
+              {"i32", 6, 1, MAT_C_INT32, ints},
+              {"f32", 6, 1, MAT_C_SINGLE, singles}});
+    MatReader r(p);
+    EXPECT_TRUE(BitEqual(r.ReadSignal("i16"), Eigen::Map<Eigen::MatrixXd>(ints.data(), 6, 1)))
+        << ver.label;
+    EXPECT_TRUE(BitEqual(r.ReadSignal("i32"), Eigen::Map<Eigen::MatrixXd>(ints.data(), 6, 1)))
+        << ver.label;
+    EXPECT_TRUE(BitEqual(r.ReadSignal("f32"), Eigen::Map<Eigen::MatrixXd>(singles.data(), 6, 1)))
+        << ver.label;
+  }
+}
+
+TEST(MatReader, ScalarReadsItsValue) {
+  ScratchDir dir;
+  WriteMat(dir.File("s.mat"), MAT_FT_MAT73, {{"Fs", 1, 1, MAT_C_DOUBLE, {12000.0}}});
+  EXPECT_EQ(MatReader(dir.File("s.mat")).ReadScalar("Fs"), 12000.0);
+}
+
+TEST(MatReader, UnknownVariableListsTheVariables) {
+  ScratchDir dir;
+  WriteMat(dir.File("u.mat"), MAT_FT_MAT5,
+           {{"X130_DE_time", 10, 1, MAT_C_DOUBLE, RandomValues(10, 4)},
+            {"X130RPM", 1, 1, MAT_C_DOUBLE, {1796}}});
+  EXPECT_THAT(ErrorOf([&] { MatReader(dir.File("u.mat")).ReadSignal("X130_BA_time"); }),
+              HasSubstr("u.mat: no variable 'X130_BA_time'; the file has: X130_DE_time (10x1 "
+                        "double), X130RPM (1x1 double)"));
+}
+
+TEST(MatReader, CharVariableIsNotASignal) {
+  ScratchDir dir;
+  testing::WriteMatString(dir.File("c.mat"), MAT_FT_MAT5, "note", "hello");
+  MatReader r(dir.File("c.mat"));
+  EXPECT_FALSE(r.Find("note")->IsSignal());
+  EXPECT_THAT(ErrorOf([&] { r.ReadSignal("note"); }),
+              HasSubstr("variable note (1x5 char) is not a real, dense, 2-D numeric array"));
+}
+
+TEST(MatReader, NanIsRejectedWithItsMatlabIndex) {
+  ScratchDir dir;
+  std::vector<double> v(20, 1.0);
+  v[13] = std::numeric_limits<double>::quiet_NaN();  // row 4, column 2 of a 10 x 2 matrix
+  WriteMat(dir.File("n.mat"), MAT_FT_MAT5, {{"y", 10, 2, MAT_C_DOUBLE, v}});
+  EXPECT_THAT(ErrorOf([&] { MatReader(dir.File("n.mat")).ReadSignal("y"); }),
+              HasSubstr("n.mat: variable 'y' (4,2): NaN is not allowed"));
+}
+
+TEST(MatReader, TextFileIsNotAMatFile) {
+  ScratchDir dir;
+  testing::WriteText(dir.File("fake.mat"), "1,2\n3,4\n");
+  EXPECT_FALSE(LooksLikeMatFile(dir.File("fake.mat")));
+  EXPECT_THAT(ErrorOf([&] { MatReader r(dir.File("fake.mat")); }),
+              HasSubstr("fake.mat: not a MATLAB v5/v7.3 MAT-file"));
+  EXPECT_THAT(ErrorOf([&] { MatReader r(dir.File("missing.mat")); }),
+              HasSubstr("missing.mat: cannot open"));
+}
+
+}  // namespace
+}  // namespace vibiso

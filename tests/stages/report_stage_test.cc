@@ -1,0 +1,366 @@
+#include "vibiso/stages/report_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.h"
+#include "vibiso/core/error.h"
+#include "vibiso/core/log.h"
+#include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/log_file.h"
+#include "vibiso/report/report_inputs.h"
+#include "vibiso/report/report_tables.h"
+
+namespace vibiso {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ScratchDir;
+
+// Table I's printed values have 7 significant digits and vibiso agrees with them to that
+// precision; both pass through the CSV's 6 significant digits, so allow one unit in the 6th
+// digit (at most 1e-5 relative).
+constexpr double kTable1RelTol = 1e-5;
+
+// The CSV holds %.6g of each metric: compare against that rounding, exactly.
+double Rounded6(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return std::stod(buf);
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool HaveGnuplot() {
+  try {
+    FindGnuplot({});
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+// A small replay file written by hand to the schema (docs/hdf5-schema.md section 5): 2 s at
+// 1 kHz, two sensors carrying a 50 Hz tone reduced by `reduction`, one actuator.
+void WriteFakeReplay(const std::string& path, double attenuation_db) {
+  const double fs = 1000.0;
+  const Eigen::Index n = 2000;
+  Eigen::MatrixXd y0(n, 2), y(n, 2), u(n, 1);
+  const double g = std::pow(10.0, -attenuation_db / 20.0);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / fs;
+    y0(k, 0) = std::sin(2 * M_PI * 50 * t) + 0.01 * std::sin(2 * M_PI * 317 * t);
+    y0(k, 1) = 0.5 * std::cos(2 * M_PI * 50 * t) + 0.01 * std::cos(2 * M_PI * 211 * t);
+    y(k, 0) = g * y0(k, 0);
+    y(k, 1) = g * y0(k, 1);
+    u(k, 0) = 1.5 * std::sin(2 * M_PI * 50 * t);
+  }
+  h5::File f(path, h5::File::Mode::kCreate);
+  Provenance p;
+  p.command_line = "vibiso replay --ff ff.h5 --log log.h5 --saturation 2 -o " + path;
+  p.inputs.push_back({"log.h5", std::string(64, 'a')});
+  h5::WriteHeader(f, "vibiso.replay", 1, p);
+  f.SetString("method", "sincos");
+  f.SetString("plant", "test plant");
+  f.SetString("status", "ok");
+  f.SetString("controller", "hand-made");
+  f.SetStrings("notes", {});
+  f.SetDouble("sample_rate_hz", fs);
+  f.SetInt("n_samples", n);
+  const std::vector<std::string> sn = {"acc_1", "acc_2"}, su = {"m/s^2", "m/s^2"};
+  h5::SetSeriesAttributes(f.WriteMatrix("y", y), sn, su, fs, "controlled");
+  h5::SetSeriesAttributes(f.WriteMatrix("uncontrolled", y0), sn, su, fs, "uncontrolled");
+  h5::SetSeriesAttributes(f.WriteMatrix("u", u.cwiseMin(2.0)), {"piezo"}, {"V"}, fs, "u");
+  h5::SetSeriesAttributes(f.WriteMatrix("u_command", u), {"piezo"}, {"V"}, fs, "u_command");
+  nlohmann::json m = {
+      {"attenuation_db", attenuation_db},
+      {"residual_over_noise_db", 12.3456789},
+      {"before_rms", 0.79},
+      {"after_rms", 0.79 * g},
+      {"convergence_time_s", 0.25},
+      {"steady_window", {{"start_s", 0.5}, {"end_s", 2.0}, {"samples", 1500}, {"source", "given"}}},
+      {"convergence", {{"block_s", 0.05}, {"final_level_rms", 0.79 * g}}},
+      {"tones", {{{"frequency_hz", 50.0}, {"tone_reduction_db", attenuation_db + 0.123456789}}}},
+      {"sensors",
+       {{"acc_1", {{"unit", "m/s^2"}, {"attenuation_db", attenuation_db}}},
+        {"acc_2", {{"unit", "m/s^2"}, {"attenuation_db", nullptr}}}}},
+      {"actuators",
+       {{"piezo", {{"unit", "V"}, {"actuator_rms", 1.06}, {"saturated_fraction", 0.0}}}}},
+      {"actuator_rms", 1.0606601717798212},
+      {"actuator_peak", 1.5},
+      {"saturated_fraction", nullptr}};
+  {
+    h5::Group g5 = f.CreateGroup("metrics");
+    g5.SetString("json", m.dump());
+    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(40, 0.025, 1.975);
+    g5.WriteVector("envelope_time_s", t);
+    g5.WriteVector("envelope_before", Eigen::VectorXd::Constant(40, 0.625));
+    g5.WriteVector("envelope_after", Eigen::VectorXd::Constant(40, 0.625 * g * g));
+    g5.SetString("envelope_unit", "m/s^2^2");
+  }
+  f.Close();
+}
+
+void WriteTinyLog(const std::string& path) {
+  Log log;
+  log.y.fs = log.u.fs = 100.0;
+  log.y.data = Eigen::MatrixXd::Ones(10, 1);
+  log.y.names = {"y1"};
+  log.y.units = {"V"};
+  log.u.data = Eigen::MatrixXd::Zero(10, 1);
+  log.u.names = {"u1"};
+  log.u.units = {"V"};
+  WriteLog(log, path);
+}
+
+ReportRequest Request(const ScratchDir& dir, std::vector<std::string> inputs) {
+  ReportRequest q;
+  q.inputs = std::move(inputs);
+  q.output = dir.File("report");
+  q.progress = false;
+  q.pdf = false;  // half the gnuplot work; PDFs are covered by gnuplot_test
+  return q;
+}
+
+std::string ErrorOf(const ReportRequest& q, ErrorKind* kind) {
+  try {
+    RunReport(q);
+  } catch (const Error& e) {
+    *kind = e.kind();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReportInputs, RefusesALogNamingFileAndAcceptedSchemas) {
+  ScratchDir dir;
+  WriteTinyLog(dir.File("log.h5"));
+  ErrorKind kind{};
+  const std::string msg = ErrorOf(Request(dir, {dir.File("log.h5")}), &kind);
+  EXPECT_EQ(kind, ErrorKind::kInput);
+  EXPECT_NE(msg.find(dir.File("log.h5")), std::string::npos) << msg;
+  EXPECT_NE(msg.find("vibiso.replay, vibiso.model and vibiso.ff"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir.File("report")));
+}
+
+TEST(ReportInputs, RefusesMissingAndNonHdf5Files) {
+  ScratchDir dir;
+  std::ofstream(dir.File("notes.txt")) << "not hdf5\n";
+  for (const std::string& path : {dir.File("missing.h5"), dir.File("notes.txt")}) {
+    ErrorKind kind{};
+    const std::string msg = ErrorOf(Request(dir, {path}), &kind);
+    EXPECT_EQ(kind, ErrorKind::kInput) << msg;
+    EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;
+  }
+}
+
+TEST(ReportInputs, ReadsReplayMetricsAndSeries) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  const ReplayInput r = ReadReplayInput(dir.File("r.h5"), true);
+  EXPECT_EQ(r.file.method, "sincos");
+  EXPECT_EQ(r.file.sha256.size(), 64u);
+  EXPECT_EQ(r.metrics["attenuation_db"].get<double>(), 20.0);
+  ASSERT_TRUE(r.series.has_value());
+  EXPECT_EQ(r.series->y.rows(), 2000);
+  ASSERT_EQ(r.saturation.size(), 1);
+  EXPECT_EQ(r.saturation(0), 2.0);  // from --saturation 2 in its command line
+  EXPECT_FALSE(ReadReplayInput(dir.File("r.h5"), false).series.has_value());
+}
+
+TEST(SaturationFromReplayText, ReadsNoteOrOptionList) {
+  const Eigen::VectorXd a = SaturationFromReplayText(
+      {"actuators saturate at +-10 (the simulated plant's actuator limit; --saturation to change)"},
+      "", 3);
+  ASSERT_EQ(a.size(), 3);
+  EXPECT_EQ(a(2), 10.0);
+  const Eigen::VectorXd b = SaturationFromReplayText({}, "vibiso replay --saturation 1,2 -o x", 2);
+  ASSERT_EQ(b.size(), 2);
+  EXPECT_EQ(b(1), 2.0);
+  EXPECT_EQ(SaturationFromReplayText({}, "vibiso replay --saturation none", 2).size(), 0);
+  EXPECT_EQ(SaturationFromReplayText({}, "vibiso replay --saturation 1,2,3", 2).size(), 0);
+}
+
+TEST(RunReport, NeedsInputs) {
+  ScratchDir dir;
+  ErrorKind kind{};
+  ErrorOf(Request(dir, {}), &kind);
+  EXPECT_EQ(kind, ErrorKind::kUsage);
+}
+
+TEST(RunReport, RefusesMissingParentDirectory) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  ReportRequest q = Request(dir, {dir.File("r.h5")});
+  q.output = dir.File("no/such/report");
+  ErrorKind kind{};
+  const std::string msg = ErrorOf(q, &kind);
+  EXPECT_EQ(kind, ErrorKind::kOutput);
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+}
+
+TEST(RunReport, RefusesToReplaceADirectoryThatIsNotAReport) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  fs::create_directory(dir.File("report"));
+  std::ofstream(dir.File("report/thesis.tex")) << "precious\n";
+  ErrorKind kind{};
+  ErrorOf(Request(dir, {dir.File("r.h5")}), &kind);
+  EXPECT_EQ(kind, ErrorKind::kOutput);
+  EXPECT_EQ(Slurp(dir.File("report/thesis.tex")), "precious\n");
+}
+
+TEST(RunReport, RefusesAFolderHoldingAnInput) {
+  ScratchDir dir;
+  fs::create_directory(dir.File("report"));
+  std::ofstream(dir.File("report/index.html")) << "old\n";
+  WriteFakeReplay(dir.File("report/r.h5"), 20.0);
+  ErrorKind kind{};
+  const std::string msg = ErrorOf(Request(dir, {dir.File("report/r.h5")}), &kind);
+  EXPECT_EQ(kind, ErrorKind::kOutput);
+  EXPECT_NE(msg.find("holds the input"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::exists(dir.File("report/r.h5")));
+}
+
+TEST(RunReport, FailureLeavesTheEarlierReportUntouched) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  fs::create_directory(dir.File("report"));
+  std::ofstream(dir.File("report/index.html")) << "earlier report\n";
+  ReportRequest q = Request(dir, {dir.File("r.h5")});
+  q.gnuplot.executable = "/bin/false";  // gnuplot "fails"
+  ErrorKind kind{};
+  const std::string msg = ErrorOf(q, &kind);
+  EXPECT_EQ(kind, ErrorKind::kOutput) << msg;
+  EXPECT_NE(msg.find("gnuplot failed"), std::string::npos) << msg;
+  EXPECT_EQ(Slurp(dir.File("report/index.html")), "earlier report\n");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 2);  // r.h5 and report: no temporary left behind
+}
+
+TEST(RunReport, GnuplotMissingIsAnOutputErrorNamingThePackage) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  ReportRequest q = Request(dir, {dir.File("r.h5")});
+  q.gnuplot.executable = dir.File("no-gnuplot-here");
+  ErrorKind kind{};
+  const std::string msg = ErrorOf(q, &kind);
+  EXPECT_EQ(kind, ErrorKind::kOutput);
+  EXPECT_NE(msg.find("gnuplot-nox"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir.File("report")));
+}
+
+class RunReportWithGnuplot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  }
+};
+
+TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("a.h5"), 20.0);
+  WriteFakeReplay(dir.File("b.h5"), 7.25);
+  const ReportSummary s = RunReport(Request(dir, {dir.File("a.h5"), dir.File("b.h5")}));
+  const auto rows = ParseCsv(Slurp(dir.File("report/tables/attenuation.csv")));
+  ASSERT_EQ(rows.size(), 3u);
+  const std::vector<std::string>& h = rows[0];
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  ASSERT_LT(col("attenuation [dB]"), h.size());
+  ASSERT_LT(col("tone 50 Hz reduction [dB]"), h.size());
+  EXPECT_EQ(std::stod(rows[2][col("attenuation [dB]")]), Rounded6(7.25));
+  EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]), Rounded6(20.123456789));
+  EXPECT_EQ(std::stod(rows[1][col("residual over noise [dB]")]), Rounded6(12.3456789));
+  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]), Rounded6(1.0606601717798212));
+  EXPECT_EQ(rows[1][col("saturated fraction [1]")], "");  // null in the metrics
+  EXPECT_EQ(s.runs, 2);
+  EXPECT_EQ(s.runs_with_figures, 2);
+}
+
+TEST_F(RunReportWithGnuplot, InlinesEveryFigureAndListsEveryFile) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("a.h5"), 20.0);
+  const ReportSummary s = RunReport(Request(dir, {dir.File("a.h5")}));
+  const std::string html = Slurp(dir.File("report/index.html"));
+  int svgs = 0;
+  for (std::size_t p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1))
+    ++svgs;
+  EXPECT_EQ(svgs, static_cast<int>(s.figures.size()));
+  EXPECT_GE(s.figures.size(), 4u);  // 2 PSD, time, envelope, actuator
+  for (const std::string& f : s.files) EXPECT_TRUE(fs::exists(dir.File("report/" + f))) << f;
+  for (const std::string& f : s.figures) {
+    EXPECT_TRUE(fs::exists(dir.File("report/figures/" + f + ".svg"))) << f;
+    EXPECT_FALSE(fs::exists(dir.File("report/figures/" + f + ".pdf"))) << f;  // pdf = false
+  }
+  for (const std::string& t : s.tables) {
+    EXPECT_TRUE(fs::exists(dir.File("report/tables/" + t + ".csv"))) << t;
+    EXPECT_TRUE(fs::exists(dir.File("report/tables/" + t + ".tex"))) << t;
+  }
+  EXPECT_TRUE(fs::exists(dir.File("report/report.md")));
+}
+
+TEST_F(RunReportWithGnuplot, ReplacesAnEarlierReport) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("a.h5"), 20.0);
+  fs::create_directory(dir.File("report"));
+  std::ofstream(dir.File("report/index.html")) << "earlier\n";
+  std::ofstream(dir.File("report/stale.txt")) << "stale\n";
+  RunReport(Request(dir, {dir.File("a.h5")}));
+  EXPECT_FALSE(fs::exists(dir.File("report/stale.txt")));
+  EXPECT_NE(Slurp(dir.File("report/index.html")), "earlier\n");
+}
+
+TEST_F(RunReportWithGnuplot, LimitsPerRunFiguresForManyRuns) {
+  ScratchDir dir;
+  std::vector<std::string> inputs;
+  for (int i = 0; i < 4; ++i) {
+    inputs.push_back(dir.File("run" + std::to_string(i) + ".h5"));
+    WriteFakeReplay(inputs.back(), 10.0 + i);
+  }
+  ReportRequest q = Request(dir, inputs);
+  q.max_run_figures = 1;
+  const ReportSummary s = RunReport(q);
+  EXPECT_EQ(s.runs_with_figures, 1);
+  int run0 = 0, others = 0;
+  for (const std::string& f : s.figures) {
+    run0 += f.rfind("run0-", 0) == 0;
+    others += f.rfind("run1-", 0) == 0 || f.rfind("run2-", 0) == 0 || f.rfind("run3-", 0) == 0;
+  }
+  EXPECT_GT(run0, 0);
+  EXPECT_EQ(others, 0);
+  EXPECT_NE(std::find(s.figures.begin(), s.figures.end(), "attenuation-per-run"), s.figures.end());
+  EXPECT_EQ(ParseCsv(Slurp(dir.File("report/tables/attenuation.csv"))).size(), 5u);
+}
+
+TEST_F(RunReportWithGnuplot, Table1MatchesThePrintedValues) {
+  ScratchDir dir;
+  ReportRequest q = Request(dir, {});
+  q.table1 = true;
+  RunReport(q);
+  const auto rows = ParseCsv(Slurp(dir.File("report/tables/table1.csv")));
+  ASSERT_EQ(rows.size(), 126u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double ours = std::stod(rows[i][3]), paper = std::stod(rows[i][4]);
+    EXPECT_NEAR(ours, paper, kTable1RelTol * std::fabs(paper)) << i;
+  }
+}
+
+}  // namespace
+}  // namespace vibiso
