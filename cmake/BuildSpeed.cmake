@@ -42,10 +42,14 @@ set(VIBISO_PCH_LIB_HEADERS
   <Eigen/Core> <Eigen/Dense>)
 set(VIBISO_PCH_TEST_HEADERS ${VIBISO_PCH_LIB_HEADERS} <gtest/gtest.h>)
 
-# The sanitizer build compiles the test sources (not the libraries they test) at -O0: half the
-# compile time of -O1 under ASan+UBSan, the same test run time (the work is in the libraries),
-# and nothing the sanitizers check is optimised away. tests/CMakeLists.txt applies it.
-set(VIBISO_TEST_COMPILE_OPTIONS "")
+# Test sources (not the libraries they test) compile at a lower optimisation level than the
+# libraries: the work of a test is in the library code it calls, and nothing a test checks
+# depends on how its own code is optimised. The sanitizer build compiles them at -O0 (half the
+# compile time of -O1 under ASan+UBSan, the same test run time, nothing the sanitizers check
+# optimised away); the Release build at -O1 (measured on tests/plant/hampton_lq_test.cc, an
+# Eigen-heavy unit: 65 s at -O3, 55 s at -O1, 49 s at -O0; -O1 keeps the tests' own loops
+# fast). tests/CMakeLists.txt applies it, and the test PCH is built with the same flags.
+set(VIBISO_TEST_COMPILE_OPTIONS -O1)
 if(VIBISO_SANITIZE)
   set(VIBISO_TEST_COMPILE_OPTIONS -O0)
 endif()

@@ -13,7 +13,8 @@ import math
 import pathlib
 import sys
 
-IGNORED = {"elapsed_s", "seconds", "created_utc"}
+# Clocks, and the SHA-256 of input files (their bytes hold their creation time).
+IGNORED = {"elapsed_s", "seconds", "created_utc", "sha256"}
 
 
 def diff(a, b, path, rtol, out):

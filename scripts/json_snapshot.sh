@@ -6,7 +6,7 @@
 # Usage: scripts/json_snapshot.sh VIBISO_BINARY OUTDIR [STUDY...]
 # (default studies: uqp-fixed-tone (the demo; Agrawal & Chen sec. 4), uqp-five-tones
 # (frequency-domain clear box, QP), naval-mount-adjoint (Hätönen et al.), hampton-table1
-# (Hampton et al.)). Work files go to a scratch folder that is removed afterwards.
+# (Hampton et al.)). Work files go to /tmp/vibiso-json-snapshot, removed afterwards.
 set -euo pipefail
 vibiso="$(realpath "$1")"
 out="$(mkdir -p "$2" && realpath "$2")"
@@ -14,7 +14,10 @@ shift 2
 studies=("$@")
 ((${#studies[@]})) || studies=(uqp-fixed-tone uqp-five-tones naval-mount-adjoint hampton-table1)
 root="$(cd "$(dirname "$0")/.." && pwd)"
-scratch="$(mktemp -d /tmp/vibiso-json-snapshot.XXXXXX)"
+# A fixed scratch folder, so the paths in the summaries are the same in every run.
+scratch=/tmp/vibiso-json-snapshot
+rm -rf "$scratch"
+mkdir -p "$scratch"
 trap 'rm -rf "$scratch"' EXIT
 for s in "${studies[@]}"; do
   # -j1: the calls' order, and so the lines' order, is fixed. The report step's own output is

@@ -12,9 +12,13 @@
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/log.h"
+#include "vibiso/control/feedforward_design.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/replay_file.h"
 #include "vibiso/files/log_file.h"
 #include "vibiso/report/report_inputs.h"
+#include "vibiso/replay/closed_loop.h"
+#include "vibiso/replay/metrics.h"
 #include "vibiso/report/report_tables.h"
 
 namespace vibiso {
@@ -27,6 +31,10 @@ using testing::ScratchDir;
 // precision; both pass through the CSV's 6 significant digits, so allow one unit in the 6th
 // digit (at most 1e-5 relative).
 constexpr double kTable1RelTol = 1e-5;
+
+// The fake replay scales the whole record by 10^(-dB/20): the computed attenuation is that
+// exactly, but for the rounding of the power sums.
+constexpr double kMetricTol = 1e-9;
 
 // The CSV holds %.6g of each metric: compare against that rounding, exactly.
 double Rounded6(double v) {
@@ -51,8 +59,9 @@ bool HaveGnuplot() {
   }
 }
 
-// A small replay file written by hand to the schema (docs/hdf5-schema.md section 5): 2 s at
-// 1 kHz, two sensors carrying a 50 Hz tone reduced by `reduction`, one actuator.
+// A small replay file written by the replay file's own writer (files/replay_file.h), with
+// metrics computed by the replay's own ComputeAttenuation: 2 s at 1 kHz, two sensors carrying a
+// 50 Hz tone reduced by `attenuation_db`, one actuator saturating at 2 V.
 void WriteFakeReplay(const std::string& path, double attenuation_db) {
   const double fs = 1000.0;
   const Eigen::Index n = 2000;
@@ -66,50 +75,55 @@ void WriteFakeReplay(const std::string& path, double attenuation_db) {
     y(k, 1) = g * y0(k, 1);
     u(k, 0) = 1.5 * std::sin(2 * M_PI * 50 * t);
   }
-  h5::File f(path, h5::File::Mode::kCreate);
+  Log log;
+  log.y.fs = log.u.fs = fs;
+  log.y.data = y0;
+  log.y.names = {"acc_1", "acc_2"};
+  log.y.units = {"m/s^2", "m/s^2"};
+  log.u.data = Eigen::MatrixXd::Zero(n, 1);
+  log.u.names = {"piezo"};
+  log.u.units = {"V"};
+  FeedforwardDesign design;
+  design.method = FeedforwardMethod::kSineCosine;
+  design.fs = fs;
+  design.actuator_names = {"piezo"};
+  design.actuator_units = {"V"};
+  design.sensor_names = log.y.names;
+  design.sensor_units = log.y.units;
+  ClosedLoopResult loop;
+  loop.fs = fs;
+  loop.y = y;
+  loop.u_command = u;
+  loop.u = u.cwiseMin(2.0);
+  loop.saturated_fraction = Eigen::VectorXd::Zero(1);
+  ReplaySummary summary;
+  summary.method = "sincos";
+  summary.plant_source = "test plant";
+  summary.status = "ok";
+  summary.controller = "hand-made";
+  summary.fs = fs;
+  summary.samples = n;
+  summary.saturation = Eigen::VectorXd::Constant(1, 2.0);
+  summary.rate_limit = Eigen::VectorXd::Zero(1);
+  AttenuationInputs in;
+  in.fs = fs;
+  in.sensor_names = log.y.names;
+  in.sensor_units = log.y.units;
+  in.actuator_names = design.actuator_names;
+  in.actuator_units = design.actuator_units;
+  in.saturated_fraction = loop.saturated_fraction;
+  in.tone_hz = {50.0};
+  summary.metrics = ComputeAttenuation(y0, y, loop.u, in, AttenuationOptions{});
+  ReplayRecord record;
+  record.log = &log;
+  record.design = &design;
+  record.loop = &loop;
+  record.uncontrolled = &y0;
+  record.summary = &summary;
   Provenance p;
   p.command_line = "vibiso replay --ff ff.h5 --log log.h5 --saturation 2 -o " + path;
   p.inputs.push_back({"log.h5", std::string(64, 'a')});
-  h5::WriteHeader(f, "vibiso.replay", 1, p);
-  f.SetString("method", "sincos");
-  f.SetString("plant", "test plant");
-  f.SetString("status", "ok");
-  f.SetString("controller", "hand-made");
-  f.SetStrings("notes", {});
-  f.SetDouble("sample_rate_hz", fs);
-  f.SetInt("n_samples", n);
-  const std::vector<std::string> sn = {"acc_1", "acc_2"}, su = {"m/s^2", "m/s^2"};
-  h5::SetSeriesAttributes(f.WriteMatrix("y", y), sn, su, fs, "controlled");
-  h5::SetSeriesAttributes(f.WriteMatrix("uncontrolled", y0), sn, su, fs, "uncontrolled");
-  h5::SetSeriesAttributes(f.WriteMatrix("u", u.cwiseMin(2.0)), {"piezo"}, {"V"}, fs, "u");
-  h5::SetSeriesAttributes(f.WriteMatrix("u_command", u), {"piezo"}, {"V"}, fs, "u_command");
-  nlohmann::json m = {
-      {"attenuation_db", attenuation_db},
-      {"residual_over_noise_db", 12.3456789},
-      {"before_rms", 0.79},
-      {"after_rms", 0.79 * g},
-      {"convergence_time_s", 0.25},
-      {"steady_window", {{"start_s", 0.5}, {"end_s", 2.0}, {"samples", 1500}, {"source", "given"}}},
-      {"convergence", {{"block_s", 0.05}, {"final_level_rms", 0.79 * g}}},
-      {"tones", {{{"frequency_hz", 50.0}, {"tone_reduction_db", attenuation_db + 0.123456789}}}},
-      {"sensors",
-       {{"acc_1", {{"unit", "m/s^2"}, {"attenuation_db", attenuation_db}}},
-        {"acc_2", {{"unit", "m/s^2"}, {"attenuation_db", nullptr}}}}},
-      {"actuators",
-       {{"piezo", {{"unit", "V"}, {"actuator_rms", 1.06}, {"saturated_fraction", 0.0}}}}},
-      {"actuator_rms", 1.0606601717798212},
-      {"actuator_peak", 1.5},
-      {"saturated_fraction", nullptr}};
-  {
-    h5::Group g5 = f.CreateGroup("metrics");
-    g5.SetString("json", m.dump());
-    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(40, 0.025, 1.975);
-    g5.WriteVector("envelope_time_s", t);
-    g5.WriteVector("envelope_before", Eigen::VectorXd::Constant(40, 0.625));
-    g5.WriteVector("envelope_after", Eigen::VectorXd::Constant(40, 0.625 * g * g));
-    g5.SetString("envelope_unit", "m/s^2^2");
-  }
-  f.Close();
+  WriteReplayFile(record, path, p);
 }
 
 void WriteTinyLog(const std::string& path) {
@@ -171,25 +185,14 @@ TEST(ReportInputs, ReadsReplayMetricsAndSeries) {
   const ReplayInput r = ReadReplayInput(dir.File("r.h5"), true);
   EXPECT_EQ(r.file.method, "sincos");
   EXPECT_EQ(r.file.sha256.size(), 64u);
-  EXPECT_EQ(r.metrics["attenuation_db"].get<double>(), 20.0);
+  EXPECT_NEAR(r.metrics["attenuation_db"].get<double>(), 20.0, kMetricTol);
   ASSERT_TRUE(r.series.has_value());
   EXPECT_EQ(r.series->y.rows(), 2000);
   ASSERT_EQ(r.saturation.size(), 1);
-  EXPECT_EQ(r.saturation(0), 2.0);  // from --saturation 2 in its command line
+  EXPECT_EQ(r.saturation(0), 2.0);  // from /actuator_limits, as the replay applied it
+  ASSERT_EQ(r.rate_limit.size(), 1);
+  EXPECT_EQ(r.rate_limit(0), 0.0);  // none
   EXPECT_FALSE(ReadReplayInput(dir.File("r.h5"), false).series.has_value());
-}
-
-TEST(SaturationFromReplayText, ReadsNoteOrOptionList) {
-  const Eigen::VectorXd a = SaturationFromReplayText(
-      {"actuators saturate at +-10 (the simulated plant's actuator limit; --saturation to change)"},
-      "", 3);
-  ASSERT_EQ(a.size(), 3);
-  EXPECT_EQ(a(2), 10.0);
-  const Eigen::VectorXd b = SaturationFromReplayText({}, "vibiso replay --saturation 1,2 -o x", 2);
-  ASSERT_EQ(b.size(), 2);
-  EXPECT_EQ(b(1), 2.0);
-  EXPECT_EQ(SaturationFromReplayText({}, "vibiso replay --saturation none", 2).size(), 0);
-  EXPECT_EQ(SaturationFromReplayText({}, "vibiso replay --saturation 1,2,3", 2).size(), 0);
 }
 
 TEST(RunReport, NeedsInputs) {
@@ -285,11 +288,21 @@ TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
   };
   ASSERT_LT(col("attenuation [dB]"), h.size());
   ASSERT_LT(col("tone 50 Hz reduction [dB]"), h.size());
-  EXPECT_EQ(std::stod(rows[2][col("attenuation [dB]")]), Rounded6(7.25));
-  EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]), Rounded6(20.123456789));
-  EXPECT_EQ(std::stod(rows[1][col("residual over noise [dB]")]), Rounded6(12.3456789));
-  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]), Rounded6(1.0606601717798212));
-  EXPECT_EQ(rows[1][col("saturated fraction [1]")], "");  // null in the metrics
+  // Each cell is the replay file's own metric (as `vibiso replay --json` gives it), rounded.
+  const nlohmann::json a = ReadReplayInput(dir.File("a.h5"), false).metrics;
+  const nlohmann::json b = ReadReplayInput(dir.File("b.h5"), false).metrics;
+  EXPECT_EQ(std::stod(rows[2][col("attenuation [dB]")]),
+            Rounded6(b["attenuation_db"].get<double>()));
+  EXPECT_NEAR(std::stod(rows[2][col("attenuation [dB]")]), 7.25, 1e-4);
+  ASSERT_EQ(a["tones"].size(), 1u);
+  EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]),
+            Rounded6(a["tones"][0]["tone_reduction_db"].get<double>()));
+  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]),
+            Rounded6(a["actuator_rms"].get<double>()));
+  EXPECT_NEAR(std::stod(rows[1][col("actuator RMS [V]")]), 1.5 / std::sqrt(2.0), 1e-3);
+  // No sensor noise record, so the residual over noise is undefined: null, an empty cell.
+  EXPECT_TRUE(a["residual_over_noise_db"].is_null());
+  EXPECT_EQ(rows[1][col("residual over noise [dB]")], "");
   EXPECT_EQ(s.runs, 2);
   EXPECT_EQ(s.runs_with_figures, 2);
 }

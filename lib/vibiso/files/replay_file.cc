@@ -60,6 +60,23 @@ void WriteRepetitions(const h5::File& f, const RepetitionMetrics& r,
   }
 }
 
+// /actuator_limits: the saturation and rate limits the replay applied, one per actuator (0 =
+// none), so a reader needs neither the notes nor the command line to know them.
+void WriteActuatorLimits(const h5::File& f, const ReplaySummary& s, const FeedforwardDesign& d) {
+  const auto m = static_cast<Eigen::Index>(d.actuator_names.size());
+  auto per_actuator = [m](const Eigen::VectorXd& v) {
+    return v.size() == m ? v : Eigen::VectorXd::Zero(m).eval();
+  };
+  h5::Group g = f.CreateGroup("actuator_limits");
+  g.SetString("description",
+              "limits the replay applied, one per actuator (column order of /u); 0 = none");
+  g.SetStrings("channel_names", d.actuator_names);
+  g.WriteVector("saturation", per_actuator(s.saturation)).SetStrings("units", d.actuator_units);
+  std::vector<std::string> rate_units;
+  for (const auto& u : d.actuator_units) rate_units.push_back(u + "/s");
+  g.WriteVector("rate", per_actuator(s.rate_limit)).SetStrings("units", rate_units);
+}
+
 }  // namespace
 
 void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Provenance& provenance,
@@ -132,6 +149,7 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
       }
       m.WriteVector("steady_attenuation_db", att);
     }
+    WriteActuatorLimits(f, s, d);
     if (s.repetitions) WriteRepetitions(f, *s.repetitions, s.directions);
     f.Close();
   }

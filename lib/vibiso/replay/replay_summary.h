@@ -23,7 +23,8 @@ struct ReplaySummary {
   std::string divergence;  // when diverged
   double diverged_at_s = 0.0;
   std::vector<std::string> notes;  // for people, one line each
-  Eigen::VectorXd saturation;      // m, as applied (0 = none)
+  Eigen::VectorXd saturation;      // m, |u| limit as applied, actuator unit (0 = none)
+  Eigen::VectorXd rate_limit;      // m, |du/dt| limit as applied, actuator unit / s (0 = none)
   AttenuationReport metrics;
   // Batch methods (fdcb, adjoint): per-repetition figures and, per predicted frequency, the
   // measured decay along the predicted directions beside the prediction.

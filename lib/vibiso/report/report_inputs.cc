@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <regex>
 #include <sstream>
 
 #include "vibiso/core/error.h"
@@ -97,37 +96,6 @@ ReportInputKind ClassifyReportInput(const std::string& path) {
   throw InputError(path + ": schema is '" + schema + "'; " + kAccepted);
 }
 
-Eigen::VectorXd SaturationFromReplayText(const std::vector<std::string>& notes,
-                                         const std::string& command_line, Eigen::Index m) {
-  static const std::regex kNote("saturate at \\+-([0-9.eE+-]+)");
-  for (const std::string& n : notes) {
-    std::smatch match;
-    if (std::regex_search(n, match, kNote)) {
-      try {
-        return Eigen::VectorXd::Constant(m, std::stod(match[1].str()));
-      } catch (const std::exception&) {
-        return {};
-      }
-    }
-  }
-  static const std::regex kOption("--saturation[ =]([^ ]+)");
-  std::smatch match;
-  if (!std::regex_search(command_line, match, kOption)) return {};
-  const std::string value = match[1].str();
-  if (value == "none") return {};
-  std::vector<double> values;
-  std::stringstream ss(value);
-  std::string item;
-  try {
-    while (std::getline(ss, item, ',')) values.push_back(std::stod(item));
-  } catch (const std::exception&) {
-    return {};
-  }
-  if (values.size() == 1) return Eigen::VectorXd::Constant(m, values[0]);
-  if (static_cast<Eigen::Index>(values.size()) != m) return {};
-  return Eigen::Map<Eigen::VectorXd>(values.data(), m);
-}
-
 ReplayInput ReadReplayInput(const std::string& path, bool series) {
   h5::File f(path, h5::File::Mode::kRead);
   ReplayInput r;
@@ -199,8 +167,17 @@ ReplayInput ReadReplayInput(const std::string& path, bool series) {
       r.directions.push_back(std::move(x));
     }
   }
-  r.saturation = SaturationFromReplayText(r.notes, r.file.provenance.command_line,
-                                          static_cast<Eigen::Index>(r.actuator_names.size()));
+  // Files written before /actuator_limits was added do not state the limits: none shown.
+  if (f.HasGroup("actuator_limits")) {
+    h5::Group g = f.OpenGroup("actuator_limits");
+    r.saturation = g.ReadVector("saturation");
+    r.rate_limit = g.ReadVector("rate");
+    const auto m = static_cast<Eigen::Index>(r.actuator_names.size());
+    if (r.saturation.size() != m || r.rate_limit.size() != m) {
+      throw InputError(path + ":/actuator_limits: expected " + std::to_string(m) +
+                       " entries (one per actuator) in saturation and rate");
+    }
+  }
   if (series) {
     ReplaySeries s;
     for (const char* name : {"y", "uncontrolled", "u", "u_command"}) {
@@ -232,8 +209,8 @@ ModelInput ReadModelInput(const std::string& path) {
   if (f.HasGroup("clearbox")) {
     h5::Group g = f.OpenGroup("clearbox");
     r.order = g.HasAttribute("order") ? g.GetInt("order") : 0;
-    r.damping_threshold = g.GetDouble("damping_threshold", std::nan(""));
-    r.suggested_threshold = g.GetDouble("suggested_threshold", std::nan(""));
+    r.damping_threshold = g.GetDouble("damping_threshold");
+    r.suggested_threshold = g.GetDouble("suggested_threshold");
     if (g.HasGroup("modes")) {
       h5::Group m = g.OpenGroup("modes");
       const Eigen::VectorXd fr = m.ReadVector("frequency_hz"), z = m.ReadVector("damping_ratio"),
@@ -306,8 +283,8 @@ FeedforwardInput ReadFeedforwardInput(const std::string& path) {
           (l.bode_lqr_ff.size() != 0 && l.bode_lqr_ff.size() != n))
         throw InputError(path + ":/lqff/bode: the curves differ in length from frequency_hz");
     }
-    l.dc_gain_reduction = g.GetDouble("dc_gain_reduction", std::nan(""));
-    l.relative_residual = g.GetDouble("relative_residual", std::nan(""));
+    l.dc_gain_reduction = g.GetDouble("dc_gain_reduction");
+    l.relative_residual = g.GetDouble("relative_residual");
     r.lqff = std::move(l);
   }
   if (f.HasGroup("prediction")) {

@@ -118,9 +118,10 @@ struct ReplayInput {
   std::string envelope_unit;                                         // e.g. "V^2"
   std::optional<RepetitionsInput> repetitions;
   std::vector<DirectionInput> directions;
-  // Actuator limit |u| <= saturation (one per actuator) when the file tells it (the replay's
-  // note on the simulated plant's limit, or its --saturation option); empty = unknown or none.
-  Eigen::VectorXd saturation;
+  // Actuator limits the replay applied (/actuator_limits, one per actuator, 0 = none): |u| <=
+  // saturation (actuator unit) and |du/dt| <= rate_limit (unit / s). Empty for files written
+  // before the group was added, which do not state them.
+  Eigen::VectorXd saturation, rate_limit;
   std::optional<ReplaySeries> series;  // only when read with series = true
 };
 
@@ -134,9 +135,5 @@ ReplayInput ReadReplayInput(const std::string& path, bool series);
 ModelInput ReadModelInput(const std::string& path);
 FeedforwardInput ReadFeedforwardInput(const std::string& path);
 
-// The saturation limits a replay's notes or its command line state (see ReplayInput); m values
-// or empty.
-Eigen::VectorXd SaturationFromReplayText(const std::vector<std::string>& notes,
-                                         const std::string& command_line, Eigen::Index m);
 
 }  // namespace vibiso

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "vibiso/control/lq/lq_table1.h"
+#include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/version.h"
 #include "vibiso/dsp/welch.h"
@@ -18,26 +19,40 @@ namespace {
 using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A number from a metrics JSON object; NaN when missing or null.
-double Get(const json& j, const char* key) {
-  if (!j.is_object()) return kNaN;
+// The metrics JSON a replay file carries has every key of `vibiso replay --json`; a key that is
+// missing means the file and this vibiso disagree on the schema, so it is an error naming the
+// key rather than a blank table cell. A null value (or a null parent block) is a figure the
+// replay could not define (e.g. no steady window): NaN, shown as a dash.
+const json& Member(const json& j, const char* key) {
+  static const json kNull;
+  if (j.is_null()) return kNull;
+  if (!j.is_object()) {
+    throw InputError(std::string("replay metrics: expected an object holding '") + key + "'");
+  }
   auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return kNaN;
-  return it->get<double>();
+  if (it == j.end()) {
+    throw InputError(std::string("replay metrics: missing key '") + key +
+                     "' (the file was written by a vibiso whose metrics differ from this one's)");
+  }
+  return *it;
 }
 
-// A member of a JSON object, or null when absent (operator[] on a const json must not miss).
-const json& Sub(const json& j, const char* key) {
-  static const json kNull;
-  if (!j.is_object()) return kNull;
-  auto it = j.find(key);
-  return it == j.end() ? kNull : *it;
+// A number from a metrics JSON object; NaN when it or its block is null.
+double Get(const json& j, const char* key) {
+  const json& v = Member(j, key);
+  if (v.is_null()) return kNaN;
+  if (!v.is_number()) {
+    throw InputError(std::string("replay metrics: '") + key + "' is not a number");
+  }
+  return v.get<double>();
 }
+
+// A member of a JSON object (null when it, or its parent block, is null).
+const json& Sub(const json& j, const char* key) { return Member(j, key); }
 
 std::string GetText(const json& j, const char* key) {
-  if (!j.is_object()) return "";
-  auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : "";
+  const json& v = Member(j, key);
+  return v.is_string() ? v.get<std::string>() : "";
 }
 
 std::string Or(const std::string& s, const std::string& fallback) {
@@ -595,7 +610,9 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
         Series(cmd.first, cmd.second, "commanded (u_command)", SeriesStyle::kLine, 1));
     fig.series.push_back(
         Series(applied.first, applied.second, "applied (u)", SeriesStyle::kLine, 0));
-    const double limit = best < in.saturation.size() ? in.saturation(best) : kNaN;
+    // 0 = the replay applied no limit.
+    const double limit =
+        best < in.saturation.size() && in.saturation(best) > 0 ? in.saturation(best) : kNaN;
     const double peak = s.u_command.col(best).cwiseAbs().maxCoeff();
     // The limit lines are drawn when the commands come within a factor 10 of them; otherwise
     // they would flatten the curves to a line.
@@ -633,7 +650,8 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
                          TableCell::Number(Get(x, "actuator_steady_rms")),
                          TableCell::Number(Get(x, "actuator_peak")),
                          TableCell::Number(Get(x, "saturated_fraction")),
-                         TableCell::Number(static_cast<Eigen::Index>(a) < in.saturation.size()
+                         TableCell::Number(static_cast<Eigen::Index>(a) < in.saturation.size() &&
+                                                   in.saturation(static_cast<Eigen::Index>(a)) > 0
                                                ? in.saturation(static_cast<Eigen::Index>(a))
                                                : kNaN)});
     }

@@ -189,6 +189,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   lo.adapt_start_s = q.adapt_start_s;
   lo.progress = q.progress;
   s.saturation = lo.limits.saturation;
+  s.rate_limit = lo.limits.rate;
 
   // Controller and its reference.
   std::unique_ptr<FeedforwardController> controller = MakeController(design);
