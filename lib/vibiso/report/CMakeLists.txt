@@ -7,6 +7,8 @@ add_library(vibiso_report
   report_inputs.cc
   report_tables.cc
   report_html.cc
+  replay_sections.cc
+  design_sections.cc
   report_sections.cc
 )
 add_library(vibiso::report ALIAS vibiso_report)

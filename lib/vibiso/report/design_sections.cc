@@ -1,0 +1,284 @@
+// The report sections of model and feedforward files (docs/report.md), and Table I of Hampton
+// et al. 1992.
+#include "vibiso/control/lq/lq_table1.h"
+#include "vibiso/dsp/welch.h"
+#include "vibiso/report/section_builder.h"
+
+namespace vibiso::report_internal {
+
+// ---------------------------------------------------------------------------------------------
+// Model files.
+
+void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
+  b.Heading("Identified model " + name);
+  std::string text = "File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
+                     std::to_string(in.output_names.size()) + " outputs, " +
+                     std::to_string(in.input_names.size()) + " inputs, sampled at " +
+                     ShortNumber(in.fs, 6) + " Hz";
+  if (in.order > 0) text += ", order " + std::to_string(in.order);
+  if (std::isfinite(in.damping_threshold))
+    text += ", damping threshold " + ShortNumber(in.damping_threshold, 4);
+  if (std::isfinite(in.suggested_threshold))
+    text += " (largest-gap suggestion " + ShortNumber(in.suggested_threshold, 4) + ")";
+  b.Para(text + ".");
+  if (in.modes.empty()) {
+    b.Para("This model has no mode list (method " + Or(in.file.method, "?") + ").");
+    return;
+  }
+  const bool classified = std::isfinite(in.damping_threshold);
+  Table t;
+  t.name = name + "-modes";
+  t.caption = classified ? "Modes of the identified ARX model, one per conjugate pair "
+                           "(clearbox/modes): frequency, damping ratio, |z| and the class; "
+                           "modes damped less than the threshold are disturbance modes."
+                         : "Modes of the identified state-space model (eigenvalues of A), one "
+                           "per conjugate pair.";
+  t.columns = {{"mode", "", 0}, {"frequency", "Hz", 6}, {"damping ratio", "1", 4}, {"|z|", "1", 6}};
+  if (classified) t.columns.push_back({"class", "", 0});
+  for (std::size_t i = 0; i < in.modes.size(); ++i) {
+    const ModeRow& r = in.modes[i];
+    std::vector<TableCell> row = {
+        TableCell::Text(std::to_string(i + 1)), TableCell::Number(r.frequency_hz),
+        TableCell::Number(r.damping_ratio), TableCell::Number(r.magnitude)};
+    if (classified) row.push_back(TableCell::Text(r.disturbance ? "disturbance" : "plant"));
+    t.rows.push_back(std::move(row));
+  }
+  b.Add(std::move(t));
+
+  // Damping against frequency on a log axis, as Agrawal & Chen 2004 Fig. 5; undamped modes
+  // (damping <= floor, e.g. exactly 0 for a pure tone) are drawn on the floor.
+  const double floor = classified && in.damping_threshold > 0 ? in.damping_threshold / 100 : 1e-5;
+  Figure f;
+  f.name = name + "-damping";
+  f.title = name + ": modes";
+  f.x = Axis("Frequency", "Hz");
+  f.y = Axis("Damping ratio", "1", true);
+  std::vector<double> px, py, dx, dy;
+  for (const ModeRow& r : in.modes) {
+    const double z = std::max(r.damping_ratio, floor);
+    (r.disturbance ? dx : px).push_back(r.frequency_hz);
+    (r.disturbance ? dy : py).push_back(z);
+  }
+  if (!px.empty()) f.series.push_back(Series(px, py, "plant modes", SeriesStyle::kPoints, 0));
+  if (!dx.empty()) f.series.push_back(Series(dx, dy, "disturbance modes", SeriesStyle::kPoints, 1));
+  f.y.min = floor / 2;
+  f.y.max = 2.0;
+  if (classified)
+    f.markers.push_back(Horizontal(in.damping_threshold,
+                                   "damping threshold " + ShortNumber(in.damping_threshold, 3)));
+  f.caption =
+      "Identified modes and their damping ratios (Agrawal & Chen 2004, Fig. 5): modes "
+      "below the damping threshold (dotted line) are classified as disturbance modes; "
+      "modes damped less than " +
+      ShortNumber(floor, 3) + " are drawn at that floor.";
+  b.Add(std::move(f));
+
+  if (!in.tone_se_hz.empty()) {
+    Table tt;
+    tt.name = name + "-tones";
+    tt.caption =
+        "Disturbance tones refined on eta(k) (clearbox/tones): frequency and its standard error.";
+    tt.columns = {{"tone", "", 0}, {"frequency", "Hz", 8}, {"standard error", "Hz", 3}};
+    for (std::size_t i = 0; i < in.tone_hz.size(); ++i) {
+      tt.rows.push_back({TableCell::Text(std::to_string(i + 1)), TableCell::Number(in.tone_hz[i]),
+                         TableCell::Number(i < in.tone_se_hz.size() ? in.tone_se_hz[i] : kNaN)});
+    }
+    b.Add(std::move(tt));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Feedforward files.
+
+std::string GainUnit(const std::string& input_unit, const std::string& state_unit, int s_power) {
+  std::string u = UnitOr1(input_unit);
+  if (s_power > 0) u += " s" + (s_power > 1 ? "^" + std::to_string(s_power) : std::string());
+  const std::string su = UnitOr1(state_unit);
+  return u + "/" + (su.find_first_of("/ ") != std::string::npos ? "(" + su + ")" : su);
+}
+
+void FeedforwardSection(const std::string& name, const FeedforwardInput& in, Builder& b) {
+  b.Heading("Feedforward design " + name);
+  b.Para("File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
+         std::to_string(in.sensor_names.size()) + " sensors, " +
+         std::to_string(in.actuator_names.size()) + " actuators, " + ShortNumber(in.fs, 6) +
+         " Hz.");
+  if (in.lqff) {
+    const LqffInput& l = *in.lqff;
+    b.Para("LQR + preview feedforward (Hampton et al. 1992) for model " + l.model + ": " +
+           l.model_description +
+           (l.discrete ? " Discrete design (DARE)." : " Continuous design (CARE).") +
+           " DC gain reduction by the feedforward: " + ShortNumber(l.dc_gain_reduction, 7) +
+           "; Riccati relative residual " + ShortNumber(l.relative_residual, 3) + ".");
+    if (l.bode_hz.size() > 0) {
+      Figure f;
+      f.name = name + "-bode";
+      f.title = name + ": transmissibility";
+      f.x = Axis("Frequency", "Hz", true);
+      f.y = Axis("Transmissibility |x_e/d|", "1", true);
+      const std::vector<double> x = Std(l.bode_hz);
+      f.series.push_back(
+          Series(x, Std(l.bode_open_loop), "open loop (passive)", SeriesStyle::kDashedLine, 7));
+      f.series.push_back(Series(x, Std(l.bode_lqr), "LQR", SeriesStyle::kLine, 0));
+      if (l.bode_lqr_ff.size() > 0 && AnyPositive(Std(l.bode_lqr_ff)))
+        f.series.push_back(
+            Series(x, Std(l.bode_lqr_ff), "LQR + feedforward", SeriesStyle::kLine, 1));
+      f.caption =
+          "Transmissibility from the wall to the experiment (lqff/bode): the passive mount, "
+          "LQR feedback alone and LQR with the preview feedforward (Hampton et al. 1992).";
+      b.Add(std::move(f));
+    }
+    Table g;
+    g.name = name + "-gains";
+    g.caption =
+        "Feedback gain K (u = -K x) and feedforward gains Kf_r (u_ff = sum_r Kf_r f^(r), "
+        "f = E w), per state.";
+    g.columns = {{"gain", "", 0}, {"state", "", 0}, {"value", "", 6}, {"unit", "", 0}};
+    auto state = [&](Eigen::Index j, bool unit) -> std::string {
+      const auto& v = unit ? l.state_units : l.state_names;
+      return j < static_cast<Eigen::Index>(v.size()) ? v[static_cast<std::size_t>(j)]
+                                                     : (unit ? "" : "x" + std::to_string(j + 1));
+    };
+    for (Eigen::Index j = 0; j < l.K.size(); ++j)
+      g.rows.push_back({TableCell::Text("K"), TableCell::Text(state(j, false)),
+                        TableCell::Number(l.K(j)),
+                        TableCell::Text(GainUnit(l.input_unit, state(j, true), 0))});
+    for (std::size_t r = 0; r < l.Kf.size(); ++r)
+      for (Eigen::Index j = 0; j < l.Kf[r].size(); ++j)
+        g.rows.push_back(
+            {TableCell::Text("Kf_" + std::to_string(r)), TableCell::Text(state(j, false)),
+             TableCell::Number(l.Kf[r](j)),
+             TableCell::Text(GainUnit(l.input_unit, state(j, true), static_cast<int>(r) + 1))});
+    b.Add(std::move(g));
+    if (l.poles_real.size() > 0 && l.poles_real.size() == l.poles_imag.size()) {
+      Table p;
+      p.name = name + "-poles";
+      p.caption = l.discrete ? "Closed-loop eigenvalues of Ad - Bd K (z-plane)."
+                             : "Closed-loop poles of A - B K (s-plane): real and imaginary part, "
+                               "natural frequency and damping ratio.";
+      if (l.discrete) {
+        p.columns = {{"real", "1", 6}, {"imaginary", "1", 6}, {"|z|", "1", 6}};
+      } else {
+        p.columns = {{"real", "1/s", 6},
+                     {"imaginary", "rad/s", 6},
+                     {"natural frequency", "Hz", 5},
+                     {"damping ratio", "1", 4}};
+      }
+      for (Eigen::Index i = 0; i < l.poles_real.size(); ++i) {
+        const double re = l.poles_real(i), im = l.poles_imag(i), mag = std::hypot(re, im);
+        if (l.discrete)
+          p.rows.push_back({TableCell::Number(re), TableCell::Number(im), TableCell::Number(mag)});
+        else
+          p.rows.push_back({TableCell::Number(re), TableCell::Number(im),
+                            TableCell::Number(mag / (2 * M_PI)),
+                            TableCell::Number(mag > 0 ? -re / mag : kNaN)});
+      }
+      b.Add(std::move(p));
+    }
+  }
+  if (in.prediction && in.prediction->frequencies_hz.size() > 0) {
+    const PredictionInput& p = *in.prediction;
+    Table t;
+    t.name = name + "-prediction";
+    t.caption =
+        "Predicted repetition-to-repetition convergence (prediction/): spectral radius "
+        "and norm of T = I - G L per frequency, and the contraction of each direction "
+        "(slowest first).";
+    t.columns = {{"frequency", "Hz", 6}, {"spectral radius", "1", 5}, {"norm", "1", 5}};
+    for (Eigen::Index i = 0; i < p.contraction.cols(); ++i)
+      t.columns.push_back({"contraction " + std::to_string(i + 1), "1", 5});
+    for (Eigen::Index k = 0; k < p.frequencies_hz.size(); ++k) {
+      std::vector<TableCell> row = {
+          TableCell::Number(p.frequencies_hz(k)),
+          TableCell::Number(k < p.spectral_radius.size() ? p.spectral_radius(k) : kNaN),
+          TableCell::Number(k < p.norm.size() ? p.norm(k) : kNaN)};
+      for (Eigen::Index i = 0; i < p.contraction.cols(); ++i)
+        row.push_back(TableCell::Number(k < p.contraction.rows() ? p.contraction(k, i) : kNaN));
+      t.rows.push_back(std::move(row));
+    }
+    b.Add(std::move(t));
+  }
+  // Eigenvalues of G G^H at the harmonics: adjoint from /prediction, fdcb computed.
+  Eigen::VectorXd freqs;
+  Eigen::MatrixXd eig;
+  std::string source;
+  if (in.prediction && in.prediction->plant_eigenvalues.size() > 0) {
+    freqs = in.prediction->frequencies_hz;
+    eig = in.prediction->plant_eigenvalues;
+    source =
+        "prediction/plant_eigenvalues, in the order of the predicted directions, slowest first";
+  } else if (in.fdcb_plant_eigenvalues.size() > 0) {
+    freqs = in.fdcb_frequencies_hz;
+    eig = in.fdcb_plant_eigenvalues;
+    source = "computed from fdcb/plant_response_real, _imag, largest first";
+  }
+  if (eig.size() > 0 && eig.rows() == freqs.size()) {
+    Table t;
+    t.name = name + "-eigenvalues";
+    const std::string gu = "(" + UnitOr1(in.sensor_units.empty() ? "" : in.sensor_units[0]) + "/" +
+                           UnitOr1(in.actuator_units.empty() ? "" : in.actuator_units[0]) + ")^2";
+    t.caption = "Eigenvalues of G G* at the controlled harmonics (" + source +
+                "; Hatonen et al. 2007, Table 1 style).";
+    t.columns = {{"frequency", "Hz", 6}};
+    for (Eigen::Index i = 0; i < eig.cols(); ++i)
+      t.columns.push_back({"lambda " + std::to_string(i + 1), gu, 4});
+    for (Eigen::Index k = 0; k < eig.rows(); ++k) {
+      std::vector<TableCell> row = {TableCell::Number(freqs(k))};
+      for (Eigen::Index i = 0; i < eig.cols(); ++i) row.push_back(TableCell::Number(eig(k, i)));
+      t.rows.push_back(std::move(row));
+    }
+    b.Add(std::move(t));
+  }
+}
+
+void Table1Section(Builder& b) {
+  b.Heading("Table I (Hampton et al. 1992)");
+  const std::vector<Table1Entry> entries = ReproduceTable1();
+  double worst = 0.0;
+  Table t;
+  t.name = "table1";
+  t.caption =
+      "Table I of Hampton et al. 1992: the factor by which the proportional preview term "
+      "lowers the DC closed-loop gain of the single-mass isolator, computed by vibiso "
+      "beside the paper's printed values (weights in the paper's units).";
+  t.columns = {{"W3", "", 3},      {"W11", "", 3},    {"W22", "", 3},
+               {"vibiso", "1", 7}, {"paper", "1", 7}, {"relative difference", "1", 2}};
+  std::vector<double> ratio, ours, paper;
+  for (const Table1Entry& e : entries) {
+    const double rel = std::fabs(e.factor - e.paper) / std::fabs(e.paper);
+    worst = std::max(worst, rel);
+    t.rows.push_back({TableCell::Number(e.w3), TableCell::Number(e.w11), TableCell::Number(e.w22),
+                      TableCell::Number(e.factor), TableCell::Number(e.paper),
+                      TableCell::Number(rel)});
+    if (e.w22 == 1.0) {  // the factor does not depend on W22: one point per (W3, W11)
+      ratio.push_back(e.w11 / e.w3);
+      ours.push_back(e.factor);
+      paper.push_back(e.paper);
+    }
+  }
+  b.Para("Largest relative difference from the printed values over the 125 entries: " +
+         ShortNumber(worst, 3) + ".");
+  Figure f;
+  f.name = "table1";
+  f.title = "Table I: DC gain reduction by the preview term";
+  f.x = Axis("W11 / W3", "A^2/ft^2", true);
+  f.y = Axis("DC gain reduction factor", "1", true);
+  std::vector<double> cx, cy;
+  for (int i = 0; i <= 60; ++i) {
+    const double r = std::pow(10.0, -4.0 + 8.0 * i / 60.0);
+    cx.push_back(r);
+    cy.push_back(DcGainReductionClosedForm(kTable1Stiffness, kTable1Alpha, r, 1.0));
+  }
+  f.series.push_back(
+      Series(cx, cy, "closed form (1 + (alpha/k)^2 W11/W3)^-1/2", SeriesStyle::kLine, 7));
+  f.series.push_back(Series(ratio, paper, "paper (Table I)", SeriesStyle::kOpenPoints, 1));
+  f.legend_position = "bottom left";
+  f.series.push_back(Series(ratio, ours, "vibiso", SeriesStyle::kPoints, 0));
+  f.caption =
+      "Table I's factor against W11 / W3 (it depends on nothing else): vibiso's designs, "
+      "the paper's printed values and the closed form of docs/algorithms.md.";
+  b.Add(std::move(f));
+  b.Add(std::move(t));
+}
+
+}  // namespace vibiso::report_internal

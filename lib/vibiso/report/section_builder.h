@@ -1,0 +1,185 @@
+// Internal to report/: what the section builders share (report_sections.cc assembles the
+// report; replay_sections.cc and design_sections.cc build the sections of replay, model and
+// feedforward inputs): the Builder that collects blocks, figures and tables in report order,
+// and the readers of the metrics JSON a replay file carries.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
+#include "vibiso/report/report_sections.h"
+
+namespace vibiso::report_internal {
+
+using nlohmann::json;
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using Run = ReportInputs::Run;
+
+// The metrics JSON a replay file carries has every key of `vibiso replay --json`; a key that is
+// missing means the file and this vibiso disagree on the schema, so it is an error naming the
+// key rather than a blank table cell. A null value (or a null parent block) is a figure the
+// replay could not define (e.g. no steady window): NaN, shown as a dash.
+inline const json& Member(const json& j, const char* key) {
+  static const json kNull;
+  if (j.is_null()) return kNull;
+  if (!j.is_object()) {
+    throw InputError(std::string("replay metrics: expected an object holding '") + key + "'");
+  }
+  auto it = j.find(key);
+  if (it == j.end()) {
+    throw InputError(std::string("replay metrics: missing key '") + key +
+                     "' (the file was written by a vibiso whose metrics differ from this one's)");
+  }
+  return *it;
+}
+
+// A number from a metrics JSON object; NaN when it or its block is null.
+inline double Get(const json& j, const char* key) {
+  const json& v = Member(j, key);
+  if (v.is_null()) return kNaN;
+  if (!v.is_number()) {
+    throw InputError(std::string("replay metrics: '") + key + "' is not a number");
+  }
+  return v.get<double>();
+}
+
+// A member of a JSON object (null when it, or its parent block, is null).
+inline const json& Sub(const json& j, const char* key) { return Member(j, key); }
+
+inline std::string GetText(const json& j, const char* key) {
+  const json& v = Member(j, key);
+  return v.is_string() ? v.get<std::string>() : "";
+}
+
+inline std::string Or(const std::string& s, const std::string& fallback) {
+  return s.empty() ? fallback : s;
+}
+
+inline std::string UnitOr1(const std::string& u) { return u.empty() ? "1" : u; }
+
+inline std::string Hz(double f) { return ShortNumber(f, 6) + " Hz"; }
+
+inline std::vector<double> Std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+inline std::vector<double> Sqrt(const Eigen::VectorXd& v) {
+  std::vector<double> out(static_cast<std::size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = std::sqrt(v(i));
+  return out;
+}
+
+inline std::vector<double> Indices(Eigen::Index n, double first = 0.0) {
+  std::vector<double> out(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    out[static_cast<std::size_t>(i)] = first + static_cast<double>(i);
+  return out;
+}
+
+// Collects blocks, figures and tables in report order.
+struct Builder {
+  ReportDocument doc;
+  std::vector<Figure> figures;
+  std::vector<Table> tables;
+  std::set<std::string> used;
+
+  void Heading(const std::string& text, int level = 2) {
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kHeading;
+    b.level = level;
+    b.text = text;
+    doc.blocks.push_back(std::move(b));
+  }
+  void Para(const std::string& text) {
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kParagraph;
+    b.text = text;
+    doc.blocks.push_back(std::move(b));
+  }
+  void List(std::vector<std::string> items) {
+    if (items.empty()) return;
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kList;
+    b.items = std::move(items);
+    doc.blocks.push_back(std::move(b));
+  }
+  void Code(const std::string& text) {
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kCode;
+    b.text = text;
+    doc.blocks.push_back(std::move(b));
+  }
+  // Names are file stems: a clash (an input called like another's figure) gets a suffix.
+  std::string Fresh(const std::string& name) {
+    std::string n = name;
+    for (int k = 2; used.count(n); ++k) n = name + "-" + std::to_string(k);
+    used.insert(n);
+    return n;
+  }
+  void Add(Figure f) {
+    f.name = Fresh(f.name);
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kFigure;
+    b.figure_name = f.name;
+    b.figure_caption = f.caption;
+    doc.blocks.push_back(std::move(b));
+    figures.push_back(std::move(f));
+  }
+  void Add(Table t) {
+    t.name = Fresh("table:" + t.name).substr(6);
+    t.Check();
+    ReportBlock b;
+    b.kind = ReportBlock::Kind::kTable;
+    b.table = t;
+    doc.blocks.push_back(std::move(b));
+    tables.push_back(std::move(t));
+  }
+};
+
+inline FigureSeries Series(std::vector<double> x, std::vector<double> y, std::string label,
+                           SeriesStyle style, int color = -1) {
+  FigureSeries s;
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.label = std::move(label);
+  s.style = style;
+  s.color = color;
+  return s;
+}
+
+inline MarkerLine Vertical(double x, std::string label) {
+  return {MarkerLine::Orientation::kVertical, x, std::move(label)};
+}
+inline MarkerLine Horizontal(double y, std::string label) {
+  return {MarkerLine::Orientation::kHorizontal, y, std::move(label)};
+}
+
+inline FigureAxis Axis(std::string label, std::string unit, bool log = false) {
+  FigureAxis a;
+  a.label = std::move(label);
+  a.unit = std::move(unit);
+  a.log = log;
+  return a;
+}
+
+inline bool AnyPositive(const std::vector<double>& v) {
+  return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
+}
+
+// Sections (replay_sections.cc): the comparison of several runs, and one run's tables and
+// figures.
+void Comparison(const std::vector<Run>& runs, Builder& b);
+void RunTables(const Run& run, Builder& b);
+void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b);
+// Sections (design_sections.cc): a model file, a feedforward file, Hampton et al.'s Table I.
+void ModelSection(const std::string& name, const ModelInput& in, Builder& b);
+void FeedforwardSection(const std::string& name, const FeedforwardInput& in, Builder& b);
+void Table1Section(Builder& b);
+
+}  // namespace vibiso::report_internal
