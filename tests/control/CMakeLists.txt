@@ -20,6 +20,8 @@ vibiso_test(NAME control_adjoint_rc_test SOURCES batch/adjoint_rc_test.cc
 vibiso_test(NAME control_riccati_test SOURCES lq/riccati_test.cc LIBS vibiso::control)
 vibiso_test(NAME control_lq_preview_test SOURCES lq/lq_preview_test.cc lq/lqff_controller_test.cc
   LIBS vibiso::control vibiso::plant)
+vibiso_test(NAME control_lqff_implementation_test
+  SOURCES lq/lqff_implementation_test.cc lq/lqff_predictor_test.cc LIBS vibiso::control vibiso::plant)
 # The large CAREX cases are committed compressed; unpacked into the build tree at configure time.
 file(ARCHIVE_EXTRACT INPUT "${PROJECT_SOURCE_DIR}/data/riccati-benchmarks/carex_large_sparse.json.tar.gz"
   DESTINATION "${CMAKE_CURRENT_BINARY_DIR}/riccati")

@@ -23,6 +23,8 @@ add_library(vibiso_control
   lq/lq_preview.cc
   lq/lq_table1.cc
   lq/lqff_controller.cc
+  lq/lqff_implementation.cc
+  lq/lqff_predictor.cc
   feedforward_design.cc
 )
 add_library(vibiso::control ALIAS vibiso_control)
@@ -30,3 +32,5 @@ vibiso_use_pch(vibiso_control LIB)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident
   PRIVATE PkgConfig::NLOPT ${LAPACK_LIBRARIES})
+# lq/lqff_implementation: the zero-order hold of plant/c2d.h.
+target_link_libraries(vibiso_control PUBLIC vibiso::plant)

@@ -1,20 +1,19 @@
 #include "vibiso/stages/lqff_stage.h"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "vibiso/control/lq/lq_preview.h"
-#include "vibiso/control/lq/riccati.h"
+#include "vibiso/control/lq/lqff_implementation.h"
+#include "vibiso/control/lq/lqff_predictor.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
 #include "vibiso/files/log_file.h"
-#include "vibiso/plant/c2d.h"
 #include "vibiso/plant/hampton_lq.h"
 
 namespace vibiso {
@@ -96,10 +95,8 @@ HamptonLqWeights Weights(const LqffRequest& q, const HamptonLqModel& model) {
   return q.paper_units ? HamptonLqWeightsFromPaperUnits(model, w) : w;
 }
 
-}  // namespace
-
-LqffSummary RunLqff(const LqffRequest& q) {
-  if (q.table1) return RunTable1(q);
+// The design options' checks, before any file is read.
+void CheckDesignRequest(const LqffRequest& q) {
   if (q.output.empty()) throw UsageError("-o: expected the design file to write (DESIGN.h5)");
   if (q.derivatives < 0 || q.derivatives > 8) {
     throw UsageError("--derivatives: expected 0 to 8, got " + std::to_string(q.derivatives));
@@ -113,6 +110,61 @@ LqffSummary RunLqff(const LqffRequest& q) {
   if (!(q.bode_lo_hz > 0) || !(q.bode_hi_hz > q.bode_lo_hz) || q.bode_points < 2) {
     throw UsageError("--bode: expected 0 < LO < HI and at least 2 points");
   }
+}
+
+// The rate, the sensors and their noise the digital controller is designed for.
+struct Sensors {
+  std::vector<std::string> names = {"experiment acceleration", "relative position"};
+  std::vector<std::string> units = {"m/s^2", "m"};
+  Eigen::VectorXd noise = Eigen::VectorXd::Constant(2, kDefaultSensorNoise);  // rms per sensor
+  double fs = kDefaultFs;                                                     // Hz
+};
+
+// Defaults, then the log's (its rate, sensor names and units, its truth's noise RMS), then the
+// options (--fs, --sensor-noise).
+Sensors ReadSensors(const LqffRequest& q) {
+  Sensors r;
+  r.fs = q.fs.value_or(kDefaultFs);
+  if (!q.log.empty()) {
+    const Log log = ReadLog(q.log);
+    if (!q.fs) r.fs = log.fs();
+    if (log.y.channels() != 2) {
+      throw InputError(q.log +
+                       ": lqff replays on the experiment-acceleration and "
+                       "relative-position sensors (2 channels), the log has " +
+                       std::to_string(log.y.channels()));
+    }
+    r.names = log.y.names;
+    r.units = log.y.units;
+    if (log.truth && !log.truth->sensor_noise.empty()) {
+      for (Eigen::Index j = 0; j < 2; ++j) {
+        const double rms = Rms(log.truth->sensor_noise.data.col(j));
+        if (rms > 0) r.noise(j) = rms;
+      }
+    }
+  }
+  if (q.sensor_noise) r.noise.setConstant(*q.sensor_noise);
+  CheckPositive(r.fs, "--fs");
+  return r;
+}
+
+// Runs f; its NumericalError gets the stage's name in front and the flags that change the
+// outcome after it.
+template <typename F>
+void WithFlagHint(const std::string& hint, F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kNumerical) throw;
+    throw NumericalError(std::string("lqff: ") + e.what() + "; " + hint);
+  }
+}
+
+}  // namespace
+
+LqffSummary RunLqff(const LqffRequest& q) {
+  if (q.table1) return RunTable1(q);
+  CheckDesignRequest(q);
   std::vector<std::string> inputs;
   if (!q.log.empty()) inputs.push_back(q.log);
   CheckOutputPath(q.output, inputs);
@@ -130,44 +182,19 @@ LqffSummary RunLqff(const LqffRequest& q) {
   s.state_names = model.state_names;
 
   // Rate, sensors and their noise: from the log when one is given.
-  std::vector<std::string> sensor_names = {"experiment acceleration", "relative position"};
-  std::vector<std::string> sensor_units = {"m/s^2", "m"};
-  Eigen::VectorXd sensor_noise = Eigen::VectorXd::Constant(2, kDefaultSensorNoise);
-  double fs = q.fs.value_or(kDefaultFs);
-  if (!q.log.empty()) {
-    const Log log = ReadLog(q.log);
-    if (!q.fs) fs = log.fs();
-    if (log.y.channels() != 2) {
-      throw InputError(q.log +
-                       ": lqff replays on the experiment-acceleration and "
-                       "relative-position sensors (2 channels), the log has " +
-                       std::to_string(log.y.channels()));
-    }
-    sensor_names = log.y.names;
-    sensor_units = log.y.units;
-    if (log.truth && !log.truth->sensor_noise.empty()) {
-      for (Eigen::Index j = 0; j < 2; ++j) {
-        const double rms = Rms(log.truth->sensor_noise.data.col(j));
-        if (rms > 0) sensor_noise(j) = rms;
-      }
-    }
-  }
-  if (q.sensor_noise) sensor_noise.setConstant(*q.sensor_noise);
-  CheckPositive(fs, "--fs");
+  const Sensors sensors = ReadSensors(q);
+  const std::vector<std::string>& sensor_names = sensors.names;
+  const std::vector<std::string>& sensor_units = sensors.units;
+  const Eigen::VectorXd& sensor_noise = sensors.noise;
+  const double fs = sensors.fs;
   s.fs = fs;
   const double dt = 1.0 / fs;
 
   // The zero-order-hold model at fs.
-  StateSpace continuous;
-  continuous.A = model.A;
-  continuous.B.resize(n, 2);
-  continuous.B << model.B, model.E;
-  continuous.C = Eigen::MatrixXd::Identity(n, n);
-  continuous.D = Eigen::MatrixXd::Zero(n, 2);
-  const StateSpace zoh = DiscretizeZoh(continuous, dt);
-  const Eigen::MatrixXd Ad = zoh.A;
-  const Eigen::MatrixXd Bd = zoh.B.col(0);
-  const Eigen::MatrixXd Ed = zoh.B.col(1);
+  const SampledLqffModel zoh = SampleLqffModel(model.A, model.B, model.E, dt);
+  const Eigen::MatrixXd& Ad = zoh.Ad;
+  const Eigen::MatrixXd& Bd = zoh.Bd;
+  const Eigen::MatrixXd& Ed = zoh.Ed;
 
   LqPreviewOptions po;
   po.derivatives = q.derivatives;
@@ -183,20 +210,11 @@ LqffSummary RunLqff(const LqffRequest& q) {
   s.eigenvector_difference = design.eigenvector_relative_difference;
 
   // Feedforward on w: f = E w continuous, f_k = Ed w(k) for the discrete design.
-  const Eigen::MatrixXd& Ew = q.discrete ? Ed : model.E;
-  s.feedforward_on_w.resize(static_cast<Eigen::Index>(design.feedforward.size()));
-  for (size_t r = 0; r < design.feedforward.size(); ++r) {
-    s.feedforward_on_w(static_cast<Eigen::Index>(r)) = (design.feedforward[r] * Ew)(0, 0);
-  }
+  s.feedforward_on_w = FeedforwardOnDisturbance(design.feedforward, q.discrete ? Ed : model.E);
 
   // The sampled loop the replay runs.
-  s.sampled_poles = Eigen::EigenSolver<Eigen::MatrixXd>(Ad - Bd * design.lqr.K).eigenvalues();
-  const double sampled_radius = s.sampled_poles.cwiseAbs().maxCoeff();
-  if (!(sampled_radius < 1.0)) {
-    throw NumericalError("lqff: the continuous design sampled at " + ShortNumber(fs) +
-                         " Hz is unstable (largest |z| = " + ShortNumber(sampled_radius) +
-                         "); design for that rate with --discrete, or raise --fs");
-  }
+  WithFlagHint("design for that rate with --discrete, or raise --fs",
+               [&] { s.sampled_poles = CheckSampledLoop(Ad, Bd, design.lqr.K, fs).poles; });
 
   // Sensors and the steady-state Kalman predictor.
   LqffControllerData c;
@@ -216,34 +234,17 @@ LqffSummary RunLqff(const LqffRequest& q) {
   c.Fy = Eigen::Vector2d(model.acceleration_disturbance, 0.0);
   c.current_row = model.current_row;
   c.current_input = model.current_input;
-  if (model.current_input == 0.0) {
-    Eigen::Index j = -1;
-    const double peak = model.current_row.cwiseAbs().maxCoeff(&j);
-    if (peak == 1.0 && model.current_row.cwiseAbs().sum() == 1.0) c.current_state = j;
-  }
-  const Eigen::MatrixXd Qn = q.process_noise * q.process_noise * Ed * Ed.transpose() +
-                             q.input_noise * q.input_noise * Bd * Bd.transpose();
-  const Eigen::MatrixXd Rn = sensor_noise.cwiseAbs2().asDiagonal();
-  const RiccatiResult filter = SolveDare(Ad.transpose(), c.Cy.transpose(), Qn, Rn);
-  c.L = filter.K.transpose();
   // The current of sdof-accel is the controller's own integrator: known, not estimated.
-  if (c.current_state >= 0) c.L.row(c.current_state).setZero();
-  // The estimation error's dynamics; the known current state has none (its error is zero).
-  Eigen::MatrixXd error_dynamics = Ad - c.L * c.Cy;
-  if (c.current_state >= 0) {
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (i != c.current_state) keep.push_back(i);
-    }
-    error_dynamics = Eigen::MatrixXd(error_dynamics(keep, keep));
-  }
-  s.observer_spectral_radius =
-      Eigen::EigenSolver<Eigen::MatrixXd>(error_dynamics).eigenvalues().cwiseAbs().maxCoeff();
-  if (!(s.observer_spectral_radius < 1.0)) {
-    throw NumericalError("lqff: the state predictor is not stable (spectral radius " +
-                         ShortNumber(s.observer_spectral_radius) +
-                         "); check --sensor-noise and --process-noise");
-  }
+  c.current_state = KnownCurrentState(model.current_row, model.current_input);
+  LqffPredictorOptions predictor_options;
+  predictor_options.process_noise = q.process_noise;
+  predictor_options.input_noise = q.input_noise;
+  predictor_options.sensor_noise = sensor_noise;
+  predictor_options.known_state = c.current_state;
+  const LqffPredictor predictor = DesignLqffPredictor(zoh, c.Cy, predictor_options);
+  c.L = predictor.L;
+  s.observer_spectral_radius = predictor.spectral_radius;
+  WithFlagHint("check --sensor-noise and --process-noise", [&] { CheckPredictor(predictor); });
 
   // Evaluation.
   s.dc_gain_reduction = DcGainReduction(design, model.E.col(0), model.position_row);
