@@ -13,3 +13,5 @@ add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)
 set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600 COST 60)
 vibiso_test(NAME replay_repetition_metrics_test SOURCES repetition_metrics_test.cc
   LIBS vibiso::replay vibiso::control)
+vibiso_test(NAME replay_uncontrolled_record_test
+  SOURCES uncontrolled_record_test.cc batch_metrics_test.cc LIBS vibiso::replay vibiso::plant)

@@ -5,8 +5,12 @@ add_library(vibiso_replay
   metrics.cc
   repetition_metrics.cc
   replay_summary.cc
+  uncontrolled_record.cc
+  batch_metrics.cc
 )
 add_library(vibiso::replay ALIAS vibiso_replay)
 vibiso_use_pch(vibiso_replay LIB)
 target_link_libraries(vibiso_replay
   PUBLIC vibiso::core vibiso::dsp vibiso::control nlohmann_json::nlohmann_json)
+# uncontrolled_record: the plant response (plant/simulate.h).
+target_link_libraries(vibiso_replay PUBLIC vibiso::plant)

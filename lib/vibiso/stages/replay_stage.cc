@@ -15,7 +15,8 @@
 #include "vibiso/files/scenario_file.h"
 #include "vibiso/ident/canonical.h"
 #include "vibiso/plant/builtin.h"
-#include "vibiso/plant/simulate.h"
+#include "vibiso/replay/batch_metrics.h"
+#include "vibiso/replay/uncontrolled_record.h"
 
 namespace vibiso {
 namespace {
@@ -40,10 +41,6 @@ ReplayPlant PlantFromModel(const ModelFile& mf) {
   return p;
 }
 
-Eigen::MatrixXd ResponseTo(const ReplayPlant& p, const Eigen::MatrixXd& u) {
-  return p.state_space ? SimulateDiscrete(*p.state_space, u) : SimulateFir(*p.fir, u);
-}
-
 // "T0:T1" in s with either side possibly empty (-1 = automatic).
 std::pair<double, double> ParseSpan(const std::string& text, const std::string& option) {
   const auto [t0, t1] = ParseRange(text, option, "T0:T1 in seconds", true);
@@ -55,10 +52,47 @@ std::pair<double, double> ParseSpan(const std::string& text, const std::string& 
   return {t0.value_or(-1.0), t1.value_or(-1.0)};
 }
 
+// "NAME=T0:T1" in s; an empty side is the record's start or end (duration_s).
+MetricsWindow ParseEvalWindow(const std::string& w, double duration_s) {
+  const size_t eq = w.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw UsageError("--eval-window: expected NAME=T0:T1, got '" + w + "'");
+  }
+  MetricsWindow mw;
+  mw.name = w.substr(0, eq);
+  std::tie(mw.start_s, mw.end_s) = ParseSpan(w.substr(eq + 1), "--eval-window " + mw.name);
+  if (mw.start_s < 0) mw.start_s = 0;
+  if (mw.end_s < 0) mw.end_s = duration_s;
+  return mw;
+}
+
 double ActuatorLimitOfScenario(const LogTruth& truth) {
   if (truth.scenario.empty()) return 0.0;
   const Scenario s = ResolveScenario(truth.scenario, "log truth scenario");
   return MakeBuiltinPlant(s.plant.name, s.plant.parameters).actuator_limit;
+}
+
+// The loop's options: the actuator limits (--saturation, else the simulated plant's limit;
+// --rate-limit) for m actuators, snapshots, divergence test and adaptation start.
+ClosedLoopOptions LoopOptions(const ReplayRequest& q, const Log& log, Eigen::Index m,
+                              std::vector<std::string>* notes) {
+  ClosedLoopOptions lo;
+  if (q.saturation) {
+    lo.limits.saturation = ParsePerChannel(*q.saturation, m, "--saturation", true, false);
+  } else {
+    const double limit = log.truth ? ActuatorLimitOfScenario(*log.truth) : 0.0;
+    lo.limits.saturation = Eigen::VectorXd::Constant(m, limit);
+    if (limit > 0) {
+      notes->push_back("actuators saturate at +-" + ShortNumber(limit) +
+                       " (the simulated plant's actuator limit; --saturation to change)");
+    }
+  }
+  if (q.rate_limit) lo.limits.rate = ParsePerChannel(*q.rate_limit, m, "--rate-limit", true, false);
+  lo.snapshot_interval_s = q.snapshot_interval_s;
+  lo.divergence_db = q.divergence_db;
+  lo.adapt_start_s = q.adapt_start_s;
+  lo.progress = q.progress;
+  return lo;
 }
 
 std::string DivergenceHint(const FeedforwardDesign& d) {
@@ -153,11 +187,9 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   }
   s.plant_source = plant.source;
   if (log.truth) {
-    y0 = log.truth->disturbance.data;
-    if (!log.truth->sensor_noise.empty()) {
-      noise = log.truth->sensor_noise.data;
-      y0 += noise;
-    }
+    UncontrolledRecord r = UncontrolledFromTruth(*log.truth);
+    y0 = std::move(r.y0);
+    noise = std::move(r.noise);
   } else {
     // The output disturbance as the identified model sees it.
     ReplayPlant from_model;
@@ -165,29 +197,13 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
         identified ? plant
                    : (from_model = PlantFromModel(model_file(
                           "a recorded log's uncontrolled record is y - G u with G identified")));
-    y0 = log.y.data;
-    if (log.u.channels() > 0) y0 -= ResponseTo(g, log.u.data);
+    y0 = UncontrolledFromRecording(log.y, log.u, g);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
                       g.source + "); it holds what the model gets wrong");
   }
 
   // Actuator limits.
-  ClosedLoopOptions lo;
-  if (q.saturation) {
-    lo.limits.saturation = ParsePerChannel(*q.saturation, m, "--saturation", true, false);
-  } else {
-    const double limit = log.truth ? ActuatorLimitOfScenario(*log.truth) : 0.0;
-    lo.limits.saturation = Eigen::VectorXd::Constant(m, limit);
-    if (limit > 0) {
-      s.notes.push_back("actuators saturate at +-" + ShortNumber(limit) +
-                        " (the simulated plant's actuator limit; --saturation to change)");
-    }
-  }
-  if (q.rate_limit) lo.limits.rate = ParsePerChannel(*q.rate_limit, m, "--rate-limit", true, false);
-  lo.snapshot_interval_s = q.snapshot_interval_s;
-  lo.divergence_db = q.divergence_db;
-  lo.adapt_start_s = q.adapt_start_s;
-  lo.progress = q.progress;
+  const ClosedLoopOptions lo = LoopOptions(q, log, m, &s.notes);
   s.saturation = lo.limits.saturation;
 
   // Controller and its reference.
@@ -240,16 +256,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   AttenuationOptions ao;
   if (q.window) std::tie(ao.steady_start_s, ao.steady_end_s) = ParseSpan(*q.window, "--window");
   for (const auto& w : q.eval_windows) {
-    const size_t eq = w.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw UsageError("--eval-window: expected NAME=T0:T1, got '" + w + "'");
-    }
-    MetricsWindow mw;
-    mw.name = w.substr(0, eq);
-    std::tie(mw.start_s, mw.end_s) = ParseSpan(w.substr(eq + 1), "--eval-window " + mw.name);
-    if (mw.start_s < 0) mw.start_s = 0;
-    if (mw.end_s < 0) mw.end_s = static_cast<double>(log.samples()) / fs;
-    ao.windows.push_back(mw);
+    ao.windows.push_back(ParseEvalWindow(w, static_cast<double>(log.samples()) / fs));
   }
   try {
     s.metrics = ComputeAttenuation(y0, loop.y, loop.u, in, ao, noise);
@@ -259,23 +266,17 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     throw UsageError(std::string("--window/--eval-window/--tones: ") + e.what());
   }
 
-  const Eigen::Index R = controller->RepetitionSamples();
-  if (R > 0 && loop.y.rows() >= R) {
-    std::vector<double> freqs;
-    for (const auto& p : design.predictions) freqs.push_back(p.frequency_hz);
-    s.repetitions = ComputeRepetitionMetrics(loop.y, y0, fs, static_cast<int>(R), freqs);
-    for (const auto& p : design.predictions) {
-      const DirectionPrediction dp{p.frequency_hz, p.iteration.coordinates, p.iteration.contraction,
-                                   p.plant_eigenvalues};
-      // The noise's own projections set the floor below which a decay is not fitted.
-      double floor = 0.0;
-      if (noise.rows() == loop.y.rows()) {
-        const DirectionDecay n = MeasureDirectionDecay(noise, fs, static_cast<int>(R), dp, 0);
-        floor = 3.0 * n.magnitude.colwise().mean().maxCoeff();
-      }
-      s.directions.push_back(MeasureDirectionDecay(loop.y, fs, static_cast<int>(R), dp, 1, floor));
-    }
+  // The batch methods' repetitions and decays along the predicted directions.
+  std::vector<DirectionPrediction> predictions;
+  for (const auto& p : design.predictions) {
+    const DirectionPrediction dp{p.frequency_hz, p.iteration.coordinates, p.iteration.contraction,
+                                 p.plant_eigenvalues};
+    predictions.push_back(dp);
   }
+  BatchMetrics batch =
+      ComputeBatchMetrics(loop.y, y0, noise, fs, controller->RepetitionSamples(), predictions);
+  s.repetitions = std::move(batch.repetitions);
+  s.directions = std::move(batch.directions);
 
   Provenance prov;
   prov.command_line = q.command_line;

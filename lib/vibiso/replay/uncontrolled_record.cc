@@ -1,0 +1,46 @@
+#include "vibiso/replay/uncontrolled_record.h"
+
+#include <string>
+
+#include "vibiso/core/error.h"
+#include "vibiso/plant/simulate.h"
+
+namespace vibiso {
+
+UncontrolledRecord UncontrolledFromTruth(const LogTruth& truth) {
+  UncontrolledRecord r;
+  r.y0 = truth.disturbance.data;
+  if (!truth.sensor_noise.empty()) {
+    if (truth.sensor_noise.data.rows() != r.y0.rows() ||
+        truth.sensor_noise.data.cols() != r.y0.cols()) {
+      throw InputError("truth: sensor_noise is " + std::to_string(truth.sensor_noise.samples()) +
+                       " x " + std::to_string(truth.sensor_noise.channels()) +
+                       ", the disturbance " + std::to_string(r.y0.rows()) + " x " +
+                       std::to_string(r.y0.cols()));
+    }
+    r.noise = truth.sensor_noise.data;
+    r.y0 += r.noise;
+  }
+  return r;
+}
+
+Eigen::MatrixXd UncontrolledFromRecording(const Signals& y, const Signals& u,
+                                          const ReplayPlant& plant) {
+  Eigen::MatrixXd y0 = y.data;
+  if (u.channels() > 0) {
+    const Eigen::MatrixXd gu = PlantResponse(plant, u.data);
+    if (gu.rows() != y0.rows() || gu.cols() != y0.cols()) {
+      throw InputError("recorded log: the plant's response to u is " + std::to_string(gu.rows()) +
+                       " x " + std::to_string(gu.cols()) + ", y is " + std::to_string(y0.rows()) +
+                       " x " + std::to_string(y0.cols()));
+    }
+    y0 -= gu;
+  }
+  return y0;
+}
+
+Eigen::MatrixXd PlantResponse(const ReplayPlant& p, const Eigen::MatrixXd& u) {
+  return p.state_space ? SimulateDiscrete(*p.state_space, u) : SimulateFir(*p.fir, u);
+}
+
+}  // namespace vibiso
