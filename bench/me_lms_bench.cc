@@ -115,7 +115,7 @@ void BM_ReplayUqp120(benchmark::State& state) {
   const int model_taps = static_cast<int>(state.range(1));
   const double fraction = static_cast<double>(state.range(2)) * 1e-6;
   vibiso::ReplayPlant plant;
-  plant.state_space = *log.truth->plant;
+  plant.model = *log.truth->plant;
   plant.source = "true plant (log truth)";
   Eigen::MatrixXd y0 = log.truth->disturbance.data;
   if (!log.truth->sensor_noise.empty()) y0 += log.truth->sensor_noise.data;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <variant>
 
 #include "test_util.h"
 #include "vibiso/core/error.h"
@@ -30,7 +31,6 @@ Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::uint64_t seed, doubl
 
 FeedforwardDesign BaseDesign(FeedforwardMethod method) {
   FeedforwardDesign d;
-  d.method = method;
   d.fs = 1000.0;
   d.actuator_names = {"u1", "u2"};
   d.actuator_units = {"V", "V"};
@@ -40,7 +40,8 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
   if (method == FeedforwardMethod::kFrequencyDomainClearBox) {
     // Non-square (3 x 2): the svd law; every option away from its default, so a dropped field
     // changes the commands (50 + 40 samples a repetition: five updates within Drive's 300).
-    FrequencyDomainClearBoxOptions& o = d.fdcb;
+    FrequencyDomainClearBoxDesign& m = d.method_design.emplace<FrequencyDomainClearBoxDesign>();
+    FrequencyDomainClearBoxOptions& o = m.options;
     o.frequencies_hz = {50.0, 125.0};
     o.batch = 40;
     o.settle = 10;
@@ -54,13 +55,13 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
       Eigen::MatrixXcd g(3, 2);
       g.real() = Random(3, 2, 40 + i, 1.0);
       g.imag() = Random(3, 2, 50 + i, 1.0);
-      d.plant_response.push_back(g);
+      m.plant_response.push_back(g);
       ConvergencePrediction p;
       p.frequency_hz = o.frequencies_hz[static_cast<size_t>(i)];
       p.iteration = AnalyseIteration(g, LearningGain(g, o.learning));
       d.predictions.push_back(p);
     }
-    d.plant_response_source = "test";
+    m.plant_response_source = "test";
     return d;
   }
   if (method == FeedforwardMethod::kLqff) {
@@ -70,7 +71,7 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     d.sensor_names = {"a_e", "x_rel"};
     d.sensor_units = {"m/s^2", "m"};
     d.model_method = "hampton";
-    LqffRecord r;
+    LqffDesign& r = d.method_design.emplace<LqffDesign>();
     r.model = "sdof";
     r.model_description = "test";
     r.parameters = {{"m", 45.0}, {"k", 4.4}};
@@ -114,7 +115,6 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     c.Fy = Random(2, 1, 75, 1.0);
     c.current_row = Random(1, 3, 76, 1.0);
     c.current_input = 0.7;
-    d.lqff = r;
     return d;
   }
   if (method == FeedforwardMethod::kMeLms || method == FeedforwardMethod::kAdjoint) {
@@ -122,31 +122,38 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
     fir.dt = 1e-3;
     for (int j = 0; j < 8; ++j) fir.taps.push_back(Random(3, 2, 10 + j, 0.3));
     fir.truncation_error = Eigen::MatrixXd::Constant(3, 2, 0.01);
-    d.plant_fir = fir;
-    d.plant_fir_source = "test";
-    d.reference_names = {"x1"};
-    d.reference_units = {"N"};
-    d.lms.taps = 6;
-    d.lms.leakage = 1e-3;
-    d.lms.error_band_low_hz = 50.0;
-    d.lms.error_band_high_hz = 200.0;
-    d.mu = 0.01;
-    d.model_scale = -1.0;
-    d.model_delay = 2;
-    LmsStepBound b;
-    b.lambda_max = 3.0;
-    b.trace = 9.0;
-    b.mu_max_eigen = 1.0 / 3.0;
-    b.mu_max_trace = 1.0 / 9.0;
-    b.samples_used = 100;
-    d.bound = b;
-    d.bound_log = "log.h5";
-    if (method == FeedforwardMethod::kAdjoint) {
-      d.adjoint.period = 20;
-      d.adjoint.taps = 8;
-      d.adjoint.gain = 0.05;
-      d.proposition1 = CheckProposition1(fir, d.adjoint.gain, 65);
-      AdjointConvergencePrediction a = PredictAdjointConvergence(fir, d.adjoint.gain, 50.0);
+    if (method == FeedforwardMethod::kMeLms) {
+      MeLmsDesign& m = d.method_design.emplace<MeLmsDesign>();
+      m.plant_fir = fir;
+      m.plant_fir_source = "test";
+      m.reference_names = {"x1"};
+      m.reference_units = {"N"};
+      m.options.taps = 6;
+      m.options.leakage = 1e-3;
+      m.options.error_band_low_hz = 50.0;
+      m.options.error_band_high_hz = 200.0;
+      m.mu = 0.01;
+      m.model_scale = -1.0;
+      m.model_delay = 2;
+      LmsStepBound b;
+      b.lambda_max = 3.0;
+      b.trace = 9.0;
+      b.mu_max_eigen = 1.0 / 3.0;
+      b.mu_max_trace = 1.0 / 9.0;
+      b.samples_used = 100;
+      m.bound = b;
+      m.bound_log = "log.h5";
+    } else {
+      AdjointRcDesign& m = d.method_design.emplace<AdjointRcDesign>();
+      m.plant_fir = fir;
+      m.plant_fir_source = "test";
+      m.model_scale = -1.0;
+      m.model_delay = 2;
+      m.options.period = 20;
+      m.options.taps = 8;
+      m.options.gain = 0.05;
+      m.proposition1 = CheckProposition1(fir, m.options.gain, 65);
+      AdjointConvergencePrediction a = PredictAdjointConvergence(fir, m.options.gain, 50.0);
       ConvergencePrediction p;
       p.frequency_hz = 50.0;
       p.iteration = a.iteration;
@@ -160,23 +167,31 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
       a.alpha.push_back(Random(3, 3, 20 + i, 0.1));
       a.beta.push_back(Random(3, 2, 30 + i, 0.5));
     }
-    d.disturbance_free = a;
-    d.sincos.frequencies_hz = {50.0, 120.0};
-    d.sincos.tones = 2;
     // Every stored option away from its default, so a field the file drops changes the
     // controller's behaviour (the tracker updates twice within Drive's 0.3 s).
-    d.sincos.rls = {0.99, 0.0, 1e-3, 20.0};  // automatic P_0: automatic_gain is used
-    d.sincos.tracker.update_interval_s = 0.1;
-    d.sincos.tracker.window_s = 0.1;
-    d.sincos.tracker.zero_padding = 2;
-    d.sincos.tracker.min_hz = 20.0;
-    d.sincos.tracker.max_hz = 300.0;
-    d.basis.delays = {1, 3, 7};
-    d.basis.count = 3;
-    d.basis.frequencies = 1;
-    d.basis.band_hz = 100.0;
-    d.basis.offset = 1;
-    d.basis.rls = {0.98, 0.2, 1e-4, 3.0};
+    if (method == FeedforwardMethod::kSineCosine) {
+      SineCosineDesign& m = d.method_design.emplace<SineCosineDesign>();
+      m.disturbance_free = a;
+      SineCosineOptions& o = m.options;
+      o.frequencies_hz = {50.0, 120.0};
+      o.tones = 2;
+      o.rls = {0.99, 0.0, 1e-3, 20.0};  // automatic P_0: automatic_gain is used
+      o.tracker.update_interval_s = 0.1;
+      o.tracker.window_s = 0.1;
+      o.tracker.zero_padding = 2;
+      o.tracker.min_hz = 20.0;
+      o.tracker.max_hz = 300.0;
+    } else {
+      AdaptiveBasisDesign& m = d.method_design.emplace<AdaptiveBasisDesign>();
+      m.disturbance_free = a;
+      AdaptiveBasisOptions& o = m.options;
+      o.delays = {1, 3, 7};
+      o.count = 3;
+      o.frequencies = 1;
+      o.band_hz = 100.0;
+      o.offset = 1;
+      o.rls = {0.98, 0.2, 1e-4, 3.0};
+    }
   }
   return d;
 }
@@ -204,7 +219,7 @@ TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
   const FeedforwardDesign d = BaseDesign(GetParam());
   WriteFeedforwardFile(d, path, Provenance{});
   const FeedforwardDesign r = ReadFeedforwardFile(path);
-  EXPECT_EQ(r.method, d.method);
+  EXPECT_EQ(r.method(), d.method());
   EXPECT_EQ(r.actuator_names, d.actuator_names);
   EXPECT_EQ(r.sensor_units, d.sensor_units);
   auto a = MakeController(d);
@@ -235,15 +250,18 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   const std::string path = (dir.path() / "ff.h5").string();
   const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
   WriteFeedforwardFile(d, path, Provenance{});
-  const FeedforwardDesign r = ReadFeedforwardFile(path);
-  ASSERT_TRUE(r.bound.has_value());
-  EXPECT_EQ(r.bound->lambda_max, 3.0);
-  EXPECT_EQ(r.bound_log, "log.h5");
-  EXPECT_EQ(r.mu, 0.01);
-  EXPECT_EQ(r.model_scale, -1.0);
-  EXPECT_EQ(r.model_delay, 2);
-  EXPECT_EQ(r.lms.error_band_high_hz, 200.0);
-  EXPECT_TRUE(MatrixNear(r.plant_fir->taps[7], d.plant_fir->taps[7], kExact));
+  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const auto* r = std::get_if<MeLmsDesign>(&got.method_design);
+  ASSERT_NE(r, nullptr);
+  const MeLmsDesign& e = std::get<MeLmsDesign>(d.method_design);
+  ASSERT_TRUE(r->bound.has_value());
+  EXPECT_EQ(r->bound->lambda_max, 3.0);
+  EXPECT_EQ(r->bound_log, "log.h5");
+  EXPECT_EQ(r->mu, 0.01);
+  EXPECT_EQ(r->model_scale, -1.0);
+  EXPECT_EQ(r->model_delay, 2);
+  EXPECT_EQ(r->options.error_band_high_hz, 200.0);
+  EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kExact));
 }
 
 TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
@@ -252,8 +270,9 @@ TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
   const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
   WriteFeedforwardFile(d, path, Provenance{});
   const FeedforwardDesign got = ReadFeedforwardFile(path);
-  ASSERT_TRUE(got.lqff.has_value());
-  const LqffRecord &r = *got.lqff, &e = *d.lqff;
+  const auto* read = std::get_if<LqffDesign>(&got.method_design);
+  ASSERT_NE(read, nullptr);
+  const LqffDesign &r = *read, &e = std::get<LqffDesign>(d.method_design);
   EXPECT_EQ(r.model, e.model);
   EXPECT_EQ(r.parameters, e.parameters);
   EXPECT_EQ(r.state_names, e.state_names);
@@ -279,7 +298,7 @@ TEST(FeedforwardFile, LqffImplementationAtAnotherRateIsRefused) {
   testing::ScratchDir dir;
   const std::string path = (dir.path() / "ff.h5").string();
   FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
-  d.lqff->controller.dt = 2.0 / d.fs;
+  std::get<LqffDesign>(d.method_design).controller.dt = 2.0 / d.fs;
   WriteFeedforwardFile(d, path, Provenance{});
   testing::ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput,
                              "disagrees with the file's sample_rate_hz");

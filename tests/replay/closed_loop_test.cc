@@ -103,7 +103,7 @@ TEST(RunClosedLoop, StateSpacePlantAddsItsResponseToTheUncontrolledRecord) {
   const Eigen::MatrixXd y0 = RandomMatrix(500, 2, 2);
   ScriptedController c(u, 2);
   ReplayPlant p;
-  p.state_space = plant;
+  p.model = plant;
   const ClosedLoopResult r = RunClosedLoop(p, y0, Eigen::MatrixXd(), 1000.0, c);
   const Eigen::MatrixXd expected = SimulateDiscrete(plant, u) + y0;
   EXPECT_TRUE(MatrixNear(r.y, expected, kSimulationTol));
@@ -120,7 +120,7 @@ TEST(RunClosedLoop, FirPlantMatchesSimulateFir) {
   const Eigen::MatrixXd y0 = Eigen::MatrixXd::Zero(300, 2);
   ScriptedController c(u, 2);
   ReplayPlant p;
-  p.fir = fir;
+  p.model = fir;
   const ClosedLoopResult r = RunClosedLoop(p, y0, Eigen::MatrixXd(), 1000.0, c);
   EXPECT_TRUE(MatrixNear(r.y, SimulateFir(fir, u), kSimulationTol));
 }
@@ -130,7 +130,7 @@ TEST(RunClosedLoop, SaturationClipsAndCountsTheClippedSamples) {
   u << 0.5, -3.0, 2.0, 0.1, -2.5, 0.2, 1.0, 0.0;
   ScriptedController c(u, 2);
   ReplayPlant p;
-  p.state_space = TwoByTwoPlant();
+  p.model = TwoByTwoPlant();
   ClosedLoopOptions o;
   o.limits.saturation = Eigen::Vector2d(1.0, 0.0);  // actuator 2 unlimited
   const ClosedLoopResult r =
@@ -154,7 +154,7 @@ TEST(RunClosedLoop, RateLimitBoundsTheStepBetweenSamples) {
   s.D = Eigen::MatrixXd::Zero(1, 1);
   s.dt = 0.01;
   ReplayPlant p;
-  p.state_space = s;
+  p.model = s;
   ClosedLoopOptions o;
   o.limits.rate = Eigen::VectorXd::Constant(1, 30.0);  // 0.3 per sample at 100 Hz
   const ClosedLoopResult r =
@@ -172,7 +172,7 @@ TEST(RunClosedLoop, GrowingErrorIsReportedAsDivergenceAndTheCommandZeroed) {
   ScriptedController c(u, 1);
   const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
-  p.state_space = s;
+  p.model = s;
   const Eigen::MatrixXd y0 = Eigen::MatrixXd::Constant(n, 1, 1.0);
   const ClosedLoopResult r = RunClosedLoop(p, y0, Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -193,7 +193,7 @@ TEST(RunClosedLoop, NonFiniteCommandNeverReachesTheRecord) {
   ScriptedController c(u, 1);
   const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
-  p.state_space = s;
+  p.model = s;
   const ClosedLoopResult r =
       RunClosedLoop(p, Eigen::MatrixXd::Ones(50, 1), Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -208,7 +208,7 @@ TEST(RunClosedLoop, UnhealthyControllerIsReportedWithItsReason) {
   c.unhealthy_after_ = 150;
   const StateSpace s = OneSampleDelay(1e-3);
   ReplayPlant p;
-  p.state_space = s;
+  p.model = s;
   const ClosedLoopResult r =
       RunClosedLoop(p, Eigen::MatrixXd::Ones(400, 1), Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -220,7 +220,7 @@ TEST(RunClosedLoop, AdaptationWaitsForTheStartTime) {
   ScriptedController c(Eigen::MatrixXd::Zero(100, 1), 1);
   const StateSpace s = OneSampleDelay(0.01);
   ReplayPlant p;
-  p.state_space = s;
+  p.model = s;
   ClosedLoopOptions o;
   o.adapt_start_s = 0.3;
   RunClosedLoop(p, Eigen::MatrixXd::Zero(100, 1), Eigen::MatrixXd(), 100.0, c, o);
@@ -231,7 +231,7 @@ TEST(RunClosedLoop, SnapshotsFollowTheInterval) {
   ScriptedController c(Eigen::MatrixXd::Zero(1000, 1), 1);
   ReplayPlant p;
   const StateSpace s = OneSampleDelay(1e-3);
-  p.state_space = s;
+  p.model = s;
   ClosedLoopOptions o;
   o.snapshot_interval_s = 0.25;
   const ClosedLoopResult r =
@@ -244,7 +244,7 @@ TEST(RunClosedLoop, SnapshotsFollowTheInterval) {
 TEST(RunClosedLoop, ShapeMismatchNamesBothSides) {
   ScriptedController c(Eigen::MatrixXd::Zero(10, 2), 2);
   ReplayPlant p;
-  p.state_space = TwoByTwoPlant();
+  p.model = TwoByTwoPlant();
   try {
     RunClosedLoop(p, Eigen::MatrixXd::Zero(10, 3), Eigen::MatrixXd(), 1000.0, c);
     FAIL() << "expected an InputError";
@@ -258,7 +258,7 @@ TEST(RunClosedLoop, ShapeMismatchNamesBothSides) {
 TEST(RunClosedLoop, NegativeSaturationIsAUsageError) {
   ScriptedController c(Eigen::MatrixXd::Zero(10, 2), 2);
   ReplayPlant p;
-  p.state_space = TwoByTwoPlant();
+  p.model = TwoByTwoPlant();
   ClosedLoopOptions o;
   o.limits.saturation = Eigen::Vector2d(1.0, -1.0);
   EXPECT_THROW(RunClosedLoop(p, Eigen::MatrixXd::Zero(10, 2), Eigen::MatrixXd(), 1000.0, c, o),

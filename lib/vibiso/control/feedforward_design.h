@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "vibiso/control/adaptive/adaptive_basis.h"
@@ -47,7 +48,7 @@ struct ConvergencePrediction {
 };
 
 // lqff: the continuous (or discrete) design of `vibiso lqff` and its digital implementation.
-struct LqffRecord {
+struct LqffDesign {
   std::string model, model_description;      // plant/hampton_lq.h name and paragraph
   std::map<std::string, double> parameters;  // SI
   std::vector<std::string> state_names, state_units;
@@ -68,43 +69,70 @@ struct LqffRecord {
   LqffControllerData controller;
 };
 
-struct FeedforwardDesign {
-  FeedforwardMethod method = FeedforwardMethod::kMeLms;
-  double fs = 0.0;                                            // Hz
-  std::vector<std::string> actuator_names, actuator_units;    // m
-  std::vector<std::string> sensor_names, sensor_units;        // q
-  std::vector<std::string> reference_names, reference_units;  // r (melms only)
-  std::string model_method;  // the model file's method ("clearbox", "okid", "frf")
-
-  // melms: the controller's plant model C (J taps, q x m) after any deliberate model error.
-  std::optional<FirModel> plant_fir;
+// melms: the controller's plant model C (J taps, q x m) after any deliberate model error, the
+// resolved step and, when a design log was given, eq. (7)'s bound on its reference.
+struct MeLmsDesign {
+  FirModel plant_fir;
   std::string plant_fir_source;  // which model it was made from, for people
   double model_scale = 1.0;      // deliberate model error applied (control/plant_fir.h)
   int model_delay = 0;           // samples
-  MeLmsOptions lms;
-  double mu = 0.0;                    // resolved step (ResolveLmsStepSize)
-  std::optional<LmsStepBound> bound;  // eq. (7) on the design log's reference, if one was given
-  std::string bound_log;              // that log's path
+  MeLmsOptions options;
+  double mu = 0.0;                                            // resolved (ResolveLmsStepSize)
+  std::optional<LmsStepBound> bound;                          // unset: no design log was given
+  std::string bound_log;                                      // that log's path
+  std::vector<std::string> reference_names, reference_units;  // r
+};
 
-  // sincos / basis: the disturbance-free ARX (eq. 15) the controller computes eta with.
-  std::optional<ArxModel> disturbance_free;
-  SineCosineOptions sincos;
-  AdaptiveBasisOptions basis;
+// sincos: the disturbance-free ARX (eq. 15) the controller computes eta with, and its options.
+struct SineCosineDesign {
+  ArxModel disturbance_free;
+  SineCosineOptions options;
+};
 
-  // fdcb: the model's response G_i at the controlled frequencies (f, q x m) and the options.
-  std::vector<Eigen::MatrixXcd> plant_response;
+// basis: the disturbance-free ARX (eq. 15) and the adaptive basis of eq. (19).
+struct AdaptiveBasisDesign {
+  ArxModel disturbance_free;
+  AdaptiveBasisOptions options;
+};
+
+// fdcb: the model's response G_i at the controlled frequencies (f, q x m) and the options.
+struct FrequencyDomainClearBoxDesign {
+  std::vector<Eigen::MatrixXcd> plant_response;  // after any deliberate model error
   std::string plant_response_source;
-  FrequencyDomainClearBoxOptions fdcb;
-  // adjoint: plant_fir above is the controller's G (J taps); the options and eq. (8).
-  AdjointRcOptions adjoint;
-  std::optional<Proposition1Check> proposition1;
-  // fdcb / adjoint: the predicted convergence at each controlled (fdcb) or disturbance (adjoint)
-  // frequency.
-  std::vector<ConvergencePrediction> predictions;
-  // lqff: the design and its implementation at fs.
-  std::optional<LqffRecord> lqff;
+  // The deliberate model error applied to plant_response (for the summary; not in the file).
+  double model_scale = 1.0;
+  int model_delay = 0;  // samples
+  FrequencyDomainClearBoxOptions options;
+};
 
+// adjoint: the controller's G (J taps) after any deliberate model error, the options, eq. (8).
+struct AdjointRcDesign {
+  FirModel plant_fir;
+  std::string plant_fir_source;
+  double model_scale = 1.0;
+  int model_delay = 0;  // samples
+  AdjointRcOptions options;
+  std::optional<Proposition1Check> proposition1;  // unset when the file holds none
+};
+
+// One method's part of a design; the alternatives are in FeedforwardMethod's order.
+using FeedforwardMethodDesign =
+    std::variant<MeLmsDesign, SineCosineDesign, AdaptiveBasisDesign, FrequencyDomainClearBoxDesign,
+                 AdjointRcDesign, LqffDesign>;
+
+struct FeedforwardDesign {
+  double fs = 0.0;                                          // Hz
+  std::vector<std::string> actuator_names, actuator_units;  // m
+  std::vector<std::string> sensor_names, sensor_units;      // q
+  std::string model_method;  // the model file's method ("clearbox", "okid", "frf", "hampton")
+  FeedforwardMethodDesign method_design;
+  // fdcb / adjoint: the predicted convergence at each controlled (fdcb) or disturbance (adjoint)
+  // frequency; empty for the others.
+  std::vector<ConvergencePrediction> predictions;
   Provenance provenance;
+
+  // The method method_design holds.
+  FeedforwardMethod method() const { return static_cast<FeedforwardMethod>(method_design.index()); }
 };
 
 // The controller a design describes, ready to run from rest. Throws as the controllers'

@@ -1,6 +1,8 @@
 #include "vibiso/files/feedforward_file.h"
 
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
@@ -41,15 +43,15 @@ std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
   return pair_units;
 }
 
-void WriteLms(const h5::File& f, const FeedforwardDesign& d) {
+void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& m) {
   h5::Group g = f.CreateGroup("melms");
   g.SetString(
       "description",
       "multiple-error LMS (Agrawal & Chen 2004, eqs. 1-7): controller FIR of `taps` taps per "
       "actuator and reference; plant_fir is the controller's plant model C");
-  const MeLmsOptions& o = d.lms;
+  const MeLmsOptions& o = m.options;
   g.SetInt("taps", o.taps);
-  g.SetDouble("mu", d.mu);
+  g.SetDouble("mu", m.mu);
   g.SetDouble("mu_option", o.mu);
   g.SetDouble("mu_fraction", o.mu_fraction);
   g.SetDouble("leakage", o.leakage);
@@ -60,33 +62,35 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d) {
   g.SetDouble("error_band_low_hz", o.error_band_low_hz);
   g.SetDouble("error_band_high_hz", o.error_band_high_hz);
   g.SetInt("error_band_sections", o.error_band_sections);
-  g.SetDouble("model_scale", d.model_scale);
-  g.SetInt("model_delay", d.model_delay);
-  g.SetString("plant_fir_source", d.plant_fir_source);
-  g.SetStrings("reference_names", d.reference_names);
-  g.SetStrings("reference_units", d.reference_units);
-  WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+  g.SetDouble("model_scale", m.model_scale);
+  g.SetInt("model_delay", m.model_delay);
+  g.SetString("plant_fir_source", m.plant_fir_source);
+  g.SetStrings("reference_names", m.reference_names);
+  g.SetStrings("reference_units", m.reference_units);
+  WriteFirGroup(g, "plant_fir", m.plant_fir, PairNames(d.sensor_names, d.actuator_names),
                 PlantPairUnits(d),
                 "the controller's plant model C, after any deliberate model error");
-  if (d.bound) {
+  if (m.bound) {
+    const LmsStepBound& sb = *m.bound;
     h5::Group b = g.CreateGroup("step_bound");
     b.SetString("description",
                 "eq. (7): lambda_max and trace of the filtered-reference correlation matrix R on "
                 "the design log's reference; 0 < mu < 1/lambda_max");
-    b.SetDouble("lambda_max", d.bound->lambda_max);
-    b.SetDouble("trace", d.bound->trace);
-    b.SetDouble("mu_max_eigen", d.bound->mu_max_eigen);
-    b.SetDouble("mu_max_trace", d.bound->mu_max_trace);
-    b.SetInt("samples_used", d.bound->samples_used);
-    b.SetString("log", d.bound_log);
+    b.SetDouble("lambda_max", sb.lambda_max);
+    b.SetDouble("trace", sb.trace);
+    b.SetDouble("mu_max_eigen", sb.mu_max_eigen);
+    b.SetDouble("mu_max_trace", sb.mu_max_trace);
+    b.SetInt("samples_used", sb.samples_used);
+    b.SetString("log", m.bound_log);
   }
 }
 
-void ReadLms(const h5::File& f, FeedforwardDesign* d) {
+MeLmsDesign ReadLms(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("melms");
-  MeLmsOptions& o = d->lms;
+  MeLmsDesign m;
+  MeLmsOptions& o = m.options;
   o.taps = static_cast<int>(g.GetInt("taps"));
-  d->mu = g.GetDouble("mu");
+  m.mu = g.GetDouble("mu");
   o.mu = g.GetDouble("mu_option");
   o.mu_fraction = g.GetDouble("mu_fraction");
   o.leakage = g.GetDouble("leakage");
@@ -99,13 +103,13 @@ void ReadLms(const h5::File& f, FeedforwardDesign* d) {
   o.error_band_sections = static_cast<int>(g.GetInt("error_band_sections"));
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
-  d->model_scale = g.GetDouble("model_scale");
-  d->model_delay = static_cast<int>(g.GetInt("model_delay"));
-  d->plant_fir_source = g.GetString("plant_fir_source");
-  d->reference_names = g.GetStrings("reference_names");
-  d->reference_units = g.GetStrings("reference_units");
-  d->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d->sensor_names.size()),
-                              static_cast<Eigen::Index>(d->actuator_names.size()));
+  m.model_scale = g.GetDouble("model_scale");
+  m.model_delay = static_cast<int>(g.GetInt("model_delay"));
+  m.plant_fir_source = g.GetString("plant_fir_source");
+  m.reference_names = g.GetStrings("reference_names");
+  m.reference_units = g.GetStrings("reference_units");
+  m.plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d.sensor_names.size()),
+                             static_cast<Eigen::Index>(d.actuator_names.size()));
   if (g.HasGroup("step_bound")) {
     h5::Group b = g.OpenGroup("step_bound");
     LmsStepBound sb;
@@ -114,9 +118,10 @@ void ReadLms(const h5::File& f, FeedforwardDesign* d) {
     sb.mu_max_eigen = b.GetDouble("mu_max_eigen");
     sb.mu_max_trace = b.GetDouble("mu_max_trace");
     sb.samples_used = b.GetInt("samples_used");
-    d->bound = sb;
-    d->bound_log = b.GetString("log");
+    m.bound = sb;
+    m.bound_log = b.GetString("log");
   }
+  return m;
 }
 
 void WriteBasisOptions(const h5::Group& g, const AdaptiveBasisOptions& o) {
@@ -132,9 +137,9 @@ void WriteBasisOptions(const h5::Group& g, const AdaptiveBasisOptions& o) {
   WriteRls(b, o.rls);
 }
 
-void ReadBasisOptions(const h5::Group& g, FeedforwardDesign* d) {
+AdaptiveBasisOptions ReadBasisOptions(const h5::Group& g) {
   h5::Group b = g.OpenGroup("basis");
-  AdaptiveBasisOptions& o = d->basis;
+  AdaptiveBasisOptions o;
   const Eigen::VectorXd delays = b.ReadVector("delays");
   o.delays.clear();
   for (Eigen::Index i = 0; i < delays.size(); ++i) {
@@ -150,60 +155,76 @@ void ReadBasisOptions(const h5::Group& g, FeedforwardDesign* d) {
   o.rls = ReadRls(b);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(b.Where() + ": " + why);
+  return o;
 }
 
-void WriteClearBox(const h5::File& f, const FeedforwardDesign& d) {
+// /clearbox with the disturbance-free ARX; the caller adds the method's options.
+h5::Group WriteClearBox(const h5::File& f, const ArxModel& disturbance_free) {
   h5::Group g = f.CreateGroup("clearbox");
   g.SetString("description",
               "time-domain clear box (Agrawal & Chen 2004, sec. 3.2): the disturbance-free ARX "
               "computes eta(k) (eq. 16); u_f = Psi b(k) with Psi by RLS on eq. (17)");
-  WriteArxGroup(g, "disturbance_free", *d.disturbance_free,
+  WriteArxGroup(g, "disturbance_free", disturbance_free,
                 "disturbance-free ARX, eq. (15): alpha = [alpha_1 ... alpha_p] (q x pq), beta = "
                 "[beta_1 ... beta_p] (q x pm)");
-  if (d.method == FeedforwardMethod::kSineCosine) {
-    const SineCosineOptions& o = d.sincos;
-    h5::Group s = g.CreateGroup("sincos");
-    s.SetString("description", "sine/cosine basis at the tracked frequencies, eq. (18)");
-    s.WriteVector("frequencies_hz", ToVector(o.frequencies_hz));
-    s.SetInt("tones", o.tones);
-    s.SetInt("track", o.track ? 1 : 0);
-    WriteRls(s, o.rls);
-    s.SetDouble("update_interval_s", o.tracker.update_interval_s);
-    s.SetDouble("window_s", o.tracker.window_s);
-    s.SetInt("zero_padding", o.tracker.zero_padding);
-    s.SetDouble("min_hz", o.tracker.min_hz);
-    s.SetDouble("max_hz", o.tracker.max_hz);
-    s.SetDouble("min_separation_hz", o.tracker.min_separation_hz);
-    s.SetInt("refine", o.tracker.refine ? 1 : 0);
-  } else {
-    WriteBasisOptions(g, d.basis);
-  }
+  return g;
 }
 
-void ReadClearBox(const h5::File& f, FeedforwardDesign* d) {
+void WriteSineCosine(const h5::File& f, const SineCosineDesign& m) {
+  const h5::Group g = WriteClearBox(f, m.disturbance_free);
+  const SineCosineOptions& o = m.options;
+  h5::Group s = g.CreateGroup("sincos");
+  s.SetString("description", "sine/cosine basis at the tracked frequencies, eq. (18)");
+  s.WriteVector("frequencies_hz", ToVector(o.frequencies_hz));
+  s.SetInt("tones", o.tones);
+  s.SetInt("track", o.track ? 1 : 0);
+  WriteRls(s, o.rls);
+  s.SetDouble("update_interval_s", o.tracker.update_interval_s);
+  s.SetDouble("window_s", o.tracker.window_s);
+  s.SetInt("zero_padding", o.tracker.zero_padding);
+  s.SetDouble("min_hz", o.tracker.min_hz);
+  s.SetDouble("max_hz", o.tracker.max_hz);
+  s.SetDouble("min_separation_hz", o.tracker.min_separation_hz);
+  s.SetInt("refine", o.tracker.refine ? 1 : 0);
+}
+
+void WriteAdaptiveBasis(const h5::File& f, const AdaptiveBasisDesign& m) {
+  WriteBasisOptions(WriteClearBox(f, m.disturbance_free), m.options);
+}
+
+ArxModel ReadDisturbanceFree(const h5::Group& g, const FeedforwardDesign& d) {
+  return ReadArxGroup(g, "disturbance_free", static_cast<Eigen::Index>(d.sensor_names.size()),
+                      static_cast<Eigen::Index>(d.actuator_names.size()));
+}
+
+SineCosineDesign ReadSineCosine(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("clearbox");
-  d->disturbance_free =
-      ReadArxGroup(g, "disturbance_free", static_cast<Eigen::Index>(d->sensor_names.size()),
-                   static_cast<Eigen::Index>(d->actuator_names.size()));
+  SineCosineDesign m;
+  m.disturbance_free = ReadDisturbanceFree(g, d);
   std::string why;
-  if (d->method == FeedforwardMethod::kSineCosine) {
-    h5::Group s = g.OpenGroup("sincos");
-    SineCosineOptions& o = d->sincos;
-    o.frequencies_hz = FromVector(s.ReadVector("frequencies_hz"));
-    o.tones = static_cast<int>(s.GetInt("tones"));
-    o.track = s.GetInt("track") != 0;
-    o.rls = ReadRls(s);
-    o.tracker.update_interval_s = s.GetDouble("update_interval_s");
-    o.tracker.window_s = s.GetDouble("window_s");
-    o.tracker.zero_padding = static_cast<int>(s.GetInt("zero_padding"));
-    o.tracker.min_hz = s.GetDouble("min_hz");
-    o.tracker.max_hz = s.GetDouble("max_hz");
-    o.tracker.min_separation_hz = s.GetDouble("min_separation_hz");
-    o.tracker.refine = s.GetInt("refine") != 0;
-    if (!o.IsValid(d->fs, &why)) throw InputError(s.Where() + ": " + why);
-  } else {
-    ReadBasisOptions(g, d);
-  }
+  h5::Group s = g.OpenGroup("sincos");
+  SineCosineOptions& o = m.options;
+  o.frequencies_hz = FromVector(s.ReadVector("frequencies_hz"));
+  o.tones = static_cast<int>(s.GetInt("tones"));
+  o.track = s.GetInt("track") != 0;
+  o.rls = ReadRls(s);
+  o.tracker.update_interval_s = s.GetDouble("update_interval_s");
+  o.tracker.window_s = s.GetDouble("window_s");
+  o.tracker.zero_padding = static_cast<int>(s.GetInt("zero_padding"));
+  o.tracker.min_hz = s.GetDouble("min_hz");
+  o.tracker.max_hz = s.GetDouble("max_hz");
+  o.tracker.min_separation_hz = s.GetDouble("min_separation_hz");
+  o.tracker.refine = s.GetInt("refine") != 0;
+  if (!o.IsValid(d.fs, &why)) throw InputError(s.Where() + ": " + why);
+  return m;
+}
+
+AdaptiveBasisDesign ReadAdaptiveBasis(const h5::File& f, const FeedforwardDesign& d) {
+  h5::Group g = f.OpenGroup("clearbox");
+  AdaptiveBasisDesign m;
+  m.disturbance_free = ReadDisturbanceFree(g, d);
+  m.options = ReadBasisOptions(g);
+  return m;
 }
 
 void WriteLearning(const h5::Group& g, const LearningGainOptions& o) {
@@ -227,13 +248,14 @@ LearningGainOptions ReadLearning(const h5::Group& g) {
   return o;
 }
 
-void WriteFdcb(const h5::File& f, const FeedforwardDesign& d) {
+void WriteFdcb(const h5::File& f, const FeedforwardDesign& d,
+               const FrequencyDomainClearBoxDesign& m) {
   h5::Group g = f.CreateGroup("fdcb");
   g.SetString("description",
               "frequency-domain clear box in batch mode (Agrawal & Chen 2004, sec. 3.3): "
               "U_i <- U_i + L_i (beta_i D_i - Y_i) per controlled frequency and repetition, L_i "
               "from the model response G_i (plant_response) by the learning law");
-  const FrequencyDomainClearBoxOptions& o = d.fdcb;
+  const FrequencyDomainClearBoxOptions& o = m.options;
   g.WriteVector("frequencies_hz", ToVector(o.frequencies_hz)).SetString("units", "Hz");
   g.SetInt("batch", o.batch);
   g.SetInt("settle", o.settle);
@@ -247,15 +269,16 @@ void WriteFdcb(const h5::File& f, const FeedforwardDesign& d) {
   if (o.u_max.size() > 0) {
     g.WriteVector("u_max", o.u_max).SetStrings("units", d.actuator_units);
   }
-  g.SetString("plant_response_source", d.plant_response_source);
-  WriteComplexMatrices(g, "plant_response", d.plant_response,
+  g.SetString("plant_response_source", m.plant_response_source);
+  WriteComplexMatrices(g, "plant_response", m.plant_response,
                        PairNames(d.sensor_names, d.actuator_names),
                        "the model's G_i at frequencies_hz[i], one row per frequency");
 }
 
-void ReadFdcb(const h5::File& f, FeedforwardDesign* d) {
+FrequencyDomainClearBoxDesign ReadFdcb(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("fdcb");
-  FrequencyDomainClearBoxOptions& o = d->fdcb;
+  FrequencyDomainClearBoxDesign m;
+  FrequencyDomainClearBoxOptions& o = m.options;
   o.frequencies_hz = FromVector(g.ReadVector("frequencies_hz"));
   o.batch = static_cast<int>(g.GetInt("batch"));
   o.settle = static_cast<int>(g.GetInt("settle"));
@@ -272,37 +295,38 @@ void ReadFdcb(const h5::File& f, FeedforwardDesign* d) {
   o.qp.tolerance = g.GetDouble("qp_tolerance");
   o.qp.max_evaluations = static_cast<int>(g.GetInt("qp_max_evaluations"));
   if (g.HasDataset("u_max")) o.u_max = g.ReadVector("u_max");
-  d->plant_response_source = g.GetString("plant_response_source");
-  const auto q = static_cast<Eigen::Index>(d->sensor_names.size());
-  const auto m = static_cast<Eigen::Index>(d->actuator_names.size());
-  d->plant_response = ReadComplexMatrices(g, "plant_response", q, m);
-  if (d->plant_response.size() != o.frequencies_hz.size()) {
+  m.plant_response_source = g.GetString("plant_response_source");
+  const auto q = static_cast<Eigen::Index>(d.sensor_names.size());
+  const auto actuators = static_cast<Eigen::Index>(d.actuator_names.size());
+  m.plant_response = ReadComplexMatrices(g, "plant_response", q, actuators);
+  if (m.plant_response.size() != o.frequencies_hz.size()) {
     throw InputError(g.Where() + "/plant_response_real: expected one row per frequency (" +
                      std::to_string(o.frequencies_hz.size()) + "), found " +
-                     std::to_string(d->plant_response.size()));
+                     std::to_string(m.plant_response.size()));
   }
   std::string why;
-  if (!o.IsValid(d->fs, m, &why)) throw InputError(g.Where() + ": " + why);
+  if (!o.IsValid(d.fs, actuators, &why)) throw InputError(g.Where() + ": " + why);
+  return m;
 }
 
-void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d) {
+void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d, const AdjointRcDesign& m) {
   h5::Group g = f.CreateGroup("adjoint");
   g.SetString("description",
               "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6): u(t) = u(t - N) - "
               "b sum_i G_i^T y(t - N + i), G_i the plant_fir taps (J of them)");
-  const AdjointRcOptions& o = d.adjoint;
+  const AdjointRcOptions& o = m.options;
   g.SetInt("period", o.period);
   g.SetDouble("gain", o.gain);
   g.SetInt("taps", o.taps);
   g.SetString("form", ToString(o.form));
-  g.SetString("plant_fir_source", d.plant_fir_source);
-  g.SetDouble("model_scale", d.model_scale);
-  g.SetInt("model_delay", d.model_delay);
-  WriteFirGroup(g, "plant_fir", *d.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+  g.SetString("plant_fir_source", m.plant_fir_source);
+  g.SetDouble("model_scale", m.model_scale);
+  g.SetInt("model_delay", m.model_delay);
+  WriteFirGroup(g, "plant_fir", m.plant_fir, PairNames(d.sensor_names, d.actuator_names),
                 PlantPairUnits(d),
                 "the controller's plant model G, after any deliberate model error");
-  if (d.proposition1) {
-    const Proposition1Check& p = *d.proposition1;
+  if (m.proposition1) {
+    const Proposition1Check& p = *m.proposition1;
     h5::Group c = g.CreateGroup("proposition1");
     c.SetString("description",
                 "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
@@ -316,9 +340,10 @@ void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   }
 }
 
-void ReadAdjoint(const h5::File& f, FeedforwardDesign* d) {
+AdjointRcDesign ReadAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("adjoint");
-  AdjointRcOptions& o = d->adjoint;
+  AdjointRcDesign m;
+  AdjointRcOptions& o = m.options;
   o.period = static_cast<int>(g.GetInt("period"));
   o.gain = g.GetDouble("gain");
   o.taps = static_cast<int>(g.GetInt("taps"));
@@ -329,11 +354,11 @@ void ReadAdjoint(const h5::File& f, FeedforwardDesign* d) {
   }
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
-  d->plant_fir_source = g.GetString("plant_fir_source");
-  d->model_scale = g.GetDouble("model_scale");
-  d->model_delay = static_cast<int>(g.GetInt("model_delay"));
-  d->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d->sensor_names.size()),
-                              static_cast<Eigen::Index>(d->actuator_names.size()));
+  m.plant_fir_source = g.GetString("plant_fir_source");
+  m.model_scale = g.GetDouble("model_scale");
+  m.model_delay = static_cast<int>(g.GetInt("model_delay"));
+  m.plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d.sensor_names.size()),
+                             static_cast<Eigen::Index>(d.actuator_names.size()));
   if (g.HasGroup("proposition1")) {
     h5::Group c = g.OpenGroup("proposition1");
     Proposition1Check p;
@@ -343,8 +368,9 @@ void ReadAdjoint(const h5::File& f, FeedforwardDesign* d) {
     p.sup_gain_squared = c.GetDouble("sup_gain_squared");
     p.gain_bound = c.GetDouble("gain_bound");
     p.satisfied = c.GetInt("satisfied") != 0;
-    d->proposition1 = p;
+    m.proposition1 = p;
   }
+  return m;
 }
 
 // /prediction: per frequency row, per direction column.
@@ -439,8 +465,7 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
 }
 
 // /lqff: the design (continuous or discrete) and its digital implementation at fs.
-void WriteLqff(const h5::File& f, const FeedforwardDesign& d) {
-  const LqffRecord& r = *d.lqff;
+void WriteLqff(const h5::File& f, const LqffDesign& r) {
   h5::Group g = f.CreateGroup("lqff");
   g.SetString("description",
               "LQR feedback + optimal preview feedforward (Hampton et al. 1992, eqs. 33, 35, 41): "
@@ -513,9 +538,9 @@ void WriteLqff(const h5::File& f, const FeedforwardDesign& d) {
   h.WriteVector("sensor_noise", r.sensor_noise);
 }
 
-void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
+LqffDesign ReadLqff(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("lqff");
-  LqffRecord r;
+  LqffDesign r;
   r.model = g.GetString("model");
   r.model_description = g.GetString("model_description");
   const std::vector<std::string> names = g.GetStrings("parameter_names");
@@ -579,14 +604,14 @@ void ReadLqff(const h5::File& f, FeedforwardDesign* d) {
   r.sensor_noise = h.ReadVector("sensor_noise");
   std::string why;
   if (!c.IsValid(&why)) throw InputError(h.Where() + ": " + why);
-  if (std::abs(c.dt * d->fs - 1.0) > 1e-9) {
+  if (std::abs(c.dt * d.fs - 1.0) > 1e-9) {
     throw InputError(h.WhereAttr("dt") + " disagrees with the file's sample_rate_hz");
   }
-  if (c.Cy.rows() != static_cast<Eigen::Index>(d->sensor_names.size()) ||
-      d->actuator_names.size() != 1) {
+  if (c.Cy.rows() != static_cast<Eigen::Index>(d.sensor_names.size()) ||
+      d.actuator_names.size() != 1) {
     throw InputError(h.Where() + ": expected one actuator and Cy rows = the sensors");
   }
-  d->lqff = std::move(r);
+  return r;
 }
 
 }  // namespace
@@ -597,31 +622,32 @@ void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
   {
     h5::File f(out.temp_path(), h5::File::Mode::kCreate, path);
     h5::WriteHeader(f, kFeedforwardSchema.name, kFeedforwardSchema.version, provenance);
-    f.SetString("method", ToString(d.method));
+    f.SetString("method", ToString(d.method()));
     f.SetDouble("sample_rate_hz", d.fs);
     f.SetStrings("actuator_names", d.actuator_names);
     f.SetStrings("actuator_units", d.actuator_units);
     f.SetStrings("sensor_names", d.sensor_names);
     f.SetStrings("sensor_units", d.sensor_units);
     f.SetString("model_method", d.model_method);
-    switch (d.method) {
-      case FeedforwardMethod::kMeLms:
-        WriteLms(f, d);
-        break;
-      case FeedforwardMethod::kSineCosine:
-      case FeedforwardMethod::kAdaptiveBasis:
-        WriteClearBox(f, d);
-        break;
-      case FeedforwardMethod::kFrequencyDomainClearBox:
-        WriteFdcb(f, d);
-        break;
-      case FeedforwardMethod::kAdjoint:
-        WriteAdjoint(f, d);
-        break;
-      case FeedforwardMethod::kLqff:
-        WriteLqff(f, d);
-        break;
-    }
+    std::visit(
+        [&](const auto& m) {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, MeLmsDesign>) {
+            WriteLms(f, d, m);
+          } else if constexpr (std::is_same_v<M, SineCosineDesign>) {
+            WriteSineCosine(f, m);
+          } else if constexpr (std::is_same_v<M, AdaptiveBasisDesign>) {
+            WriteAdaptiveBasis(f, m);
+          } else if constexpr (std::is_same_v<M, FrequencyDomainClearBoxDesign>) {
+            WriteFdcb(f, d, m);
+          } else if constexpr (std::is_same_v<M, AdjointRcDesign>) {
+            WriteAdjoint(f, d, m);
+          } else {
+            static_assert(std::is_same_v<M, LqffDesign>, "a method without a writer");
+            WriteLqff(f, m);
+          }
+        },
+        d.method_design);
     WritePredictions(f, d);
     f.Close();
   }
@@ -632,9 +658,10 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   h5::File f(path, h5::File::Mode::kRead);
   h5::CheckSchema(f, kFeedforwardSchema.name, kFeedforwardSchema.version);
   FeedforwardDesign d;
-  const std::string method = f.GetString("method");
+  const std::string method_name = f.GetString("method");
+  FeedforwardMethod method = FeedforwardMethod::kMeLms;
   try {
-    d.method = FeedforwardMethodFromString(method, f.WhereAttr("method"));
+    method = FeedforwardMethodFromString(method_name, f.WhereAttr("method"));
   } catch (const Error& e) {
     throw InputError(e.what());
   }
@@ -647,22 +674,24 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   d.sensor_names = f.GetStrings("sensor_names");
   d.sensor_units = f.GetStrings("sensor_units");
   d.model_method = f.GetString("model_method");
-  switch (d.method) {
+  switch (method) {
     case FeedforwardMethod::kMeLms:
-      ReadLms(f, &d);
+      d.method_design = ReadLms(f, d);
       break;
     case FeedforwardMethod::kSineCosine:
+      d.method_design = ReadSineCosine(f, d);
+      break;
     case FeedforwardMethod::kAdaptiveBasis:
-      ReadClearBox(f, &d);
+      d.method_design = ReadAdaptiveBasis(f, d);
       break;
     case FeedforwardMethod::kFrequencyDomainClearBox:
-      ReadFdcb(f, &d);
+      d.method_design = ReadFdcb(f, d);
       break;
     case FeedforwardMethod::kAdjoint:
-      ReadAdjoint(f, &d);
+      d.method_design = ReadAdjoint(f, d);
       break;
     case FeedforwardMethod::kLqff:
-      ReadLqff(f, &d);
+      d.method_design = ReadLqff(f, d);
       break;
   }
   ReadPredictions(f, &d);

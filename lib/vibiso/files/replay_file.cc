@@ -91,7 +91,7 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
     WriteSeries(f, "uncontrolled", *r.uncontrolled, log.y.names, log.y.units, s.fs,
                 log.truth ? "sensors without control: truth.disturbance + truth.sensor_noise"
                           : "sensors without control: y - G u_log with the identified G");
-    if (d.method == FeedforwardMethod::kMeLms && log.x) {
+    if (d.method() == FeedforwardMethod::kMeLms && log.x) {
       WriteSeries(f, "x", log.x->data, log.x->names, log.x->units, s.fs,
                   "reference the controller filtered");
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
@@ -14,35 +15,7 @@ namespace {
 class PlantStepper {
  public:
   explicit PlantStepper(const ReplayPlant& plant) {
-    if (plant.state_space.has_value() == plant.fir.has_value()) {
-      throw UsageError("replay plant: exactly one of a state-space and a FIR model must be given");
-    }
-    if (plant.state_space) {
-      const StateSpace& ss = *plant.state_space;
-      ss.Validate("replay plant");
-      if (ss.continuous()) throw UsageError("replay plant: expected a discrete-time model");
-      ss_ = &ss;
-      state_ = Eigen::VectorXd::Zero(ss.states());
-      next_ = state_;
-      inputs_ = ss.inputs();
-      outputs_ = ss.outputs();
-    } else {
-      const FirModel& fir = *plant.fir;
-      if (fir.taps.empty()) throw UsageError("replay plant: the FIR model has no taps");
-      taps_ = fir.length();
-      outputs_ = fir.taps[0].rows();
-      inputs_ = fir.taps[0].cols();
-      // Column block j holds G_j, so [G_0 .. G_{J-1}] times [u(k); u(k-1); ...] is y(k).
-      stacked_.resize(outputs_, taps_ * inputs_);
-      for (Eigen::Index j = 0; j < taps_; ++j) {
-        if (fir.taps[j].rows() != outputs_ || fir.taps[j].cols() != inputs_) {
-          throw UsageError("replay plant: FIR taps of different shapes");
-        }
-        stacked_.middleCols(j * inputs_, inputs_) = fir.taps[j];
-      }
-      // Doubled history: the J newest inputs are always contiguous, newest first.
-      history_ = Eigen::VectorXd::Zero(2 * taps_ * inputs_);
-    }
+    std::visit([this](const auto& model) { Init(model); }, plant.model);
   }
 
   Eigen::Index inputs() const { return inputs_; }
@@ -65,6 +38,33 @@ class PlantStepper {
   }
 
  private:
+  void Init(const StateSpace& ss) {
+    ss.Validate("replay plant");
+    if (ss.continuous()) throw UsageError("replay plant: expected a discrete-time model");
+    ss_ = &ss;
+    state_ = Eigen::VectorXd::Zero(ss.states());
+    next_ = state_;
+    inputs_ = ss.inputs();
+    outputs_ = ss.outputs();
+  }
+
+  void Init(const FirModel& fir) {
+    if (fir.taps.empty()) throw UsageError("replay plant: the FIR model has no taps");
+    taps_ = fir.length();
+    outputs_ = fir.taps[0].rows();
+    inputs_ = fir.taps[0].cols();
+    // Column block j holds G_j, so [G_0 .. G_{J-1}] times [u(k); u(k-1); ...] is y(k).
+    stacked_.resize(outputs_, taps_ * inputs_);
+    for (Eigen::Index j = 0; j < taps_; ++j) {
+      if (fir.taps[j].rows() != outputs_ || fir.taps[j].cols() != inputs_) {
+        throw UsageError("replay plant: FIR taps of different shapes");
+      }
+      stacked_.middleCols(j * inputs_, inputs_) = fir.taps[j];
+    }
+    // Doubled history: the J newest inputs are always contiguous, newest first.
+    history_ = Eigen::VectorXd::Zero(2 * taps_ * inputs_);
+  }
+
   const StateSpace* ss_ = nullptr;
   Eigen::VectorXd state_, next_;
   Eigen::MatrixXd stacked_;

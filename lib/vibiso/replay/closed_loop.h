@@ -22,8 +22,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "vibiso/control/controller.h"
@@ -33,10 +33,9 @@
 namespace vibiso {
 
 // The plant of the loop: a discrete state-space model (dt = 1/fs) or a FIR model, m inputs and
-// q outputs. Exactly one is set.
+// q outputs.
 struct ReplayPlant {
-  std::optional<StateSpace> state_space;
-  std::optional<FirModel> fir;
+  std::variant<StateSpace, FirModel> model;
   std::string source;  // for people: "true plant (log truth)", "identified (okid, MODEL.h5)", ...
 };
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <variant>
 
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
@@ -39,7 +40,7 @@ std::string Repetitions(double r) {
 
 std::string PredictionTable(const FeedforwardDesign& d) {
   std::string s;
-  const bool adjoint = d.method == FeedforwardMethod::kAdjoint;
+  const bool adjoint = d.method() == FeedforwardMethod::kAdjoint;
   for (const auto& p : d.predictions) {
     const IterationAnalysis& it = p.iteration;
     s += "prediction at " + ShortNumber(p.frequency_hz) + " Hz: spectral radius " +
@@ -89,8 +90,8 @@ nlohmann::json PredictionJson(const FeedforwardDesign& d) {
 
 nlohmann::json BatchDesignJson(const FeedforwardDesign& d) {
   nlohmann::json j;
-  if (d.method == FeedforwardMethod::kFrequencyDomainClearBox) {
-    const FrequencyDomainClearBoxOptions& o = d.fdcb;
+  if (const auto* m = std::get_if<FrequencyDomainClearBoxDesign>(&d.method_design)) {
+    const FrequencyDomainClearBoxOptions& o = m->options;
     j["frequencies_hz"] = o.frequencies_hz;
     j["batch"] = o.batch;
     j["settle"] = o.settle;
@@ -99,26 +100,28 @@ nlohmann::json BatchDesignJson(const FeedforwardDesign& d) {
     j["magnitude_floor"] = o.learning.magnitude_floor;
     j["allocation"] = ToString(o.allocation);
     j["u_max"] = std::vector<double>(o.u_max.data(), o.u_max.data() + o.u_max.size());
-    j["plant_source"] = d.plant_response_source;
-  } else if (d.method == FeedforwardMethod::kAdjoint) {
-    const AdjointRcOptions& o = d.adjoint;
+    j["plant_source"] = m->plant_response_source;
+    j["model_scale"] = m->model_scale;
+    j["model_delay"] = m->model_delay;
+  } else if (const auto* m = std::get_if<AdjointRcDesign>(&d.method_design)) {
+    const AdjointRcOptions& o = m->options;
     j["period"] = o.period;
     j["adjoint_gain"] = o.gain;
     j["taps"] = o.taps;
     j["form"] = ToString(o.form);
-    j["plant_source"] = d.plant_fir_source;
-    if (d.proposition1) {
-      const Proposition1Check& p = *d.proposition1;
+    j["plant_source"] = m->plant_fir_source;
+    if (m->proposition1) {
+      const Proposition1Check& p = *m->proposition1;
       j["proposition1"] = {{"sup_norm", p.sup_norm},
                            {"worst_frequency_hz", p.worst_frequency_hz},
                            {"gain_bound", p.gain_bound},
                            {"satisfied", p.satisfied}};
     }
+    j["model_scale"] = m->model_scale;
+    j["model_delay"] = m->model_delay;
   } else {
     return j;
   }
-  j["model_scale"] = d.model_scale;
-  j["model_delay"] = d.model_delay;
   j["prediction"] = PredictionJson(d);
   return j;
 }
@@ -130,7 +133,8 @@ Eigen::VectorXd ParseActuatorValues(const std::string& text, Eigen::Index m,
 
 void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& mf,
                                    FeedforwardDesign* d, std::vector<std::string>* notes) {
-  FrequencyDomainClearBoxOptions& o = d->fdcb;
+  FrequencyDomainClearBoxDesign& m = d->method_design.emplace<FrequencyDomainClearBoxDesign>();
+  FrequencyDomainClearBoxOptions& o = m.options;
   o.frequencies_hz = DisturbanceFrequencies(q, mf, "fdcb");
   if (q.batch) o.batch = *q.batch;
   if (q.settle) o.settle = *q.settle;
@@ -145,19 +149,19 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
   }
   o.allocation = CancellationAllocationRuleFromString(q.allocation.empty() ? "none" : q.allocation,
                                                       "--allocation");
-  const auto m = static_cast<Eigen::Index>(d->actuator_names.size());
-  if (q.u_max) o.u_max = ParseActuatorValues(*q.u_max, m, "--u-max");
+  const auto actuators = static_cast<Eigen::Index>(d->actuator_names.size());
+  if (q.u_max) o.u_max = ParseActuatorValues(*q.u_max, actuators, "--u-max");
   if (o.allocation != CancellationAllocationRule::kNone && o.u_max.size() == 0) {
     throw UsageError("--allocation " + ToString(o.allocation) +
-                     ": give the actuator limit with --u-max (one value or " + std::to_string(m) +
-                     ", in " +
+                     ": give the actuator limit with --u-max (one value or " +
+                     std::to_string(actuators) + ", in " +
                      (d->actuator_units.empty() ? "the input unit" : d->actuator_units[0]) + ")");
   }
   if (!q.log.empty()) notes->push_back("--log is not used by fdcb");
   std::string why;
-  if (!o.IsValid(d->fs, m, &why)) throw UsageError(why);
-  d->plant_response = PlantResponseFromModel(
-      mf, q.plant, o.frequencies_hz, {"okid", "clearbox", "fir"}, &d->plant_response_source);
+  if (!o.IsValid(d->fs, actuators, &why)) throw UsageError(why);
+  m.plant_response = PlantResponseFromModel(mf, q.plant, o.frequencies_hz,
+                                            {"okid", "clearbox", "fir"}, &m.plant_response_source);
   if (q.model_scale != 1.0 || q.model_delay != 0) {
     if (!std::isfinite(q.model_scale) || q.model_scale == 0.0) {
       throw UsageError("--model-scale: expected a finite non-zero factor, got " +
@@ -165,15 +169,15 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
     }
     for (size_t i = 0; i < o.frequencies_hz.size(); ++i) {
       const double w = 2 * M_PI * o.frequencies_hz[i] / d->fs;
-      d->plant_response[i] *= q.model_scale * std::polar(1.0, -w * q.model_delay);
+      m.plant_response[i] *= q.model_scale * std::polar(1.0, -w * q.model_delay);
     }
     notes->push_back("deliberate model error: G_i times " + ShortNumber(q.model_scale) +
                      ", delayed " + std::to_string(q.model_delay) + " samples");
   }
-  d->model_scale = q.model_scale;
-  d->model_delay = q.model_delay;
+  m.model_scale = q.model_scale;
+  m.model_delay = q.model_delay;
   // The controller resolves batch and settle and forms L_i; record what it chose.
-  const FrequencyDomainClearBox c(d->plant_response, d->fs, o);
+  const FrequencyDomainClearBox c(m.plant_response, d->fs, o);
   o.batch = c.batch();
   o.settle = c.settle();
   if (!c.synchronous()) {
@@ -199,7 +203,8 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
 
 void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                      std::vector<std::string>* notes) {
-  AdjointRcOptions& o = d->adjoint;
+  AdjointRcDesign& m = d->method_design.emplace<AdjointRcDesign>();
+  AdjointRcOptions& o = m.options;
   const std::vector<double> freqs = DisturbanceFrequencies(q, mf, "adjoint");
   if (!q.log.empty()) notes->push_back("--log is not used by adjoint");
   double f0 = freqs[0];
@@ -232,9 +237,9 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
                      std::to_string(o.taps));
   }
   FirModel fir = PlantFirWithModelError(mf, q.plant, o.taps, q.model_scale, q.model_delay,
-                                        &d->plant_fir_source, notes);
-  d->model_scale = q.model_scale;
-  d->model_delay = q.model_delay;
+                                        &m.plant_fir_source, notes);
+  m.model_scale = q.model_scale;
+  m.model_delay = q.model_delay;
   const Proposition1Check unit = CheckProposition1(fir, 1.0);
   if (q.adjoint_gain) {
     o.gain = *q.adjoint_gain;
@@ -248,8 +253,8 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
   }
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
-  d->proposition1 = CheckProposition1(fir, o.gain);
-  const Proposition1Check& p1 = *d->proposition1;
+  const Proposition1Check p1 = CheckProposition1(fir, o.gain);
+  m.proposition1 = p1;
   if (!p1.satisfied) {
     notes->push_back("eq. (8) does not hold for b = " + ShortNumber(o.gain) +
                      ": sup sigma_max(I - b G G^H) = " + ShortNumber(p1.sup_norm) + " at " +
@@ -273,7 +278,7 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
     }
     d->predictions.push_back(std::move(p));
   }
-  d->plant_fir = std::move(fir);
+  m.plant_fir = std::move(fir);
 }
 
 }  // namespace vibiso

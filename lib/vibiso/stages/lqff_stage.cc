@@ -262,16 +262,13 @@ LqffSummary RunLqff(const LqffRequest& q) {
   }
 
   FeedforwardDesign d;
-  d.method = FeedforwardMethod::kLqff;
   d.fs = fs;
   d.actuator_names = {"i"};
   d.actuator_units = {"A"};
   d.sensor_names = sensor_names;
   d.sensor_units = sensor_units;
-  d.reference_names = {model.disturbance_name};
-  d.reference_units = {model.disturbance_unit};
   d.model_method = "hampton";
-  LqffRecord r;
+  LqffDesign r;
   r.model = model.name;
   r.model_description = model.description;
   r.parameters = model.parameters;
@@ -303,7 +300,7 @@ LqffSummary RunLqff(const LqffRequest& q) {
   r.input_noise = q.input_noise;
   r.sensor_noise = sensor_noise;
   r.controller = c;
-  d.lqff = std::move(r);
+  d.method_design = std::move(r);
   Provenance prov;
   prov.command_line = q.command_line;
   for (const auto& in : inputs) prov.inputs.push_back({in, Sha256File(in)});

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <variant>
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
@@ -23,16 +24,17 @@ namespace {
 ReplayPlant PlantFromModel(const ModelFile& mf) {
   ReplayPlant p;
   if (mf.state_space) {
-    p.state_space = *mf.state_space;
+    p.model = *mf.state_space;
     p.source = "identified: OKID state space (" + std::to_string(mf.state_space->states()) +
                " states, " + mf.path + ")";
   } else if (mf.disturbance_free) {
-    p.state_space = ArxCanonical(*mf.disturbance_free);
-    p.state_space->dt = 1.0 / mf.fs;
+    StateSpace ss = ArxCanonical(*mf.disturbance_free);
+    ss.dt = 1.0 / mf.fs;
+    p.model = std::move(ss);
     p.source = "identified: disturbance-free ARX of order " +
                std::to_string(mf.disturbance_free->order()) + " (" + mf.path + ")";
   } else if (mf.fir) {
-    p.fir = *mf.fir;
+    p.model = *mf.fir;
     p.source = "identified: FIR of " + std::to_string(mf.fir->length()) + " taps (" + mf.path + ")";
   } else {
     throw InputError(mf.path + ": the model file holds no plant model (okid, clearbox or fir)");
@@ -41,7 +43,8 @@ ReplayPlant PlantFromModel(const ModelFile& mf) {
 }
 
 Eigen::MatrixXd ResponseTo(const ReplayPlant& p, const Eigen::MatrixXd& u) {
-  return p.state_space ? SimulateDiscrete(*p.state_space, u) : SimulateFir(*p.fir, u);
+  if (const auto* ss = std::get_if<StateSpace>(&p.model)) return SimulateDiscrete(*ss, u);
+  return SimulateFir(std::get<FirModel>(p.model), u);
 }
 
 // "T0:T1" in s with either side possibly empty (-1 = automatic).
@@ -62,7 +65,7 @@ double ActuatorLimitOfScenario(const LogTruth& truth) {
 }
 
 std::string DivergenceHint(const FeedforwardDesign& d) {
-  switch (d.method) {
+  switch (d.method()) {
     case FeedforwardMethod::kFrequencyDomainClearBox:
       return "check the model's response at the controlled frequencies (synthesize --plant) or "
              "lower --learning-gain";
@@ -72,7 +75,7 @@ std::string DivergenceHint(const FeedforwardDesign& d) {
     case FeedforwardMethod::kMeLms:
       return "check the sign and delay of the controller's plant model (synthesize --plant, "
              "--model-scale, --model-delay) or lower mu (now " +
-             ShortNumber(d.mu) + ")";
+             ShortNumber(std::get<MeLmsDesign>(d.method_design).mu) + ")";
     case FeedforwardMethod::kSineCosine:
     case FeedforwardMethod::kAdaptiveBasis:
       return "check the disturbance-free model against the plant, or raise the forgetting "
@@ -125,7 +128,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   }
 
   ReplaySummary s;
-  s.method = ToString(design.method);
+  s.method = ToString(design.method());
   s.output = q.output;
   s.fs = fs;
   s.samples = log.samples();
@@ -143,7 +146,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
                        " is a recorded log (no /truth/plant); use "
                        "--plant model");
     }
-    plant.state_space = *log.truth->plant;
+    plant.model = *log.truth->plant;
     plant.source = "true plant (" + q.log + " /truth/plant)";
   } else if (which == "model") {
     plant = PlantFromModel(model_file("--plant model replays on the identified plant"));
@@ -201,12 +204,13 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
                        std::to_string(log.x ? log.x->channels() : 0));
     }
     reference = log.x->data;
-    if (design.method == FeedforwardMethod::kMeLms && design.plant_fir && !design.lms.normalized) {
+    const auto* lms = std::get_if<MeLmsDesign>(&design.method_design);
+    if (lms != nullptr && !lms->options.normalized) {
       const LmsStepBound b =
-          EstimateLmsStepBound(*design.plant_fir, WeightedReference(design.lms, fs, reference),
-                               design.lms.taps, design.lms.bound_samples);
-      if (design.mu >= b.mu_max_eigen) {
-        s.notes.push_back("mu " + ShortNumber(design.mu) +
+          EstimateLmsStepBound(lms->plant_fir, WeightedReference(lms->options, fs, reference),
+                               lms->options.taps, lms->options.bound_samples);
+      if (lms->mu >= b.mu_max_eigen) {
+        s.notes.push_back("mu " + ShortNumber(lms->mu) +
                           " is at or above 1/lambda_max = " + ShortNumber(b.mu_max_eigen) +
                           " of this log's filtered reference (eq. 7)");
       }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <variant>
 
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
@@ -18,7 +19,8 @@ namespace {
 
 void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                std::vector<std::string>* notes) {
-  MeLmsOptions& o = d->lms;
+  MeLmsDesign& m = d->method_design.emplace<MeLmsDesign>();
+  MeLmsOptions& o = m.options;
   if (q.taps) o.taps = *q.taps;
   if (q.mu) o.mu = *q.mu;
   if (q.mu_fraction) o.mu_fraction = *q.mu_fraction;
@@ -48,9 +50,9 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
   }
   // By preference OKID's state space (the paper's route), the clear box's ARX, the frf FIR.
   FirModel fir = PlantFirWithModelError(mf, q.plant, plant_taps, q.model_scale, q.model_delay,
-                                        &d->plant_fir_source, notes);
-  d->model_scale = q.model_scale;
-  d->model_delay = q.model_delay;
+                                        &m.plant_fir_source, notes);
+  m.model_scale = q.model_scale;
+  m.model_delay = q.model_delay;
 
   const bool step_given = o.normalized || o.mu > 0;
   if (q.log.empty()) {
@@ -59,7 +61,7 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
           "melms: the step size needs --log LOG.h5 (its reference sets the bound of eq. 7) or an "
           "explicit --mu (or --normalized)");
     }
-    d->reference_names.clear();
+    m.reference_names.clear();
   } else {
     const Log log = ReadLog(q.log);
     if (!log.x || log.x->channels() == 0) {
@@ -73,106 +75,147 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
                        "model's " +
                        ShortNumber(mf.fs) + " Hz (" + mf.path + ")");
     }
-    d->reference_names = log.x->names;
-    d->reference_units = log.x->units;
-    d->bound = EstimateLmsStepBound(fir, WeightedReference(o, mf.fs, log.x->data), o.taps,
-                                    o.bound_samples);
-    d->bound_log = q.log;
+    m.reference_names = log.x->names;
+    m.reference_units = log.x->units;
+    m.bound = EstimateLmsStepBound(fir, WeightedReference(o, mf.fs, log.x->data), o.taps,
+                                   o.bound_samples);
+    m.bound_log = q.log;
   }
-  if (!step_given && !d->bound) {
+  if (!step_given && !m.bound) {
     throw UsageError("melms: no step bound could be estimated; give --mu");
   }
-  d->mu = d->bound ? ResolveLmsStepSize(o, *d->bound) : (o.normalized ? o.normalized_mu : o.mu);
-  if (d->bound && !o.normalized) {
-    if (d->mu >= d->bound->mu_max_eigen) {
+  m.mu = m.bound ? ResolveLmsStepSize(o, *m.bound) : (o.normalized ? o.normalized_mu : o.mu);
+  if (m.bound && !o.normalized) {
+    const LmsStepBound& b = *m.bound;
+    if (m.mu >= b.mu_max_eigen) {
       const std::string msg =
-          "--mu " + ShortNumber(d->mu) +
-          " is at or above the bound 1/lambda_max = " + ShortNumber(d->bound->mu_max_eigen) +
+          "--mu " + ShortNumber(m.mu) +
+          " is at or above the bound 1/lambda_max = " + ShortNumber(b.mu_max_eigen) +
           " of eq. (7) for " + q.log;
       if (!q.force_mu) throw UsageError(msg + " (expect divergence; --force-mu to run it anyway)");
       notes->push_back(msg + ": forced, expect divergence");
-    } else if (d->mu >= d->bound->mu_max_trace) {
-      notes->push_back("mu " + ShortNumber(d->mu) + " is above the trace bound 1/tr(R) = " +
-                       ShortNumber(d->bound->mu_max_trace) +
-                       " (below 1/lambda_max = " + ShortNumber(d->bound->mu_max_eigen) + ")");
+    } else if (m.mu >= b.mu_max_trace) {
+      notes->push_back("mu " + ShortNumber(m.mu) +
+                       " is above the trace bound 1/tr(R) = " + ShortNumber(b.mu_max_trace) +
+                       " (below 1/lambda_max = " + ShortNumber(b.mu_max_eigen) + ")");
     }
   }
-  d->plant_fir = std::move(fir);
+  m.plant_fir = std::move(fir);
 }
 
-void DesignClearBox(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
-                    std::vector<std::string>* notes) {
+// The disturbance-free ARX both clear-box methods run on (dt from the model's fs when unknown)
+// and the model's fitted tone frequencies.
+ArxModel ClearBoxModel(const SynthesizeRequest& q, const ModelFile& mf,
+                       std::vector<std::string>* notes, std::vector<double>* model_tones) {
+  const std::string method = q.method;  // a name DesignFeedforward has parsed
   if (!mf.disturbance_free) {
-    throw InputError(q.model + ": " + ToString(d->method) +
+    throw InputError(q.model + ": " + method +
                      " needs a clear-box model (the "
                      "disturbance-free ARX of `vibiso identify --method clearbox`); this one is " +
                      mf.method);
   }
-  if (!q.log.empty()) notes->push_back("--log is not used by " + ToString(d->method));
-  d->disturbance_free = *mf.disturbance_free;
-  if (d->disturbance_free->dt <= 0) d->disturbance_free->dt = 1.0 / mf.fs;
-  std::vector<double> model_tones;
-  for (const auto& t : mf.tones) model_tones.push_back(t.frequency_hz);
-  if (d->method == FeedforwardMethod::kSineCosine) {
-    SineCosineOptions& o = d->sincos;
-    o.frequencies_hz = q.frequencies_hz.empty() ? model_tones : q.frequencies_hz;
-    if (o.frequencies_hz.empty()) {
-      throw InputError(q.model +
-                       ": sincos needs start frequencies: the model has no fitted "
-                       "tones; give --frequencies");
-    }
-    o.tones = static_cast<int>(o.frequencies_hz.size());
-    if (q.forgetting) o.rls.forgetting = *q.forgetting;
-    if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
-    if (q.update_interval_s) {
-      o.tracker.update_interval_s = *q.update_interval_s;
-      o.tracker.window_s = *q.update_interval_s;
-    }
-    o.track = !q.no_tracking;
-    std::string why;
-    if (!o.IsValid(mf.fs, &why)) throw UsageError(why);
-  } else {
-    AdaptiveBasisOptions& o = d->basis;
-    o.frequencies = std::max<int>(1, static_cast<int>(model_tones.size()));
-    if (q.basis_count) o.count = *q.basis_count;
-    if (q.forgetting) o.rls.forgetting = *q.forgetting;
-    if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
-    if (!q.delays.empty()) {
-      o.delays = q.delays;
-      const BasisDelayCheck c = CheckBasisDelays(o.delays);
-      if (!c.ok()) throw UsageError("--delays: " + c.message);
-    } else {
-      const int n = o.count > 0 ? o.count : DefaultBasisCount(o.frequencies);
-      BasisDelayOptions g;
-      g.band_hz = o.band_hz;
-      g.fs_hz = mf.fs;
-      g.offset = o.offset;
-      o.delays = GenerateBasisDelays(n, g);
-    }
-    o.count = static_cast<int>(o.delays.size());
-    std::string why;
-    if (!o.IsValid(&why)) throw UsageError(why);
-  }
+  if (!q.log.empty()) notes->push_back("--log is not used by " + method);
+  ArxModel arx = *mf.disturbance_free;
+  if (arx.dt <= 0) arx.dt = 1.0 / mf.fs;
+  for (const auto& t : mf.tones) model_tones->push_back(t.frequency_hz);
+  return arx;
 }
 
-void AddClearBoxJson(const FeedforwardDesign& d, nlohmann::json* j) {
-  if (d.method == FeedforwardMethod::kSineCosine) {
-    (*j)["frequencies_hz"] = d.sincos.frequencies_hz;
-    (*j)["forgetting"] = d.sincos.rls.forgetting;
-    (*j)["tracking"] = d.sincos.track;
-    (*j)["update_interval_s"] = d.sincos.tracker.update_interval_s;
-  } else if (d.method == FeedforwardMethod::kAdaptiveBasis) {
-    (*j)["delays"] = d.basis.delays;
-    (*j)["forgetting"] = d.basis.rls.forgetting;
+void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
+                      std::vector<std::string>* notes) {
+  SineCosineDesign& m = d->method_design.emplace<SineCosineDesign>();
+  std::vector<double> model_tones;
+  m.disturbance_free = ClearBoxModel(q, mf, notes, &model_tones);
+  SineCosineOptions& o = m.options;
+  o.frequencies_hz = q.frequencies_hz.empty() ? model_tones : q.frequencies_hz;
+  if (o.frequencies_hz.empty()) {
+    throw InputError(q.model +
+                     ": sincos needs start frequencies: the model has no fitted "
+                     "tones; give --frequencies");
   }
-  if (d.disturbance_free) (*j)["arx_order"] = d.disturbance_free->order();
+  o.tones = static_cast<int>(o.frequencies_hz.size());
+  if (q.forgetting) o.rls.forgetting = *q.forgetting;
+  if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
+  if (q.update_interval_s) {
+    o.tracker.update_interval_s = *q.update_interval_s;
+    o.tracker.window_s = *q.update_interval_s;
+  }
+  o.track = !q.no_tracking;
+  std::string why;
+  if (!o.IsValid(mf.fs, &why)) throw UsageError(why);
+}
+
+void DesignAdaptiveBasis(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
+                         std::vector<std::string>* notes) {
+  AdaptiveBasisDesign& m = d->method_design.emplace<AdaptiveBasisDesign>();
+  std::vector<double> model_tones;
+  m.disturbance_free = ClearBoxModel(q, mf, notes, &model_tones);
+  AdaptiveBasisOptions& o = m.options;
+  o.frequencies = std::max<int>(1, static_cast<int>(model_tones.size()));
+  if (q.basis_count) o.count = *q.basis_count;
+  if (q.forgetting) o.rls.forgetting = *q.forgetting;
+  if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
+  if (!q.delays.empty()) {
+    o.delays = q.delays;
+    const BasisDelayCheck c = CheckBasisDelays(o.delays);
+    if (!c.ok()) throw UsageError("--delays: " + c.message);
+  } else {
+    const int n = o.count > 0 ? o.count : DefaultBasisCount(o.frequencies);
+    BasisDelayOptions g;
+    g.band_hz = o.band_hz;
+    g.fs_hz = mf.fs;
+    g.offset = o.offset;
+    o.delays = GenerateBasisDelays(n, g);
+  }
+  o.count = static_cast<int>(o.delays.size());
+  std::string why;
+  if (!o.IsValid(&why)) throw UsageError(why);
+}
+
+nlohmann::json LmsJson(const MeLmsDesign& m) {
+  nlohmann::json j;
+  const MeLmsOptions& o = m.options;
+  j["taps"] = o.taps;
+  j["plant_taps"] = m.plant_fir.length();
+  j["plant_source"] = m.plant_fir_source;
+  j["references"] = m.reference_names;
+  j["mu"] = m.mu;
+  j["normalized"] = o.normalized;
+  j["leakage"] = o.leakage;
+  j["error_band_hz"] = o.weighted() ? nlohmann::json{o.error_band_low_hz, o.error_band_high_hz}
+                                    : nlohmann::json(nullptr);
+  j["model_scale"] = m.model_scale;
+  j["model_delay"] = m.model_delay;
+  if (m.bound) {
+    const LmsStepBound& b = *m.bound;
+    j["step_bound"] = {{"lambda_max", b.lambda_max},     {"trace", b.trace},
+                       {"mu_max_eigen", b.mu_max_eigen}, {"mu_max_trace", b.mu_max_trace},
+                       {"samples_used", b.samples_used}, {"log", m.bound_log}};
+  } else {
+    j["step_bound"] = nullptr;
+  }
+  return j;
+}
+
+nlohmann::json SineCosineJson(const SineCosineDesign& m) {
+  return {{"frequencies_hz", m.options.frequencies_hz},
+          {"forgetting", m.options.rls.forgetting},
+          {"tracking", m.options.track},
+          {"update_interval_s", m.options.tracker.update_interval_s},
+          {"arx_order", m.disturbance_free.order()}};
+}
+
+nlohmann::json AdaptiveBasisJson(const AdaptiveBasisDesign& m) {
+  return {{"delays", m.options.delays},
+          {"forgetting", m.options.rls.forgetting},
+          {"arx_order", m.disturbance_free.order()}};
 }
 
 }  // namespace
 
 FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std::string>* notes) {
   FeedforwardDesign d;
-  d.method = FeedforwardMethodFromString(q.method, "--method");
+  const FeedforwardMethod method = FeedforwardMethodFromString(q.method, "--method");
   const ModelFile mf = ReadModelFile(q.model);
   d.fs = mf.fs;
   d.actuator_names = mf.input_names;
@@ -185,13 +228,15 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
                      ": the model has no inputs (an output-only AR model): there is "
                      "no actuator to synthesise a signal for");
   }
-  switch (d.method) {
+  switch (method) {
     case FeedforwardMethod::kMeLms:
       DesignLms(q, mf, &d, notes);
       break;
     case FeedforwardMethod::kSineCosine:
+      DesignSineCosine(q, mf, &d, notes);
+      break;
     case FeedforwardMethod::kAdaptiveBasis:
-      DesignClearBox(q, mf, &d, notes);
+      DesignAdaptiveBasis(q, mf, &d, notes);
       break;
     case FeedforwardMethod::kFrequencyDomainClearBox:
       DesignFrequencyDomainClearBox(q, mf, &d, notes);
@@ -234,37 +279,19 @@ std::string SynthesizeSummary::BriefReport() const {
 
 nlohmann::json SynthesizeSummary::ToJson() const {
   nlohmann::json j;
-  j["method"] = ToString(design.method);
+  j["method"] = ToString(design.method());
   j["output"] = output;
   j["sample_rate_hz"] = design.fs;
   j["actuators"] = design.actuator_names;
   j["sensors"] = design.sensor_names;
   j["notes"] = notes;
-  if (design.method == FeedforwardMethod::kMeLms) {
-    j["taps"] = design.lms.taps;
-    j["plant_taps"] = design.plant_fir ? design.plant_fir->length() : 0;
-    j["plant_source"] = design.plant_fir_source;
-    j["references"] = design.reference_names;
-    j["mu"] = design.mu;
-    j["normalized"] = design.lms.normalized;
-    j["leakage"] = design.lms.leakage;
-    j["error_band_hz"] = design.lms.weighted() ? nlohmann::json{design.lms.error_band_low_hz,
-                                                                design.lms.error_band_high_hz}
-                                               : nlohmann::json(nullptr);
-    j["model_scale"] = design.model_scale;
-    j["model_delay"] = design.model_delay;
-    if (design.bound) {
-      j["step_bound"] = {{"lambda_max", design.bound->lambda_max},
-                         {"trace", design.bound->trace},
-                         {"mu_max_eigen", design.bound->mu_max_eigen},
-                         {"mu_max_trace", design.bound->mu_max_trace},
-                         {"samples_used", design.bound->samples_used},
-                         {"log", design.bound_log}};
-    } else {
-      j["step_bound"] = nullptr;
-    }
+  if (const auto* m = std::get_if<MeLmsDesign>(&design.method_design)) j.update(LmsJson(*m));
+  if (const auto* m = std::get_if<SineCosineDesign>(&design.method_design)) {
+    j.update(SineCosineJson(*m));
   }
-  AddClearBoxJson(design, &j);
+  if (const auto* m = std::get_if<AdaptiveBasisDesign>(&design.method_design)) {
+    j.update(AdaptiveBasisJson(*m));
+  }
   if (const nlohmann::json b = BatchDesignJson(design); !b.is_null()) j.update(b);
   return j;
 }
