@@ -29,10 +29,10 @@ struct IdentifyFlags {
 
 void Run(IdentifyFlags& f, const GlobalFlags& g) {
   IdentifyRequest& q = f.request;
-  q.method = IfGiven(f.o_method, f.method);
+  if (f.o_method->count() > 0) q.method = IdentifyMethodFromString(f.method, "--method");
   q.damping_threshold = IfGiven(f.o_damping, f.damping_threshold);
-  q.solver = IfGiven(f.o_solver, f.solver);
-  q.window = IfGiven(f.o_window, f.window);
+  if (f.o_solver->count() > 0) q.solver = ArxSolverFromString(f.solver, "--solver");
+  if (f.o_window->count() > 0) q.window = WindowKindFromString(f.window, "--window");
   q.order = IfGiven(f.o_order, f.order);
   q.plant_order = IfGiven(f.o_plant, f.plant_order);
   q.tones = IfGiven(f.o_tones, f.tones);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli.h"
+#include "vibiso/core/error.h"
 #include "vibiso/stages/replay_stage.h"
 
 namespace vibiso::cli {
@@ -16,12 +17,21 @@ namespace {
 
 struct ReplayFlags {
   ReplayRequest request;
+  std::string plant = "auto";
   std::string saturation, rate_limit, window;
   CLI::Option *o_saturation, *o_rate, *o_window;
 };
 
+ReplayPlantChoice ReplayPlantFromString(const std::string& name) {
+  if (name == "auto") return ReplayPlantChoice::kAuto;
+  if (name == "truth") return ReplayPlantChoice::kTruth;
+  if (name == "model") return ReplayPlantChoice::kModel;
+  throw UsageError("--plant: expected auto, truth or model, got '" + name + "'");
+}
+
 void Run(ReplayFlags& f, const GlobalFlags& g) {
   ReplayRequest& q = f.request;
+  q.plant = ReplayPlantFromString(f.plant);
   q.saturation = IfGiven(f.o_saturation, f.saturation);
   q.rate_limit = IfGiven(f.o_rate, f.rate_limit);
   q.window = IfGiven(f.o_window, f.window);
@@ -42,7 +52,7 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--ff", f->request.ff, "The feedforward file (vibiso synthesize's output)")
       ->required();
   sub->add_option("--log", f->request.log, "The log whose disturbance is replayed")->required();
-  sub->add_option("--plant", f->request.plant,
+  sub->add_option("--plant", f->plant,
                   "auto (truth for simulated logs, else model), truth (the log's true plant) or "
                   "model (the identified one)");
   f->o_saturation = sub->add_option("--saturation", f->saturation,

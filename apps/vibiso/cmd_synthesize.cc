@@ -18,6 +18,8 @@ namespace {
 
 struct SynthesizeFlags {
   SynthesizeRequest request;
+  // The choices, parsed in Run ("" for law, allocation and form = the option's default).
+  std::string method, plant = "auto", law, allocation, form;
   int taps = 0, plant_taps = 0, basis_count = 0, error_band_sections = 0;
   std::string error_band;
   double mu = 0, mu_fraction = 0, leakage = 0, normalized_mu = 0, forgetting = 0,
@@ -35,6 +37,13 @@ struct SynthesizeFlags {
 
 void Run(SynthesizeFlags& f, const GlobalFlags& g) {
   SynthesizeRequest& q = f.request;
+  q.method = FeedforwardMethodFromString(f.method, "--method");
+  q.plant = PlantModelChoiceFromString(f.plant, "--plant");
+  if (!f.law.empty()) q.law = LearningLawFromString(f.law, "--law");
+  if (!f.allocation.empty()) {
+    q.allocation = CancellationAllocationRuleFromString(f.allocation, "--allocation");
+  }
+  if (!f.form.empty()) q.form = AdjointFormFromString(f.form, "--form");
   q.taps = IfGiven(f.o_taps, f.taps);
   q.plant_taps = IfGiven(f.o_plant_taps, f.plant_taps);
   q.basis_count = IfGiven(f.o_basis_count, f.basis_count);
@@ -72,7 +81,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       "synthesize", "Set a cancellation controller up from a model file (feedforward file out)");
   sub->add_option("model", f->request.model, "The model file (vibiso identify's output)")
       ->required();
-  sub->add_option("--method", f->request.method,
+  sub->add_option("--method", f->method,
                   "melms (multiple-error LMS, needs a reference), sincos (clear box, sine/cosine "
                   "basis), basis (clear box, adaptive basis of delayed eta), fdcb (batch "
                   "frequency-domain clear box) or adjoint (adjoint repetitive control)")
@@ -85,7 +94,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   f->o_plant_taps =
       sub->add_option("--plant-taps", f->plant_taps,
                       "melms / adjoint: plant FIR taps J (default 64 / the period N)");
-  sub->add_option("--plant", f->request.plant,
+  sub->add_option("--plant", f->plant,
                   "melms / fdcb / adjoint: the model the controller's plant comes from: auto "
                   "(okid, else clearbox, else fir), okid, clearbox or fir");
   f->o_mu = sub->add_option("--mu", f->mu,
@@ -133,7 +142,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
                                "holding whole periods of every frequency, 0.1-2 s)");
   f->o_settle = sub->add_option("--settle", f->settle,
                                 "fdcb: unmeasured samples after each update (default batch / 2)");
-  sub->add_option("--law", f->request.law,
+  sub->add_option("--law", f->law,
                   "fdcb: learning law phase (eqs. 32-34, default), svd, reginv or adjoint");
   f->o_learning_gain = sub->add_option("--learning-gain", f->learning_gain,
                                        "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma] "
@@ -144,7 +153,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   f->o_regularization = sub->add_option("--regularization", f->regularization,
                                         "fdcb --law reginv: eps relative to sigma_max^2 "
                                         "(default 1e-3)");
-  sub->add_option("--allocation", f->request.allocation,
+  sub->add_option("--allocation", f->allocation,
                   "fdcb: limited authority: none (default), yesno (cancel a frequency fully or "
                   "not) or qp (partial cancellation, eqs. 35-40)");
   f->o_u_max = sub->add_option("--u-max", f->u_max,
@@ -158,7 +167,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   f->o_gain_fraction = sub->add_option("--gain-fraction", f->gain_fraction,
                                        "adjoint: b as this fraction of eq. (8)'s bound 1 / sup "
                                        "sigma_max(G)^2 (default 0.5)");
-  sub->add_option("--form", f->request.form,
+  sub->add_option("--form", f->form,
                   "adjoint: causal (eq. 6 sample by sample, default) or batch (once per period "
                   "by FFT)");
   sub->add_flag("--force-gain", f->request.force_gain,

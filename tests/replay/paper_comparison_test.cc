@@ -58,7 +58,7 @@ class PaperComparison : public ::testing::Test {
         const std::string tag = std::string(m) + "-" + name;
         SynthesizeRequest s;
         s.model = d + "/model.h5";
-        s.method = m;
+        s.method = FeedforwardMethodFromString(m, "method");
         if (std::string(m) == "melms") {
           // The drive reference of each log sets the step; the error is weighted to the band of
           // the disturbance so the plant's suspension modes stay out of the adaptation loop

@@ -139,7 +139,7 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
   if (q.batch) o.batch = *q.batch;
   if (q.settle) o.settle = *q.settle;
   LearningGainOptions& l = o.learning;
-  if (!q.law.empty()) l.law = LearningLawFromString(q.law, "--law");
+  if (q.law) l.law = *q.law;
   if (q.learning_gain) l.gain = *q.learning_gain;
   if (q.magnitude_floor) l.magnitude_floor = *q.magnitude_floor;
   if (q.regularization) l.regularization = *q.regularization;
@@ -147,8 +147,7 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
   if (l.law == LearningLaw::kAdjoint && !q.adjoint_gain) {
     throw UsageError("--law adjoint: give the gain b with --adjoint-gain");
   }
-  o.allocation = CancellationAllocationRuleFromString(q.allocation.empty() ? "none" : q.allocation,
-                                                      "--allocation");
+  o.allocation = q.allocation.value_or(CancellationAllocationRule::kNone);
   const auto actuators = static_cast<Eigen::Index>(d->actuator_names.size());
   if (q.u_max) o.u_max = ParseActuatorValues(*q.u_max, actuators, "--u-max");
   if (o.allocation != CancellationAllocationRule::kNone && o.u_max.size() == 0) {
@@ -160,8 +159,10 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
   if (!q.log.empty()) notes->push_back("--log is not used by fdcb");
   std::string why;
   if (!o.IsValid(d->fs, actuators, &why)) throw UsageError(why);
-  m.plant_response = PlantResponseFromModel(mf, q.plant, o.frequencies_hz,
-                                            {"okid", "clearbox", "fir"}, &m.plant_response_source);
+  m.plant_response = PlantResponseFromModel(
+      mf, q.plant, o.frequencies_hz,
+      {PlantModelChoice::kOkid, PlantModelChoice::kClearBox, PlantModelChoice::kFir},
+      &m.plant_response_source);
   if (q.model_scale != 1.0 || q.model_delay != 0) {
     if (!std::isfinite(q.model_scale) || q.model_scale == 0.0) {
       throw UsageError("--model-scale: expected a finite non-zero factor, got " +
@@ -230,7 +231,7 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
     }
   }
   o.taps = q.plant_taps.value_or(o.period);
-  if (!q.form.empty()) o.form = AdjointFormFromString(q.form, "--form");
+  if (q.form) o.form = *q.form;
   if (o.taps < 1 || o.taps > o.period) {
     throw UsageError("--plant-taps: expected 1 <= J <= N = " + std::to_string(o.period) +
                      " (the causal law uses y(t - N + i) for i < J), got " +

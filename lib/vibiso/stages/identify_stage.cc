@@ -42,7 +42,7 @@ void ApplyIdentifyToml(const std::string& toml_text, const std::string& origin,
 IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   IdentifyOptions o;
   if (!q.config.empty()) ApplyIdentifyToml(ReadText(q.config), q.config, &o);
-  if (q.method) o.method = IdentifyMethodFromString(*q.method, "--method");
+  if (q.method) o.method = *q.method;
   if (q.order) o.order = *q.order;
   if (q.plant_order) o.plant_order_bound = *q.plant_order;
   if (q.tones) o.tone_bound = *q.tones;
@@ -66,8 +66,8 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
       o.automatic_threshold = false;
     }
   }
-  if (q.solver) o.solver = ArxSolverFromString(*q.solver, "--solver");
-  if (q.window) o.welch.window = WindowKindFromString(*q.window, "--window");
+  if (q.solver) o.solver = *q.solver;
+  if (q.window) o.welch.window = *q.window;
   if (q.model_order) o.model_order = *q.model_order;
   if (q.fir_taps) o.fir_taps = *q.fir_taps;
   if (q.segment_length) o.welch.segment_length = *q.segment_length;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "vibiso/dsp/window.h"
 #include "vibiso/ident/identify.h"
 
 namespace vibiso {
@@ -20,7 +21,10 @@ struct IdentifyRequest {
   std::string log;     // LOG.h5
   std::string config;  // --config study.toml ("" = none)
   // Command-line overrides (unset = from the study file or the default).
-  std::optional<std::string> method, damping_threshold, solver, window;
+  std::optional<IdentifyMethod> method;
+  std::optional<std::string> damping_threshold;  // a damping ratio or "auto"
+  std::optional<ArxSolver> solver;
+  std::optional<WindowKind> window;
   std::optional<int> order, plant_order, tones, model_order, fir_taps, segment_length;
   std::optional<double> overlap;
   std::optional<bool> refine_tones;

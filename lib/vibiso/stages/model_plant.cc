@@ -11,28 +11,35 @@
 namespace vibiso {
 namespace {
 
-bool Has(const ModelFile& mf, const std::string& which) {
-  if (which == "okid") return mf.state_space.has_value();
-  if (which == "clearbox") return mf.disturbance_free.has_value();
-  if (which == "fir") return mf.fir.has_value();
+constexpr const char* kChoiceNames[] = {"auto", "okid", "clearbox", "fir"};
+constexpr int kChoiceCount = 4;
+
+bool Has(const ModelFile& mf, PlantModelChoice which) {
+  switch (which) {
+    case PlantModelChoice::kOkid:
+      return mf.state_space.has_value();
+    case PlantModelChoice::kClearBox:
+      return mf.disturbance_free.has_value();
+    case PlantModelChoice::kFir:
+      return mf.fir.has_value();
+    case PlantModelChoice::kAuto:
+      break;
+  }
   return false;
 }
 
 // The model `which` names, resolved against the file: auto takes the first of `preference`
 // the file holds.
-std::string Resolve(const ModelFile& mf, const std::string& which,
-                    const std::vector<std::string>& preference) {
-  if (which == "okid" || which == "clearbox" || which == "fir") {
+PlantModelChoice Resolve(const ModelFile& mf, PlantModelChoice which,
+                         const std::vector<PlantModelChoice>& preference) {
+  if (which != PlantModelChoice::kAuto) {
     if (!Has(mf, which)) {
-      throw InputError(mf.path + ": --plant " + which + ": the model file has no " + which +
-                       " group");
+      throw InputError(mf.path + ": --plant " + ToString(which) + ": the model file has no " +
+                       ToString(which) + " group");
     }
     return which;
   }
-  if (which != "auto") {
-    throw UsageError("--plant: expected auto, okid, clearbox or fir, got '" + which + "'");
-  }
-  for (const auto& p : preference) {
+  for (PlantModelChoice p : preference) {
     if (Has(mf, p)) return p;
   }
   throw InputError(mf.path + ": the model file holds no plant model (okid, clearbox or fir)");
@@ -40,14 +47,23 @@ std::string Resolve(const ModelFile& mf, const std::string& which,
 
 }  // namespace
 
-FirModel PlantFirFromModel(const ModelFile& mf, const std::string& which, int taps,
-                           const std::vector<std::string>& preference, std::string* source) {
-  const std::string model = Resolve(mf, which, preference);
-  if (model == "okid") {
+std::string ToString(PlantModelChoice which) { return kChoiceNames[static_cast<int>(which)]; }
+
+PlantModelChoice PlantModelChoiceFromString(const std::string& name, const std::string& what) {
+  for (int i = 0; i < kChoiceCount; ++i) {
+    if (name == kChoiceNames[i]) return static_cast<PlantModelChoice>(i);
+  }
+  throw UsageError(what + ": expected auto, okid, clearbox or fir, got '" + name + "'");
+}
+
+FirModel PlantFirFromModel(const ModelFile& mf, PlantModelChoice which, int taps,
+                           const std::vector<PlantModelChoice>& preference, std::string* source) {
+  const PlantModelChoice model = Resolve(mf, which, preference);
+  if (model == PlantModelChoice::kOkid) {
     *source = "OKID state space (" + std::to_string(mf.state_space->states()) + " states)";
     return FirFromStateSpace(*mf.state_space, taps);
   }
-  if (model == "clearbox") {
+  if (model == PlantModelChoice::kClearBox) {
     *source = "disturbance-free ARX (order " + std::to_string(mf.disturbance_free->order()) + ")";
     FirModel fir = FirFromArx(*mf.disturbance_free, taps);
     if (fir.dt <= 0) fir.dt = 1.0 / mf.fs;
@@ -65,10 +81,11 @@ FirModel PlantFirFromModel(const ModelFile& mf, const std::string& which, int ta
   return fir;
 }
 
-FirModel PlantFirWithModelError(const ModelFile& mf, const std::string& which, int taps,
-                                double scale, int delay, std::string* source,
-                                std::vector<std::string>* notes) {
-  FirModel fir = PlantFirFromModel(mf, which, taps, {"okid", "clearbox", "fir"}, source);
+FirModel PlantFirWithModelError(const ModelFile& mf, PlantModelChoice which, int taps, double scale,
+                                int delay, std::string* source, std::vector<std::string>* notes) {
+  FirModel fir = PlantFirFromModel(
+      mf, which, taps,
+      {PlantModelChoice::kOkid, PlantModelChoice::kClearBox, PlantModelChoice::kFir}, source);
   if (fir.dt <= 0) fir.dt = 1.0 / mf.fs;
   if (scale != 1.0 || delay != 0) {
     PerturbFir(&fir, scale, delay);
@@ -78,16 +95,15 @@ FirModel PlantFirWithModelError(const ModelFile& mf, const std::string& which, i
   return fir;
 }
 
-std::vector<Eigen::MatrixXcd> PlantResponseFromModel(const ModelFile& mf, const std::string& which,
-                                                     const std::vector<double>& frequencies_hz,
-                                                     const std::vector<std::string>& preference,
-                                                     std::string* source) {
-  const std::string model = Resolve(mf, which, preference);
+std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
+    const ModelFile& mf, PlantModelChoice which, const std::vector<double>& frequencies_hz,
+    const std::vector<PlantModelChoice>& preference, std::string* source) {
+  const PlantModelChoice model = Resolve(mf, which, preference);
   std::vector<Eigen::MatrixXcd> out;
   for (double f : frequencies_hz) {
-    if (model == "okid") {
+    if (model == PlantModelChoice::kOkid) {
       out.push_back(FrequencyResponse(*mf.state_space, f));
-    } else if (model == "clearbox") {
+    } else if (model == PlantModelChoice::kClearBox) {
       ArxModel arx = *mf.disturbance_free;
       if (arx.dt <= 0) arx.dt = 1.0 / mf.fs;
       out.push_back(ArxFrequencyResponse(arx, f));
@@ -95,9 +111,9 @@ std::vector<Eigen::MatrixXcd> PlantResponseFromModel(const ModelFile& mf, const 
       out.push_back(FirFrequencyResponse(*mf.fir, f));
     }
   }
-  if (model == "okid") {
+  if (model == PlantModelChoice::kOkid) {
     *source = "OKID state space (" + std::to_string(mf.state_space->states()) + " states)";
-  } else if (model == "clearbox") {
+  } else if (model == PlantModelChoice::kClearBox) {
     *source = "disturbance-free ARX (order " + std::to_string(mf.disturbance_free->order()) + ")";
   } else {
     *source = "FRF FIR (" + std::to_string(mf.fir->length()) + " taps)";

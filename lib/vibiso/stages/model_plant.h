@@ -2,10 +2,8 @@
 // (FIR) the LMS filters its reference through and the adjoint law runs backwards, and the
 // frequency response at the controlled frequencies the frequency-domain clear box learns with.
 //
-// `which` names the model: okid (the state space of OKID), clearbox (the disturbance-free ARX
-// of eq. 15), fir (the FRF-derived FIR), or auto: the first present in `preference` order.
-// InputError naming the file when the requested one is absent; UsageError for an unknown name
-// (naming --plant).
+// `which` names the model (PlantModelChoice); auto takes the first present in `preference`
+// order. InputError naming the file when the requested one is absent.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,23 +15,32 @@
 
 namespace vibiso {
 
+// Which of a model file's plant models the controller's plant comes from (--plant).
+enum class PlantModelChoice {
+  kAuto,      // "auto": the first the file holds, in the caller's order of preference
+  kOkid,      // "okid": the state space of OKID
+  kClearBox,  // "clearbox": the disturbance-free ARX of eq. (15)
+  kFir,       // "fir": the FRF-derived FIR
+};
+std::string ToString(PlantModelChoice which);
+// UsageError "<what>: expected auto, okid, clearbox or fir, got '<name>'" for an unknown name.
+PlantModelChoice PlantModelChoiceFromString(const std::string& name, const std::string& what);
+
 // J = taps. A FIR from the model file is truncated or zero-padded to J taps. *source says which
 // model it came from, for people.
-FirModel PlantFirFromModel(const ModelFile& model, const std::string& which, int taps,
-                           const std::vector<std::string>& preference, std::string* source);
+FirModel PlantFirFromModel(const ModelFile& model, PlantModelChoice which, int taps,
+                           const std::vector<PlantModelChoice>& preference, std::string* source);
 
 // PlantFirFromModel by preference okid, clearbox, fir, dt set from the model's fs when unknown,
 // with a deliberate model error for robustness studies (control/plant_fir.h PerturbFir: taps
 // times scale, delayed `delay` samples), noted in *notes when there is one.
-FirModel PlantFirWithModelError(const ModelFile& model, const std::string& which, int taps,
+FirModel PlantFirWithModelError(const ModelFile& model, PlantModelChoice which, int taps,
                                 double scale, int delay, std::string* source,
                                 std::vector<std::string>* notes);
 
 // G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects.
-std::vector<Eigen::MatrixXcd> PlantResponseFromModel(const ModelFile& model,
-                                                     const std::string& which,
-                                                     const std::vector<double>& frequencies_hz,
-                                                     const std::vector<std::string>& preference,
-                                                     std::string* source);
+std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
+    const ModelFile& model, PlantModelChoice which, const std::vector<double>& frequencies_hz,
+    const std::vector<PlantModelChoice>& preference, std::string* source);
 
 }  // namespace vibiso

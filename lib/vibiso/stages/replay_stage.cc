@@ -134,13 +134,15 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   s.samples = log.samples();
 
   // Plant and the uncontrolled record.
-  std::string which = q.plant;
-  if (which == "auto") which = log.truth && log.truth->plant ? "truth" : "model";
+  ReplayPlantChoice which = q.plant;
+  if (which == ReplayPlantChoice::kAuto) {
+    which = log.truth && log.truth->plant ? ReplayPlantChoice::kTruth : ReplayPlantChoice::kModel;
+  }
   ReplayPlant plant;
   bool identified = false;  // plant is the model file's (reused for y - G u below)
   Eigen::MatrixXd y0;
   Eigen::MatrixXd noise;
-  if (which == "truth") {
+  if (which == ReplayPlantChoice::kTruth) {
     if (!log.truth || !log.truth->plant) {
       throw UsageError("--plant truth: " + q.log +
                        " is a recorded log (no /truth/plant); use "
@@ -148,11 +150,9 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     }
     plant.model = *log.truth->plant;
     plant.source = "true plant (" + q.log + " /truth/plant)";
-  } else if (which == "model") {
+  } else {
     plant = PlantFromModel(model_file("--plant model replays on the identified plant"));
     identified = true;
-  } else {
-    throw UsageError("--plant: expected auto, truth or model, got '" + q.plant + "'");
   }
   s.plant_source = plant.source;
   if (log.truth) {

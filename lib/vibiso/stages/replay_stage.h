@@ -32,12 +32,19 @@
 
 namespace vibiso {
 
+// Which plant the loop runs on (--plant); see above.
+enum class ReplayPlantChoice {
+  kAuto,   // "auto": truth for a simulated log, else model
+  kTruth,  // "truth"
+  kModel,  // "model"
+};
+
 struct ReplayRequest {
-  std::string model;           // --model MODEL.h5
-  std::string ff;              // --ff FF.h5
-  std::string log;             // --log LOG.h5
-  std::string output;          // -o REPLAY.h5
-  std::string plant = "auto";  // auto | truth | model
+  std::string model;   // --model MODEL.h5
+  std::string ff;      // --ff FF.h5
+  std::string log;     // --log LOG.h5
+  std::string output;  // -o REPLAY.h5
+  ReplayPlantChoice plant = ReplayPlantChoice::kAuto;
   // "none", one value for every actuator, or a comma-separated list of m values (unset = as
   // described above).
   std::optional<std::string> saturation, rate_limit;

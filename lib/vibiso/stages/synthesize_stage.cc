@@ -107,7 +107,7 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
 // and the model's fitted tone frequencies.
 ArxModel ClearBoxModel(const SynthesizeRequest& q, const ModelFile& mf,
                        std::vector<std::string>* notes, std::vector<double>* model_tones) {
-  const std::string method = q.method;  // a name DesignFeedforward has parsed
+  const std::string method = ToString(q.method);
   if (!mf.disturbance_free) {
     throw InputError(q.model + ": " + method +
                      " needs a clear-box model (the "
@@ -215,7 +215,6 @@ nlohmann::json AdaptiveBasisJson(const AdaptiveBasisDesign& m) {
 
 FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std::string>* notes) {
   FeedforwardDesign d;
-  const FeedforwardMethod method = FeedforwardMethodFromString(q.method, "--method");
   const ModelFile mf = ReadModelFile(q.model);
   d.fs = mf.fs;
   d.actuator_names = mf.input_names;
@@ -228,7 +227,7 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
                      ": the model has no inputs (an output-only AR model): there is "
                      "no actuator to synthesise a signal for");
   }
-  switch (method) {
+  switch (q.method) {
     case FeedforwardMethod::kMeLms:
       DesignLms(q, mf, &d, notes);
       break;

@@ -22,12 +22,13 @@
 #include <vector>
 
 #include "vibiso/files/feedforward_file.h"
+#include "vibiso/stages/model_plant.h"
 
 namespace vibiso {
 
 struct SynthesizeRequest {
-  std::string model;   // MODEL.h5
-  std::string method;  // melms | sincos | basis
+  std::string model;                                     // MODEL.h5
+  FeedforwardMethod method = FeedforwardMethod::kMeLms;  // --method (lqff is refused)
   std::string log;     // --log LOG.h5 ("" = none): the reference record for the LMS step bound
   std::string output;  // -o FF.h5
   // melms (unset = the option's default)
@@ -36,9 +37,9 @@ struct SynthesizeRequest {
   bool normalized = false;
   std::optional<std::pair<double, double>> error_band;  // --error-band LO:HI, Hz
   std::optional<int> error_band_sections;
-  bool force_mu = false;       // accept mu >= 1 / lambda_max (to study divergence)
-  std::string plant = "auto";  // which model C comes from: auto | okid | clearbox | fir
-  double model_scale = 1.0;    // deliberate model error (control/plant_fir.h PerturbFir)
+  bool force_mu = false;  // accept mu >= 1 / lambda_max (to study divergence)
+  PlantModelChoice plant = PlantModelChoice::kAuto;  // which model C comes from
+  double model_scale = 1.0;  // deliberate model error (control/plant_fir.h PerturbFir)
   int model_delay = 0;
   // sincos / basis
   std::vector<double> frequencies_hz;  // sincos start frequencies ("" = the model's tones)
@@ -47,18 +48,18 @@ struct SynthesizeRequest {
   std::vector<int> delays;         // basis (empty = generated)
   std::optional<int> basis_count;  // basis N (unset = 2 f + 1)
   // fdcb (frequencies_hz above: the controlled frequencies; "" = the model's tones)
-  std::optional<int> batch, settle;       // samples
-  std::string law;                        // phase | svd | reginv ("" = phase)
-  std::optional<double> learning_gain;    // gamma
-  std::optional<double> magnitude_floor;  // g0 of eq. (32)
-  std::optional<double> regularization;   // eps of reginv
-  std::string allocation;                 // none | yesno | qp ("" = none)
-  std::optional<std::string> u_max;       // one value or m comma-separated, actuator unit
+  std::optional<int> batch, settle;                      // samples
+  std::optional<LearningLaw> law;                        // unset = phase
+  std::optional<double> learning_gain;                   // gamma
+  std::optional<double> magnitude_floor;                 // g0 of eq. (32)
+  std::optional<double> regularization;                  // eps of reginv
+  std::optional<CancellationAllocationRule> allocation;  // unset = none
+  std::optional<std::string> u_max;  // one value or m comma-separated, actuator unit
   // adjoint (frequencies_hz: the disturbance frequencies for the prediction; plant_taps: J)
   std::optional<int> period;            // N samples
   std::optional<double> adjoint_gain;   // b
   std::optional<double> gain_fraction;  // b as this fraction of eq. (8)'s bound (default 0.5)
-  std::string form;                     // causal | batch ("" = causal)
+  std::optional<AdjointForm> form;      // unset = causal
   bool force_gain = false;              // accept a b the prediction says diverges
 
   std::string command_line;
