@@ -45,7 +45,7 @@ ReplayPlant Fir() {
   f.dt = 0.01;
   f.taps = {Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Constant(1, 1, 0.5),
             Eigen::MatrixXd::Constant(1, 1, -0.25)};
-  p.fir = f;
+  p.model = f;
   p.source = "fir";
   return p;
 }
@@ -57,7 +57,7 @@ ReplayPlant ShiftRegister() {
   ss.B = Eigen::Vector2d(1.0, 0.0);
   ss.C = Eigen::RowVector2d(0.5, -0.25);
   ss.D = Eigen::MatrixXd::Zero(1, 1);
-  p.state_space = ss;
+  p.model = ss;
   p.source = "state space";
   return p;
 }

@@ -84,7 +84,7 @@ void WriteFakeReplay(const std::string& path, double attenuation_db) {
   log.u.names = {"piezo"};
   log.u.units = {"V"};
   FeedforwardDesign design;
-  design.method = FeedforwardMethod::kSineCosine;
+  design.method_design = SineCosineDesign{};
   design.fs = fs;
   design.actuator_names = {"piezo"};
   design.actuator_units = {"V"};

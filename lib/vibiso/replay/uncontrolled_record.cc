@@ -40,7 +40,8 @@ Eigen::MatrixXd UncontrolledFromRecording(const Signals& y, const Signals& u,
 }
 
 Eigen::MatrixXd PlantResponse(const ReplayPlant& p, const Eigen::MatrixXd& u) {
-  return p.state_space ? SimulateDiscrete(*p.state_space, u) : SimulateFir(*p.fir, u);
+  if (const auto* ss = std::get_if<StateSpace>(&p.model)) return SimulateDiscrete(*ss, u);
+  return SimulateFir(std::get<FirModel>(p.model), u);
 }
 
 }  // namespace vibiso
