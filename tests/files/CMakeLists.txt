@@ -11,7 +11,8 @@ vibiso_test(NAME files_ingest_test
 add_executable(files_write_sample_log write_sample_log.cc)
 target_link_libraries(files_write_sample_log PRIVATE vibiso::files)
 # The HDF5 helpers shared by every vibiso file kind.
-vibiso_test(NAME files_hdf5_util_test SOURCES hdf5_util_test.cc LIBS vibiso::files vibiso_hdf5)
+vibiso_test(NAME files_hdf5_util_test SOURCES hdf5_util_test.cc field_hdf5_test.cc
+  LIBS vibiso::files vibiso::control vibiso_hdf5)
 # The feedforward file's writer and reader, field by field.
 vibiso_test(NAME files_feedforward_file_test SOURCES feedforward_file_test.cc
   LIBS vibiso::files vibiso::control vibiso_hdf5)

@@ -10,15 +10,15 @@
 #include <sstream>
 
 #include "test_util.h"
+#include "vibiso/control/feedforward_design.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/log.h"
-#include "vibiso/control/feedforward_design.h"
 #include "vibiso/files/hdf5_util.h"
-#include "vibiso/files/replay_file.h"
 #include "vibiso/files/log_file.h"
-#include "vibiso/report/report_inputs.h"
+#include "vibiso/files/replay_file.h"
 #include "vibiso/replay/closed_loop.h"
 #include "vibiso/replay/metrics.h"
+#include "vibiso/report/report_inputs.h"
 #include "vibiso/report/report_tables.h"
 
 namespace vibiso {
@@ -297,8 +297,7 @@ TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
   ASSERT_EQ(a["tones"].size(), 1u);
   EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]),
             Rounded6(a["tones"][0]["tone_reduction_db"].get<double>()));
-  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]),
-            Rounded6(a["actuator_rms"].get<double>()));
+  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]), Rounded6(a["actuator_rms"].get<double>()));
   EXPECT_NEAR(std::stod(rows[1][col("actuator RMS [V]")]), 1.5 / std::sqrt(2.0), 1e-3);
   // No sensor noise record, so the residual over noise is undefined: null, an empty cell.
   EXPECT_TRUE(a["residual_over_noise_db"].is_null());

@@ -6,34 +6,13 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
+#include "vibiso/files/field_hdf5.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/model_groups.h"
 #include "vibiso/files/schemas.h"
 
 namespace vibiso {
 namespace {
-
-Eigen::VectorXd ToVector(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-std::vector<double> FromVector(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-void WriteRls(const h5::Group& g, const RlsOptions& r) {
-  g.SetDouble("forgetting", r.forgetting);
-  g.SetDouble("initial_covariance", r.initial_covariance);
-  g.SetDouble("regularization", r.regularization);
-  g.SetDouble("automatic_gain", r.automatic_gain);
-}
-RlsOptions ReadRls(const h5::Group& g) {
-  RlsOptions r;
-  r.forgetting = g.GetDouble("forgetting");
-  r.initial_covariance = g.GetDouble("initial_covariance");
-  r.regularization = g.GetDouble("regularization");
-  r.automatic_gain = g.GetDouble("automatic_gain");
-  return r;
-}
 
 std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
   std::vector<std::string> pair_units;
@@ -127,32 +106,13 @@ MeLmsDesign ReadLms(const h5::File& f, const FeedforwardDesign& d) {
 void WriteBasisOptions(const h5::Group& g, const AdaptiveBasisOptions& o) {
   h5::Group b = g.CreateGroup("basis");
   b.SetString("description", "adaptive basis of delayed eta, eq. (19); delays in samples");
-  Eigen::VectorXd delays(static_cast<Eigen::Index>(o.delays.size()));
-  for (size_t i = 0; i < o.delays.size(); ++i) delays(static_cast<Eigen::Index>(i)) = o.delays[i];
-  b.WriteVector("delays", delays);
-  b.SetInt("count", o.count);
-  b.SetInt("frequencies", o.frequencies);
-  b.SetDouble("band_hz", o.band_hz);
-  b.SetInt("offset", o.offset);
-  WriteRls(b, o.rls);
+  h5::WriteFields(b, o);
 }
 
 AdaptiveBasisOptions ReadBasisOptions(const h5::Group& g) {
   h5::Group b = g.OpenGroup("basis");
   AdaptiveBasisOptions o;
-  const Eigen::VectorXd delays = b.ReadVector("delays");
-  o.delays.clear();
-  for (Eigen::Index i = 0; i < delays.size(); ++i) {
-    if (delays(i) != std::round(delays(i))) {
-      throw InputError(b.Where() + "/delays: expected whole numbers of samples");
-    }
-    o.delays.push_back(static_cast<int>(delays(i)));
-  }
-  o.count = static_cast<int>(b.GetInt("count"));
-  o.frequencies = static_cast<int>(b.GetInt("frequencies"));
-  o.band_hz = b.GetDouble("band_hz");
-  o.offset = static_cast<int>(b.GetInt("offset"));
-  o.rls = ReadRls(b);
+  h5::ReadFields(b, &o);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(b.Where() + ": " + why);
   return o;
@@ -175,17 +135,7 @@ void WriteSineCosine(const h5::File& f, const SineCosineDesign& m) {
   const SineCosineOptions& o = m.options;
   h5::Group s = g.CreateGroup("sincos");
   s.SetString("description", "sine/cosine basis at the tracked frequencies, eq. (18)");
-  s.WriteVector("frequencies_hz", ToVector(o.frequencies_hz));
-  s.SetInt("tones", o.tones);
-  s.SetInt("track", o.track ? 1 : 0);
-  WriteRls(s, o.rls);
-  s.SetDouble("update_interval_s", o.tracker.update_interval_s);
-  s.SetDouble("window_s", o.tracker.window_s);
-  s.SetInt("zero_padding", o.tracker.zero_padding);
-  s.SetDouble("min_hz", o.tracker.min_hz);
-  s.SetDouble("max_hz", o.tracker.max_hz);
-  s.SetDouble("min_separation_hz", o.tracker.min_separation_hz);
-  s.SetInt("refine", o.tracker.refine ? 1 : 0);
+  h5::WriteFields(s, o);
 }
 
 void WriteAdaptiveBasis(const h5::File& f, const AdaptiveBasisDesign& m) {
@@ -204,17 +154,7 @@ SineCosineDesign ReadSineCosine(const h5::File& f, const FeedforwardDesign& d) {
   std::string why;
   h5::Group s = g.OpenGroup("sincos");
   SineCosineOptions& o = m.options;
-  o.frequencies_hz = FromVector(s.ReadVector("frequencies_hz"));
-  o.tones = static_cast<int>(s.GetInt("tones"));
-  o.track = s.GetInt("track") != 0;
-  o.rls = ReadRls(s);
-  o.tracker.update_interval_s = s.GetDouble("update_interval_s");
-  o.tracker.window_s = s.GetDouble("window_s");
-  o.tracker.zero_padding = static_cast<int>(s.GetInt("zero_padding"));
-  o.tracker.min_hz = s.GetDouble("min_hz");
-  o.tracker.max_hz = s.GetDouble("max_hz");
-  o.tracker.min_separation_hz = s.GetDouble("min_separation_hz");
-  o.tracker.refine = s.GetInt("refine") != 0;
+  h5::ReadFields(s, &o);
   if (!o.IsValid(d.fs, &why)) throw InputError(s.Where() + ": " + why);
   return m;
 }
@@ -227,27 +167,6 @@ AdaptiveBasisDesign ReadAdaptiveBasis(const h5::File& f, const FeedforwardDesign
   return m;
 }
 
-void WriteLearning(const h5::Group& g, const LearningGainOptions& o) {
-  g.SetString("law", ToString(o.law));
-  g.SetDouble("gain", o.gain);
-  g.SetDouble("magnitude_floor", o.magnitude_floor);
-  g.SetDouble("regularization", o.regularization);
-  g.SetDouble("adjoint_gain", o.adjoint_gain);
-}
-LearningGainOptions ReadLearning(const h5::Group& g) {
-  LearningGainOptions o;
-  try {
-    o.law = LearningLawFromString(g.GetString("law"), g.WhereAttr("law"));
-  } catch (const Error& e) {
-    throw InputError(e.what());
-  }
-  o.gain = g.GetDouble("gain");
-  o.magnitude_floor = g.GetDouble("magnitude_floor");
-  o.regularization = g.GetDouble("regularization");
-  o.adjoint_gain = g.GetDouble("adjoint_gain");
-  return o;
-}
-
 void WriteFdcb(const h5::File& f, const FeedforwardDesign& d,
                const FrequencyDomainClearBoxDesign& m) {
   h5::Group g = f.CreateGroup("fdcb");
@@ -256,16 +175,7 @@ void WriteFdcb(const h5::File& f, const FeedforwardDesign& d,
               "U_i <- U_i + L_i (beta_i D_i - Y_i) per controlled frequency and repetition, L_i "
               "from the model response G_i (plant_response) by the learning law");
   const FrequencyDomainClearBoxOptions& o = m.options;
-  g.WriteVector("frequencies_hz", ToVector(o.frequencies_hz)).SetString("units", "Hz");
-  g.SetInt("batch", o.batch);
-  g.SetInt("settle", o.settle);
-  g.SetDouble("min_batch_s", o.min_batch_s);
-  g.SetDouble("max_batch_s", o.max_batch_s);
-  WriteLearning(g, o.learning);
-  g.SetString("allocation", ToString(o.allocation));
-  g.SetInt("allocation_start", o.allocation_start);
-  g.SetDouble("qp_tolerance", o.qp.tolerance);
-  g.SetInt("qp_max_evaluations", o.qp.max_evaluations);
+  h5::WriteFields(g, o);
   if (o.u_max.size() > 0) {
     g.WriteVector("u_max", o.u_max).SetStrings("units", d.actuator_units);
   }
@@ -279,21 +189,7 @@ FrequencyDomainClearBoxDesign ReadFdcb(const h5::File& f, const FeedforwardDesig
   h5::Group g = f.OpenGroup("fdcb");
   FrequencyDomainClearBoxDesign m;
   FrequencyDomainClearBoxOptions& o = m.options;
-  o.frequencies_hz = FromVector(g.ReadVector("frequencies_hz"));
-  o.batch = static_cast<int>(g.GetInt("batch"));
-  o.settle = static_cast<int>(g.GetInt("settle"));
-  o.min_batch_s = g.GetDouble("min_batch_s");
-  o.max_batch_s = g.GetDouble("max_batch_s");
-  o.learning = ReadLearning(g);
-  try {
-    o.allocation =
-        CancellationAllocationRuleFromString(g.GetString("allocation"), g.WhereAttr("allocation"));
-  } catch (const Error& e) {
-    throw InputError(e.what());
-  }
-  o.allocation_start = static_cast<int>(g.GetInt("allocation_start"));
-  o.qp.tolerance = g.GetDouble("qp_tolerance");
-  o.qp.max_evaluations = static_cast<int>(g.GetInt("qp_max_evaluations"));
+  h5::ReadFields(g, &o);
   if (g.HasDataset("u_max")) o.u_max = g.ReadVector("u_max");
   m.plant_response_source = g.GetString("plant_response_source");
   const auto q = static_cast<Eigen::Index>(d.sensor_names.size());
@@ -315,10 +211,7 @@ void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d, const AdjointRc
               "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6): u(t) = u(t - N) - "
               "b sum_i G_i^T y(t - N + i), G_i the plant_fir taps (J of them)");
   const AdjointRcOptions& o = m.options;
-  g.SetInt("period", o.period);
-  g.SetDouble("gain", o.gain);
-  g.SetInt("taps", o.taps);
-  g.SetString("form", ToString(o.form));
+  h5::WriteFields(g, o);
   g.SetString("plant_fir_source", m.plant_fir_source);
   g.SetDouble("model_scale", m.model_scale);
   g.SetInt("model_delay", m.model_delay);
@@ -344,14 +237,7 @@ AdjointRcDesign ReadAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("adjoint");
   AdjointRcDesign m;
   AdjointRcOptions& o = m.options;
-  o.period = static_cast<int>(g.GetInt("period"));
-  o.gain = g.GetDouble("gain");
-  o.taps = static_cast<int>(g.GetInt("taps"));
-  try {
-    o.form = AdjointFormFromString(g.GetString("form"), g.WhereAttr("form"));
-  } catch (const Error& e) {
-    throw InputError(e.what());
-  }
+  h5::ReadFields(g, &o);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
   m.plant_fir_source = g.GetString("plant_fir_source");
