@@ -1,6 +1,10 @@
 // Thin RAII layer over the HDF5 1.10 C API, shared by every vibiso file kind (log, model, ff,
 // replay; docs/hdf5-schema.md).
 //
+// Why hdf5_util.cc is long (about 950 lines): it is the one place that calls the HDF5 C API, so
+// every handle kind, attribute type, dataset shape, chunking and error translation lives there;
+// split, the pieces would share the same private helpers and error paths.
+//
 // What it gives:
 //   - Handle: owns one hid_t and closes it with the right H5?close.
 //   - File / Group (both a Location: something that holds links) and Dataset, each an Object that

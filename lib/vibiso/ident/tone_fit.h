@@ -1,5 +1,10 @@
 // Tone refinement: nonlinear least-squares fit of periodic disturbances (Ceres).
 //
+// Why tone_fit.cc is long (about 650 lines): the Ceres cost with its analytic Jacobian, which
+// streams the residual Gram matrix through a QR compression instead of holding the N q x P
+// Jacobian, the start from the modal estimate and the figures derived at the optimum are one
+// fit; no piece is used without the others.
+//
 // The paper's clear box (Agrawal & Chen 2004, sec. 3.2) needs a "frequency / amplitude / phase
 // estimate subroutine" when a disturbance is not synchronised with the sampling. Given a signal
 // s (N x q, e.g. the disturbance effect eta(k) or a sensor record) and T starting frequencies

@@ -39,6 +39,10 @@
 // tone's lobe) times the number of lobe bins (floor_source says which).
 // Actuators: RMS over the record and over the steady window, peak |u|, the saturated fraction
 // from the closed loop; overall = root of the summed mean squares, largest peak, mean fraction.
+//
+// Why metrics.cc is long (about 700 lines): every figure of the report (per sensor, tone, window,
+// actuator; convergence; the JSON and the table for people) is computed from the same windows
+// and PSD lobes, so they share one set of helpers in one file.
 #pragma once
 
 #include <Eigen/Core>

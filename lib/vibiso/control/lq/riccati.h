@@ -2,6 +2,10 @@
 // discrete counterparts, solved by ordered Schur decompositions (LAPACK) with optional Newton
 // refinement.
 //
+// Why riccati.cc is long (about 690 lines): CARE and DARE share the balancing, the ordered
+// Schur/QZ step, the stabilising-subspace check and the residuals; each solver is the same
+// pipeline with its own pencil, so they stay in one file.
+//
 //   CARE:  A' X + X A - (X B + S) R^-1 (B' X + S') + Q = 0,    K = R^-1 (B' X + S')
 //          u = -K x stabilises x' = A x + B u: the closed loop A - B K has every eigenvalue in
 //          the open left half plane.
