@@ -13,8 +13,8 @@ import math
 import pathlib
 import sys
 
-# Clocks, and the SHA-256 of input files (their bytes hold their creation time).
-IGNORED = {"elapsed_s", "seconds", "created_utc", "sha256"}
+# Clocks (and the throughput they give), and the SHA-256 of input files (their bytes hold their creation time).
+IGNORED = {"elapsed_s", "seconds", "mb_per_s", "created_utc", "sha256"}
 
 
 def diff(a, b, path, rtol, out):

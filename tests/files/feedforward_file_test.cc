@@ -264,6 +264,26 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kExact));
 }
 
+// The plant model part the melms and adjoint groups share: source, deliberate model error, taps.
+TEST(FeedforwardFile, AdjointPlantModelSurvivesTheRoundTrip) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kAdjoint);
+  WriteFeedforwardFile(d, path, Provenance{});
+  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const auto* r = std::get_if<AdjointRcDesign>(&got.method_design);
+  ASSERT_NE(r, nullptr);
+  const AdjointRcDesign& e = std::get<AdjointRcDesign>(d.method_design);
+  EXPECT_EQ(r->plant_fir_source, e.plant_fir_source);
+  EXPECT_EQ(r->model_scale, e.model_scale);
+  EXPECT_EQ(r->model_delay, e.model_delay);
+  ASSERT_EQ(r->plant_fir.length(), e.plant_fir.length());
+  for (Eigen::Index k = 0; k < e.plant_fir.length(); ++k) {
+    EXPECT_TRUE(MatrixNear(r->plant_fir.taps[static_cast<size_t>(k)],
+                           e.plant_fir.taps[static_cast<size_t>(k)], kExact));
+  }
+}
+
 TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
   testing::ScratchDir dir;
   const std::string path = (dir.path() / "ff.h5").string();

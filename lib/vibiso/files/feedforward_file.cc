@@ -22,6 +22,27 @@ std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
   return pair_units;
 }
 
+// The controller's plant FIR (after any deliberate model error) and where it came from: the part
+// of the melms and adjoint groups that is the same. Design is MeLmsDesign or AdjointRcDesign.
+template <typename Design>
+void WritePlantModel(const h5::Group& g, const FeedforwardDesign& d, const Design& m,
+                     const std::string& description) {
+  g.SetString("plant_fir_source", m.plant_fir_source);
+  g.SetDouble("model_scale", m.model_scale);
+  g.SetInt("model_delay", m.model_delay);
+  WriteFirGroup(g, "plant_fir", m.plant_fir, PairNames(d.sensor_names, d.actuator_names),
+                PlantPairUnits(d), description);
+}
+
+template <typename Design>
+void ReadPlantModel(const h5::Group& g, const FeedforwardDesign& d, Design* m) {
+  m->plant_fir_source = g.GetString("plant_fir_source");
+  m->model_scale = g.GetDouble("model_scale");
+  m->model_delay = static_cast<int>(g.GetInt("model_delay"));
+  m->plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d.sensor_names.size()),
+                              static_cast<Eigen::Index>(d.actuator_names.size()));
+}
+
 void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& m) {
   h5::Group g = f.CreateGroup("melms");
   g.SetString(
@@ -41,14 +62,9 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& 
   g.SetDouble("error_band_low_hz", o.error_band_low_hz);
   g.SetDouble("error_band_high_hz", o.error_band_high_hz);
   g.SetInt("error_band_sections", o.error_band_sections);
-  g.SetDouble("model_scale", m.model_scale);
-  g.SetInt("model_delay", m.model_delay);
-  g.SetString("plant_fir_source", m.plant_fir_source);
   g.SetStrings("reference_names", m.reference_names);
   g.SetStrings("reference_units", m.reference_units);
-  WriteFirGroup(g, "plant_fir", m.plant_fir, PairNames(d.sensor_names, d.actuator_names),
-                PlantPairUnits(d),
-                "the controller's plant model C, after any deliberate model error");
+  WritePlantModel(g, d, m, "the controller's plant model C, after any deliberate model error");
   if (m.bound) {
     const LmsStepBound& sb = *m.bound;
     h5::Group b = g.CreateGroup("step_bound");
@@ -82,13 +98,9 @@ MeLmsDesign ReadLms(const h5::File& f, const FeedforwardDesign& d) {
   o.error_band_sections = static_cast<int>(g.GetInt("error_band_sections"));
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
-  m.model_scale = g.GetDouble("model_scale");
-  m.model_delay = static_cast<int>(g.GetInt("model_delay"));
-  m.plant_fir_source = g.GetString("plant_fir_source");
   m.reference_names = g.GetStrings("reference_names");
   m.reference_units = g.GetStrings("reference_units");
-  m.plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d.sensor_names.size()),
-                             static_cast<Eigen::Index>(d.actuator_names.size()));
+  ReadPlantModel(g, d, &m);
   if (g.HasGroup("step_bound")) {
     h5::Group b = g.OpenGroup("step_bound");
     LmsStepBound sb;
@@ -212,12 +224,7 @@ void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d, const AdjointRc
               "b sum_i G_i^T y(t - N + i), G_i the plant_fir taps (J of them)");
   const AdjointRcOptions& o = m.options;
   h5::WriteFields(g, o);
-  g.SetString("plant_fir_source", m.plant_fir_source);
-  g.SetDouble("model_scale", m.model_scale);
-  g.SetInt("model_delay", m.model_delay);
-  WriteFirGroup(g, "plant_fir", m.plant_fir, PairNames(d.sensor_names, d.actuator_names),
-                PlantPairUnits(d),
-                "the controller's plant model G, after any deliberate model error");
+  WritePlantModel(g, d, m, "the controller's plant model G, after any deliberate model error");
   if (m.proposition1) {
     const Proposition1Check& p = *m.proposition1;
     h5::Group c = g.CreateGroup("proposition1");
@@ -240,11 +247,7 @@ AdjointRcDesign ReadAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   h5::ReadFields(g, &o);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
-  m.plant_fir_source = g.GetString("plant_fir_source");
-  m.model_scale = g.GetDouble("model_scale");
-  m.model_delay = static_cast<int>(g.GetInt("model_delay"));
-  m.plant_fir = ReadFirGroup(g, "plant_fir", static_cast<Eigen::Index>(d.sensor_names.size()),
-                             static_cast<Eigen::Index>(d.actuator_names.size()));
+  ReadPlantModel(g, d, &m);
   if (g.HasGroup("proposition1")) {
     h5::Group c = g.OpenGroup("proposition1");
     Proposition1Check p;
