@@ -2,6 +2,16 @@ include(GoogleTest)
 # -O0 for the test sources in the sanitizer build (cmake/BuildSpeed.cmake says why).
 add_compile_options(${VIBISO_TEST_COMPILE_OPTIONS})
 
+# vibiso_test_path(<var> <absolute path>): <var> = the path relative to the current test folder of
+# the build tree, where CTest runs the tests (their working directory). The data paths compiled
+# into the tests are relative so that their compile commands are the same in every clone (a clone
+# in another folder then hits the compiler cache); a test binary run by hand is run from its own
+# build folder (e.g. `cd build/tests/ident && ./ident_test`).
+function(vibiso_test_path var path)
+  file(RELATIVE_PATH rel "${CMAKE_CURRENT_BINARY_DIR}" "${path}")
+  set(${var} "${rel}" PARENT_SCOPE)
+endfunction()
+
 # vibiso_test(NAME <target> SOURCES <files...> LIBS <targets...>): one gtest binary per module
 # file group, discovered into CTest. Tests may read data/ (VIBISO_DATA_DIR) and ../shared/data
 # (VIBISO_SHARED_DATA_DIR, skipped when absent).
@@ -10,11 +20,14 @@ function(vibiso_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  vibiso_test_path(data "${PROJECT_SOURCE_DIR}/data")
+  get_filename_component(shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+  vibiso_test_path(shared_data "${shared_data}")
   target_compile_definitions(${T_NAME} PRIVATE
-    VIBISO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    VIBISO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+    VIBISO_DATA_DIR="${data}" VIBISO_SHARED_DATA_DIR="${shared_data}")
   vibiso_use_pch(${T_NAME} TEST)
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 endfunction()
 
 add_subdirectory(core)
