@@ -10,8 +10,8 @@ bool FieldRange::Contains(double v) const {
   if (std::isnan(v)) return false;
   if (lo_open ? !(v > lo) : !(v >= lo)) return false;
   if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-  // An unbounded range still wants a finite value: no option takes infinity.
-  return std::isfinite(v);
+  // An unbounded range still wants a finite value (no option takes infinity) unless it says so.
+  return std::isfinite(v) || (infinite && v > 0);
 }
 
 std::string FieldRange::Text() const {
@@ -20,7 +20,7 @@ std::string FieldRange::Text() const {
     return std::isinf(v) ? std::string(v < 0 ? "-inf" : "inf") : ShortNumber(v, 15);
   };
   return std::string(lo_open || std::isinf(lo) ? "(" : "[") + end(lo) + ", " + end(hi) +
-         (hi_open || std::isinf(hi) ? ")" : "]");
+         (hi_open || (std::isinf(hi) && !infinite) ? ")" : "]");
 }
 
 FieldRange AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
@@ -28,6 +28,11 @@ FieldRange Above(double lo) { return {lo, std::numeric_limits<double>::infinity(
 FieldRange Between(double lo, double hi) { return {lo, hi}; }
 FieldRange Fraction() { return {0.0, 1.0, true, true}; }
 FieldRange AnyValue() { return {}; }
+FieldRange AtLeastOrInfinite(double lo) {
+  FieldRange r = AtLeast(lo);
+  r.infinite = true;
+  return r;
+}
 
 std::string JoinChoices(const std::vector<std::string>& names) {
   std::string s;

@@ -35,6 +35,7 @@ struct FieldRange {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
+  bool infinite = false;  // +inf is in the range (a bound that does not exist, e.g. 1 / 0)
   bool Contains(double v) const;
   std::string Text() const;  // "[1, inf)", "(0, 1]", "any"
 };
@@ -43,6 +44,7 @@ FieldRange Above(double lo);               // (lo, inf)
 FieldRange Between(double lo, double hi);  // [lo, hi]
 FieldRange Fraction();                     // (0, 1)
 FieldRange AnyValue();                     // (-inf, inf), finite
+FieldRange AtLeastOrInfinite(double lo);   // [lo, inf], +inf included (results, not options)
 
 // What a field says of itself: unit ("" for counts and ratios), one line of help, its range.
 struct FieldInfo {

@@ -22,6 +22,10 @@ std::vector<std::string> PlantPairUnits(const FeedforwardDesign& d) {
   return pair_units;
 }
 
+// /melms keeps the name `mu` for the resolved step the controller runs with; the option is
+// mu_option.
+const h5::AttributeNames kLmsAttributeNames = {{"mu", "mu_option"}};
+
 // The controller's plant FIR (after any deliberate model error) and where it came from: the part
 // of the melms and adjoint groups that is the same. Design is MeLmsDesign or AdjointRcDesign.
 template <typename Design>
@@ -49,33 +53,17 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& 
       "description",
       "multiple-error LMS (Agrawal & Chen 2004, eqs. 1-7): controller FIR of `taps` taps per "
       "actuator and reference; plant_fir is the controller's plant model C");
-  const MeLmsOptions& o = m.options;
-  g.SetInt("taps", o.taps);
   g.SetDouble("mu", m.mu);
-  g.SetDouble("mu_option", o.mu);
-  g.SetDouble("mu_fraction", o.mu_fraction);
-  g.SetDouble("leakage", o.leakage);
-  g.SetInt("normalized", o.normalized ? 1 : 0);
-  g.SetDouble("normalized_mu", o.normalized_mu);
-  g.SetDouble("delta", o.delta);
-  g.SetInt("bound_samples", o.bound_samples);
-  g.SetDouble("error_band_low_hz", o.error_band_low_hz);
-  g.SetDouble("error_band_high_hz", o.error_band_high_hz);
-  g.SetInt("error_band_sections", o.error_band_sections);
+  h5::WriteFields(g, m.options, kLmsAttributeNames);
   g.SetStrings("reference_names", m.reference_names);
   g.SetStrings("reference_units", m.reference_units);
   WritePlantModel(g, d, m, "the controller's plant model C, after any deliberate model error");
   if (m.bound) {
-    const LmsStepBound& sb = *m.bound;
     h5::Group b = g.CreateGroup("step_bound");
     b.SetString("description",
                 "eq. (7): lambda_max and trace of the filtered-reference correlation matrix R on "
                 "the design log's reference; 0 < mu < 1/lambda_max");
-    b.SetDouble("lambda_max", sb.lambda_max);
-    b.SetDouble("trace", sb.trace);
-    b.SetDouble("mu_max_eigen", sb.mu_max_eigen);
-    b.SetDouble("mu_max_trace", sb.mu_max_trace);
-    b.SetInt("samples_used", sb.samples_used);
+    h5::WriteFields(b, *m.bound);
     b.SetString("log", m.bound_log);
   }
 }
@@ -83,32 +71,17 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& 
 MeLmsDesign ReadLms(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("melms");
   MeLmsDesign m;
-  MeLmsOptions& o = m.options;
-  o.taps = static_cast<int>(g.GetInt("taps"));
   m.mu = g.GetDouble("mu");
-  o.mu = g.GetDouble("mu_option");
-  o.mu_fraction = g.GetDouble("mu_fraction");
-  o.leakage = g.GetDouble("leakage");
-  o.normalized = g.GetInt("normalized") != 0;
-  o.normalized_mu = g.GetDouble("normalized_mu");
-  o.delta = g.GetDouble("delta");
-  o.bound_samples = g.GetInt("bound_samples");
-  o.error_band_low_hz = g.GetDouble("error_band_low_hz");
-  o.error_band_high_hz = g.GetDouble("error_band_high_hz");
-  o.error_band_sections = static_cast<int>(g.GetInt("error_band_sections"));
+  h5::ReadFields(g, &m.options, kLmsAttributeNames);
   std::string why;
-  if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
+  if (!m.options.IsValid(&why)) throw InputError(g.Where() + ": " + why);
   m.reference_names = g.GetStrings("reference_names");
   m.reference_units = g.GetStrings("reference_units");
   ReadPlantModel(g, d, &m);
   if (g.HasGroup("step_bound")) {
     h5::Group b = g.OpenGroup("step_bound");
     LmsStepBound sb;
-    sb.lambda_max = b.GetDouble("lambda_max");
-    sb.trace = b.GetDouble("trace");
-    sb.mu_max_eigen = b.GetDouble("mu_max_eigen");
-    sb.mu_max_trace = b.GetDouble("mu_max_trace");
-    sb.samples_used = b.GetInt("samples_used");
+    h5::ReadFields(b, &sb);
     m.bound = sb;
     m.bound_log = b.GetString("log");
   }
@@ -226,17 +199,11 @@ void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d, const AdjointRc
   h5::WriteFields(g, o);
   WritePlantModel(g, d, m, "the controller's plant model G, after any deliberate model error");
   if (m.proposition1) {
-    const Proposition1Check& p = *m.proposition1;
     h5::Group c = g.CreateGroup("proposition1");
     c.SetString("description",
                 "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
                 "b < 1 / sup_w sigma_max(G)^2 (gain_bound)");
-    c.SetDouble("gain", p.gain);
-    c.SetDouble("sup_norm", p.sup_norm);
-    c.SetDouble("worst_frequency_hz", p.worst_frequency_hz);
-    c.SetDouble("sup_gain_squared", p.sup_gain_squared);
-    c.SetDouble("gain_bound", p.gain_bound);
-    c.SetInt("satisfied", p.satisfied ? 1 : 0);
+    h5::WriteFields(c, *m.proposition1);
   }
 }
 
@@ -251,12 +218,7 @@ AdjointRcDesign ReadAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   if (g.HasGroup("proposition1")) {
     h5::Group c = g.OpenGroup("proposition1");
     Proposition1Check p;
-    p.gain = c.GetDouble("gain");
-    p.sup_norm = c.GetDouble("sup_norm");
-    p.worst_frequency_hz = c.GetDouble("worst_frequency_hz");
-    p.sup_gain_squared = c.GetDouble("sup_gain_squared");
-    p.gain_bound = c.GetDouble("gain_bound");
-    p.satisfied = c.GetInt("satisfied") != 0;
+    h5::ReadFields(c, &p);
     m.proposition1 = p;
   }
   return m;
@@ -353,6 +315,94 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
   }
 }
 
+// One attribute or dataset of a group, by the member's type: strings and numbers as attributes
+// (bool as int 0/1), string lists as string-array attributes, Eigen vectors and matrices as
+// float64 datasets (a row vector as a vector).
+void Put(const h5::Group& g, const std::string& name, const std::string& v) { g.SetString(name, v); }
+void Put(const h5::Group& g, const std::string& name, const std::vector<std::string>& v) {
+  g.SetStrings(name, v);
+}
+void Put(const h5::Group& g, const std::string& name, double v) { g.SetDouble(name, v); }
+void Put(const h5::Group& g, const std::string& name, int v) { g.SetInt(name, v); }
+void Put(const h5::Group& g, const std::string& name, Eigen::Index v) { g.SetInt(name, v); }
+void Put(const h5::Group& g, const std::string& name, bool v) { g.SetInt(name, v ? 1 : 0); }
+void Put(const h5::Group& g, const std::string& name, const Eigen::MatrixXd& v) {
+  g.WriteMatrix(name, v);
+}
+void Put(const h5::Group& g, const std::string& name, const Eigen::VectorXd& v) {
+  g.WriteVector(name, v);
+}
+void Put(const h5::Group& g, const std::string& name, const Eigen::RowVectorXd& v) {
+  g.WriteVector(name, v.transpose());
+}
+void Get(const h5::Group& g, const std::string& name, std::string* v) { *v = g.GetString(name); }
+void Get(const h5::Group& g, const std::string& name, std::vector<std::string>* v) {
+  *v = g.GetStrings(name);
+}
+void Get(const h5::Group& g, const std::string& name, double* v) { *v = g.GetDouble(name); }
+void Get(const h5::Group& g, const std::string& name, int* v) {
+  *v = static_cast<int>(g.GetInt(name));
+}
+void Get(const h5::Group& g, const std::string& name, Eigen::Index* v) { *v = g.GetInt(name); }
+void Get(const h5::Group& g, const std::string& name, bool* v) { *v = g.GetInt(name) != 0; }
+void Get(const h5::Group& g, const std::string& name, Eigen::MatrixXd* v) {
+  *v = g.ReadMatrix(name);
+}
+void Get(const h5::Group& g, const std::string& name, Eigen::VectorXd* v) {
+  *v = g.ReadVector(name);
+}
+void Get(const h5::Group& g, const std::string& name, Eigen::RowVectorXd* v) {
+  *v = g.ReadVector(name).transpose();
+}
+
+// The members of /lqff and of its subgroups, named once for the writer and the reader: each
+// calls visit(group, name, member) on its side's group. `design` is an LqffDesign, const or not.
+template <typename Design, typename Visit>
+void VisitLqffMembers(Design& r, const h5::Group& g, const h5::Group& bode,
+                      const h5::Group& implementation, Visit visit) {
+  visit(g, "model", r.model);
+  visit(g, "model_description", r.model_description);
+  visit(g, "state_names", r.state_names);
+  visit(g, "state_units", r.state_units);
+  visit(g, "input_name", r.input_name);
+  visit(g, "input_unit", r.input_unit);
+  visit(g, "disturbance_name", r.disturbance_name);
+  visit(g, "disturbance_unit", r.disturbance_unit);
+  visit(g, "A", r.A);
+  visit(g, "B", r.B);
+  visit(g, "E", r.E);
+  visit(g, "W1", r.W1);
+  visit(g, "W3", r.W3);
+  visit(g, "discrete_design", r.discrete_design);
+  visit(g, "P", r.P);
+  visit(g, "K", r.K);
+  visit(g, "relative_residual", r.relative_residual);
+  visit(g, "schur_relative_residual", r.schur_relative_residual);
+  visit(g, "newton_steps", r.newton_steps);
+  visit(g, "dc_gain_reduction", r.dc_gain_reduction);
+  visit(bode, "frequency_hz", r.bode_frequency_hz);
+  visit(bode, "open_loop", r.bode_open_loop);
+  visit(bode, "lqr", r.bode_lqr);
+  visit(bode, "lqr_ff", r.bode_lqr_ff);
+  auto& c = r.controller;
+  visit(implementation, "dt", c.dt);
+  visit(implementation, "Ad", c.Ad);
+  visit(implementation, "Bd", c.Bd);
+  visit(implementation, "Ed", c.Ed);
+  visit(implementation, "K", c.K);
+  visit(implementation, "g", c.g);
+  visit(implementation, "L", c.L);
+  visit(implementation, "Cy", c.Cy);
+  visit(implementation, "Dy", c.Dy);
+  visit(implementation, "Fy", c.Fy);
+  visit(implementation, "current_row", c.current_row);
+  visit(implementation, "current_input", c.current_input);
+  visit(implementation, "current_state", c.current_state);
+  visit(implementation, "process_noise", r.process_noise);
+  visit(implementation, "input_noise", r.input_noise);
+  visit(implementation, "sensor_noise", r.sensor_noise);
+}
+
 // /lqff: the design (continuous or discrete) and its digital implementation at fs.
 void WriteLqff(const h5::File& f, const LqffDesign& r) {
   h5::Group g = f.CreateGroup("lqff");
@@ -360,8 +410,6 @@ void WriteLqff(const h5::File& f, const LqffDesign& r) {
               "LQR feedback + optimal preview feedforward (Hampton et al. 1992, eqs. 33, 35, 41): "
               "u = -K x + sum_r Kf_r f^(r), f = E w; the design model x' = A x + B u + E w with "
               "cost 1/2 int(x' W1 x + u' W3 u)");
-  g.SetString("model", r.model);
-  g.SetString("model_description", r.model_description);
   std::vector<std::string> names;
   Eigen::VectorXd values(static_cast<Eigen::Index>(r.parameters.size()));
   Eigen::Index i = 0;
@@ -371,67 +419,29 @@ void WriteLqff(const h5::File& f, const LqffDesign& r) {
   }
   g.SetStrings("parameter_names", names);
   g.WriteVector("parameter_values", values);
-  g.SetStrings("state_names", r.state_names);
-  g.SetStrings("state_units", r.state_units);
-  g.SetString("input_name", r.input_name);
-  g.SetString("input_unit", r.input_unit);
-  g.SetString("disturbance_name", r.disturbance_name);
-  g.SetString("disturbance_unit", r.disturbance_unit);
-  g.WriteMatrix("A", r.A);
-  g.WriteMatrix("B", r.B);
-  g.WriteMatrix("E", r.E);
-  g.WriteMatrix("W1", r.W1);
-  g.WriteMatrix("W3", r.W3);
-  g.SetInt("discrete_design", r.discrete_design ? 1 : 0);
-  g.WriteMatrix("P", r.P);
-  g.WriteMatrix("K", r.K);
   g.SetInt("derivatives", static_cast<int64_t>(r.feedforward.size()) - 1);
   for (size_t k = 0; k < r.feedforward.size(); ++k) {
     g.WriteMatrix("Kf_" + std::to_string(k), r.feedforward[k]);
   }
   g.WriteVector("poles_real", r.poles.real());
   g.WriteVector("poles_imag", r.poles.imag());
-  g.SetDouble("relative_residual", r.relative_residual);
-  g.SetDouble("schur_relative_residual", r.schur_relative_residual);
-  g.SetInt("newton_steps", r.newton_steps);
-  g.SetDouble("dc_gain_reduction", r.dc_gain_reduction);
   h5::Group b = g.CreateGroup("bode");
   b.SetString("description",
               "transmissibility |x_e / d| from the wall to the experiment (equal to the "
               "acceleration ratio): open loop, LQR alone, LQR + feedforward; 1 = no isolation");
-  b.WriteVector("frequency_hz", r.bode_frequency_hz);
-  b.WriteVector("open_loop", r.bode_open_loop);
-  b.WriteVector("lqr", r.bode_lqr);
-  b.WriteVector("lqr_ff", r.bode_lqr_ff);
-  const LqffControllerData& c = r.controller;
   h5::Group h = g.CreateGroup("implementation");
   h.SetString("description",
               "the digital controller at sample_rate_hz: ZOH model (Ad, Bd, Ed), gains K and g "
               "(feedforward on w and its backward differences), steady-state Kalman predictor "
               "L on the sensors y = Cy x + Dy u + Fy w; command = current_row x + current_input u");
-  h.SetDouble("dt", c.dt);
-  h.WriteMatrix("Ad", c.Ad);
-  h.WriteMatrix("Bd", c.Bd);
-  h.WriteMatrix("Ed", c.Ed);
-  h.WriteVector("K", c.K.transpose());
-  h.WriteVector("g", c.g);
-  h.WriteMatrix("L", c.L);
-  h.WriteMatrix("Cy", c.Cy);
-  h.WriteVector("Dy", c.Dy);
-  h.WriteVector("Fy", c.Fy);
-  h.WriteVector("current_row", c.current_row.transpose());
-  h.SetDouble("current_input", c.current_input);
-  h.SetInt("current_state", c.current_state);
-  h.SetDouble("process_noise", r.process_noise);
-  h.SetDouble("input_noise", r.input_noise);
-  h.WriteVector("sensor_noise", r.sensor_noise);
+  VisitLqffMembers(r, g, b, h, [](const h5::Group& group, const char* name, const auto& member) {
+    Put(group, name, member);
+  });
 }
 
 LqffDesign ReadLqff(const h5::File& f, const FeedforwardDesign& d) {
   h5::Group g = f.OpenGroup("lqff");
   LqffDesign r;
-  r.model = g.GetString("model");
-  r.model_description = g.GetString("model_description");
   const std::vector<std::string> names = g.GetStrings("parameter_names");
   const Eigen::VectorXd values = g.ReadVector("parameter_values");
   if (static_cast<Eigen::Index>(names.size()) != values.size()) {
@@ -439,20 +449,6 @@ LqffDesign ReadLqff(const h5::File& f, const FeedforwardDesign& d) {
   }
   for (size_t i = 0; i < names.size(); ++i)
     r.parameters[names[i]] = values(static_cast<Eigen::Index>(i));
-  r.state_names = g.GetStrings("state_names");
-  r.state_units = g.GetStrings("state_units");
-  r.input_name = g.GetString("input_name");
-  r.input_unit = g.GetString("input_unit");
-  r.disturbance_name = g.GetString("disturbance_name");
-  r.disturbance_unit = g.GetString("disturbance_unit");
-  r.A = g.ReadMatrix("A");
-  r.B = g.ReadMatrix("B");
-  r.E = g.ReadMatrix("E");
-  r.W1 = g.ReadMatrix("W1");
-  r.W3 = g.ReadMatrix("W3");
-  r.discrete_design = g.GetInt("discrete_design") != 0;
-  r.P = g.ReadMatrix("P");
-  r.K = g.ReadMatrix("K");
   const int64_t derivatives = g.GetInt("derivatives");
   if (derivatives < 0 || derivatives > 64) {
     throw InputError(g.WhereAttr("derivatives") + " must be between 0 and 64");
@@ -464,33 +460,12 @@ LqffDesign ReadLqff(const h5::File& f, const FeedforwardDesign& d) {
     throw InputError(g.Where() + ": poles_real and poles_imag differ in length");
   r.poles = pr.cast<std::complex<double>>() +
             std::complex<double>(0, 1) * pi.cast<std::complex<double>>();
-  r.relative_residual = g.GetDouble("relative_residual");
-  r.schur_relative_residual = g.GetDouble("schur_relative_residual");
-  r.newton_steps = static_cast<int>(g.GetInt("newton_steps"));
-  r.dc_gain_reduction = g.GetDouble("dc_gain_reduction");
-  h5::Group b = g.OpenGroup("bode");
-  r.bode_frequency_hz = b.ReadVector("frequency_hz");
-  r.bode_open_loop = b.ReadVector("open_loop");
-  r.bode_lqr = b.ReadVector("lqr");
-  r.bode_lqr_ff = b.ReadVector("lqr_ff");
-  h5::Group h = g.OpenGroup("implementation");
-  LqffControllerData& c = r.controller;
-  c.dt = h.GetDouble("dt");
-  c.Ad = h.ReadMatrix("Ad");
-  c.Bd = h.ReadMatrix("Bd");
-  c.Ed = h.ReadMatrix("Ed");
-  c.K = h.ReadVector("K").transpose();
-  c.g = h.ReadVector("g");
-  c.L = h.ReadMatrix("L");
-  c.Cy = h.ReadMatrix("Cy");
-  c.Dy = h.ReadVector("Dy");
-  c.Fy = h.ReadVector("Fy");
-  c.current_row = h.ReadVector("current_row").transpose();
-  c.current_input = h.GetDouble("current_input");
-  c.current_state = static_cast<Eigen::Index>(h.GetInt("current_state"));
-  r.process_noise = h.GetDouble("process_noise");
-  r.input_noise = h.GetDouble("input_noise");
-  r.sensor_noise = h.ReadVector("sensor_noise");
+  const h5::Group b = g.OpenGroup("bode");
+  const h5::Group h = g.OpenGroup("implementation");
+  VisitLqffMembers(r, g, b, h, [](const h5::Group& group, const char* name, auto& member) {
+    Get(group, name, &member);
+  });
+  const LqffControllerData& c = r.controller;
   std::string why;
   if (!c.IsValid(&why)) throw InputError(h.Where() + ": " + why);
   if (std::abs(c.dt * d.fs - 1.0) > 1e-9) {

@@ -3,12 +3,15 @@
 // strings as strings, lists as float64 datasets, a NumberOrAuto as the number plus the int
 // attribute <name>_auto. WriteFields writes every field; ReadFields reads every field, failing
 // with the file, group and attribute when one is missing, of the wrong type, or outside the
-// field's range.
+// field's range. A field may be stored under another attribute name where the schema gave the
+// name to something else first (vibiso.ff /melms: the option `mu` is `mu_option`, `mu` is the
+// resolved step).
 #pragma once
 
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "vibiso/core/error.h"
@@ -18,12 +21,27 @@
 
 namespace vibiso::h5 {
 
+// A field stored under another attribute name.
+struct AttributeName {
+  std::string_view field;
+  std::string_view attribute;
+};
+using AttributeNames = std::vector<AttributeName>;
+
+inline std::string AttributeFor(std::string_view field, const AttributeNames& names) {
+  for (const AttributeName& n : names) {
+    if (n.field == field) return std::string(n.attribute);
+  }
+  return std::string(field);
+}
+
 class AttributeFieldWriter {
  public:
-  explicit AttributeFieldWriter(const Group* group) : g_(group) {}
+  AttributeFieldWriter(const Group* group, AttributeNames names)
+      : g_(group), names_(std::move(names)) {}
   template <typename T>
   void Visit(std::string_view name, T* value, const FieldInfo& info) {
-    const std::string n(name);
+    const std::string n = AttributeFor(name, names_);
     if constexpr (std::is_enum_v<T>) {
       g_->SetString(n, ToString(*value));
     } else if constexpr (std::is_same_v<T, bool>) {
@@ -42,20 +60,23 @@ class AttributeFieldWriter {
     }
   }
   void Visit(std::string_view name, NumberOrAuto value, const FieldInfo&) {
-    g_->SetDouble(std::string(name), *value.value);
-    g_->SetInt(std::string(name) + "_auto", *value.automatic ? 1 : 0);
+    const std::string n = AttributeFor(name, names_);
+    g_->SetDouble(n, *value.value);
+    g_->SetInt(n + "_auto", *value.automatic ? 1 : 0);
   }
 
  private:
   const Group* g_;
+  AttributeNames names_;
 };
 
 class AttributeFieldReader {
  public:
-  explicit AttributeFieldReader(const Group* group) : g_(group) {}
+  AttributeFieldReader(const Group* group, AttributeNames names)
+      : g_(group), names_(std::move(names)) {}
   template <typename T>
   void Visit(std::string_view name, T* value, const FieldInfo& info) {
-    const std::string n(name);
+    const std::string n = AttributeFor(name, names_);
     if constexpr (std::is_enum_v<T>) {
       const std::string s = g_->GetString(n);
       if (!EnumFromName(s, value)) {
@@ -90,9 +111,10 @@ class AttributeFieldReader {
     }
   }
   void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info) {
-    *value.automatic = g_->GetInt(std::string(name) + "_auto") != 0;
-    *value.value = g_->GetDouble(std::string(name));
-    if (!*value.automatic) Check(std::string(name), *value.value, info);
+    const std::string n = AttributeFor(name, names_);
+    *value.automatic = g_->GetInt(n + "_auto") != 0;
+    *value.value = g_->GetDouble(n);
+    if (!*value.automatic) Check(n, *value.value, info);
   }
 
  private:
@@ -104,17 +126,18 @@ class AttributeFieldReader {
     }
   }
   const Group* g_;
+  AttributeNames names_;
 };
 
 template <typename Options>
-void WriteFields(const Group& group, const Options& options) {
-  AttributeFieldWriter w(&group);
+void WriteFields(const Group& group, const Options& options, AttributeNames names = {}) {
+  AttributeFieldWriter w(&group, std::move(names));
   const_cast<Options&>(options).Serialize(&w);  // the writer only reads
 }
 
 template <typename Options>
-void ReadFields(const Group& group, Options* options) {
-  AttributeFieldReader r(&group);
+void ReadFields(const Group& group, Options* options, AttributeNames names = {}) {
+  AttributeFieldReader r(&group, std::move(names));
   options->Serialize(&r);
 }
 

@@ -53,6 +53,7 @@
 
 #include "vibiso/control/adaptive/band_filter.h"
 #include "vibiso/control/controller.h"
+#include "vibiso/core/fields.h"
 #include "vibiso/dsp/fir.h"
 
 namespace vibiso {
@@ -98,6 +99,28 @@ struct MeLmsOptions {
   // On failure sets *why to one line naming the option and what was expected.
   bool IsValid(std::string* why) const;
   void Validate() const;  // throws UsageError with the IsValid message
+
+  // The field list (core/fields.h): vibiso.ff attributes (group /melms, where `mu` is stored as
+  // mu_option beside the resolved step), JSON.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("taps", &taps, {"samples", "I, coefficients per FIR", AtLeast(1)});
+    a->Visit("mu", &mu, {"1/(filtered-reference unit)^2", "eq. (6); 0 = from the bound",
+                         AtLeast(0)});
+    a->Visit("mu_fraction", &mu_fraction, {"", "fraction of 1 / lambda_max", Fraction()});
+    a->Visit("leakage", &leakage, {"(filtered-reference unit)^2", "gamma", AtLeast(0)});
+    a->Visit("normalized", &normalized, {"", "normalized LMS"});
+    a->Visit("normalized_mu", &normalized_mu, {"", "mu_n", FieldRange{0, 2, true, true}});
+    a->Visit("delta", &delta, {"(filtered-reference unit)^2", "NLMS regulariser", Above(0)});
+    a->Visit("bound_samples", &bound_samples,
+             {"samples", "reference samples for the bound", AtLeast(1)});
+    a->Visit("error_band_low_hz", &error_band_low_hz, {"Hz", "error weighting; 0 = off",
+                                                        AtLeast(0)});
+    a->Visit("error_band_high_hz", &error_band_high_hz, {"Hz", "error weighting; 0 = off",
+                                                          AtLeast(0)});
+    a->Visit("error_band_sections", &error_band_sections,
+             {"", "second-order sections of the band-pass", AtLeast(1)});
+  }
 };
 
 // The step-size bounds of eq. (7) for a reference and a plant model (see the header comment).
@@ -107,6 +130,18 @@ struct LmsStepBound {
   double mu_max_eigen = 0.0;      // 1 / lambda_max
   double mu_max_trace = 0.0;      // 1 / trace, <= mu_max_eigen
   Eigen::Index samples_used = 0;  // samples averaged into the correlations
+
+  // The field list (core/fields.h): vibiso.ff group /melms/step_bound.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("lambda_max", &lambda_max, {"(filtered-reference unit)^2", "of R", AtLeast(0)});
+    a->Visit("trace", &trace, {"(filtered-reference unit)^2", "of R", AtLeast(0)});
+    a->Visit("mu_max_eigen", &mu_max_eigen,
+             {"1/(filtered-reference unit)^2", "1 / lambda_max", AtLeastOrInfinite(0)});
+    a->Visit("mu_max_trace", &mu_max_trace,
+             {"1/(filtered-reference unit)^2", "1 / trace", AtLeastOrInfinite(0)});
+    a->Visit("samples_used", &samples_used, {"samples", "averaged into R", AtLeast(0)});
+  }
 };
 
 // R = E{sum_l r_l(k) r_l(k)^T} (M r I square) from the reference (N x r, r >= 1) filtered through

@@ -90,6 +90,20 @@ struct Proposition1Check {
   double sup_gain_squared = 0.0;    // sup_w sigma_max(G)^2
   double gain_bound = 0.0;          // 1 / sup_gain_squared: b below it satisfies eq. (8)
   bool satisfied = false;           // sup_norm < 1
+
+  // The field list (core/fields.h): vibiso.ff group /adjoint/proposition1.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("gain", &gain, {"(input/sensor unit)^2", "b", Above(0)});
+    a->Visit("sup_norm", &sup_norm, {"", "sup_w sigma_max(I - b G G^H)", AtLeast(0)});
+    a->Visit("worst_frequency_hz", &worst_frequency_hz,
+             {"Hz", "where the sup is reached", AtLeast(0)});
+    a->Visit("sup_gain_squared", &sup_gain_squared,
+             {"(sensor/input unit)^2", "sup_w sigma_max(G)^2", AtLeast(0)});
+    a->Visit("gain_bound", &gain_bound,
+             {"(input/sensor unit)^2", "1 / sup_gain_squared", AtLeastOrInfinite(0)});
+    a->Visit("satisfied", &satisfied, {"", "sup_norm < 1"});
+  }
 };
 // Evaluates eq. (8) for the FIR (all its taps) on `grid` (>= 2) frequencies uniform on
 // [0, fs / 2], f_k = k fs / (2 (grid - 1)), from its frequency response (one real FFT of length
