@@ -5,9 +5,11 @@
 #include <cmath>
 #include <complex>
 #include <sstream>
+#include <variant>
 
 #include "vibiso/core/error.h"
 #include "vibiso/files/checksum.h"
+#include "vibiso/files/feedforward_file.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/schemas.h"
 
@@ -243,78 +245,92 @@ ModelInput ReadModelInput(const std::string& path) {
   return r;
 }
 
+namespace {
+
+Eigen::VectorXd Flattened(const Eigen::MatrixXd& m) {
+  return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
+}
+
+LqffInput LqffInputOf(const LqffDesign& d) {
+  LqffInput l;
+  l.model = d.model;
+  l.model_description = d.model_description;
+  l.discrete = d.discrete_design;
+  l.state_names = d.state_names;
+  l.state_units = d.state_units;
+  l.input_name = d.input_name;
+  l.input_unit = d.input_unit;
+  l.disturbance_name = d.disturbance_name;
+  l.disturbance_unit = d.disturbance_unit;
+  l.K = Flattened(d.K);
+  for (const Eigen::MatrixXd& kf : d.feedforward) l.Kf.push_back(Flattened(kf));
+  l.poles_real = d.poles.real();
+  l.poles_imag = d.poles.imag();
+  l.bode_hz = d.bode_frequency_hz;
+  l.bode_open_loop = d.bode_open_loop;
+  l.bode_lqr = d.bode_lqr;
+  l.bode_lqr_ff = d.bode_lqr_ff;
+  l.dc_gain_reduction = d.dc_gain_reduction;
+  l.relative_residual = d.relative_residual;
+  return l;
+}
+
+PredictionInput PredictionInputOf(const std::vector<ConvergencePrediction>& predictions) {
+  const auto n = static_cast<Eigen::Index>(predictions.size());
+  const Eigen::Index q = predictions[0].iteration.contraction.size();
+  PredictionInput p;
+  p.frequencies_hz.resize(n);
+  p.spectral_radius.resize(n);
+  p.norm.resize(n);
+  p.contraction.resize(n, q);
+  bool plant_eigenvalues = true;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const ConvergencePrediction& c = predictions[static_cast<size_t>(k)];
+    p.frequencies_hz(k) = c.frequency_hz;
+    p.spectral_radius(k) = c.iteration.spectral_radius;
+    p.norm(k) = c.iteration.norm;
+    p.contraction.row(k) = c.iteration.contraction.transpose();
+    plant_eigenvalues = plant_eigenvalues && c.plant_eigenvalues.size() == q;
+  }
+  if (plant_eigenvalues) {
+    p.plant_eigenvalues.resize(n, q);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      p.plant_eigenvalues.row(k) = predictions[static_cast<size_t>(k)].plant_eigenvalues.transpose();
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+// The design is read by the same reader as replay and synthesize use (files/feedforward_file.h),
+// which checks every group of the schema; the report keeps what it shows.
 FeedforwardInput ReadFeedforwardInput(const std::string& path) {
-  h5::File f(path, h5::File::Mode::kRead);
   FeedforwardInput r;
-  r.file = ReadHeader(f, path, kFeedforwardSchema.name, kFeedforwardSchema.version);
-  r.fs = f.GetDouble("sample_rate_hz", 0.0);
-  r.actuator_names = StringsOr(f, "actuator_names");
-  r.actuator_units = StringsOr(f, "actuator_units");
-  r.sensor_names = StringsOr(f, "sensor_names");
-  r.sensor_units = StringsOr(f, "sensor_units");
-  if (r.file.method == "lqff" && f.HasGroup("lqff")) {
-    h5::Group g = f.OpenGroup("lqff");
-    LqffInput l;
-    l.model = g.GetString("model", "");
-    l.model_description = g.GetString("model_description", "");
-    l.discrete = g.GetDouble("discrete_design", 0.0) != 0.0;
-    l.state_names = StringsOr(g, "state_names");
-    l.state_units = StringsOr(g, "state_units");
-    l.input_name = g.GetString("input_name", "u");
-    l.input_unit = g.GetString("input_unit", "");
-    l.disturbance_name = g.GetString("disturbance_name", "w");
-    l.disturbance_unit = g.GetString("disturbance_unit", "");
-    l.K = g.ReadVector("K");
-    for (int k = 0;; ++k) {
-      const std::string name = "Kf_" + std::to_string(k);
-      if (!g.HasDataset(name)) break;
-      l.Kf.push_back(g.ReadVector(name));
-    }
-    l.poles_real = VectorOr(g, "poles_real");
-    l.poles_imag = VectorOr(g, "poles_imag");
-    if (g.HasGroup("bode")) {
-      h5::Group b = g.OpenGroup("bode");
-      l.bode_hz = VectorOr(b, "frequency_hz");
-      l.bode_open_loop = VectorOr(b, "open_loop");
-      l.bode_lqr = VectorOr(b, "lqr");
-      l.bode_lqr_ff = VectorOr(b, "lqr_ff");
-      const Eigen::Index n = l.bode_hz.size();
-      if (l.bode_open_loop.size() != n || l.bode_lqr.size() != n ||
-          (l.bode_lqr_ff.size() != 0 && l.bode_lqr_ff.size() != n))
-        throw InputError(path + ":/lqff/bode: the curves differ in length from frequency_hz");
-    }
-    l.dc_gain_reduction = g.GetDouble("dc_gain_reduction");
-    l.relative_residual = g.GetDouble("relative_residual");
-    r.lqff = std::move(l);
+  {
+    h5::File f(path, h5::File::Mode::kRead);
+    r.file = ReadHeader(f, path, kFeedforwardSchema.name, kFeedforwardSchema.version);
   }
-  if (f.HasGroup("prediction")) {
-    h5::Group g = f.OpenGroup("prediction");
-    PredictionInput p;
-    p.frequencies_hz = VectorOr(g, "frequencies_hz");
-    p.spectral_radius = VectorOr(g, "spectral_radius");
-    p.norm = VectorOr(g, "norm");
-    if (g.HasDataset("contraction")) p.contraction = g.ReadMatrix("contraction");
-    if (g.HasDataset("plant_eigenvalues")) p.plant_eigenvalues = g.ReadMatrix("plant_eigenvalues");
-    r.prediction = std::move(p);
-  }
-  if (r.file.method == "fdcb" && f.HasDataset("fdcb/plant_response_real")) {
-    const Eigen::MatrixXd re = f.ReadMatrix("fdcb/plant_response_real");
-    const Eigen::MatrixXd im = f.ReadMatrix("fdcb/plant_response_imag");
-    const Eigen::Index q = static_cast<Eigen::Index>(r.sensor_names.size());
-    const Eigen::Index m = static_cast<Eigen::Index>(r.actuator_names.size());
-    r.fdcb_frequencies_hz = VectorOr(f, "fdcb/frequencies_hz");
-    if (re.rows() != im.rows() || re.cols() != im.cols() || re.cols() != q * m ||
-        re.rows() != r.fdcb_frequencies_hz.size())
-      throw InputError(path + ":/fdcb/plant_response_real: expected (frequencies, q m) = (" +
-                       std::to_string(r.fdcb_frequencies_hz.size()) + ", " + std::to_string(q * m) +
-                       ") like /fdcb/plant_response_imag");
-    r.fdcb_plant_eigenvalues.resize(re.rows(), q);
-    for (Eigen::Index i = 0; i < re.rows(); ++i) {
-      Eigen::MatrixXcd g(q, m);
-      for (Eigen::Index a = 0; a < q; ++a)
-        for (Eigen::Index b = 0; b < m; ++b) g(a, b) = {re(i, a * m + b), im(i, a * m + b)};
+  const FeedforwardDesign d = ReadFeedforwardFile(path);
+  r.fs = d.fs;
+  r.actuator_names = d.actuator_names;
+  r.actuator_units = d.actuator_units;
+  r.sensor_names = d.sensor_names;
+  r.sensor_units = d.sensor_units;
+  if (const auto* lqff = std::get_if<LqffDesign>(&d.method_design)) r.lqff = LqffInputOf(*lqff);
+  if (!d.predictions.empty()) r.prediction = PredictionInputOf(d.predictions);
+  if (const auto* fdcb = std::get_if<FrequencyDomainClearBoxDesign>(&d.method_design)) {
+    // lambda_i(G G^H) of the design's plant response at each controlled frequency, descending.
+    const std::vector<double>& hz = fdcb->options.frequencies_hz;
+    r.fdcb_frequencies_hz = Eigen::Map<const Eigen::VectorXd>(
+        hz.data(), static_cast<Eigen::Index>(hz.size()));
+    const auto q = static_cast<Eigen::Index>(d.sensor_names.size());
+    r.fdcb_plant_eigenvalues.resize(static_cast<Eigen::Index>(fdcb->plant_response.size()), q);
+    for (size_t i = 0; i < fdcb->plant_response.size(); ++i) {
+      const Eigen::MatrixXcd& g = fdcb->plant_response[i];
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(g * g.adjoint(), Eigen::EigenvaluesOnly);
-      r.fdcb_plant_eigenvalues.row(i) = es.eigenvalues().reverse().transpose();
+      r.fdcb_plant_eigenvalues.row(static_cast<Eigen::Index>(i)) =
+          es.eigenvalues().reverse().transpose();
     }
   }
   return r;
