@@ -1,4 +1,5 @@
-// Helpers shared by the dsp tests: Gaussian data, a known MIMO FIR plant and its exact response.
+// Helpers shared by the dsp tests: a known MIMO FIR plant and its exact response (Gaussian data
+// and error catching are in test_util.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -6,22 +7,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <complex>
-#include <functional>
-#include <random>
 #include <vector>
 
-#include "vibiso/core/error.h"
+#include "test_util.h"
 
 namespace vibiso::testing {
-
-inline Eigen::MatrixXd RandomNormal(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd x(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) x(i, j) = normal(rng);
-  }
-  return x;
-}
 
 // A 2-output, 2-input FIR plant of 4 taps with distinct, non-trivial responses per pair.
 inline std::vector<Eigen::MatrixXd> ExamplePlantTaps() {
@@ -53,16 +43,6 @@ inline Eigen::MatrixXcd FirResponse(const std::vector<Eigen::MatrixXd>& g, doubl
          g[j].cast<std::complex<double>>();
   }
   return h;
-}
-
-inline Error CaughtFrom(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no vibiso::Error thrown";
-  return Error(ErrorKind::kUsage, "<nothing thrown>");
 }
 
 }  // namespace vibiso::testing

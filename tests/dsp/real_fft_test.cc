@@ -13,19 +13,12 @@
 namespace vibiso {
 namespace {
 
+using testing::RandomNormal;
+
 // FFTW against a direct O(n^2) DFT in double precision: rounding of sums of n terms of size 1.
 constexpr double kDftTol = 1e-12;
 // Inverse(Forward(x)) = x: two transforms' rounding.
 constexpr double kRoundTripTol = 1e-13;
-
-Eigen::MatrixXd Random(int rows, int cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd x(rows, cols);
-  for (int j = 0; j < cols; ++j) {
-    for (int i = 0; i < rows; ++i) x(i, j) = normal(rng);
-  }
-  return x;
-}
 
 Eigen::MatrixXcd DirectDft(const Eigen::MatrixXd& x) {
   const int n = static_cast<int>(x.rows());
@@ -43,7 +36,7 @@ Eigen::MatrixXcd DirectDft(const Eigen::MatrixXd& x) {
 TEST(RealFft, ForwardMatchesDirectDftForEvenAndOddLengths) {
   std::mt19937_64 rng(11);
   for (int n : {1, 2, 7, 16, 45}) {
-    const Eigen::MatrixXd x = Random(n, 3, rng);
+    const Eigen::MatrixXd x = RandomNormal(n, 3, rng);
     RealFft fft(n, 3);
     ASSERT_EQ(fft.bins(), n / 2 + 1);
     Eigen::MatrixXcd X(fft.bins(), 3);
@@ -57,7 +50,7 @@ TEST(RealFft, ForwardMatchesDirectDftForEvenAndOddLengths) {
 TEST(RealFft, InverseUndoesForward) {
   std::mt19937_64 rng(12);
   for (int n : {2, 9, 40}) {
-    const Eigen::MatrixXd x = Random(n, 4, rng);
+    const Eigen::MatrixXd x = RandomNormal(n, 4, rng);
     RealFft fft(n, 4);
     Eigen::MatrixXcd X(fft.bins(), 4);
     Eigen::MatrixXd back(n, 4);

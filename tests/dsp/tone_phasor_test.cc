@@ -5,11 +5,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "dsp/dsp_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 
@@ -57,27 +57,26 @@ Eigen::MatrixXcd RandomPhasors(Eigen::Index f, Eigen::Index c, std::mt19937_64& 
   return a;
 }
 
-TEST(TonePhasorEstimator, SynchronousWindowRecoversPhasorsExactlyByFft) {
-  std::mt19937_64 rng(11);
-  const Eigen::MatrixXcd a = RandomPhasors(5, 3, rng);
-  const Eigen::VectorXd offset = Eigen::Vector3d(0.7, -2.0, 0.1);
-  TonePhasorEstimator est(kUqpTones, kFs, 400, 3);
-  ASSERT_TRUE(est.synchronous());
-  Eigen::MatrixXcd out(5, 3);
-  est.Estimate(Tones(kUqpTones, a, offset, 1234, 400), 1234, out);
+// Random phasors of tones f on offset.size() channels, a window of n samples from k0: the
+// estimator takes the path `synchronous` says and recovers the phasors to rounding.
+void ExpectExactRecovery(const std::vector<double>& f, const Eigen::VectorXd& offset,
+                         Eigen::Index n, long long k0, bool synchronous, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Eigen::Index tones = static_cast<Eigen::Index>(f.size()), channels = offset.size();
+  const Eigen::MatrixXcd a = RandomPhasors(tones, channels, rng);
+  TonePhasorEstimator est(f, kFs, n, channels);
+  ASSERT_EQ(est.synchronous(), synchronous);
+  Eigen::MatrixXcd out(tones, channels);
+  est.Estimate(Tones(f, a, offset, k0, n), k0, out);
   EXPECT_TRUE(MatrixNear(out, a, kExactTol));
 }
 
+TEST(TonePhasorEstimator, SynchronousWindowRecoversPhasorsExactlyByFft) {
+  ExpectExactRecovery(kUqpTones, Eigen::Vector3d(0.7, -2.0, 0.1), 400, 1234, true, 11);
+}
+
 TEST(TonePhasorEstimator, NonSynchronousWindowRecoversPhasorsExactlyByJointFit) {
-  std::mt19937_64 rng(12);
-  const std::vector<double> f = {60.3, 97.7, 151.13};
-  const Eigen::MatrixXcd a = RandomPhasors(3, 2, rng);
-  const Eigen::VectorXd offset = Eigen::Vector2d(1.5, -0.3);
-  TonePhasorEstimator est(f, kFs, 1001, 2);
-  ASSERT_FALSE(est.synchronous());
-  Eigen::MatrixXcd out(3, 2);
-  est.Estimate(Tones(f, a, offset, 777, 1001), 777, out);
-  EXPECT_TRUE(MatrixNear(out, a, kExactTol));
+  ExpectExactRecovery({60.3, 97.7, 151.13}, Eigen::Vector2d(1.5, -0.3), 1001, 777, false, 12);
 }
 
 TEST(TonePhasorEstimator, PhasorsAreReferredToAbsoluteSampleZeroOnBothPaths) {

@@ -187,6 +187,27 @@ TEST(WelchCrossSpectra, MatrixIsExactlyHermitianWithRealDiagonal) {
   }
 }
 
+// The power of column 0 of x from its Welch spectrum (default window, segments of L, no mean
+// removal), with what the time-domain side needs: the squared window and the segment step.
+struct SpectralPower {
+  CrossSpectra s;
+  double power = 0.0;  // sum_j S_00(f_j) fs / L
+  Eigen::VectorXd w2;
+  Eigen::Index step = 0;
+};
+
+SpectralPower PowerOf(const Eigen::MatrixXd& x, double fs, Eigen::Index L) {
+  WelchOptions opt;
+  opt.segment_length = L;
+  opt.remove_mean = false;
+  SpectralPower p;
+  p.s = WelchCrossSpectra(x, fs, opt);
+  for (const Eigen::MatrixXcd& m : p.s.matrix) p.power += m(0, 0).real() * fs / L;
+  p.w2 = MakeWindow(opt.window, L).array().square();
+  p.step = opt.SegmentStepFor(L);
+  return p;
+}
+
 TEST(WelchCrossSpectra, ParsevalHoldsForEvenAndOddSegmentLengths) {
   // sum_j S_aa(f_j) fs / L equals the window-weighted mean square
   //   (1/K) sum_k sum_n w(n)^2 x(kD + n)^2 / sum_n w(n)^2   (no mean removal).
@@ -194,20 +215,13 @@ TEST(WelchCrossSpectra, ParsevalHoldsForEvenAndOddSegmentLengths) {
   const Eigen::MatrixXd x = RandomNormal(3000, 1, rng);
   const double fs = 800.0;
   for (Eigen::Index L : {256, 255}) {
-    WelchOptions opt;
-    opt.segment_length = L;
-    opt.remove_mean = false;
-    const CrossSpectra s = WelchCrossSpectra(x, fs, opt);
-    double spectral = 0.0;
-    for (const Eigen::MatrixXcd& m : s.matrix) spectral += m(0, 0).real() * fs / L;
-    const Eigen::VectorXd w2 = MakeWindow(opt.window, L).array().square();
-    const Eigen::Index D = opt.SegmentStepFor(L);
+    const SpectralPower p = PowerOf(x, fs, L);
     double temporal = 0.0;
-    for (Eigen::Index k = 0; k < s.segments; ++k) {
-      temporal += w2.dot(x.col(0).segment(k * D, L).array().square().matrix());
+    for (Eigen::Index k = 0; k < p.s.segments; ++k) {
+      temporal += p.w2.dot(x.col(0).segment(k * p.step, L).array().square().matrix());
     }
-    temporal /= w2.sum() * s.segments;
-    EXPECT_NEAR(spectral, temporal, kParsevalTol * temporal) << "L " << L;
+    temporal /= p.w2.sum() * p.s.segments;
+    EXPECT_NEAR(p.power, temporal, kParsevalTol * temporal) << "L " << L;
   }
 }
 
@@ -216,19 +230,14 @@ TEST(WelchCrossSpectra, WhiteNoisePowerEqualsVarianceWithinStatisticalError) {
   const double sigma = 2.5, fs = 1000.0;
   const Eigen::Index N = 1 << 15, L = 256;
   const Eigen::MatrixXd x = sigma * RandomNormal(N, 1, rng);
-  WelchOptions opt;
-  opt.segment_length = L;
-  opt.remove_mean = false;
-  const CrossSpectra s = WelchCrossSpectra(x, fs, opt);
-  double power = 0.0;
-  for (const Eigen::MatrixXcd& m : s.matrix) power += m(0, 0).real() * fs / L;
+  const SpectralPower p = PowerOf(x, fs, L);
+  const CrossSpectra& s = p.s;
+  const double power = p.power;
   // The estimate is sum_n omega(n) x(n)^2 with the weights below; for Gaussian white x its mean
   // is sigma^2 (weights sum to 1) and its variance 2 sigma^4 sum omega^2.
-  const Eigen::VectorXd w2 = MakeWindow(opt.window, L).array().square();
-  const Eigen::Index D = opt.SegmentStepFor(L);
   Eigen::VectorXd omega = Eigen::VectorXd::Zero(N);
   for (Eigen::Index k = 0; k < s.segments; ++k) {
-    omega.segment(k * D, L) += w2 / (w2.sum() * s.segments);
+    omega.segment(k * p.step, L) += p.w2 / (p.w2.sum() * s.segments);
   }
   ASSERT_NEAR(omega.sum(), 1.0, 1e-12);
   const double sd = sigma * sigma * std::sqrt(2.0 * omega.squaredNorm());

@@ -5,12 +5,13 @@
 
 #include <cmath>
 
+#include "test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
 
-using ::testing::HasSubstr;
+using testing::ExpectErrorNaming;
 
 // Closed forms evaluated with one cos() per sample: a few ulps of the O(1) values.
 constexpr double kClosedFormTol = 1e-14;
@@ -81,15 +82,8 @@ TEST(WindowKind, NameRoundTrips) {
 }
 
 TEST(WindowKind, BadNameIsUsageErrorNamingTheOption) {
-  try {
-    WindowKindFromString("hanning", "--window");
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("--window"));
-    EXPECT_THAT(e.what(), HasSubstr("'hanning'"));
-    EXPECT_THAT(e.what(), HasSubstr("rectangular, hann, hamming, blackman-harris"));
-  }
+  ExpectErrorNaming([&] { WindowKindFromString("hanning", "--window"); }, ErrorKind::kUsage,
+                    "--window", "'hanning'", "rectangular, hann, hamming, blackman-harris");
 }
 
 }  // namespace

@@ -4,17 +4,10 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "test_util.h"
 #include "vibiso/ident/arx.h"
 
 namespace vibiso::testing {
-
-inline Eigen::MatrixXd RandomNormal(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd x(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) x(i, j) = n(rng);
-  return x;
-}
 
 // Spectral radius of the ARX recursion, from its block companion matrix built here independently
 // of vibiso::ArxCanonical.
