@@ -5,10 +5,13 @@
 #include <cmath>
 #include <limits>
 
+#include "test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
+
+using testing::ExpectErrorNaming;
 
 Signals TwoChannels() {
   Signals s;
@@ -53,14 +56,7 @@ TEST(Signals, RejectsDuplicateChannelNames) {
 TEST(Signals, RejectsNonFiniteAndNamesChannelAndSample) {
   Signals s = TwoChannels();
   s.data(2, 1) = std::numeric_limits<double>::quiet_NaN();
-  try {
-    s.Validate("log.h5:/y");
-    FAIL() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("sample 2"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { s.Validate("log.h5:/y"); }, ErrorKind::kInput, "'b'", "sample 2");
 }
 
 TEST(Signals, RejectsMissingUnits) {
