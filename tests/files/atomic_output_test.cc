@@ -17,6 +17,7 @@ namespace vibiso {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using vibiso::testing::ScratchDir;
 
@@ -36,13 +37,7 @@ size_t CountFiles(const ScratchDir& dir) {
 // Expects construction to throw OutputError mentioning `part`.
 void ExpectRefused(const std::string& target, const std::vector<std::string>& inputs,
                    const std::string& part) {
-  try {
-    AtomicOutput out(target, inputs);
-    ADD_FAILURE() << "accepted " << target;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
-    EXPECT_THAT(e.what(), HasSubstr(part));
-  }
+  ExpectErrorNaming([&] { AtomicOutput out(target, inputs); }, ErrorKind::kOutput, part);
 }
 
 TEST(AtomicOutput, TemporaryIsBesideTheTarget) {

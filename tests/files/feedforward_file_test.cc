@@ -14,6 +14,7 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using testing::MatrixNear;
 
 // HDF5 stores float64 exactly; the controllers then run the same arithmetic.
@@ -21,12 +22,8 @@ constexpr double kExact = 0.0;
 
 Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
   std::mt19937_64 g(seed);
-  std::normal_distribution<double> n(0.0, scale);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(g);
-  }
-  return m;
+  // N(0, scale^2) draws are scale times the standard normal ones, bit for bit.
+  return scale * testing::RandomNormal(r, c, g);
 }
 
 FeedforwardDesign BaseDesign(FeedforwardMethod method) {
@@ -196,6 +193,14 @@ FeedforwardDesign BaseDesign(FeedforwardMethod method) {
   return d;
 }
 
+// `d` written to a scratch file by the real writer and read back.
+FeedforwardDesign RoundTripped(const FeedforwardDesign& d) {
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  WriteFeedforwardFile(d, path, Provenance{});
+  return ReadFeedforwardFile(path);
+}
+
 // Runs a controller on a fixed pseudo-random record; returns the commands (N x m).
 Eigen::MatrixXd Drive(FeedforwardController& c) {
   const Eigen::Index n = 300;
@@ -214,11 +219,8 @@ Eigen::MatrixXd Drive(FeedforwardController& c) {
 class FeedforwardFileRoundTrip : public ::testing::TestWithParam<FeedforwardMethod> {};
 
 TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
-  testing::ScratchDir dir;
-  const std::string path = (dir.path() / "ff.h5").string();
   const FeedforwardDesign d = BaseDesign(GetParam());
-  WriteFeedforwardFile(d, path, Provenance{});
-  const FeedforwardDesign r = ReadFeedforwardFile(path);
+  const FeedforwardDesign r = RoundTripped(d);
   EXPECT_EQ(r.method(), d.method());
   EXPECT_EQ(r.actuator_names, d.actuator_names);
   EXPECT_EQ(r.sensor_units, d.sensor_units);
@@ -246,11 +248,8 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
                                            FeedforwardMethod::kAdjoint, FeedforwardMethod::kLqff));
 
 TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
-  testing::ScratchDir dir;
-  const std::string path = (dir.path() / "ff.h5").string();
   const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
-  WriteFeedforwardFile(d, path, Provenance{});
-  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const FeedforwardDesign got = RoundTripped(d);
   const auto* r = std::get_if<MeLmsDesign>(&got.method_design);
   ASSERT_NE(r, nullptr);
   const MeLmsDesign& e = std::get<MeLmsDesign>(d.method_design);
@@ -266,11 +265,8 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
 
 // The plant model part the melms and adjoint groups share: source, deliberate model error, taps.
 TEST(FeedforwardFile, AdjointPlantModelSurvivesTheRoundTrip) {
-  testing::ScratchDir dir;
-  const std::string path = (dir.path() / "ff.h5").string();
   const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kAdjoint);
-  WriteFeedforwardFile(d, path, Provenance{});
-  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const FeedforwardDesign got = RoundTripped(d);
   const auto* r = std::get_if<AdjointRcDesign>(&got.method_design);
   ASSERT_NE(r, nullptr);
   const AdjointRcDesign& e = std::get<AdjointRcDesign>(d.method_design);
@@ -285,11 +281,8 @@ TEST(FeedforwardFile, AdjointPlantModelSurvivesTheRoundTrip) {
 }
 
 TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
-  testing::ScratchDir dir;
-  const std::string path = (dir.path() / "ff.h5").string();
   const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
-  WriteFeedforwardFile(d, path, Provenance{});
-  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const FeedforwardDesign got = RoundTripped(d);
   const auto* read = std::get_if<LqffDesign>(&got.method_design);
   ASSERT_NE(read, nullptr);
   const LqffDesign &r = *read, &e = std::get<LqffDesign>(d.method_design);
@@ -320,8 +313,8 @@ TEST(FeedforwardFile, LqffImplementationAtAnotherRateIsRefused) {
   FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
   std::get<LqffDesign>(d.method_design).controller.dt = 2.0 / d.fs;
   WriteFeedforwardFile(d, path, Provenance{});
-  testing::ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput,
-                             "disagrees with the file's sample_rate_hz");
+  ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput,
+                    "disagrees with the file's sample_rate_hz");
 }
 
 TEST(FeedforwardFile, AModelFileIsRefusedNamingItsSchema) {
@@ -332,13 +325,7 @@ TEST(FeedforwardFile, AModelFileIsRefusedNamingItsSchema) {
     h5::WriteHeader(f, "vibiso.model", 1, Provenance{});
     f.Close();
   }
-  try {
-    ReadFeedforwardFile(path);
-    FAIL() << "expected an InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("vibiso.model"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { ReadFeedforwardFile(path); }, ErrorKind::kInput, "vibiso.model");
 }
 
 TEST(FeedforwardMethodName, UnknownNameListsTheMethods) {

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/ident/identify.h"
 
@@ -23,12 +24,7 @@ IdentifyOptions Read(const std::string& text, IdentifyOptions o = {}) {
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { Read(text); });
 }
 
 // Provenance is lossless: every double reads back to the same bits (the options were written

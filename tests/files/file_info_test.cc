@@ -25,18 +25,18 @@ constexpr double kRmsTol = 1e-12;
 // sin over whole periods: sum sin^2 = N/2 up to rounding of the sine itself.
 constexpr double kClosedFormTol = 1e-12;
 
-constexpr double kFs = 1000.0;
+constexpr double kInfoFs = 1000.0;
 constexpr int kN = 2000;
 
 Log SampleLog() {
   const double pi = std::acos(-1.0);
   Log log;
-  log.u.fs = log.y.fs = kFs;
+  log.u.fs = log.y.fs = kInfoFs;
   log.u.data.resize(kN, 1);
   log.y.data.resize(kN, 2);
   for (int k = 0; k < kN; ++k) {
-    log.u.data(k, 0) = 2.0 * std::sin(2 * pi * 50 * k / kFs);  // 100 whole periods
-    log.y.data(k, 0) = -0.25;                                  // constant
+    log.u.data(k, 0) = 2.0 * std::sin(2 * pi * 50 * k / kInfoFs);  // 100 whole periods
+    log.y.data(k, 0) = -0.25;                                      // constant
     log.y.data(k, 1) = std::cos(0.37 * k) * std::exp(-k / 700.0);
   }
   log.u.names = {"shaker"};
@@ -50,7 +50,7 @@ Log SampleLog() {
   p.B = Eigen::MatrixXd::Ones(3, 1);
   p.C = Eigen::MatrixXd::Ones(2, 3);
   p.D = Eigen::MatrixXd::Zero(2, 1);
-  p.dt = 1.0 / kFs;
+  p.dt = 1.0 / kInfoFs;
   t.plant = p;
   t.description = "a test plant";
   log.truth = t;
@@ -92,7 +92,7 @@ TEST(DescribeFile, ReportsSchemaSampleRateCountAndDuration) {
   EXPECT_EQ(info.schema, "vibiso.log");
   EXPECT_EQ(info.schema_version, 1);
   EXPECT_TRUE(info.schema_known);
-  EXPECT_EQ(info.sample_rate_hz, kFs);
+  EXPECT_EQ(info.sample_rate_hz, kInfoFs);
   EXPECT_EQ(info.n_samples, kN);
   EXPECT_DOUBLE_EQ(info.duration_s, 2.0);
   EXPECT_GT(info.file_bytes, 0);
@@ -205,7 +205,7 @@ TEST(DescribeFile, JsonCarriesTheSameFactsAndParsesBack) {
   const nlohmann::json j = nlohmann::json::parse(info.ToJson().dump());
   EXPECT_EQ(j["schema"], "vibiso.log");
   EXPECT_EQ(j["n_samples"], kN);
-  EXPECT_EQ(j["sample_rate_hz"], kFs);
+  EXPECT_EQ(j["sample_rate_hz"], kInfoFs);
   EXPECT_EQ(j["series"][1]["path"], "/y");
   EXPECT_EQ(j["series"][1]["channels"][0]["name"], "acc_top");
   EXPECT_EQ(j["series"][1]["channels"][0]["rms"], 0.25);

@@ -14,6 +14,7 @@
 namespace vibiso::h5 {
 namespace {
 
+using testing::ErrorOf;
 using ::testing::HasSubstr;
 using vibiso::testing::ScratchDir;
 
@@ -26,16 +27,6 @@ Eigen::MatrixXd Ramp(Eigen::Index r, Eigen::Index c) {
     for (Eigen::Index i = 0; i < r; ++i) m(i, j) = 1000.0 * j + i + 1.0 / 3.0;
   }
   return m;
-}
-
-template <typename Fn>
-std::string ErrorOf(Fn fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(Hdf5Attributes, ScalarStringRoundTripsUtf8AndEmpty) {

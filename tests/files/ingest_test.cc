@@ -31,7 +31,7 @@ namespace ref = testing::ingest_reference;
 // and WAV: exact widening); the tests compare with memcmp, so there is no tolerance at all.
 constexpr double kRoundTripTol = 0.0;
 // Column sums against math.fsum: only this test's own summation rounding, N <= 2048 terms.
-constexpr double kSumRelTol = 1e-12;
+constexpr double kIngestSumRelTol = 1e-12;
 
 struct Caught {
   std::string what = "(no error)";
@@ -76,7 +76,7 @@ std::vector<std::string> Leftovers(const ScratchDir& dir, const std::vector<std:
 void ExpectColumnSums(const Eigen::MatrixXd& m, const ref::DataFile& want, int first_col) {
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     const double s = want.column_sum[first_col + c];
-    EXPECT_NEAR(m.col(c).sum(), s, kSumRelTol * std::abs(s)) << want.path << " column " << c;
+    EXPECT_NEAR(m.col(c).sum(), s, kIngestSumRelTol * std::abs(s)) << want.path << " column " << c;
   }
 }
 
@@ -295,9 +295,9 @@ TEST(Ingest, UnitCountThatFitsNoGroupIsAUsageError) {
 TEST(Ingest, SameHeaderNameOnTwoSelectedColumnsIsRejected) {
   ScratchDir dir;
   WriteText(dir.File("d.csv"), "a,y,y\n1,2,3\n");
-  const Caught c = TryIngest(Options(dir.File("d.csv"), dir.File("o.h5"), "1", "1", "2,3"));
-  EXPECT_EQ(c.kind, ErrorKind::kInput);
-  EXPECT_THAT(c.what, HasSubstr("column 2 ('y') and column 3 ('y') have the same name"));
+  testing::ExpectErrorNaming(
+      [&] { Ingest(Options(dir.File("d.csv"), dir.File("o.h5"), "1", "1", "2,3")); },
+      ErrorKind::kInput, "column 2 ('y') and column 3 ('y') have the same name");
 }
 
 // ---- sample rate ----------------------------------------------------------------------------
@@ -346,9 +346,9 @@ TEST(Ingest, OutputThatIsTheInputIsRefusedAndTheInputKept) {
 TEST(Ingest, HdfFileAsInputIsNamedAsSuch) {
   ScratchDir dir;
   Ingest(Options(DataFile("daisy_dryer.dat"), dir.File("d.h5"), "1", "1", "2"));
-  const Caught c = TryIngest(Options(dir.File("d.h5"), dir.File("e.h5"), "1", "1", "2"));
-  EXPECT_EQ(c.kind, ErrorKind::kInput);
-  EXPECT_THAT(c.what, HasSubstr("is an HDF5 file"));
+  testing::ExpectErrorNaming(
+      [&] { Ingest(Options(dir.File("d.h5"), dir.File("e.h5"), "1", "1", "2")); },
+      ErrorKind::kInput, "is an HDF5 file");
 }
 
 // ---- MAT-files ------------------------------------------------------------------------------
@@ -425,17 +425,17 @@ TEST(Ingest, MatVariablesOfDifferentLengthsAreRejected) {
   ScratchDir dir;
   WriteMat(dir.File("l.mat"), MAT_FT_MAT73,
            {{"u", 5, 1, MAT_C_DOUBLE, {1, 2, 3, 4, 5}}, {"y", 4, 1, MAT_C_DOUBLE, {1, 2, 3, 4}}});
-  const Caught c = TryIngest(Options(dir.File("l.mat"), dir.File("l.h5"), "10", "u", "y"));
-  EXPECT_EQ(c.kind, ErrorKind::kInput);
-  EXPECT_THAT(c.what, HasSubstr("variable 'y' has 4 samples but 'u' has 5"));
+  testing::ExpectErrorNaming(
+      [&] { Ingest(Options(dir.File("l.mat"), dir.File("l.h5"), "10", "u", "y")); },
+      ErrorKind::kInput, "variable 'y' has 4 samples but 'u' has 5");
 }
 
 TEST(Ingest, MatExtensionOnATextFileIsNamed) {
   ScratchDir dir;
   WriteText(dir.File("t.mat"), "1 2\n");
-  const Caught c = TryIngest(Options(dir.File("t.mat"), dir.File("t.h5"), "10", "1", "2"));
-  EXPECT_EQ(c.kind, ErrorKind::kInput);
-  EXPECT_THAT(c.what, HasSubstr("t.mat: not a MATLAB v5/v7.3 MAT-file"));
+  testing::ExpectErrorNaming(
+      [&] { Ingest(Options(dir.File("t.mat"), dir.File("t.h5"), "10", "1", "2")); },
+      ErrorKind::kInput, "t.mat: not a MATLAB v5/v7.3 MAT-file");
 }
 
 // ---- WAV ------------------------------------------------------------------------------------

@@ -26,7 +26,7 @@ using vibiso::testing::ScratchDir;
 // float64 is stored as IEEE float64 with no conversion, so a round trip must be exact.
 constexpr double kRoundTripTol = 0.0;
 
-constexpr double kFs = 250.0;
+constexpr double kLogFs = 250.0;
 
 // A deterministic pseudo-random block (values not representable in few bits, so any
 // conversion or reordering shows).
@@ -44,7 +44,7 @@ Eigen::MatrixXd Pattern(Eigen::Index rows, Eigen::Index cols, double seed) {
 Signals MakeSignals(Eigen::Index rows, const std::vector<std::string>& names,
                     const std::string& unit, double seed) {
   Signals s;
-  s.fs = kFs;
+  s.fs = kLogFs;
   s.data = Pattern(rows, static_cast<Eigen::Index>(names.size()), seed);
   s.names = names;
   s.units.assign(names.size(), unit);
@@ -65,7 +65,7 @@ Log MakeLog(Eigen::Index rows, bool with_x, bool with_truth) {
     p.B = Pattern(4, 2, 2.0);
     p.C = Pattern(3, 4, 3.0);
     p.D = Pattern(3, 2, 4.0);
-    p.dt = 1.0 / kFs;
+    p.dt = 1.0 / kLogFs;
     p.input_names = log.u.names;
     p.input_units = log.u.units;
     p.output_names = log.y.names;
@@ -217,7 +217,7 @@ TEST(LogRoundTrip, RootAttributesHaveTheDocumentedTypesAndValues) {
   EXPECT_EQ(f.AttributeKind("n_samples"), h5::AttrKind::kInteger);
   EXPECT_EQ(f.GetInt("n_samples"), 33);
   EXPECT_EQ(f.AttributeKind("sample_rate_hz"), h5::AttrKind::kFloat);
-  EXPECT_EQ(f.GetDouble("sample_rate_hz"), kFs);
+  EXPECT_EQ(f.GetDouble("sample_rate_hz"), kLogFs);
   EXPECT_EQ(f.GetString("vibiso_version"), kVersion);
   EXPECT_TRUE(IsIsoUtc(f.GetString("created_utc"))) << f.GetString("created_utc");
   EXPECT_EQ(f.OpenDataset("u").GetString("description"), "actuator commands");
@@ -256,7 +256,7 @@ TEST(LogRoundTrip, OutputOnlyLogWithZeroActuatorColumnsRoundTrips) {
   const Log back = ReadLog(path);
   EXPECT_EQ(back.u.samples(), 123);
   EXPECT_EQ(back.u.channels(), 0);
-  EXPECT_EQ(back.u.fs, kFs);
+  EXPECT_EQ(back.u.fs, kLogFs);
   ExpectSignalsEqual(back.y, log.y);
   h5::File f(path, h5::File::Mode::kRead);
   EXPECT_EQ(f.OpenDataset("u").dims(), (std::vector<hsize_t>{123, 0}));
@@ -294,12 +294,12 @@ TEST(LogWriter, StreamingInUnevenBlocksEqualsOneBlock) {
   LogWriteOptions o;
   o.chunk_rows = 64;  // blocks straddle chunk boundaries
   {
-    LogWriter w(dir.File("one.h5"), kFs, u, y, x, log.provenance, o);
+    LogWriter w(dir.File("one.h5"), kLogFs, u, y, x, log.provenance, o);
     w.Append(log.u.data, log.y.data, log.x->data);
     w.Close();
   }
   {
-    LogWriter w(dir.File("many.h5"), kFs, u, y, x, log.provenance, o);
+    LogWriter w(dir.File("many.h5"), kLogFs, u, y, x, log.provenance, o);
     const std::vector<Eigen::Index> sizes = {1, 63, 0, 200, 7, 500, 230};  // sums to 1001
     Eigen::Index k = 0;
     for (Eigen::Index n : sizes) {
@@ -336,7 +336,7 @@ TEST(LogWriter, ManySmallBlocksPastTheFirstChunkRoundTrip) {
   const Log log = MakeLog(100, false, false);
   LogWriteOptions o;
   o.chunk_rows = 16;
-  LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
               log.provenance, o);
   for (Eigen::Index k = 0; k < 100; k += 3) {
     const Eigen::Index n = std::min<Eigen::Index>(3, 100 - k);
@@ -353,7 +353,7 @@ TEST(LogWriter, NonFiniteValueNamesDatasetChannelAndAbsoluteSample) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(30, false, false);
-  LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
               log.provenance);
   w.Append(log.u.data.topRows(10), log.y.data.topRows(10), Eigen::MatrixXd(10, 0));
   Eigen::MatrixXd u = log.u.data.middleRows(10, 10);
@@ -371,7 +371,7 @@ TEST(LogWriter, ExceptionMidStreamLeavesNoFileAndNoTemporary) {
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(30, false, false);
   try {
-    LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+    LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
                 log.provenance);
     w.Append(log.u.data.topRows(10), log.y.data.topRows(10), Eigen::MatrixXd(10, 0));
     EXPECT_EQ(Listing(dir).size(), 1u) << "the temporary exists while writing";
@@ -399,7 +399,7 @@ TEST(LogWriter, DestroyedWithoutCloseRemovesTheTemporary) {
   ScratchDir dir;
   const Log log = MakeLog(30, false, false);
   {
-    LogWriter w(dir.File("log.h5"), kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units},
+    LogWriter w(dir.File("log.h5"), kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units},
                 std::nullopt, log.provenance);
     w.Append(log.u.data, log.y.data, Eigen::MatrixXd(30, 0));
   }
@@ -411,7 +411,7 @@ TEST(LogWriter, CloseWithoutSamplesFailsAndLeavesNothing) {
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(1, false, false);
   {
-    LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+    LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
                 log.provenance);
     ExpectError([&] { w.Close(); }, ErrorKind::kInput, path, {"no samples"});
   }
@@ -422,7 +422,7 @@ TEST(LogWriter, BlockWithWrongColumnCountIsRejected) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(10, false, false);
-  LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
               log.provenance);
   ExpectError([&] { w.Append(log.u.data, log.y.data.leftCols(2), Eigen::MatrixXd(10, 0)); },
               ErrorKind::kInput, path + ":/y", {"2 columns, expected 3"});
@@ -437,7 +437,7 @@ TEST(LogWriter, DuplicateChannelNamesAreRejectedBeforeAnyFileIsMade) {
   const std::string path = dir.File("log.h5");
   ExpectError(
       [&] {
-        LogWriter w(path, kFs, {{"a"}, {"V"}}, {{"s", "s"}, {"m", "m"}}, std::nullopt, {});
+        LogWriter w(path, kLogFs, {{"a"}, {"V"}}, {{"s", "s"}, {"m", "m"}}, std::nullopt, {});
       },
       ErrorKind::kInput, path + ":/y", {"duplicate channel name 's'"});
   EXPECT_TRUE(Listing(dir).empty());
@@ -459,7 +459,7 @@ TEST(LogWriter, InvalidOptionsAreAUsageError) {
   o.compression = 11;
   ExpectError(
       [&] {
-        LogWriter w(dir.File("l.h5"), kFs, {{}, {}}, {{"s"}, {"m"}}, std::nullopt, {}, o);
+        LogWriter w(dir.File("l.h5"), kLogFs, {{}, {}}, {{"s"}, {"m"}}, std::nullopt, {}, o);
       },
       ErrorKind::kUsage, dir.File("l.h5"), {"compression"});
 }
@@ -477,7 +477,7 @@ TEST(LogWriter, TruthLengthMustMatchTheLog) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(20, false, true);
-  LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
               log.provenance);
   w.Append(log.u.data.topRows(19), log.y.data.topRows(19), Eigen::MatrixXd(19, 0));
   w.SetTruth(*log.truth);
@@ -495,7 +495,7 @@ TEST(LogWriter, TruthPlantMustMatchTheChannels) {
   log.truth->plant->D.setZero();
   log.truth->plant->input_names = {"a"};
   log.truth->plant->input_units = {"V"};
-  LogWriter w(path, kFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
+  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
               log.provenance);
   ExpectError([&] { w.SetTruth(*log.truth); }, ErrorKind::kInput, path + ":/truth/plant",
               {"2 inputs and 3 outputs"});

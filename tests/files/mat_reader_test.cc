@@ -15,22 +15,14 @@ namespace vibiso {
 namespace {
 
 using testing::BitEqual;
+using testing::ErrorOf;
 using ::testing::HasSubstr;
 using testing::MatVar;
 using testing::ScratchDir;
 using testing::WriteMat;
 
 // Doubles go through matio unchanged, and integer/single classes widen to double exactly.
-constexpr double kExactTol = 0.0;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+constexpr double kMatExactTol = 0.0;
 
 std::vector<double> RandomValues(size_t n, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -83,7 +75,7 @@ TEST(MatReader, DoubleMatrixReadsBackBitExactInEveryVersion) {
     WriteMat(p, ver.ft, {{"data", 500, 3, MAT_C_DOUBLE, v}}, ver.compression);
     EXPECT_TRUE(BitEqual(MatReader(p).ReadSignal("data"), want)) << ver.label;
   }
-  EXPECT_EQ(kExactTol, 0.0);
+  EXPECT_EQ(kMatExactTol, 0.0);
 }
 
 TEST(MatReader, RowVectorIsReadAsOneColumn) {

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/plant/builtin.h"
 #include "vibiso/scenario/scenario.h"
@@ -13,6 +14,7 @@ namespace vibiso {
 namespace {
 
 using ::testing::AllOf;
+using testing::CaughtFrom;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -28,16 +30,6 @@ states = 4
 frequency_hz = 50.0
 amplitude = 1.0
 )";
-
-Error CatchError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no vibiso::Error thrown";
-  return Error(ErrorKind::kUsage, "");
-}
 
 Scenario Resolve(const std::string& text, std::vector<std::string> sets = {}) {
   std::vector<ScenarioOverride> o;
@@ -122,7 +114,7 @@ TEST(ScenarioOverride, AnyKeyAFileCanSetIncludingPlantParameters) {
 }
 
 TEST(ScenarioOverride, UnknownKeyIsAUsageErrorListingTheValidKeys) {
-  const Error e = CatchError([] { Resolve(kBase, {"disturbance.tones.0.frequncy_hz=130"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.frequncy_hz=130"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), AllOf(StartsWith("--set disturbance.tones.0.frequncy_hz=130: "),
                               HasSubstr("unknown key 'disturbance.tones.0.frequncy_hz'"),
@@ -131,26 +123,26 @@ TEST(ScenarioOverride, UnknownKeyIsAUsageErrorListingTheValidKeys) {
 }
 
 TEST(ScenarioOverride, UnknownTopLevelTableIsRejected) {
-  const Error e = CatchError([] { Resolve(kBase, {"disturbanse.tones.0.amplitude=1"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbanse.tones.0.amplitude=1"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), AllOf(HasSubstr("unknown key 'disturbanse'"),
                               HasSubstr("valid top-level keys: name, summary")));
 }
 
 TEST(ScenarioOverride, IndexPastTheEndIsAUsageError) {
-  const Error e = CatchError([] { Resolve(kBase, {"disturbance.tones.5.amplitude=1"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.5.amplitude=1"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), HasSubstr("index 5 is past the end of 'disturbance.tones' (1 elements"));
 }
 
 TEST(ScenarioOverride, MalformedAssignmentIsAUsageError) {
-  EXPECT_EQ(CatchError([] { Resolve(kBase, {"duration_s"}); }).kind(), ErrorKind::kUsage);
-  EXPECT_EQ(CatchError([] { Resolve(kBase, {"duration_s.x=1"}); }).kind(), ErrorKind::kUsage);
-  EXPECT_EQ(CatchError([] { Resolve(kBase, {"a..b=1"}); }).kind(), ErrorKind::kUsage);
+  EXPECT_EQ(CaughtFrom([] { Resolve(kBase, {"duration_s"}); }).kind(), ErrorKind::kUsage);
+  EXPECT_EQ(CaughtFrom([] { Resolve(kBase, {"duration_s.x=1"}); }).kind(), ErrorKind::kUsage);
+  EXPECT_EQ(CaughtFrom([] { Resolve(kBase, {"a..b=1"}); }).kind(), ErrorKind::kUsage);
 }
 
 TEST(ScenarioOverride, OutOfRangeValueIsAUsageErrorNamingTheKey) {
-  const Error e = CatchError([] {
+  const Error e = CaughtFrom([] {
     ResolveScenario(kBase, "study.toml", {{"duration_s=-1", "--duration -1"}});
   });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
@@ -159,46 +151,46 @@ TEST(ScenarioOverride, OutOfRangeValueIsAUsageErrorNamingTheKey) {
 }
 
 TEST(ScenarioOverride, NonNumberWhereANumberIsExpectedIsRejected) {
-  const Error e = CatchError([] { Resolve(kBase, {"duration_s=ten"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"duration_s=ten"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), HasSubstr("duration_s: expected a number (s), got a string"));
 }
 
 TEST(ResolveScenario, UnknownKeyInAFileIsAnInputErrorWithFileAndLine) {
   const std::string text = std::string(kBase) + "phase = 3.0\n";
-  const Error e = CatchError([&] { Resolve(text); });
+  const Error e = CaughtFrom([&] { Resolve(text); });
   EXPECT_EQ(e.kind(), ErrorKind::kInput);
   EXPECT_THAT(e.what(), AllOf(StartsWith("study.toml:11: "),
                               HasSubstr("unknown key 'disturbance.tones.0.phase'")));
 }
 
 TEST(ResolveScenario, MalformedTomlIsAnInputErrorWithFileAndLine) {
-  const Error e = CatchError([] { Resolve("name = \"x\"\n[plant\nname = 1\n"); });
+  const Error e = CaughtFrom([] { Resolve("name = \"x\"\n[plant\nname = 1\n"); });
   EXPECT_EQ(e.kind(), ErrorKind::kInput);
   EXPECT_THAT(e.what(), AllOf(StartsWith("study.toml:2:"), HasSubstr("malformed TOML")));
 }
 
 TEST(ResolveScenario, MissingPlantIsReported) {
-  const Error e = CatchError([] { Resolve("name = \"x\"\n"); });
+  const Error e = CaughtFrom([] { Resolve("name = \"x\"\n"); });
   EXPECT_THAT(e.what(), HasSubstr("missing required table [plant]"));
 }
 
 TEST(ResolveScenario, UnknownPlantNamesTheValidOnes) {
-  const Error e = CatchError([] { Resolve("name = \"x\"\n[plant]\nname = \"upq\"\n"); });
+  const Error e = CaughtFrom([] { Resolve("name = \"x\"\n[plant]\nname = \"upq\"\n"); });
   EXPECT_EQ(e.kind(), ErrorKind::kInput);
   EXPECT_THAT(e.what(), AllOf(StartsWith("study.toml:3: plant.name: "), HasSubstr("uqp")));
-  const Error o = CatchError([] { Resolve(kBase, {"plant.name=upq"}); });
+  const Error o = CaughtFrom([] { Resolve(kBase, {"plant.name=upq"}); });
   EXPECT_EQ(o.kind(), ErrorKind::kUsage);
 }
 
 TEST(ResolveScenario, UnknownPlantParameterIsRejected) {
-  const Error e = CatchError([] { Resolve(kBase, {"plant.parameters.stats=3"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"plant.parameters.stats=3"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), HasSubstr("plant.parameters.stats"));
 }
 
 TEST(ResolveScenario, ToneAtOrAboveNyquistIsRejected) {
-  const Error e = CatchError([] { Resolve(kBase, {"disturbance.tones.0.frequency_hz=500"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.frequency_hz=500"}); });
   EXPECT_THAT(e.what(), HasSubstr("disturbance.tones.0.frequency_hz: value 500.0 is out of range; "
                                   "expected [0.0, 500.0) Hz"));
 }
@@ -207,24 +199,24 @@ TEST(ResolveScenario, HarmonicsAboveNyquistAreRejected) {
   const std::string text = std::string(kBase) +
                            "[[disturbance.harmonics]]\nfundamental_hz = 200.0\n"
                            "amplitudes = [1.0, 0.5, 0.2]\n";
-  const Error e = CatchError([&] { Resolve(text); });
+  const Error e = CaughtFrom([&] { Resolve(text); });
   EXPECT_THAT(e.what(), HasSubstr("harmonic 3 reaches 600.0 Hz"));
 }
 
 TEST(ResolveScenario, RequiredKeyIsReported) {
-  const Error e = CatchError([] { Resolve(kBase, {"excitation.type=white"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"excitation.type=white"}); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), HasSubstr("excitation: missing required key 'rms'"));
 }
 
 TEST(ResolveScenario, UnknownEnumValueListsTheValidOnes) {
-  const Error e = CatchError([] { Resolve(kBase, {"excitation.type=pbrs"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"excitation.type=pbrs"}); });
   EXPECT_THAT(e.what(), HasSubstr("expected one of \"none\", \"white\", \"prbs\""));
 }
 
 TEST(ResolveScenario, KeysOfAnotherExcitationTypeAreRejected) {
   // order belongs to prbs; with white it would be silently ignored, so it is an error.
-  const Error e = CatchError([] {
+  const Error e = CaughtFrom([] {
     Resolve(kBase, {"excitation.type=white", "excitation.rms=0.1", "excitation.order=9"});
   });
   EXPECT_THAT(e.what(), HasSubstr("unknown key 'excitation.order'; valid keys in [excitation] for "
@@ -235,7 +227,7 @@ TEST(ResolveScenario, SwitchingTheExcitationOffKeepsTheOtherKeys) {
   const Scenario s = ResolveBuiltinScenario("uqp-120hz", {{"excitation.type=none", "--set"}});
   EXPECT_EQ(s.excitation.type, ExcitationType::kNone);
   EXPECT_THAT(ScenarioToToml(s), HasSubstr("[excitation]\ntype = \"none\"\n\n"));
-  const Error e = CatchError([] {
+  const Error e = CaughtFrom([] {
     ResolveBuiltinScenario("uqp-120hz",
                            {{"excitation.type=none", "--set"}, {"excitation.rsm=1", "--set"}});
   });
@@ -244,7 +236,7 @@ TEST(ResolveScenario, SwitchingTheExcitationOffKeepsTheOtherKeys) {
 
 TEST(ResolveScenario, ExcitationBeyondTheActuatorLimitNamesTheKey) {
   // The UQP's piezo amplifiers take +/-10 V.
-  const Error e = CatchError([] {
+  const Error e = CaughtFrom([] {
     ResolveBuiltinScenario("uqp-120hz",
                            {{"excitation.amplitude=12", "--set excitation.amplitude=12"}});
   });
@@ -252,14 +244,14 @@ TEST(ResolveScenario, ExcitationBeyondTheActuatorLimitNamesTheKey) {
   EXPECT_THAT(e.what(), AllOf(HasSubstr("excitation.amplitude: peak 12.0 V exceeds the actuator "
                                         "limit 10.0 V"),
                               HasSubstr("uqp")));
-  const Error w = CatchError([] {
+  const Error w = CaughtFrom([] {
     ResolveBuiltinScenario("uqp-120hz", {{"excitation={type = \"white\", rms = 3.0}", "--set"}});
   });
   EXPECT_THAT(w.what(), HasSubstr("excitation.rms: peak 12.0 V (4 x rms) exceeds"));
 }
 
 TEST(ResolveScenario, SourceBeyondThePlantsDisturbanceInputsIsRejected) {
-  const Error e = CatchError([] { Resolve(kBase, {"disturbance.tones.0.source=2"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.source=2"}); });
   EXPECT_THAT(e.what(), HasSubstr("disturbance.tones.0.source: value 2 is out of range"));
 }
 
@@ -267,7 +259,7 @@ TEST(ResolveScenario, ProfileTimesMustNotDecrease) {
   const std::string text = std::string(kBase) +
                            "[[disturbance.varying_tones]]\nprofile = [[0, 10], [2, 20], [1, 30]]\n"
                            "amplitude = 1.0\n";
-  const Error e = CatchError([&] { Resolve(text); });
+  const Error e = CaughtFrom([&] { Resolve(text); });
   EXPECT_THAT(e.what(),
               HasSubstr("element 2: time 1.0 s is before the previous breakpoint's 2.0 s"));
 }
@@ -277,7 +269,7 @@ TEST(ResolveScenario, SensorArraysBroadcastAScalarAndCheckTheirLength) {
                                      "sensor_disturbance.tones.0.amplitude=0.5"});
   EXPECT_EQ(s.sensor_disturbance.tones[0].amplitude, std::vector<double>({0.5, 0.5}));
   EXPECT_EQ(s.sensor_disturbance.tones[0].phase_deg, std::vector<double>({0.0, 0.0}));
-  const Error e = CatchError([] { Resolve(kBase, {"sensor_noise.rms=[1, 2, 3]"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"sensor_noise.rms=[1, 2, 3]"}); });
   EXPECT_THAT(e.what(), HasSubstr("sensor_noise.rms: expected 2 numbers (or one for all), got 3"));
 }
 
@@ -294,12 +286,12 @@ TEST(ResolveScenario, TachometerFollowsTheDisturbanceFundamentalByDefault) {
 }
 
 TEST(ResolveScenario, TooLongARecordIsRefused) {
-  const Error e = CatchError([] { Resolve(kBase, {"duration_s=1e6"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"duration_s=1e6"}); });
   EXPECT_THAT(e.what(), HasSubstr("limit 2 GB"));
 }
 
 TEST(ResolveScenario, TooLongASettleIsRefused) {
-  const Error e = CatchError([] { Resolve(kBase, {"settle_s=2e5"}); });
+  const Error e = CaughtFrom([] { Resolve(kBase, {"settle_s=2e5"}); });
   EXPECT_THAT(e.what(), HasSubstr("settle_s: 2e+05 s at 1000.0 Hz is more than 1e8 samples"));
 }
 
@@ -314,7 +306,7 @@ TEST(BuiltinScenarios, EveryOneResolves) {
 }
 
 TEST(BuiltinScenarios, UnknownNameListsTheBuiltins) {
-  const Error e = CatchError([] { BuiltinScenarioText("uqp-12Ohz"); });
+  const Error e = CaughtFrom([] { BuiltinScenarioText("uqp-12Ohz"); });
   EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   EXPECT_THAT(e.what(), AllOf(HasSubstr("unknown scenario 'uqp-12Ohz'"), HasSubstr("uqp-120hz"),
                               HasSubstr("naval-mount-60hz")));

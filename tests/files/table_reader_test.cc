@@ -16,26 +16,17 @@ namespace vibiso {
 namespace {
 
 using testing::BitEqual;
+using testing::ErrorOf;
 using ::testing::HasSubstr;
 using testing::ScratchDir;
 using testing::WriteText;
 namespace ref = testing::ingest_reference;
 
 // Every parsed value must be the correctly rounded double of its text, bit for bit.
-constexpr double kExactTol = 0.0;
+constexpr double kParseExactTol = 0.0;
 // Column sums of the data files, summed here in a different order than math.fsum: the
 // difference is this test's own rounding, at most ~N * eps relative (N <= 2048).
-constexpr double kSumRelTol = 1e-12;
-
-std::string ErrorOf(const std::function<void()>& f, ErrorKind* kind = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (kind) *kind = e.kind();
-    return e.what();
-  }
-  return "(no error)";
-}
+constexpr double kTableSumRelTol = 1e-12;
 
 Eigen::MatrixXd ReferenceColumn() {
   Eigen::MatrixXd m(std::size(ref::kNumberForms), 1);
@@ -49,7 +40,7 @@ TEST(TableReader, ParsesEveryNumberFormExactlyAsPythonFloat) {
   for (const auto& f : ref::kNumberForms) text += std::string(f.text) + "\n";
   WriteText(dir.File("forms.csv"), text);
   EXPECT_TRUE(BitEqual(ReadTable(dir.File("forms.csv")), ReferenceColumn()));
-  EXPECT_EQ(kExactTol, 0.0);
+  EXPECT_EQ(kParseExactTol, 0.0);
 }
 
 TEST(TableReader, AgreesWithStrtodOnRandomTextsOfEveryPrecision) {
@@ -210,7 +201,7 @@ TEST(TableReader, ReadsDaisyDryerWithColumnSumsOfTheReference) {
   ASSERT_EQ(m.cols(), ref::kDryer.columns);
   for (int c = 0; c < m.cols(); ++c) {
     EXPECT_NEAR(m.col(c).sum(), ref::kDryer.column_sum[c],
-                kSumRelTol * std::abs(ref::kDryer.column_sum[c]));
+                kTableSumRelTol * std::abs(ref::kDryer.column_sum[c]));
   }
   EXPECT_TRUE(BitEqual(m, testing::StrtodTable(testing::DataFile("daisy_dryer.dat"), 0)));
 }

@@ -15,21 +15,13 @@ namespace vibiso {
 namespace {
 
 using testing::BitEqual;
+using testing::ErrorOf;
 using ::testing::HasSubstr;
 using testing::ScratchDir;
 using testing::WriteWav;
 
 // 16-bit PCM code k reads as k / 32768, exact in double; float WAV values pass unchanged.
-constexpr double kExactTol = 0.0;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+constexpr double kWavExactTol = 0.0;
 
 Eigen::MatrixXd Pcm16Codes(Eigen::Index frames, int channels, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -70,7 +62,7 @@ TEST(WavReader, Pcm16ReadsAsExactFractionsOfFullScale) {
   WriteWav(dir.File("a.wav"), 8000, codes);
   WavReader r(dir.File("a.wav"));
   EXPECT_TRUE(BitEqual(ReadAll(r, 4096), codes / 32768.0));
-  EXPECT_EQ(kExactTol, 0.0);
+  EXPECT_EQ(kWavExactTol, 0.0);
 }
 
 TEST(WavReader, FloatWavValuesPassUnchanged) {
