@@ -12,7 +12,7 @@
 namespace vibiso {
 namespace {
 
-using ::testing::HasSubstr;
+using testing::ExpectErrorNaming;
 using testing::MatrixNear;
 using testing::RandomNormal;
 using testing::RandomStableArx;
@@ -23,7 +23,7 @@ constexpr double kNoiseFreeTol = 1e-10;
 // Normal equations solved in double: Phi^T e is zero to ~eps * cond(Gram) relative to |Phi||e|.
 constexpr double kOrthogonalityTol = 1e-9;
 // Closed-form 2x2 Cramer solution vs the library: both O(eps) on well-conditioned data.
-constexpr double kClosedFormTol = 1e-11;
+constexpr double kCramerTol = 1e-11;
 // Simulated data is reproduced by the ARX recursion up to rounding in the recursion itself.
 constexpr double kSimulationTol = 1e-10;
 // Sums of undamped tones satisfy an AR recursion exactly; cond(Phi) < 100 on this data (asserted),
@@ -156,8 +156,8 @@ TEST(ArxFit, FirstOrderSisoMatchesClosedForm) {
   ArxOptions opt;
   opt.order = 1;
   const ArxFit fit = FitArx(y, u, 0.0, opt);
-  EXPECT_NEAR(fit.model.alpha[0](0, 0), a, kClosedFormTol);
-  EXPECT_NEAR(fit.model.beta[0](0, 0), b, kClosedFormTol);
+  EXPECT_NEAR(fit.model.alpha[0](0, 0), a, kCramerTol);
+  EXPECT_NEAR(fit.model.beta[0](0, 0), b, kCramerTol);
 }
 
 TEST(ArxFit, DeadInputIsReportedByName) {
@@ -169,13 +169,8 @@ TEST(ArxFit, DeadInputIsReportedByName) {
   opt.order = 2;
   for (ArxSolver s : {ArxSolver::kCholesky, ArxSolver::kQr}) {
     opt.solver = s;
-    try {
-      FitArx(d.y, d.u, 0.0, opt);
-      ADD_FAILURE() << "expected NumericalError";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-      EXPECT_THAT(e.what(), HasSubstr("no excitation on input u3"));
-    }
+    ExpectErrorNaming([&] { FitArx(d.y, d.u, 0.0, opt); }, ErrorKind::kNumerical,
+                      "no excitation on input u3");
   }
 }
 
@@ -186,26 +181,15 @@ TEST(ArxFit, OverParameterisedNoiseFreeFitIsRefusedAsSingular) {
   const Data d = NoiseFree(truth, 500, rng);
   ArxOptions opt;
   opt.order = 3;
-  try {
-    FitArx(d.y, d.u, 0.0, opt);
-    ADD_FAILURE() << "expected NumericalError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-    EXPECT_THAT(e.what(), HasSubstr("singular regressor"));
-  }
+  ExpectErrorNaming([&] { FitArx(d.y, d.u, 0.0, opt); }, ErrorKind::kNumerical,
+                    "singular regressor");
 }
 
 TEST(ArxFit, TooFewSamplesForOrderIsAnInputErrorWithTheNumbers) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(20, 2), u = Eigen::MatrixXd::Ones(20, 2);
   ArxOptions opt;
   opt.order = 5;  // r = 20 regressors, N - p = 15 equations
-  try {
-    FitArx(y, u, 0.0, opt);
-    ADD_FAILURE() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("N >= 25, got N = 20"));
-  }
+  ExpectErrorNaming([&] { FitArx(y, u, 0.0, opt); }, ErrorKind::kInput, "N >= 25, got N = 20");
 }
 
 TEST(ArxFit, MismatchedLengthsAndNonFiniteValuesAreInputErrors) {
@@ -215,13 +199,7 @@ TEST(ArxFit, MismatchedLengthsAndNonFiniteValuesAreInputErrors) {
   EXPECT_THROW(FitArx(y, u, 0.0, opt), Error);
   u = Eigen::MatrixXd::Ones(50, 1);
   u(7, 0) = std::nan("");
-  try {
-    FitArx(y, u, 0.0, opt);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("u1 sample 7"));
-  }
+  ExpectErrorNaming([&] { FitArx(y, u, 0.0, opt); }, ErrorKind::kInput, "u1 sample 7");
 }
 
 // y(k) = sin(w1 k) + 0.5 cos(w2 k + 0.3): the AR(4) polynomial is the product of the tones'
@@ -296,14 +274,8 @@ TEST(ArFit, TooFewSamplesMessageCountsOutputsOnly) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(12, 2);
   ArxOptions opt;
   opt.order = 5;  // r = p q = 10 regressors need N - p >= 10, i.e. N >= 15
-  try {
-    FitArx(y, Eigen::MatrixXd(), 0.0, opt);
-    ADD_FAILURE() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("AR model"));
-    EXPECT_THAT(e.what(), HasSubstr("N >= 15, got N = 12"));
-  }
+  ExpectErrorNaming([&] { FitArx(y, Eigen::MatrixXd(), 0.0, opt); }, ErrorKind::kInput, "AR model",
+                    "N >= 15, got N = 12");
 }
 
 TEST(ArxOrder, DefaultFollowsEquation10) {
@@ -317,13 +289,7 @@ TEST(ArxOrder, DefaultFollowsEquation10) {
 
 TEST(ArxOrder, ZeroOrderWithoutBoundsIsAUsageError) {
   ArxOptions opt;
-  try {
-    DefaultArxOrder(opt, 2);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("plant_order_bound"));
-  }
+  ExpectErrorNaming([&] { DefaultArxOrder(opt, 2); }, ErrorKind::kUsage, "plant_order_bound");
 }
 
 TEST(ArxSimulate, NoiseFreeDataHasZeroOneStepResidual) {

@@ -19,7 +19,6 @@ using testing::MatrixNear;
 using testing::RandomNormal;
 using testing::RandomStableArx;
 
-constexpr double kPi = 3.14159265358979323846;
 // Exact corrupted model in, eigen-decomposition (cond(V) ~1e2..1e3) and the observability solve
 // out: rounding amplified by the basis conditioning, observed ~1e-12.
 constexpr double kExactTol = 1e-9;
@@ -112,7 +111,8 @@ TEST(DisturbanceEffect, EqualsDisturbanceFilteredByDisturbanceFreeDenominator) {
   const Eigen::Index n = 4000;
   const Eigen::MatrixXd u = RandomNormal(n, 1, rng);
   Eigen::MatrixXd dist(n, 1);
-  for (Eigen::Index k = 0; k < n; ++k) dist(k, 0) = 1.5 * std::sin(2 * kPi * 60.0 * k / fs + 0.4);
+  for (Eigen::Index k = 0; k < n; ++k)
+    dist(k, 0) = 1.5 * std::sin(2 * testing::kPi * 60.0 * k / fs + 0.4);
   const Eigen::MatrixXd y = SimulateArx(plant, u) + dist;
   ArxOptions opt;
   opt.order = 6;

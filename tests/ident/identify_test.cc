@@ -21,6 +21,8 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
+
 // The requirement for the modal estimate of the uqp-120hz tone.
 constexpr double kModalToneTolHz = 0.05;
 // Ceres refinement on eta at this SNR (tone ~0.5 mV, noise 2 uV, 5-10 s): the reported standard
@@ -196,13 +198,7 @@ TEST(IdentifyStage, RejectsMethodsThatNeedInputsOnAnOutputOnlyLog) {
   for (IdentifyMethod m : {IdentifyMethod::kOkid, IdentifyMethod::kFrf}) {
     IdentifyOptions o = ClearBox(38, 1);
     o.method = m;
-    try {
-      Identify(log, o);
-      ADD_FAILURE() << "expected an InputError for " << ToString(m);
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kInput);
-      EXPECT_NE(std::string(e.what()).find("no input channels"), std::string::npos) << e.what();
-    }
+    ExpectErrorNaming([&] { Identify(log, o); }, ErrorKind::kInput, "no input channels");
   }
 }
 
@@ -212,26 +208,14 @@ TEST(IdentifyStage, RejectsAnOrderTooLargeForTheRecord) {
   log.y.data.conservativeResize(200, Eigen::NoChange);
   IdentifyOptions o;
   o.order = 30;  // 360 regressors from 170 equations
-  try {
-    Identify(log, o);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("too few samples"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { Identify(log, o); }, ErrorKind::kInput, "too few samples");
 }
 
 TEST(IdentifyStage, RejectsAnUnexcitedInput) {
   Log log = Uqp120();
   log.u.data.col(2).setZero();
   IdentifyOptions o = ClearBox(38, 1);
-  try {
-    Identify(log, o);
-    ADD_FAILURE() << "expected a NumericalError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-    EXPECT_NE(std::string(e.what()).find("u3"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { Identify(log, o); }, ErrorKind::kNumerical, "u3");
 }
 
 TEST(IdentifyOptions, NeedAnOrderOrAPlantOrderBound) {
@@ -256,13 +240,8 @@ TEST(IdentifyOptions, StudyTableSetsOptionsAndRejectsUnknownKeys) {
   EXPECT_EQ(o.order, 12);
   EXPECT_TRUE(o.automatic_threshold);
   EXPECT_EQ(o.fir_taps, 64);
-  try {
-    ApplyIdentifyToml("[identify]\nordr = 3\n", "study.toml", &o);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("ordr"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { ApplyIdentifyToml("[identify]\nordr = 3\n", "study.toml", &o); },
+                    ErrorKind::kInput, "ordr");
 }
 
 TEST(ModelFile, RoundTripsTheClearBoxModel) {
@@ -296,13 +275,7 @@ TEST(ModelFile, ReadingALogAsAModelNamesTheSchema) {
   testing::ScratchDir dir;
   const std::string path = dir.File("log.h5");
   WriteLog(Uqp120(), path);
-  try {
-    ReadModelFile(path);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_NE(std::string(e.what()).find("vibiso.log"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { ReadModelFile(path); }, ErrorKind::kInput, "vibiso.log");
 }
 
 }  // namespace

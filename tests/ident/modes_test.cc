@@ -15,13 +15,12 @@ namespace vibiso {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 // Roots of a degree-10 polynomial with well separated roots (closest pair ~0.05 apart on the unit
 // disc): the QR eigenvalue error is ~eps / separation^k, observed < 1e-12; 1e-9 gives margin.
 constexpr double kFrequencyRelTol = 1e-9;
 constexpr double kDampingTol = 1e-9;
 // Closed-form residues and the ln(z) mapping: a few operations, rounding only.
-constexpr double kClosedFormTol = 1e-12;
+constexpr double kResidueTol = 1e-12;
 
 constexpr double kFs = 2000.0;
 
@@ -31,7 +30,7 @@ struct Pole {
 
 // z = exp(s / fs) for s = -zeta wn +- i wn sqrt(1 - zeta^2): |s| = wn exactly.
 std::vector<cd> PairFor(Pole p) {
-  const double wn = 2 * kPi * p.f_hz;
+  const double wn = 2 * testing::kPi * p.f_hz;
   const cd s(-p.zeta * wn, wn * std::sqrt(1 - p.zeta * p.zeta));
   return {std::exp(s / kFs), std::exp(std::conj(s) / kFs)};
 }
@@ -135,9 +134,10 @@ TEST(SuggestDampingThreshold, NoGapGivesNaN) {
 TEST(ModeFromEigenvalue, RealNegativePoleIsAtNyquistWithClosedFormDamping) {
   const Mode m = ModeFromEigenvalue(cd(-0.5, -0.0), kFs);
   const double l = std::log(0.5);
-  EXPECT_NEAR(m.frequency_hz, std::hypot(l, kPi) * kFs / (2 * kPi), kClosedFormTol * kFs);
+  EXPECT_NEAR(m.frequency_hz, std::hypot(l, testing::kPi) * kFs / (2 * testing::kPi),
+              kResidueTol * kFs);
   EXPECT_GE(m.frequency_hz, kFs / 2);
-  EXPECT_NEAR(m.damping_ratio, -l / std::hypot(l, kPi), kClosedFormTol);
+  EXPECT_NEAR(m.damping_ratio, -l / std::hypot(l, testing::kPi), kResidueTol);
 }
 
 TEST(ModeFromEigenvalue, SpecialPoints) {
@@ -148,8 +148,8 @@ TEST(ModeFromEigenvalue, SpecialPoints) {
   EXPECT_TRUE(std::isinf(zero.frequency_hz));
   EXPECT_EQ(zero.damping_ratio, 1.0);
   const Mode real = ModeFromEigenvalue(cd(0.9, 0.0), kFs);
-  EXPECT_NEAR(real.damping_ratio, 1.0, kClosedFormTol);
-  EXPECT_NEAR(real.frequency_hz, -std::log(0.9) * kFs / (2 * kPi), kClosedFormTol * kFs);
+  EXPECT_NEAR(real.damping_ratio, 1.0, kResidueTol);
+  EXPECT_NEAR(real.frequency_hz, -std::log(0.9) * kFs / (2 * testing::kPi), kResidueTol * kFs);
   const Mode unstable = ModeFromEigenvalue(std::polar(1.01, 0.3), kFs);
   EXPECT_LT(unstable.damping_ratio, 0.0);
 }
@@ -166,8 +166,8 @@ TEST(DecomposeModes, MagnitudeIsTheResidueNorm) {
   const ModalDecomposition md = DecomposeModes(ArxCanonical(model), ModesOptions{});
   ASSERT_EQ(md.modes.size(), 2u);
   const double expected = std::abs((b1 * poles[0] + b2) / (poles[0] - poles[1]));
-  EXPECT_NEAR(md.modes[0].magnitude, expected, kClosedFormTol * 1e3 * expected);
-  EXPECT_NEAR(md.modes[1].magnitude, expected, kClosedFormTol * 1e3 * expected);
+  EXPECT_NEAR(md.modes[0].magnitude, expected, kResidueTol * 1e3 * expected);
+  EXPECT_NEAR(md.modes[1].magnitude, expected, kResidueTol * 1e3 * expected);
 }
 
 TEST(DecomposeModes, ContinuousModelIsAUsageError) {
@@ -200,7 +200,7 @@ TEST(DecomposeModes, IdentifiedModelFindsTonesInDisturbedData) {
   const Eigen::MatrixXd u = testing::RandomNormal(4000, 1, rng);
   Eigen::MatrixXd y = SimulateArx(plant, u);
   for (Eigen::Index k = 0; k < y.rows(); ++k)
-    y(k, 0) += 2.0 * std::sin(2 * kPi * 60.0 * k / kFs + 0.4);
+    y(k, 0) += 2.0 * std::sin(2 * testing::kPi * 60.0 * k / kFs + 0.4);
   ArxOptions opt;
   opt.plant_order_bound = 4;
   opt.disturbance_frequency_bound = 1;

@@ -20,6 +20,7 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::RandomNormal;
 
@@ -349,60 +350,37 @@ TEST(Era, RealisesExactMarkovParameters) {
 
 TEST(Era, TooFewMarkovParametersIsAUsageError) {
   const std::vector<Eigen::MatrixXd> markov(8, Eigen::MatrixXd::Ones(1, 1));
-  try {
-    Era(markov, 4, 4, 0, 1e-8, 1.0);  // needs 0 .. 8
-    ADD_FAILURE() << "expected UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("need Markov parameters 0 .. 8, got 8"));
-  }
+  // Four Hankel rows and columns need Markov parameters 0 .. 8.
+  ExpectErrorNaming([&] { Era(markov, 4, 4, 0, 1e-8, 1.0); }, ErrorKind::kUsage,
+                    "need Markov parameters 0 .. 8, got 8");
 }
 
 TEST(OkidErrors, NoInputsIsAnInputError) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(100, 2);
-  try {
-    IdentifyOkid(y, Eigen::MatrixXd(100, 0), 1.0, ExactOptions(2));
-    ADD_FAILURE() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("OKID needs input channels"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(y, Eigen::MatrixXd(100, 0), 1.0, ExactOptions(2)); },
+                    ErrorKind::kInput, "OKID needs input channels");
 }
 
 TEST(OkidErrors, TooFewSamplesForObserverOrderIsAnInputError) {
   const Data d = MimoData(42, true, 40);
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, ExactOptions(8));  // r = 2 + 8 x 4 = 34, needs N >= 42
-    ADD_FAILURE() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("N >= 42, got N = 40"));
-  }
+  // Observer order 8: r = 2 + 8 x 4 = 34, so N >= 42 is needed.
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, ExactOptions(8)); }, ErrorKind::kInput,
+                    "N >= 42, got N = 40");
 }
 
 TEST(OkidErrors, NonFiniteSampleIsAnInputErrorNamingIt) {
   Data d = MimoData(43, true, 300);
   d.y(17, 1) = std::numeric_limits<double>::infinity();
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, ExactOptions(3));
-    ADD_FAILURE() << "expected InputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("y2 sample 17 is not finite"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, ExactOptions(3)); }, ErrorKind::kInput,
+                    "y2 sample 17 is not finite");
 }
 
 TEST(OkidErrors, OrderAboveHankelRankIsANumericalError) {
   const Data d = MimoData(44);
   OkidOptions opt = ExactOptions(3);
   opt.order = 7;  // the true n is 6: sigma_7 ~ 1e-14 sigma_1
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, opt);
-    ADD_FAILURE() << "expected NumericalError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-    EXPECT_THAT(e.what(), HasSubstr("exceeds the numerical rank 6"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kNumerical,
+                    "exceeds the numerical rank 6");
 }
 
 TEST(OkidErrors, OrderAboveHankelSizeIsAUsageErrorNamingTheOptions) {
@@ -410,38 +388,22 @@ TEST(OkidErrors, OrderAboveHankelSizeIsAUsageErrorNamingTheOptions) {
   OkidOptions opt = ExactOptions(3);
   opt.hankel_rows = 3;
   opt.order = 7;  // alpha q = 6 < 7
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, opt);
-    ADD_FAILURE() << "expected UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("hankel_rows"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kUsage, "hankel_rows");
 }
 
 TEST(OkidErrors, OverParameterisedNoiseFreeObserverIsSingular) {
   const Data d = MimoData(46);
   OkidOptions opt = ExactOptions(5);  // p q = 10 > n = 6: many exact solutions
   opt.solver = ArxSolver::kCholesky;
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, opt);
-    ADD_FAILURE() << "expected NumericalError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-    EXPECT_THAT(e.what(), HasSubstr("observer_order"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kNumerical,
+                    "observer_order");
 }
 
 TEST(OkidErrors, AutomaticSizesWithoutPlantOrderBoundIsAUsageError) {
   const Data d = MimoData(47, true, 200);
   OkidOptions opt;
-  try {
-    IdentifyOkid(d.y, d.u, 1.0, opt);
-    ADD_FAILURE() << "expected UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("plant_order_bound"));
-  }
+  ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kUsage,
+                    "plant_order_bound");
 }
 
 // ---- Measured data: DaISy CD-player arm and dryer against okid_reference.py ----

@@ -13,6 +13,7 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::MatrixNear;
 
@@ -36,8 +37,6 @@ constexpr double kCramerRaoRelTol = 0.02;
 constexpr double kSpreadFactor = 1.5;
 constexpr int kSeeds = 40;
 
-constexpr double kPi = 3.141592653589793238462643383280;
-
 struct Tone {
   double f;
   std::vector<double> amplitude, phase;  // per channel, phase at k = 0
@@ -52,7 +51,8 @@ Eigen::MatrixXd MakeSignal(Eigen::Index n, double fs, const std::vector<Tone>& t
     for (Eigen::Index k = 0; k < n; ++k) {
       double v = bias[c];
       for (const Tone& t : tones) {
-        v += t.amplitude[c] * std::cos(2.0 * kPi * t.f * static_cast<double>(k) / fs + t.phase[c]);
+        v += t.amplitude[c] *
+             std::cos(2.0 * testing::kPi * t.f * static_cast<double>(k) / fs + t.phase[c]);
       }
       s(k, c) = v;
     }
@@ -66,7 +66,9 @@ void AddNoise(double sigma, std::mt19937_64& rng, Eigen::MatrixXd* s) {
     for (Eigen::Index k = 0; k < s->rows(); ++k) (*s)(k, c) += n(rng);
 }
 
-double PhaseError(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
+double PhaseError(double a, double b) {
+  return std::abs(std::remainder(a - b, 2.0 * testing::kPi));
+}
 
 double SampleSd(const std::vector<double>& x) {
   double mean = 0.0;
@@ -137,7 +139,8 @@ TEST(ToneFit, StandardErrorsMatchCramerRaoBound) {
   const double n = static_cast<double>(kRealisticN), s2 = kRealisticSigma * kRealisticSigma;
   double sum_a2 = 0.0;
   for (double a : kRealisticTone.amplitude) sum_a2 += a * a;
-  const double var_f = 24.0 * s2 * kFs * kFs / (4.0 * kPi * kPi * n * n * n * sum_a2);
+  const double var_f =
+      24.0 * s2 * kFs * kFs / (4.0 * testing::kPi * testing::kPi * n * n * n * sum_a2);
   const ToneEstimate& t = fit.tones[0];
   EXPECT_NEAR(t.frequency_se_hz / std::sqrt(var_f), 1.0, kCramerRaoRelTol);
   const double k_mid = 0.5 * (n - 1.0);
@@ -145,7 +148,7 @@ TEST(ToneFit, StandardErrorsMatchCramerRaoBound) {
     const double a = kRealisticTone.amplitude[c];
     EXPECT_NEAR(t.amplitude_se(c) / std::sqrt(2.0 * s2 / n), 1.0, kCramerRaoRelTol) << c;
     // Phase at k = 0: the middle-sample phase plus the frequency's lever arm k_mid.
-    const double dphi_df = 2.0 * kPi * k_mid / kFs;
+    const double dphi_df = 2.0 * testing::kPi * k_mid / kFs;
     const double var_phi = 2.0 * s2 / (a * a * n) + dphi_df * dphi_df * var_f;
     EXPECT_NEAR(t.phase_se_rad(c) / std::sqrt(var_phi), 1.0, kCramerRaoRelTol) << c;
     EXPECT_NEAR(fit.bias_se(c) / std::sqrt(s2 / n), 1.0, kCramerRaoRelTol) << c;
@@ -169,7 +172,7 @@ TEST(ToneFit, EmpiricalSpreadOverSeedsAgreesWithReportedStandardErrors) {
     amp_se.push_back(t.amplitude_se(1));
     // Unwrap about the truth before taking the spread (truth -2.0 rad is away from +-pi).
     phase.push_back(kRealisticTone.phase[1] +
-                    std::remainder(t.phase_rad(1) - kRealisticTone.phase[1], 2.0 * kPi));
+                    std::remainder(t.phase_rad(1) - kRealisticTone.phase[1], 2.0 * testing::kPi));
     phase_se.push_back(t.phase_se_rad(1));
     bias.push_back(fit.bias(2));
     bias_se.push_back(fit.bias_se(2));
@@ -274,14 +277,15 @@ TEST(ToneFit, WithoutBiasAnOffsetIsLeftInTheResidual) {
 
 TEST(ToneFit, PhaseNearPlusMinusPiIsWrappedIntoHalfOpenInterval) {
   const Eigen::Index n = 4000;
-  const Tone tone{kOffBinHz, {1.0, 1.0, 1.0}, {kPi - 1e-4, -kPi + 1e-4, kPi}};
+  const Tone tone{
+      kOffBinHz, {1.0, 1.0, 1.0}, {testing::kPi - 1e-4, -testing::kPi + 1e-4, testing::kPi}};
   const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.0, 0.0, 0.0});
   const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz - 0.3 * kFs / n}, ToneFitOptions{});
   ASSERT_TRUE(fit.converged) << fit.BriefReport();
   for (Eigen::Index c = 0; c < 3; ++c) {
     const double phi = fit.tones[0].phase_rad(c);
-    EXPECT_GT(phi, -kPi) << c;
-    EXPECT_LE(phi, kPi) << c;
+    EXPECT_GT(phi, -testing::kPi) << c;
+    EXPECT_LE(phi, testing::kPi) << c;
     EXPECT_LT(PhaseError(phi, tone.phase[c]), kNoiseFreeTol) << c;
   }
   EXPECT_GT(fit.tones[0].phase_rad(0), 3.0);   // stays just below +pi
@@ -341,26 +345,18 @@ TEST(ToneFit, FoundToneHasSmallNearbyResidualRatio) {
 TEST(ToneFit, RejectsStartFrequencyOutsideOpenNyquistBand) {
   const Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   for (double bad : {0.0, -5.0, 1000.0, 1500.0, std::nan("")}) {
-    try {
-      FitTones(s, kFs, {100.0, bad}, ToneFitOptions{});
-      ADD_FAILURE() << "no throw for start " << bad;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-      EXPECT_THAT(e.what(), HasSubstr("start_hz[1]"));
-    }
+    ExpectErrorNaming(
+        [&] {
+          FitTones(s, kFs, {100.0, bad}, ToneFitOptions{});
+        },
+        ErrorKind::kUsage, "start_hz[1]");
   }
 }
 
 TEST(ToneFit, RejectsBadSampleRateAndOptions) {
   const Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   const auto expect_usage = [&](double fs, const ToneFitOptions& o, const char* name) {
-    try {
-      FitTones(s, fs, {100.0}, o);
-      ADD_FAILURE() << "no throw for " << name;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-      EXPECT_THAT(e.what(), HasSubstr(name));
-    }
+    ExpectErrorNaming([&] { FitTones(s, fs, {100.0}, o); }, ErrorKind::kUsage, name);
   };
   expect_usage(0.0, {}, "fs");
   ToneFitOptions o;
@@ -375,25 +371,17 @@ TEST(ToneFit, RejectsBadSampleRateAndOptions) {
   o = {};
   o.start_scan_bins = -0.5;
   expect_usage(kFs, o, "start_scan_bins");
-  try {
-    FitTones(s, kFs, {}, ToneFitOptions{});
-    ADD_FAILURE() << "no throw for empty start_hz";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("start_hz"));
-  }
+  ExpectErrorNaming([&] { FitTones(s, kFs, {}, ToneFitOptions{}); }, ErrorKind::kUsage, "start_hz");
 }
 
 TEST(ToneFit, RejectsTooFewSamplesForTheParameterCount) {
   // 2 tones, 1 channel, bias: P = 2 + 5 = 7 parameters, so N = 7 is one too few.
   const Eigen::MatrixXd s = MakeSignal(7, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
-  try {
-    FitTones(s, kFs, {100.0, 300.0}, ToneFitOptions{});
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("too few samples"));
-  }
+  ExpectErrorNaming(
+      [&] {
+        FitTones(s, kFs, {100.0, 300.0}, ToneFitOptions{});
+      },
+      ErrorKind::kInput, "too few samples");
   const Eigen::MatrixXd eight = MakeSignal(8, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   EXPECT_NO_THROW(FitTones(eight, kFs, {100.0, 300.0}, ToneFitOptions{}));
 }
@@ -401,13 +389,8 @@ TEST(ToneFit, RejectsTooFewSamplesForTheParameterCount) {
 TEST(ToneFit, RejectsNonFiniteSampleNamingChannelAndSample) {
   Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0, 1.0}, {0.0, 0.0}}}, {0.0, 0.0});
   s(17, 1) = std::nan("");
-  try {
-    FitTones(s, kFs, {100.0}, ToneFitOptions{});
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("channel 2 sample 17"));
-  }
+  ExpectErrorNaming([&] { FitTones(s, kFs, {100.0}, ToneFitOptions{}); }, ErrorKind::kInput,
+                    "channel 2 sample 17");
 }
 
 TEST(ToneFit, BriefReportListsEachToneWithItsStandardError) {

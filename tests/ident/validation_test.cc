@@ -15,6 +15,7 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::RandomNormal;
 using testing::RandomStableArx;
@@ -106,13 +107,7 @@ TEST(FitPercent, ConstantChannelIsNaN) {
 
 TEST(FitPercent, RejectsShapeMismatchAndEmptyInput) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Ones(10, 2), b = Eigen::MatrixXd::Ones(10, 3);
-  try {
-    FitPercent(a, b);
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("10 x 3"));
-  }
+  ExpectErrorNaming([&] { FitPercent(a, b); }, ErrorKind::kInput, "10 x 3");
   const Eigen::MatrixXd empty(0, 2);
   EXPECT_THROW(FitPercent(empty, empty), Error);
 }
@@ -181,13 +176,7 @@ TEST(ResidualWhiteness, ZeroResidualIsWhite) {
 TEST(ResidualWhiteness, RejectsLagsOutsideOneToN) {
   const Eigen::MatrixXd e = Eigen::MatrixXd::Ones(50, 1);
   for (int lags : {0, -1, 50, 51}) {
-    try {
-      ResidualWhiteness(e, lags);
-      ADD_FAILURE() << "no throw for lags " << lags;
-    } catch (const Error& err) {
-      EXPECT_EQ(err.kind(), ErrorKind::kUsage);
-      EXPECT_THAT(err.what(), HasSubstr("whiteness_lags"));
-    }
+    ExpectErrorNaming([&] { ResidualWhiteness(e, lags); }, ErrorKind::kUsage, "whiteness_lags");
   }
 }
 
@@ -411,22 +400,12 @@ TEST(ValidateStateSpace, RejectsContinuousModelAndMisshapenGain) {
   StateSpace ss = RandomStableStateSpace(3, 1, 2, 0.9, rng);
   const Eigen::MatrixXd u = RandomNormal(100, 1, rng);
   const Eigen::MatrixXd y = Simulate(ss, u, Eigen::VectorXd::Zero(3));
-  try {
-    ValidateStateSpace(ss, Eigen::MatrixXd::Zero(2, 3), y, u);
-    ADD_FAILURE() << "no throw for a 2 x 3 gain";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("K is 2 x 3, expected 3 x 2"));
-  }
+  ExpectErrorNaming([&] { ValidateStateSpace(ss, Eigen::MatrixXd::Zero(2, 3), y, u); },
+                    ErrorKind::kInput, "K is 2 x 3, expected 3 x 2");
   EXPECT_THROW(ValidateStateSpace(ss, Eigen::MatrixXd(), y.leftCols(1), u), Error);
   ss.dt = 0.0;
-  try {
-    ValidateStateSpace(ss, Eigen::MatrixXd(), y, u);
-    ADD_FAILURE() << "no throw for a continuous model";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("continuous"));
-  }
+  ExpectErrorNaming([&] { ValidateStateSpace(ss, Eigen::MatrixXd(), y, u); }, ErrorKind::kUsage,
+                    "continuous");
 }
 
 }  // namespace
