@@ -602,31 +602,22 @@ TEST(HamptonLqErrors, UnknownParameterListsTheValidOnes) {
 }
 
 TEST(HamptonLqErrors, NonPhysicalParameterIsNamed) {
-  ExpectErrorNaming(
-      [] {
-        MakeHamptonLqModel("sdof-accel", {{"mass", -1.0}});
-      },
-      ErrorKind::kUsage, "mass");
-  ExpectErrorNaming(
-      [] {
-        MakeHamptonLqModel("two-mass-accel", {{"accel_frequency", 0.0}});
-      },
-      ErrorKind::kUsage, "accel_frequency");
-  ExpectErrorNaming(
-      [] {
-        MakeHamptonLqModel("two-mass-loadcell", {{"cell_damping", -0.1}});
-      },
-      ErrorKind::kUsage, "cell_damping");
-  ExpectErrorNaming(
-      [] {
-        MakeHamptonLqModel("two-mass-accel", {{"integral_state", 2.0}});
-      },
-      ErrorKind::kUsage, "integral_state");
-  ExpectErrorNaming(
-      [] {
-        MakeHamptonLqModel("sdof", {{"damping", NAN}});
-      },
-      ErrorKind::kUsage, "damping");
+  struct Case {
+    const char* model;
+    const char* parameter;
+    double value;
+  };
+  for (const Case& c :
+       {Case{"sdof-accel", "mass", -1.0}, Case{"two-mass-accel", "accel_frequency", 0.0},
+        Case{"two-mass-loadcell", "cell_damping", -0.1},
+        Case{"two-mass-accel", "integral_state", 2.0}, Case{"sdof", "damping", NAN}}) {
+    SCOPED_TRACE(std::string(c.model) + ": " + c.parameter);
+    ExpectErrorNaming(
+        [&] {
+          MakeHamptonLqModel(c.model, {{c.parameter, c.value}});
+        },
+        ErrorKind::kUsage, c.parameter);
+  }
 }
 
 TEST(HamptonLqErrors, RhoOnAModelWithoutAccelerationStateIsNamed) {

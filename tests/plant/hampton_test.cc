@@ -7,6 +7,7 @@
 #include <complex>
 #include <vector>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/plant/frequency_response.h"
 
@@ -14,20 +15,12 @@ namespace vibiso {
 namespace {
 
 using cd = std::complex<double>;
+using testing::DisturbancePath;
 
 // 2 x 2 and 4 x 4 eigenvalue / solve accuracy: ~1e-14 relative; 1e-9 leaves room.
 constexpr double kTol = 1e-9;
 // Printed-value conversions checked to the digits quoted in docs/plants.md.
 constexpr double kQuotedDigits = 5e-4;
-
-StateSpace DisturbancePath(const PlantModel& m) {
-  StateSpace w = m.plant;
-  w.B = m.Bw;
-  w.D = m.Dw;
-  w.input_names.clear();
-  w.input_units.clear();
-  return w;
-}
 
 double Zeta(const Eigen::VectorXcd& eig, Eigen::Index i) {
   return -eig(i).real() / std::abs(eig(i));

@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/plant/c2d.h"
 #include "vibiso/plant/frequency_response.h"
@@ -18,8 +19,8 @@ using cd = std::complex<double>;
 using testing::MatrixNear;
 
 // Eigenvalues of a 12 x 12 A vs the symmetric-definite generalized solver.
-constexpr double kEigTol = 1e-9;
-constexpr double kAssemblyTol = 1e-10;
+constexpr double kNavalEigTol = 1e-9;
+constexpr double kNavalAssemblyTol = 1e-10;
 // "Of the order of Table 1": each eigenvalue within half a decade of the paper's.
 constexpr double kTable1Decades = 0.5;
 constexpr double kTable1[] = {607.455, 56.669, 3.351, 0.600, 0.098, 0.004};  // sorted
@@ -44,13 +45,13 @@ TEST(NavalMount, IsSixBySixWithMachineryDisturbance) {
 TEST(NavalMount, FundamentalResonanceIsAt60Hz) {
   const NavalMountStructure s = MakeNavalMountStructure();
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(s.K, s.M);
-  EXPECT_NEAR(std::sqrt(ges.eigenvalues().minCoeff()) / (2 * M_PI), 60.0, kEigTol * 60);
+  EXPECT_NEAR(std::sqrt(ges.eigenvalues().minCoeff()) / (2 * M_PI), 60.0, kNavalEigTol * 60);
   // Stiffness-proportional damping keeps |lambda| = w_n; zeta = eta / 2 at 60 Hz.
   const Eigen::VectorXcd eig = MakeNavalMount().plant.A.eigenvalues();
   Eigen::Index lowest = 0;
   eig.cwiseAbs().minCoeff(&lowest);
-  EXPECT_NEAR(std::abs(eig(lowest)) / (2 * M_PI), 60.0, kEigTol * 60);
-  EXPECT_NEAR(-eig(lowest).real() / std::abs(eig(lowest)), 0.075, kEigTol);
+  EXPECT_NEAR(std::abs(eig(lowest)) / (2 * M_PI), 60.0, kNavalEigTol * 60);
+  EXPECT_NEAR(-eig(lowest).real() / std::abs(eig(lowest)), 0.075, kNavalEigTol);
 }
 
 TEST(NavalMount, OtherModesLieAboveTheFundamental) {
@@ -63,7 +64,7 @@ TEST(NavalMount, OtherModesLieAboveTheFundamental) {
 TEST(NavalMount, MassAndStiffnessAreSymmetricPositiveDefinite) {
   const NavalMountStructure s = MakeNavalMountStructure();
   for (const Eigen::MatrixXd* k : {&s.K, &s.M}) {
-    EXPECT_TRUE(MatrixNear(*k, k->transpose(), kAssemblyTol * k->cwiseAbs().maxCoeff()));
+    EXPECT_TRUE(MatrixNear(*k, k->transpose(), kNavalAssemblyTol * k->cwiseAbs().maxCoeff()));
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*k).eigenvalues().minCoeff(), 0.0);
   }
 }
@@ -99,8 +100,8 @@ TEST(NavalMount, StingersRiseAtTheLegElevation) {
   NavalMountParams p;
   const NavalMountStructure s = MakeNavalMountStructure(p);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_NEAR(s.J.row(i).head<3>().norm(), 1.0, kAssemblyTol);
-    EXPECT_NEAR(s.J(i, 2), std::sin(p.leg_elevation * M_PI / 180), kAssemblyTol);
+    EXPECT_NEAR(s.J.row(i).head<3>().norm(), 1.0, kNavalAssemblyTol);
+    EXPECT_NEAR(s.J(i, 2), std::sin(p.leg_elevation * M_PI / 180), kNavalAssemblyTol);
   }
   EXPECT_GT(Eigen::FullPivLU<Eigen::MatrixXd>(s.J).rank(), 5);  // controls all six DOF
 }
@@ -121,7 +122,7 @@ TEST(NavalMount, ResponseMatchesMechanicalImpedanceThroughTheFilter) {
   for (double f : {10.0, 60.0, 200.0, 900.0}) {
     const double w = 2 * M_PI * f;
     const cd jw(0, w);
-    const Eigen::MatrixXcd Z = s.K.cast<cd>() + jw * s.C.cast<cd>() - w * w * s.M.cast<cd>();
+    const Eigen::MatrixXcd Z = testing::MechanicalImpedance(s, w);
     const cd h = wc * wc / (jw * jw + std::sqrt(2.0) * wc * jw + wc * wc);
     const Eigen::MatrixXcd expected = h * (-w * w) * p.accelerometer_sensitivity *
                                       p.shaker_force_constant * s.J.cast<cd>() *
@@ -138,12 +139,7 @@ TEST(NavalMount, DefaultRateHasWholeSamplesPer60HzPeriod) {
 
 TEST(NavalMount, MachineryDisturbanceReachesEverySensor) {
   const PlantModel m = MakeNavalMount();
-  StateSpace w = m.plant;
-  w.B = m.Bw;
-  w.D = m.Dw;
-  w.input_names.clear();
-  w.input_units.clear();
-  const Eigen::MatrixXcd g = FrequencyResponse(w, 60.0);
+  const Eigen::MatrixXcd g = FrequencyResponse(testing::DisturbancePath(m), 60.0);
   for (int i = 0; i < 6; ++i) EXPECT_GT(g.row(i).cwiseAbs().maxCoeff(), 1e-3) << i;  // V/N
 }
 

@@ -11,9 +11,11 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
+
 // Eigenvalues of a similarity-transformed modal matrix (cond(T) <= 4) are recovered to ~1e-12
 // relative; 1e-9 leaves room and is far below the width of any parameter range tested.
-constexpr double kEigTol = 1e-9;
+constexpr double kModalEigTol = 1e-9;
 
 TEST(RandomMimo, IsDeterministicForASeed) {
   RandomMimoParams p;
@@ -69,16 +71,16 @@ TEST(RandomMimo, ModesLieInTheDocumentedRanges) {
     for (Eigen::Index i = 0; i < eig.size(); ++i) {
       const double wn = std::abs(eig(i));
       const double f = wn / (2 * M_PI);
-      EXPECT_GE(f, p.f_min * (1 - kEigTol));
-      EXPECT_LE(f, p.f_max * (1 + kEigTol));
+      EXPECT_GE(f, p.f_min * (1 - kModalEigTol));
+      EXPECT_LE(f, p.f_max * (1 + kModalEigTol));
       EXPECT_LT(eig(i).real(), 0.0);
-      if (std::abs(eig(i).imag()) < kEigTol * wn) {
+      if (std::abs(eig(i).imag()) < kModalEigTol * wn) {
         ++real_poles;
         continue;
       }
       const double zeta = -eig(i).real() / wn;
-      EXPECT_GE(zeta, p.zeta_min - kEigTol);
-      EXPECT_LE(zeta, p.zeta_max + kEigTol);
+      EXPECT_GE(zeta, p.zeta_min - kModalEigTol);
+      EXPECT_LE(zeta, p.zeta_max + kModalEigTol);
     }
     EXPECT_EQ(real_poles, 1);
   }
@@ -94,13 +96,7 @@ TEST(RandomMimo, RejectsInvertedFrequencyRange) {
 TEST(RandomMimo, RejectsZeroStates) {
   RandomMimoParams p;
   p.states = 0;
-  try {
-    MakeRandomMimo(p);
-    FAIL() << "expected UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("states"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { MakeRandomMimo(p); }, ErrorKind::kUsage, "states");
 }
 
 TEST(RandomMimo, OverridesAreAppliedByName) {

@@ -9,6 +9,7 @@
 #include <complex>
 #include <vector>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/plant/frequency_response.h"
 
@@ -19,9 +20,9 @@ using cd = std::complex<double>;
 using testing::MatrixNear;
 
 // Matrix products of O(1e5) entries: rounding is ~1e-16 relative to the largest entry.
-constexpr double kAssemblyTol = 1e-10;
+constexpr double kUqpAssemblyTol = 1e-10;
 // Eigenvalues of a 38 x 38 non-symmetric A vs a symmetric-definite solver: ~1e-9 relative.
-constexpr double kEigTol = 1e-7;
+constexpr double kUqpEigTol = 1e-7;
 // Steady state via an LU solve of A (cond ~1e8 from the 4.5 Hz vs 40 Hz spread): 1e-6 relative.
 constexpr double kStaticTol = 1e-6;
 
@@ -59,8 +60,8 @@ TEST(Uqp, StrutsFormThreeOrthogonalPairsOfEqualLength) {
     for (int j = 0; j < 6; ++j) {
       if (j == i) continue;
       const double dot = s.J.row(i).head<3>().dot(s.J.row(j).head<3>());
-      if (std::abs(std::abs(dot) - 1) < kAssemblyTol) ++parallel;
-      if (std::abs(dot) < kAssemblyTol) ++orthogonal;
+      if (std::abs(std::abs(dot) - 1) < kUqpAssemblyTol) ++parallel;
+      if (std::abs(dot) < kUqpAssemblyTol) ++orthogonal;
     }
     EXPECT_EQ(parallel, 1) << "strut " << i;
     EXPECT_EQ(orthogonal, 4) << "strut " << i;
@@ -70,7 +71,7 @@ TEST(Uqp, StrutsFormThreeOrthogonalPairsOfEqualLength) {
 TEST(Uqp, StiffnessMatricesAreSymmetricPositiveDefinite) {
   const UqpStructure s = MakeUqpStructure();
   for (const Eigen::MatrixXd* k : {&s.K_payload, &s.K, &s.M}) {
-    EXPECT_TRUE(MatrixNear(*k, k->transpose(), kAssemblyTol * k->cwiseAbs().maxCoeff()));
+    EXPECT_TRUE(MatrixNear(*k, k->transpose(), kUqpAssemblyTol * k->cwiseAbs().maxCoeff()));
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(*k);
     EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
   }
@@ -83,7 +84,7 @@ TEST(Uqp, CubicConfigurationDecouplesTranslationFromRotation) {
   // Derived in docs/plants.md: K_p = k J^T J = diag(2k, 2k, 2k, k L^2/2, k L^2/2, 2 k L^2).
   Eigen::VectorXd expected(6);
   expected << 2 * k, 2 * k, 2 * k, k * L * L / 2, k * L * L / 2, 2 * k * L * L;
-  EXPECT_TRUE(MatrixNear(s.K_payload, Eigen::MatrixXd(expected.asDiagonal()), kAssemblyTol * k));
+  EXPECT_TRUE(MatrixNear(s.K_payload, Eigen::MatrixXd(expected.asDiagonal()), kUqpAssemblyTol * k));
 }
 
 TEST(Uqp, UndampedEigenfrequenciesEqualTheGeneralizedEigenproblem) {
@@ -101,7 +102,7 @@ TEST(Uqp, UndampedEigenfrequenciesEqualTheGeneralizedEigenproblem) {
   std::vector<double> undamped;
   for (Eigen::Index i = 0; i < eig.size(); ++i) {
     // Mechanical modes sit on the axis; the geophones' own poles (zeta 0.34) do not.
-    if (eig(i).imag() > 0 && std::abs(eig(i).real()) < kEigTol * std::abs(eig(i))) {
+    if (eig(i).imag() > 0 && std::abs(eig(i).real()) < kUqpEigTol * std::abs(eig(i))) {
       undamped.push_back(eig(i).imag());
     }
   }
@@ -109,7 +110,7 @@ TEST(Uqp, UndampedEigenfrequenciesEqualTheGeneralizedEigenproblem) {
   undamped = Sorted(undamped);
   expected = Sorted(expected);
   for (size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_NEAR(undamped[i], expected[i], kEigTol * expected[i]) << "mode " << i;
+    EXPECT_NEAR(undamped[i], expected[i], kUqpEigTol * expected[i]) << "mode " << i;
   }
 }
 
@@ -150,7 +151,7 @@ TEST(Uqp, GeophoneOutputIsFilteredStrutVelocity) {
   for (double f : {2.0, 20.0, 41.0, 150.0}) {
     const double w = 2 * M_PI * f;
     const cd jw(0, w);
-    const Eigen::MatrixXcd Z = s.K.cast<cd>() + jw * s.C.cast<cd>() - w * w * s.M.cast<cd>();
+    const Eigen::MatrixXcd Z = testing::MechanicalImpedance(s, w);
     const Eigen::MatrixXcd q = Z.partialPivLu().solve(s.F_u.cast<cd>());
     const cd filter =
         p.geophone_sensitivity * jw * jw / (jw * jw + 2 * p.geophone_damping * wg * jw + wg * wg);
@@ -179,12 +180,7 @@ TEST(Uqp, StaticCommandDisplacesPayloadByKInverseJTransposeKDelta) {
 
 TEST(Uqp, ShakerDisturbanceReachesEverySensor) {
   const PlantModel m = MakeUqp();
-  StateSpace w = m.plant;
-  w.B = m.Bw;
-  w.D = m.Dw;
-  w.input_names.clear();
-  w.input_units.clear();
-  const Eigen::MatrixXcd g = FrequencyResponse(w, 40.0);
+  const Eigen::MatrixXcd g = FrequencyResponse(testing::DisturbancePath(m), 40.0);
   for (int i = 0; i < 6; ++i) EXPECT_GT(std::abs(g(i, 0)), 1e-4) << "geophone " << i;  // V/N
 }
 
