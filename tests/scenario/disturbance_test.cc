@@ -18,10 +18,10 @@ using testing::UpwardCrossingFrequencies;
 constexpr double kBinTol = 1e-9;
 // Statistical tolerances are 5 standard deviations of the estimator for the sample count used
 // (a correct generator fails with probability < 1e-6; a wrong RMS by a few % always fails).
-constexpr double kSigmas = 5.0;
+constexpr double kDisturbanceSigmas = 5.0;
 // Zero-crossing frequency estimates: linear interpolation of the crossings biases the period
 // by O((2 pi f / fs)^2 / 6) relative, and the two crossings' biases largely cancel.
-constexpr double kCrossingRelTol = 1e-3;
+constexpr double kToneCrossingRelTol = 1e-3;
 // Closed-form integrals vs. the implementation's sums: a few ulps of cycles.
 constexpr double kCyclesTol = 1e-9;
 
@@ -47,9 +47,9 @@ TEST(GaussianSource, HasZeroMeanAndUnitVariance) {
     sum4 += v * v * v * v;
   }
   const double mean = sum / kN, var = sum2 / kN, kurt = sum4 / kN / (var * var);
-  EXPECT_NEAR(mean, 0.0, kSigmas / std::sqrt(kN));
-  EXPECT_NEAR(var, 1.0, kSigmas * std::sqrt(2.0 / kN));
-  EXPECT_NEAR(kurt, 3.0, kSigmas * std::sqrt(96.0 / kN));  // Gaussian, not uniform (1.8)
+  EXPECT_NEAR(mean, 0.0, kDisturbanceSigmas / std::sqrt(kN));
+  EXPECT_NEAR(var, 1.0, kDisturbanceSigmas * std::sqrt(2.0 / kN));
+  EXPECT_NEAR(kurt, 3.0, kDisturbanceSigmas * std::sqrt(96.0 / kN));  // Gaussian, not uniform (1.8)
 }
 
 TEST(FrequencyProfile, CyclesMatchClosedFormForHoldRampHold) {
@@ -143,7 +143,7 @@ TEST(AddHarmonicSeries, VaryingToneFollowsItsProfileWithoutPhaseJumps) {
     const double period = 1.0 / e.f_hz;
     // Skip the periods that straddle a corner of the profile, where f is not linear.
     if (std::abs(e.t_s - 1.0) < period || std::abs(e.t_s - 1.5) < period) continue;
-    EXPECT_NEAR(e.f_hz, s.fundamental.FrequencyAt(e.t_s), kCrossingRelTol * e.f_hz)
+    EXPECT_NEAR(e.f_hz, s.fundamental.FrequencyAt(e.t_s), kToneCrossingRelTol * e.f_hz)
         << "t = " << e.t_s;
   }
   // No phase jump: a sample-to-sample step never exceeds the largest slope 2 pi f_max A / fs.
@@ -162,7 +162,7 @@ TEST(BandNoise, WhiteNoiseHasTheRequestedRms) {
   n.Fill(x);
   const double rms = std::sqrt(x.squaredNorm() / kN);
   // RMS of N Gaussian samples: relative standard deviation 1 / sqrt(2 N).
-  EXPECT_NEAR(rms, kRms, kSigmas * kRms / std::sqrt(2.0 * kN));
+  EXPECT_NEAR(rms, kRms, kDisturbanceSigmas * kRms / std::sqrt(2.0 * kN));
 }
 
 TEST(BandNoise, BandLimitedNoiseHasTheRequestedRmsAndStaysInItsBand) {
@@ -175,7 +175,7 @@ TEST(BandNoise, BandLimitedNoiseHasTheRequestedRmsAndStaysInItsBand) {
   const double rms = std::sqrt(x.squaredNorm() / kN);
   // Samples are correlated: about 2 B T = 2 (hi - lo) N / fs independent ones.
   const double n_eff = 2.0 * (kHi - kLo) * kN / kFs;
-  EXPECT_NEAR(rms, kRms, kSigmas * kRms / std::sqrt(2.0 * n_eff));
+  EXPECT_NEAR(rms, kRms, kDisturbanceSigmas * kRms / std::sqrt(2.0 * n_eff));
   const auto X = Fft(x);
   double total = 0, in_band = 0, far = 0;
   for (int k = 1; k < kN / 2; ++k) {
@@ -204,7 +204,7 @@ TEST(BandNoise, IsStationaryFromItsFirstSample) {
   }
   const double rms_head = std::sqrt(sum2 / (kStreams * kLen));
   // 10 samples in 10 ms of an 18 Hz-wide band are about one independent value per stream.
-  EXPECT_NEAR(rms_head, 1.0, kSigmas / std::sqrt(2.0 * kStreams));
+  EXPECT_NEAR(rms_head, 1.0, kDisturbanceSigmas / std::sqrt(2.0 * kStreams));
 }
 
 TEST(DisturbanceGenerator, BlockByBlockEqualsOneGo) {
@@ -242,10 +242,10 @@ TEST(SensorNoiseGenerator, HasTheRequestedRmsPerSensorAndIndependentStreams) {
   Eigen::MatrixXd n(kN, 2);
   g.Next(n);
   const Eigen::VectorXd rms = (n.colwise().squaredNorm() / kN).cwiseSqrt().transpose();
-  EXPECT_NEAR(rms(0), 1e-3, kSigmas * 1e-3 / std::sqrt(2.0 * kN));
-  EXPECT_NEAR(rms(1), 2e-3, kSigmas * 2e-3 / std::sqrt(2.0 * kN));
+  EXPECT_NEAR(rms(0), 1e-3, kDisturbanceSigmas * 1e-3 / std::sqrt(2.0 * kN));
+  EXPECT_NEAR(rms(1), 2e-3, kDisturbanceSigmas * 2e-3 / std::sqrt(2.0 * kN));
   const double corr = n.col(0).dot(n.col(1)) / (rms(0) * rms(1) * kN);
-  EXPECT_NEAR(corr, 0.0, kSigmas / std::sqrt(kN));
+  EXPECT_NEAR(corr, 0.0, kDisturbanceSigmas / std::sqrt(kN));
 }
 
 TEST(ReferenceGenerator, TachometerPulsesOncePerCycleOfItsProfile) {

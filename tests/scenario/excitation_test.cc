@@ -18,9 +18,9 @@ using testing::UpwardCrossingFrequencies;
 constexpr double kRmsExactTol = 1e-12;
 // A DFT line that should be empty holds only rounding (relative to a line's N A / 2).
 constexpr double kEmptyLineTol = 1e-9;
-constexpr double kSigmas = 5.0;  // statistical tolerances: 5 standard deviations
+constexpr double kExcitationSigmas = 5.0;  // statistical tolerances: 5 standard deviations
 // Zero-crossing frequency estimates (see disturbance_test.cc); log sweeps add O(T^2 f''/24).
-constexpr double kCrossingRelTol = 2e-3;
+constexpr double kChirpCrossingRelTol = 2e-3;
 
 TEST(MaximumLengthLfsr, EveryOrderHasPeriodTwoToTheNMinusOne) {
   for (int n = MaximumLengthLfsr::kMinOrder; n <= MaximumLengthLfsr::kMaxOrder; ++n) {
@@ -185,34 +185,29 @@ ExcitationSpec Chirp(ChirpSweep sweep, double lo, double hi, double period) {
   return e;
 }
 
-TEST(ExcitationGenerator, LinearChirpInstantaneousFrequencyFollowsTheSweep) {
-  constexpr double kFs = 8000.0;
-  const ExcitationSpec e = Chirp(ChirpSweep::kLinear, 10.0, 200.0, 2.0);
-  ExcitationGenerator g(e, 1, kFs, 0.0, 1);
-  Eigen::MatrixXd u(static_cast<Eigen::Index>(2.0 * kFs), 1);
+// One period of a chirp at 8 kHz: the frequency measured between upward zero crossings follows
+// ChirpFrequency all the way. Returns the signal.
+Eigen::MatrixXd ExpectChirpFollowsTheSweep(ChirpSweep sweep, double lo, double hi, double period) {
+  constexpr double kChirpFs = 8000.0;
+  ExcitationGenerator g(Chirp(sweep, lo, hi, period), 1, kChirpFs, 0.0, 1);
+  Eigen::MatrixXd u(static_cast<Eigen::Index>(period * kChirpFs), 1);
   g.Next(u);
-  const auto est = UpwardCrossingFrequencies(u.col(0), kFs);
-  ASSERT_GT(est.size(), 100u);
+  const auto est = UpwardCrossingFrequencies(u.col(0), kChirpFs);
+  EXPECT_GT(est.size(), 100u);
   for (const auto& z : est) {
-    EXPECT_NEAR(z.f_hz, ChirpFrequency(z.t_s, 10.0, 200.0, 2.0, ChirpSweep::kLinear),
-                kCrossingRelTol * z.f_hz)
+    EXPECT_NEAR(z.f_hz, ChirpFrequency(z.t_s, lo, hi, period, sweep), kChirpCrossingRelTol * z.f_hz)
         << "t = " << z.t_s;
   }
+  return u;
+}
+
+TEST(ExcitationGenerator, LinearChirpInstantaneousFrequencyFollowsTheSweep) {
+  const Eigen::MatrixXd u = ExpectChirpFollowsTheSweep(ChirpSweep::kLinear, 10.0, 200.0, 2.0);
   EXPECT_LE(u.cwiseAbs().maxCoeff(), 1.0);
 }
 
 TEST(ExcitationGenerator, LogChirpInstantaneousFrequencyFollowsTheSweep) {
-  constexpr double kFs = 8000.0;
-  const ExcitationSpec e = Chirp(ChirpSweep::kLog, 5.0, 400.0, 4.0);
-  ExcitationGenerator g(e, 1, kFs, 0.0, 1);
-  Eigen::MatrixXd u(static_cast<Eigen::Index>(4.0 * kFs), 1);
-  g.Next(u);
-  const auto est = UpwardCrossingFrequencies(u.col(0), kFs);
-  for (const auto& z : est) {
-    EXPECT_NEAR(z.f_hz, ChirpFrequency(z.t_s, 5.0, 400.0, 4.0, ChirpSweep::kLog),
-                kCrossingRelTol * z.f_hz)
-        << "t = " << z.t_s;
-  }
+  ExpectChirpFollowsTheSweep(ChirpSweep::kLog, 5.0, 400.0, 4.0);
   // Log sweep: equal time per octave (5 -> 400 Hz is 6.32 octaves in 4 s).
   EXPECT_NEAR(ChirpFrequency(4.0 / std::log2(80.0), 5.0, 400.0, 4.0, ChirpSweep::kLog), 10.0, 1e-9);
 }
@@ -227,9 +222,10 @@ TEST(ExcitationGenerator, WhiteNoiseHasTheRequestedRmsAndIndependentActuators) {
   Eigen::MatrixXd u(kN, 2);
   g.Next(u);
   for (int j = 0; j < 2; ++j) {
-    EXPECT_NEAR(std::sqrt(u.col(j).squaredNorm() / kN), 0.1, kSigmas * 0.1 / std::sqrt(2.0 * kN));
+    EXPECT_NEAR(std::sqrt(u.col(j).squaredNorm() / kN), 0.1,
+                kExcitationSigmas * 0.1 / std::sqrt(2.0 * kN));
   }
-  EXPECT_NEAR(u.col(0).dot(u.col(1)) / (0.01 * kN), 0.0, kSigmas / std::sqrt(kN));
+  EXPECT_NEAR(u.col(0).dot(u.col(1)) / (0.01 * kN), 0.0, kExcitationSigmas / std::sqrt(kN));
 }
 
 TEST(ExcitationGenerator, SaturatesAtTheActuatorLimit) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "plant/plant_test_util.h"
 #include "spectrum_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
@@ -22,6 +23,7 @@ namespace vibiso {
 namespace {
 
 using testing::DftBin;
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::ScratchDir;
 
@@ -117,12 +119,7 @@ TEST(SimulateScenario, SteadyToneResponseMatchesTheDisturbancePathFrequencyRespo
   const Log log = SimulateScenario(s);
   const PlantModel model = MakeBuiltinPlant(s.plant.name, s.plant.parameters);
   const DiscretePlant dp = DiscretizePlantZoh(model, 1.0 / s.plant.fs_hz);
-  StateSpace w_path = dp.plant;
-  w_path.B = dp.Bw;
-  w_path.D = dp.Dw;
-  w_path.input_names.clear();
-  w_path.input_units.clear();
-  const Eigen::MatrixXcd G = FrequencyResponse(w_path, 120.0);
+  const Eigen::MatrixXcd G = FrequencyResponse(testing::DisturbancePath(dp), 120.0);
   const double amplitude = s.disturbance.tones[0].amplitude;
   const Eigen::Index n = log.samples();  // 2000 samples = 120 whole periods
   for (Eigen::Index i = 0; i < log.y.channels(); ++i) {
@@ -197,13 +194,7 @@ TEST(RunSimulate, MissingOutputDirectoryIsAnOutputErrorAndWritesNothing) {
   req.scenario = "random-mimo-small";
   req.output = dir.File("missing/log.h5");
   req.progress = false;
-  try {
-    RunSimulate(req);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
-    EXPECT_THAT(e.what(), HasSubstr("does not exist"));
-  }
+  ExpectErrorNaming([&] { RunSimulate(req); }, ErrorKind::kOutput, "does not exist");
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
