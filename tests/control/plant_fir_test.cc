@@ -15,7 +15,7 @@
 namespace vibiso {
 namespace {
 
-using ::testing::HasSubstr;
+using testing::ExpectErrorNaming;
 using testing::MatrixNear;
 using testing::RandomNormal;
 using testing::RandomStableArx;
@@ -115,21 +115,9 @@ TEST(FirFromStateSpace, PairWithoutResponseHasZeroError) {
 
 TEST(FirFromStateSpace, RejectsContinuousModelAndTooFewTaps) {
   StateSpace s = FirstOrder(0.5, 1.0, 1.0, 0.0);
-  try {
-    FirFromStateSpace(s, 0);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("taps must be >= 1"));
-  }
+  ExpectErrorNaming([&] { FirFromStateSpace(s, 0); }, ErrorKind::kUsage, "taps must be >= 1");
   s.dt = 0.0;
-  try {
-    FirFromStateSpace(s, 4);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("continuous"));
-  }
+  ExpectErrorNaming([&] { FirFromStateSpace(s, 4); }, ErrorKind::kUsage, "continuous");
 }
 
 TEST(FirFromStateSpace, RejectsInvalidModel) {
@@ -185,13 +173,7 @@ TEST(FirFromArx, RejectsArModelAndEmptyModel) {
   ArxModel ar;
   ar.alpha = {Eigen::MatrixXd::Constant(1, 1, 0.5)};
   ar.beta = {Eigen::MatrixXd::Zero(1, 0)};
-  try {
-    FirFromArx(ar, 4);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("no inputs"));
-  }
+  ExpectErrorNaming([&] { FirFromArx(ar, 4); }, ErrorKind::kInput, "no inputs");
   EXPECT_THROW(FirFromArx(ArxModel{}, 4), Error);
   std::mt19937_64 rng(1);
   EXPECT_THROW(FirFromArx(RandomStableArx(2, 1, 1, 0.5, rng), 0), Error);
@@ -242,13 +224,7 @@ TEST(PerturbFir, InverseRestoresAModelWithZeroTail) {
 TEST(PerturbFir, RejectsDelayAsLongAsTheModel) {
   std::mt19937_64 rng(6);
   FirModel fir = RandomFir(4, 1, 1, rng);
-  try {
-    PerturbFir(&fir, 1.0, -4);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_THAT(e.what(), HasSubstr("delay"));
-  }
+  ExpectErrorNaming([&] { PerturbFir(&fir, 1.0, -4); }, ErrorKind::kUsage, "delay");
   EXPECT_THROW(PerturbFir(nullptr, 1.0, 0), Error);
   EXPECT_THROW(PerturbFir(&fir, std::nan(""), 0), Error);
 }

@@ -13,12 +13,11 @@
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kFs = 1000.0;
+constexpr double kBasisFs = 1000.0;
 // Noise-free, exact model: the regression is consistent and the cancelling phasor is reached
 // up to the ridge's pull (1e-5 of the prior against ~1e3 samples of information) and the
 // forgotten prior.
-constexpr double kPhasorTol = 1e-5;
+constexpr double kBasisPhasorTol = 1e-5;
 // The paper's claim, in the lead's acceptance form: at least 10 dB better than sine/cosine
 // with 1 s updates over a fast ramp.
 constexpr double kRampAdvantageDb = 10.0;
@@ -28,9 +27,9 @@ Eigen::VectorXd RampPhase(Eigen::Index n, double f0, double f1, double t0, doubl
   double ph = 0.0;
   for (Eigen::Index k = 0; k < n; ++k) {
     phase(k) = ph;
-    const double t = k / kFs;
+    const double t = k / kBasisFs;
     const double f = t < t0 ? f0 : std::min(f1, f0 + rate_hz_s * (t - t0));
-    ph += 2.0 * kPi * f / kFs;
+    ph += 2.0 * testing::kPi * f / kBasisFs;
   }
   return phase;
 }
@@ -38,13 +37,13 @@ Eigen::VectorXd RampPhase(Eigen::Index n, double f0, double f1, double t0, doubl
 TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
   // eta = Abar d, so at one tone E = Abar(w) D and u = sum Psi_i eta(k - Delta_i) has the phasor
   // U = sum Psi_i E e^{-i w Delta_i}; cancellation needs U = -Bbar(w)^-1 Abar(w) D.
-  const ArxModel plant = testing::TwoByTwoPlant(kFs);
-  const double hz = 37.0, w = 2.0 * kPi * hz / kFs;
+  const ArxModel plant = testing::TwoByTwoPlant(kBasisFs);
+  const double hz = 37.0, w = 2.0 * testing::kPi * hz / kBasisFs;
   Eigen::VectorXcd D(2);
   D << std::polar(1.0, 0.3), std::polar(0.5, -1.0);
   Eigen::VectorXd phase(4000);
   for (Eigen::Index k = 0; k < 4000; ++k) phase(k) = w * k;
-  ClearBoxAdaptiveBasis controller(plant, kFs, AdaptiveBasisOptions{});
+  ClearBoxAdaptiveBasis controller(plant, kBasisFs, AdaptiveBasisOptions{});
   const Eigen::MatrixXd y =
       testing::RunArxLoop(plant, testing::ToneFromPhase(phase, D), controller);
   Eigen::VectorXd c(controller.CoefficientCount());
@@ -57,20 +56,20 @@ TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
     U += psi.cast<std::complex<double>>() * E * std::polar(1.0, -w * controller.delays()[i]);
   }
   const Eigen::VectorXcd expected = -testing::ArxB(plant, w).lu().solve(E);
-  EXPECT_LE((U - expected).norm(), kPhasorTol * expected.norm()) << U.transpose();
-  EXPECT_LE(testing::RmsRows(y, 3500, 500), kPhasorTol);
+  EXPECT_LE((U - expected).norm(), kBasisPhasorTol * expected.norm()) << U.transpose();
+  EXPECT_LE(testing::RmsRows(y, 3500, 500), kBasisPhasorTol);
 }
 
 TEST(ClearBoxAdaptiveBasis, FollowsARampThatDefeatsSineCosine) {
   // 50 Hz for 2 s, 40 Hz/s to 90 Hz, hold: the Agrawal & Chen Fig. 8/9 comparison.
-  const ArxModel plant = testing::SisoPlant(kFs);
+  const ArxModel plant = testing::SisoPlant(kBasisFs);
   Eigen::VectorXcd D(1);
   D << 1.0;
   const Eigen::MatrixXd d = testing::ToneFromPhase(RampPhase(4000, 50.0, 90.0, 2.0, 40.0), D);
-  ClearBoxAdaptiveBasis basis(plant, kFs, AdaptiveBasisOptions{});
+  ClearBoxAdaptiveBasis basis(plant, kBasisFs, AdaptiveBasisOptions{});
   SineCosineOptions so;
   so.frequencies_hz = {50.0};
-  ClearBoxSineCosine sincos(plant, kFs, so);
+  ClearBoxSineCosine sincos(plant, kBasisFs, so);
   const double rb = testing::RmsRows(testing::RunArxLoop(plant, d, basis), 2000, 1000);
   const double rs = testing::RmsRows(testing::RunArxLoop(plant, d, sincos), 2000, 1000);
   EXPECT_GE(20.0 * std::log10(rs / rb), kRampAdvantageDb) << "basis " << rb << ", sincos " << rs;
@@ -80,7 +79,7 @@ TEST(ClearBoxAdaptiveBasis, RejectsDelaysBreakingEq20NamingTheGuidelineAndPair) 
   AdaptiveBasisOptions options;
   options.delays = {2, 4, 6};
   try {
-    ClearBoxAdaptiveBasis controller(testing::SisoPlant(kFs), kFs, options);
+    ClearBoxAdaptiveBasis controller(testing::SisoPlant(kBasisFs), kBasisFs, options);
     FAIL() << "expected a UsageError";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -94,7 +93,7 @@ TEST(ClearBoxAdaptiveBasis, RejectsDelaysBreakingEq20NamingTheGuidelineAndPair) 
 TEST(ClearBoxAdaptiveBasis, GeneratesTwoFPlusOneDelaysAndDescribesThem) {
   AdaptiveBasisOptions options;
   options.frequencies = 2;
-  ClearBoxAdaptiveBasis controller(testing::TwoByTwoPlant(kFs), kFs, options);
+  ClearBoxAdaptiveBasis controller(testing::TwoByTwoPlant(kBasisFs), kBasisFs, options);
   EXPECT_EQ(controller.delays(), (std::vector<int>{1, 2, 4, 8, 13}));
   EXPECT_EQ(controller.CoefficientCount(), 5 * 2 * 2);
   const std::string d = controller.Describe();
@@ -103,7 +102,8 @@ TEST(ClearBoxAdaptiveBasis, GeneratesTwoFPlusOneDelaysAndDescribesThem) {
 }
 
 TEST(ClearBoxAdaptiveBasis, ReportsSizesAndStartsHealthy) {
-  ClearBoxAdaptiveBasis controller(testing::TwoByTwoPlant(kFs), kFs, AdaptiveBasisOptions{});
+  ClearBoxAdaptiveBasis controller(testing::TwoByTwoPlant(kBasisFs), kBasisFs,
+                                   AdaptiveBasisOptions{});
   EXPECT_EQ(controller.method(), "basis");
   EXPECT_EQ(controller.sensors(), 2);
   EXPECT_EQ(controller.actuators(), 2);
@@ -113,12 +113,12 @@ TEST(ClearBoxAdaptiveBasis, ReportsSizesAndStartsHealthy) {
 }
 
 TEST(ClearBoxAdaptiveBasis, FrozenKeepsItsCoefficients) {
-  const ArxModel plant = testing::SisoPlant(kFs);
+  const ArxModel plant = testing::SisoPlant(kBasisFs);
   Eigen::VectorXcd D(1);
   D << 1.0;
   Eigen::VectorXd phase(600);
-  for (Eigen::Index k = 0; k < 600; ++k) phase(k) = 2.0 * kPi * 50.0 * k / kFs;
-  ClearBoxAdaptiveBasis controller(plant, kFs, AdaptiveBasisOptions{});
+  for (Eigen::Index k = 0; k < 600; ++k) phase(k) = 2.0 * testing::kPi * 50.0 * k / kBasisFs;
+  ClearBoxAdaptiveBasis controller(plant, kBasisFs, AdaptiveBasisOptions{});
   controller.Freeze(true);
   Eigen::MatrixXd u;
   testing::RunArxLoop(plant, testing::ToneFromPhase(phase, D), controller, &u);

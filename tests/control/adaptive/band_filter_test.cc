@@ -13,7 +13,8 @@
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using testing::ExpectErrorNaming;
+
 // |H| at the centre is 1 by construction; only the coefficients' rounding is left.
 constexpr double kCentreGainTol = 1e-12;
 // Steady-state amplitude of a filtered sinusoid (least-squares fit of cos/sin over the last
@@ -44,7 +45,7 @@ TEST(BandPassFilter, UnitGainAtTheGeometricCentre) {
 TEST(BandPassFilter, SteadyStateSinusoidHasTheComputedGain) {
   for (double f_hz : {20.0, 120.0, 400.0}) {
     BandPassFilter f({80.0, 180.0, 2}, 2000.0, 1);
-    const double w = 2 * kPi * f_hz / 2000.0;
+    const double w = 2 * testing::kPi * f_hz / 2000.0;
     Eigen::VectorXd x(12000);
     for (Eigen::Index k = 0; k < x.size(); ++k) x(k) = std::cos(w * static_cast<double>(k) + 0.3);
     const Eigen::VectorXd y = f.Filter(x);
@@ -76,13 +77,11 @@ TEST(BandPassFilter, StepByStepEqualsTheWholeRecord) {
 }
 
 TEST(BandPassFilter, BandOutsideNyquistIsAUsageErrorNamingTheBand) {
-  try {
-    BandPassFilter f({100.0, 1200.0, 2}, 2000.0, 1);
-    FAIL() << "expected a UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("error band"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(
+      [&] {
+        BandPassFilter f({100.0, 1200.0, 2}, 2000.0, 1);
+      },
+      ErrorKind::kUsage, "error band");
 }
 
 // One actuator, one sensor, plant = 0.8 q^-2, reference cos(w k), disturbance at the sensor
@@ -93,7 +92,7 @@ TEST(WeightedMultipleErrorLms, CancelsAToneInsideTheBandExactly) {
   plant.taps = {Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),
                 Eigen::MatrixXd::Constant(1, 1, 0.8)};
   plant.truncation_error = Eigen::MatrixXd::Zero(1, 1);
-  const double w = 2 * kPi * 100.0 / 1000.0;
+  const double w = 2 * testing::kPi * 100.0 / 1000.0;
   const Eigen::Index n = 40000;
   Eigen::MatrixXd x(n, 1), d(n, 1);
   for (Eigen::Index k = 0; k < n; ++k) {

@@ -13,25 +13,18 @@
 namespace vibiso {
 namespace {
 
+using testing::RandomNormal;
+
 // Streaming and batch forms evaluate the same sums in a different order: rounding only.
-constexpr double kBatchTol = 1e-12;
+constexpr double kStreamingBatchTol = 1e-12;
 // eta of an exact model does not depend on u: only rounding of signals of size ~10.
 constexpr double kExactModelTol = 1e-11;
-
-Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::mt19937_64* rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(*rng);
-  }
-  return m;
-}
 
 ArxModel RandomArx(int p, Eigen::Index q, Eigen::Index m, std::mt19937_64* rng) {
   ArxModel model;
   for (int i = 0; i < p; ++i) {
-    model.alpha.push_back(0.2 * Random(q, q, rng));
-    model.beta.push_back(Random(q, m, rng));
+    model.alpha.push_back(0.2 * RandomNormal(q, q, *rng));
+    model.beta.push_back(RandomNormal(q, m, *rng));
   }
   model.dt = 1e-3;
   return model;
@@ -40,7 +33,7 @@ ArxModel RandomArx(int p, Eigen::Index q, Eigen::Index m, std::mt19937_64* rng) 
 TEST(DisturbanceEffectFilter, EqualsTheBatchDisturbanceEffect) {
   std::mt19937_64 rng(21);
   const ArxModel model = RandomArx(4, 3, 2, &rng);
-  const Eigen::MatrixXd y = Random(300, 3, &rng), u = Random(300, 2, &rng);
+  const Eigen::MatrixXd y = RandomNormal(300, 3, rng), u = RandomNormal(300, 2, rng);
   const Eigen::MatrixXd batch = DisturbanceEffect(model, y, u);  // rows k = p .. N-1
   DisturbanceEffectFilter filter(model);
   Eigen::MatrixXd streamed(300, 3);
@@ -50,14 +43,14 @@ TEST(DisturbanceEffectFilter, EqualsTheBatchDisturbanceEffect) {
     filter.Step(y.row(k).transpose(), u.row(k).transpose(), eta);
     streamed.row(k) = eta.transpose();
   }
-  EXPECT_TRUE(testing::MatrixNear(streamed.bottomRows(296), batch, kBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(streamed.bottomRows(296), batch, kStreamingBatchTol));
 }
 
 TEST(DisturbanceEffectFilter, OfAnExactModelDoesNotDependOnTheControl) {
   // y = G u + d with G the model itself: eta = Abar d whatever u is.
   std::mt19937_64 rng(22);
   const ArxModel model = testing::TwoByTwoPlant(1000.0);
-  const Eigen::MatrixXd d = Random(200, 2, &rng), u = 10.0 * Random(200, 2, &rng);
+  const Eigen::MatrixXd d = RandomNormal(200, 2, rng), u = 10.0 * RandomNormal(200, 2, rng);
   const Eigen::MatrixXd y = SimulateArx(model, u) + d;
   DisturbanceEffectFilter with_u(model), without(model);
   Eigen::VectorXd a(2), b(2);
@@ -75,7 +68,8 @@ TEST(ClearBoxRegression, RegressorIsTheKroneckerSumOfEq17) {
   std::mt19937_64 rng(23);
   const ArxModel model = RandomArx(3, 2, 2, &rng);
   ClearBoxRegression regression(model, 3, RlsOptions{1.0, 1.0, 0.0}, "test.");
-  const Eigen::MatrixXd b = Random(20, 3, &rng), y = Random(20, 2, &rng), u = Random(20, 2, &rng);
+  const Eigen::MatrixXd b = RandomNormal(20, 3, rng), y = RandomNormal(20, 2, rng),
+                        u = RandomNormal(20, 2, rng);
   for (Eigen::Index k = 0; k < 20; ++k) {
     regression.Observe(y.row(k).transpose(), u.row(k).transpose(), b.row(k).transpose(), true);
   }
@@ -83,7 +77,7 @@ TEST(ClearBoxRegression, RegressorIsTheKroneckerSumOfEq17) {
   for (int j = 1; j <= 3; ++j) {
     expected += Eigen::kroneckerProduct(b.row(19 - j), model.beta[j - 1]).eval();
   }
-  EXPECT_TRUE(testing::MatrixNear(regression.regressor(), expected, kBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(regression.regressor(), expected, kStreamingBatchTol));
 }
 
 TEST(DisturbanceEffectFilter, RejectsAnEmptyModel) {

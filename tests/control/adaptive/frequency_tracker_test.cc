@@ -5,13 +5,13 @@
 #include <cmath>
 #include <random>
 
+#include "test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kFs = 2000.0;
+constexpr double kTrackerFs = 2000.0;
 // Coarse: the zero-padded grid is fs / (4 N) = 0.125 Hz for N = 4000 samples at 2 kHz; the
 // parabola through the log-periodogram of a Hann peak is good to ~0.1 grid step.
 constexpr double kCoarseTolHz = 0.02;
@@ -27,7 +27,7 @@ Eigen::MatrixXd Tones(const std::vector<double>& hz, const std::vector<double>& 
     for (Eigen::Index c = 0; c < channels; ++c) {
       double v = noise > 0.0 ? g(*rng) : 0.0;
       for (std::size_t t = 0; t < hz.size(); ++t) {
-        v += amp[t] * std::cos(2.0 * kPi * hz[t] * k / kFs + 0.7 * c + t);
+        v += amp[t] * std::cos(2.0 * testing::kPi * hz[t] * k / kTrackerFs + 0.7 * c + t);
       }
       s(k, c) = v;
     }
@@ -38,7 +38,7 @@ Eigen::MatrixXd Tones(const std::vector<double>& hz, const std::vector<double>& 
 TEST(PeriodogramPeaks, FindsTwoTonesInAscendingOrderWithinATenthOfAGridStep) {
   std::mt19937_64 rng(31);
   const Eigen::MatrixXd s = Tones({151.37, 97.61}, {1.0, 0.3}, 4000, 2, 0.0, &rng);
-  const std::vector<double> peaks = PeriodogramPeaks(s, kFs, 2, FrequencyTrackerOptions{});
+  const std::vector<double> peaks = PeriodogramPeaks(s, kTrackerFs, 2, FrequencyTrackerOptions{});
   ASSERT_EQ(peaks.size(), 2u);
   EXPECT_NEAR(peaks[0], 97.61, kCoarseTolHz);
   EXPECT_NEAR(peaks[1], 151.37, kCoarseTolHz);
@@ -47,7 +47,7 @@ TEST(PeriodogramPeaks, FindsTwoTonesInAscendingOrderWithinATenthOfAGridStep) {
 TEST(FrequencyTracker, RefinedEstimateReachesTheCramerRaoScaleInNoise) {
   std::mt19937_64 rng(32);
   const Eigen::MatrixXd s = Tones({123.456}, {1.0}, 2000, 3, 0.1, &rng);
-  FrequencyTracker tracker(3, kFs, 1, FrequencyTrackerOptions{});
+  FrequencyTracker tracker(3, kTrackerFs, 1, FrequencyTrackerOptions{});
   bool updated = false;
   for (Eigen::Index k = 0; k < s.rows(); ++k) updated = tracker.Push(s.row(k).transpose());
   ASSERT_TRUE(updated);  // the last sample closes the first 1 s interval
@@ -61,7 +61,7 @@ TEST(FrequencyTracker, UpdatesOncePerInterval) {
   FrequencyTrackerOptions options;
   options.update_interval_s = 0.5;
   options.refine = false;
-  FrequencyTracker tracker(1, kFs, 1, options);
+  FrequencyTracker tracker(1, kTrackerFs, 1, options);
   std::vector<Eigen::Index> at;
   for (Eigen::Index k = 0; k < s.rows(); ++k) {
     if (tracker.Push(s.row(k).transpose())) at.push_back(k);
@@ -76,10 +76,10 @@ TEST(FrequencyTracker, LagsARampByAboutHalfAWindow) {
   const Eigen::Index n = 2000;
   Eigen::MatrixXd s(n, 1);
   for (Eigen::Index k = 0; k < n; ++k) {
-    const double t = k / kFs;
-    s(k, 0) = std::cos(2.0 * kPi * (100.0 * t + 20.0 * t * t));
+    const double t = k / kTrackerFs;
+    s(k, 0) = std::cos(2.0 * testing::kPi * (100.0 * t + 20.0 * t * t));
   }
-  FrequencyTracker tracker(1, kFs, 1, FrequencyTrackerOptions{});
+  FrequencyTracker tracker(1, kTrackerFs, 1, FrequencyTrackerOptions{});
   for (Eigen::Index k = 0; k < n; ++k) tracker.Push(s.row(k).transpose());
   ASSERT_EQ(tracker.updates(), 1);
   EXPECT_NEAR(tracker.last_update().frequencies_hz[0], 120.0, 2.0);  // not 140 Hz
@@ -89,7 +89,7 @@ TEST(FrequencyTracker, RejectsANonPositiveInterval) {
   FrequencyTrackerOptions options;
   options.update_interval_s = 0.0;
   try {
-    FrequencyTracker tracker(1, kFs, 1, options, "sincos.tracker.");
+    FrequencyTracker tracker(1, kTrackerFs, 1, options, "sincos.tracker.");
     FAIL() << "expected a UsageError";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sincos.tracker.update_interval_s"), std::string::npos);

@@ -16,11 +16,10 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::MatrixNear;
 using testing::RandomNormal;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Exact cancellation (model exact, residual -> 0): the coefficient error decays geometrically, by
 // ~0.98 per sample at a tenth of the bound, so after 20000 samples only rounding is left.
@@ -112,7 +111,7 @@ MeLmsOptions TwoTaps() {
 }
 
 struct ToneCase {
-  double g = 2.0, w = 2 * kPi * 0.1, amplitude = 1.5, phi = 0.7;
+  double g = 2.0, w = 2 * testing::kPi * 0.1, amplitude = 1.5, phi = 0.7;
   int delay = 0;
   Eigen::Index n = 20000;
 };
@@ -232,7 +231,7 @@ TEST(EstimateLmsStepBound, WhiteReferenceThroughTwoTapFirMatchesTridiagonalToepl
   FirModel plant = Scalar(1.0);
   plant.taps.push_back(Eigen::MatrixXd::Constant(1, 1, a));
   const LmsStepBound b = EstimateLmsStepBound(plant, RandomNormal(32768, 1, rng), taps);
-  const double lambda = 1 + a * a + 2 * a * std::cos(kPi / (taps + 1));
+  const double lambda = 1 + a * a + 2 * a * std::cos(testing::kPi / (taps + 1));
   EXPECT_NEAR(b.lambda_max, lambda, kWhiteBoundTol * lambda);
   EXPECT_NEAR(b.trace, taps * (1 + a * a), kWhiteBoundTol * taps * (1 + a * a));
   EXPECT_EQ(b.samples_used, 32767);  // first J - 1 = 1 output skipped
@@ -275,20 +274,11 @@ TEST(EstimateLmsStepBound, EqualsBruteForceRegressorCorrelation) {
 
 TEST(EstimateLmsStepBound, RejectsZeroReferenceAndShortRecord) {
   const FirModel plant = Scalar(1.0, 2);  // J = 3
-  try {
-    EstimateLmsStepBound(plant, Eigen::MatrixXd::Zero(100, 1), 4);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("filtered reference is zero"));
-  }
-  try {
-    EstimateLmsStepBound(plant, Eigen::MatrixXd::Ones(5, 1), 4);  // needs J - 1 + I = 6
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("at least J - 1 + I = 6"));
-  }
+  ExpectErrorNaming([&] { EstimateLmsStepBound(plant, Eigen::MatrixXd::Zero(100, 1), 4); },
+                    ErrorKind::kInput, "filtered reference is zero");
+  // A record of 5 samples; the bound needs J - 1 + I = 6.
+  ExpectErrorNaming([&] { EstimateLmsStepBound(plant, Eigen::MatrixXd::Ones(5, 1), 4); },
+                    ErrorKind::kInput, "at least J - 1 + I = 6");
   EXPECT_THROW(EstimateLmsStepBound(plant, Eigen::MatrixXd::Ones(100, 1), 0), Error);
 }
 
@@ -497,13 +487,8 @@ TEST(MultipleErrorLms, ConstructorRejectsBadStepReferencesAndModel) {
   EXPECT_THROW(MultipleErrorLms(plant, 1, normalized, 2.5), Error);
   FirModel ragged = Scalar(1.0, 1);
   ragged.taps[1] = Eigen::MatrixXd::Zero(2, 1);
-  try {
-    MultipleErrorLms(ragged, 1, MeLmsOptions{}, 1e-3);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-    EXPECT_THAT(e.what(), HasSubstr("tap 1"));
-  }
+  ExpectErrorNaming([&] { MultipleErrorLms(ragged, 1, MeLmsOptions{}, 1e-3); }, ErrorKind::kInput,
+                    "tap 1");
 }
 
 }  // namespace

@@ -11,20 +11,14 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
+using testing::RandomNormal;
+
 // The recursion and the normal equations are two exact routes to one minimiser; they differ by
 // rounding of a well-conditioned 6-parameter problem over 60 updates.
-constexpr double kBatchTol = 1e-9;
+constexpr double kRlsBatchTol = 1e-9;
 // Symmetrisation copies the average into both triangles: equal to the last bit.
 constexpr double kSymmetryTol = 0.0;
-
-Eigen::MatrixXd RandomMatrix(Eigen::Index r, Eigen::Index c, std::mt19937_64* rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = n(*rng);
-  }
-  return m;
-}
 
 // Minimiser of sum lambda^(K-1-i) |z_i - H_i theta|^2 + lambda^K theta^T theta / delta (the
 // cost of rls.h after K updates), by the normal equations.
@@ -49,15 +43,15 @@ TEST(Rls, MatchesBatchWeightedLeastSquares) {
   options.forgetting = 0.93;
   options.initial_covariance = 10.0;
   Rls rls(n, q, options);
-  const Eigen::VectorXd truth = RandomMatrix(n, 1, &rng);
+  const Eigen::VectorXd truth = RandomNormal(n, 1, rng);
   std::vector<Eigen::MatrixXd> hs;
   std::vector<Eigen::VectorXd> zs;
   for (int k = 0; k < 60; ++k) {
-    hs.push_back(RandomMatrix(q, n, &rng));
-    zs.push_back(hs.back() * truth + 0.1 * RandomMatrix(q, 1, &rng));
+    hs.push_back(RandomNormal(q, n, rng));
+    zs.push_back(hs.back() * truth + 0.1 * RandomNormal(q, 1, rng));
     rls.Update(hs.back(), zs.back());
   }
-  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.93, 10.0), kBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.93, 10.0), kRlsBatchTol));
 }
 
 TEST(Rls, MatchesBatchAfterFewerRowsThanParameters) {
@@ -70,11 +64,11 @@ TEST(Rls, MatchesBatchAfterFewerRowsThanParameters) {
   std::vector<Eigen::MatrixXd> hs;
   std::vector<Eigen::VectorXd> zs;
   for (int k = 0; k < 2; ++k) {
-    hs.push_back(RandomMatrix(2, 6, &rng));
-    zs.push_back(RandomMatrix(2, 1, &rng));
+    hs.push_back(RandomNormal(2, 6, rng));
+    zs.push_back(RandomNormal(2, 1, rng));
     rls.Update(hs.back(), zs.back());
   }
-  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.9, 0.5), kBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.9, 0.5), kRlsBatchTol));
 }
 
 TEST(Rls, RidgeMatchesBatchWithItsPseudoMeasurements) {
@@ -91,14 +85,14 @@ TEST(Rls, RidgeMatchesBatchWithItsPseudoMeasurements) {
   Eigen::MatrixXd info = Eigen::MatrixXd::Identity(n, n) / 2.0;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
   for (int k = 0; k < 30; ++k) {
-    const Eigen::MatrixXd h = RandomMatrix(q, n, &rng);
-    const Eigen::VectorXd z = RandomMatrix(q, 1, &rng);
+    const Eigen::MatrixXd h = RandomNormal(q, n, rng);
+    const Eigen::VectorXd z = RandomNormal(q, 1, rng);
     rls.Update(h, z);
     info = 0.95 * info + h.transpose() * h;
     rhs = 0.95 * rhs + h.transpose() * z;
     info(k % n, k % n) += w;
   }
-  EXPECT_TRUE(testing::MatrixNear(rls.theta(), info.ldlt().solve(rhs), kBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(rls.theta(), info.ldlt().solve(rhs), kRlsBatchTol));
 }
 
 TEST(Rls, AutomaticInitialCovarianceFollowsTheFirstRegressorsPower) {
@@ -111,7 +105,7 @@ TEST(Rls, AutomaticInitialCovarianceFollowsTheFirstRegressorsPower) {
              Eigen::VectorXd::Ones(3));  // skipped: nothing to scale by
   EXPECT_FALSE(rls.initialized());
   EXPECT_EQ(rls.updates(), 0);
-  const Eigen::MatrixXd h = 1e-3 * RandomMatrix(3, 5, &rng);
+  const Eigen::MatrixXd h = 1e-3 * RandomNormal(3, 5, rng);
   rls.Update(h, Eigen::VectorXd::Ones(3));
   ASSERT_TRUE(rls.initialized());
   EXPECT_DOUBLE_EQ(rls.initial_covariance(), 30.0 * 3.0 / h.squaredNorm());
@@ -120,7 +114,7 @@ TEST(Rls, AutomaticInitialCovarianceFollowsTheFirstRegressorsPower) {
 TEST(Rls, CovarianceStaysExactlySymmetric) {
   std::mt19937_64 rng(11);
   Rls rls(8, 3, RlsOptions{0.97, 1.0, 0.1});
-  for (int k = 0; k < 200; ++k) rls.Update(RandomMatrix(3, 8, &rng), RandomMatrix(3, 1, &rng));
+  for (int k = 0; k < 200; ++k) rls.Update(RandomNormal(3, 8, rng), RandomNormal(3, 1, rng));
   const Eigen::MatrixXd& p = rls.covariance();
   EXPECT_LE((p - p.transpose()).cwiseAbs().maxCoeff(), kSymmetryTol);
 }
@@ -146,13 +140,11 @@ TEST(Rls, RidgeBoundsTheCovarianceOfAnUnexcitedDirection) {
 }
 
 TEST(Rls, RejectsForgettingOutsideTheUnitInterval) {
-  try {
-    Rls rls(2, 1, RlsOptions{1.5, 0.0, 0.0}, "sincos.rls.");
-    FAIL() << "expected a UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("sincos.rls.forgetting"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(
+      [&] {
+        Rls rls(2, 1, RlsOptions{1.5, 0.0, 0.0}, "sincos.rls.");
+      },
+      ErrorKind::kUsage, "sincos.rls.forgetting");
 }
 
 }  // namespace

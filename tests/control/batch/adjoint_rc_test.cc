@@ -22,6 +22,7 @@
 namespace vibiso {
 namespace {
 
+using testing::RandomNormal;
 using Complex = std::complex<double>;
 
 // Batch form on a periodic steady-state plant: E_p = (I - b G G^H) E_{p-1} holds exactly, so the
@@ -46,15 +47,6 @@ constexpr double kConvergedFraction = 1e-8;
 constexpr double kFirVsStateSpaceTol = 1e-6;
 // Proposition 1's sup against an independent evaluation on the same grid: rounding.
 constexpr double kGridTol = 1e-10;
-
-Eigen::MatrixXd RandomNormal(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd x(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) x(i, j) = normal(rng);
-  }
-  return x;
-}
 
 // A square q x q FIR with one sample of delay (G_0 = 0), dominated by G_1 = 1.5 I so G(e^{iw})
 // is invertible at every frequency (Proposition 1 can hold), with decaying random cross-coupling.

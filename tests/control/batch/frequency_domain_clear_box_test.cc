@@ -79,6 +79,7 @@ int posix_memalign(void** p, size_t alignment, size_t n) noexcept {
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using cd = std::complex<double>;
 using Eigen::Index;
 using Eigen::MatrixXcd;
@@ -668,13 +669,8 @@ TEST(FrequencyDomainClearBox, BadPlantResponsesAreRejected) {
   EXPECT_THROW(FrequencyDomainClearBox(G, kFs, BinOptions()), Error);
   // Phase cancellation needs a square G: a NumericalError naming the frequency.
   G = RandomFir(2, 3, 9).Responses(kBinTones, kFs);
-  try {
-    FrequencyDomainClearBox ctrl(G, kFs, BinOptions());
-    ADD_FAILURE() << "no error for a 2 x 3 G";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-    EXPECT_NE(std::string(e.what()).find("50 Hz"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { FrequencyDomainClearBox ctrl(G, kFs, BinOptions()); },
+                    ErrorKind::kNumerical, "50 Hz");
 }
 
 TEST(CancellationAllocationRule, RoundTripsThroughItsName) {

@@ -16,6 +16,7 @@
 namespace vibiso {
 namespace {
 
+using testing::ExpectErrorNaming;
 using cd = std::complex<double>;
 
 // L is built from an eigen/SVD decomposition of a random, moderately conditioned G and then G L
@@ -27,7 +28,6 @@ constexpr double kRealTol = 1e-9;
 constexpr double kDecouplingTol = 1e-10;
 // Closed forms for the contraction from one SVD/eigen decomposition: rounding only.
 constexpr double kClosedFormTol = 1e-10;
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::MatrixXcd RandomComplex(Eigen::Index r, Eigen::Index c, std::mt19937_64* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -67,18 +67,12 @@ TEST(LearningLaw, NamesRoundTripAndUnknownNameIsUsageError) {
                           LearningLaw::kRegularizedInverse, LearningLaw::kAdjoint}) {
     EXPECT_EQ(LearningLawFromString(ToString(law), "--law"), law);
   }
-  try {
-    LearningLawFromString("inverse", "--law");
-    FAIL() << "expected UsageError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("--law"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { LearningLawFromString("inverse", "--law"); }, ErrorKind::kUsage, "--law");
 }
 
 TEST(PhaseCancellationGain, SisoPutsLGOnRealSegmentBelowGammaOnBothSidesOfTheFloor) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> phase(-kPi, kPi);
+  std::uniform_real_distribution<double> phase(-testing::kPi, testing::kPi);
   std::uniform_real_distribution<double> logmag(-2.0, 2.0);
   const double gamma = 0.7, g0 = 1.0;
   int below = 0, above = 0;
@@ -118,7 +112,7 @@ TEST(PhaseCancellationGain, ZeroFloorNormalisesToGammaOverG) {
 
 TEST(PhaseCancellationGain, MimoEigenvaluesOfGLAreRealInZeroGammaAndFollowTheFloor) {
   std::mt19937_64 rng(12);
-  std::uniform_real_distribution<double> phase(-kPi, kPi);
+  std::uniform_real_distribution<double> phase(-testing::kPi, testing::kPi);
   std::uniform_real_distribution<double> logmag(-1.5, 1.5);
   const double gamma = 0.6, g0 = 1.0;
   for (int trial = 0; trial < 40; ++trial) {
@@ -262,7 +256,7 @@ TEST(PhaseCancellationGain, TwentyPercentGainErrorStillConvergesWithHalfGain) {
     const IterationAnalysis scaled = AnalyseIteration(1.2 * model, L);
     EXPECT_NEAR(scaled.spectral_radius, 0.4, kGainTol * 100);
     // Gain and 30 degree phase error: |1 - 0.6 e^{i 30 deg}|.
-    const cd rot = std::polar(1.2, kPi / 6.0);
+    const cd rot = std::polar(1.2, testing::kPi / 6.0);
     EXPECT_NEAR(AnalyseIteration(rot * model, L).spectral_radius, std::abs(1.0 - 0.5 * rot),
                 kGainTol * 100);
     // Multiplicative perturbation G = G_model (I + 0.2 R), ||R||_2 = 1: G L = 0.5 (I + 0.2 R),

@@ -19,6 +19,8 @@
 namespace vibiso {
 namespace {
 
+using testing::RandomUniform;
+
 // KKT residual of the QP answer (see partial_cancellation.h): SLSQP to 1e-12 then an exact
 // active-set solve leave rounding only; 1e-8 is the acceptance bar of the design.
 constexpr double kKktTol = 1e-8;
@@ -34,23 +36,14 @@ constexpr double kRefResidualTol = 1e-5;
 // A point with a wrong active set has an O(1) residual; anything above this is "detected".
 constexpr double kDetectTol = 1e-2;
 
-Eigen::MatrixXd RandomUniform(Eigen::Index r, Eigen::Index c, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index i = 0; i < r; ++i) m(i, j) = u(*rng);
-  }
-  return m;
-}
-
 // A random instance whose limits bind: u_max a fraction of the full-cancellation command, one
 // value for all actuators (the paper's case) when `common`.
 PartialCancellationProblem RandomProblem(Eigen::Index f, Eigen::Index m, Eigen::Index q,
                                          bool common, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> frac(0.15, 0.85);
   PartialCancellationProblem p;
-  p.D = RandomUniform(q, f, rng);
-  p.C = RandomUniform(m, f, rng);
+  p.D = RandomUniform(q, f, *rng);
+  p.C = RandomUniform(m, f, *rng);
   const Eigen::VectorXd need = p.C.rowwise().sum();
   if (common) {
     p.u_max = Eigen::VectorXd::Constant(m, frac(*rng) * need.maxCoeff());

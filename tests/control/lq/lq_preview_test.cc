@@ -45,7 +45,6 @@ constexpr double kQuadratureTol = 1e-8;
 constexpr double kStaticOptimumTol = 1e-10;
 // Transmissibility curve vs direct evaluation: rounding in a 2 x 2 complex solve.
 constexpr double kTransferTol = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers (independent of the library's model code).
@@ -471,12 +470,25 @@ TEST(EigenvectorMethod, DefectiveHamiltonianGivesNaNWhileTheDesignStillHolds) {
 // ---------------------------------------------------------------------------------------------
 // The preview series (eq. 35).
 
-TEST(PreviewSeries, ConvergesToTheExactGainForADwindlingExponential) {
+// The random 4-state, 2-input problem both series tests use, designed with 60 preview terms.
+struct SeriesCase {
+  RandomLq lq;
+  LqPreviewDesign d;
+};
+
+SeriesCase SixtyTermSeries() {
   std::mt19937_64 rng(9);
-  const RandomLq lq = MakeRandomLq(4, 2, &rng);
+  SeriesCase c{MakeRandomLq(4, 2, &rng), {}};
   LqPreviewOptions options;
   options.derivatives = 60;
-  const LqPreviewDesign d = DesignLqPreview(lq.A, lq.B, lq.W1, lq.W3, options);
+  c.d = DesignLqPreview(c.lq.A, c.lq.B, c.lq.W1, c.lq.W3, options);
+  return c;
+}
+
+TEST(PreviewSeries, ConvergesToTheExactGainForADwindlingExponential) {
+  const SeriesCase c = SixtyTermSeries();
+  const RandomLq& lq = c.lq;
+  const LqPreviewDesign& d = c.d;
   ASSERT_EQ(d.feedforward.size(), 61u);
   const double slowest = MinAbsEigenvalue(d.closed_loop);
   const double sigma = -0.4 * slowest;
@@ -497,11 +509,7 @@ TEST(PreviewSeries, ConvergesToTheExactGainForADwindlingExponential) {
 }
 
 TEST(PreviewSeries, DivergesWhenTheDisturbanceIsFasterThanTheSlowestPole) {
-  std::mt19937_64 rng(9);
-  const RandomLq lq = MakeRandomLq(4, 2, &rng);
-  LqPreviewOptions options;
-  options.derivatives = 60;
-  const LqPreviewDesign d = DesignLqPreview(lq.A, lq.B, lq.W1, lq.W3, options);
+  const LqPreviewDesign d = SixtyTermSeries().d;
   const double sigma = -1.5 * MinAbsEigenvalue(d.closed_loop);
   const Eigen::MatrixXd exact = ExactExponentialGain(d, sigma);
   Eigen::MatrixXd partial = Eigen::MatrixXd::Zero(2, 4);
@@ -650,7 +658,7 @@ TEST(Transmissibility, CurvesMatchDirectEvaluationOnModelOne) {
   EXPECT_NEAR(curve.frequency_hz(0), 1e-4, 1e-18);
   EXPECT_NEAR(curve.frequency_hz(49), 10.0, 1e-12);
   for (int i = 0; i < 50; ++i) {
-    const cd s(0.0, 2 * kPi * curve.frequency_hz(i));
+    const cd s(0.0, 2 * testing::kPi * curve.frequency_hz(i));
     // Open loop: the classic transmissibility (k + c s) / (m s^2 + c s + k).
     EXPECT_NEAR(curve.open_loop(i), std::abs((k + c * s) / (m * s * s + c * s + k)),
                 kTransferTol * curve.open_loop(i));

@@ -519,28 +519,27 @@ TEST(SolveDare, NewtonRefinementNeverRaisesTheResidual) {
   EXPECT_LT(r.relative_residual, 1e-13);
 }
 
-TEST(SolveCare, BalancingGivesTheSameSolutionOnAWellScaledCase) {
-  const RandomSystem s = MakeSystem(6, 2, 71, false);
+// A well-scaled 6-state, 2-input system: the Schur solution (no Newton steps) is the same with
+// balancing and without.
+void ExpectBalancingChangesNothing(unsigned seed, bool discrete) {
+  const RandomSystem s = MakeSystem(6, 2, seed, discrete);
   RiccatiOptions off;
   off.balance = false;
   off.max_newton_steps = 0;
   RiccatiOptions on = off;
   on.balance = true;
-  const RiccatiResult a = SolveCare(s.A, s.B, s.Q, s.R, s.S, on);
-  const RiccatiResult b = SolveCare(s.A, s.B, s.Q, s.R, s.S, off);
+  const auto solve = discrete ? SolveDare : SolveCare;
+  const RiccatiResult a = solve(s.A, s.B, s.Q, s.R, s.S, on);
+  const RiccatiResult b = solve(s.A, s.B, s.Q, s.R, s.S, off);
   EXPECT_TRUE(MatrixNear(a.X, b.X, kBalanceTol));
 }
 
+TEST(SolveCare, BalancingGivesTheSameSolutionOnAWellScaledCase) {
+  ExpectBalancingChangesNothing(71, false);
+}
+
 TEST(SolveDare, BalancingGivesTheSameSolutionOnAWellScaledCase) {
-  const RandomSystem s = MakeSystem(6, 2, 81, true);
-  RiccatiOptions off;
-  off.balance = false;
-  off.max_newton_steps = 0;
-  RiccatiOptions on = off;
-  on.balance = true;
-  const RiccatiResult a = SolveDare(s.A, s.B, s.Q, s.R, s.S, on);
-  const RiccatiResult b = SolveDare(s.A, s.B, s.Q, s.R, s.S, off);
-  EXPECT_TRUE(MatrixNear(a.X, b.X, kBalanceTol));
+  ExpectBalancingChangesNothing(81, true);
 }
 
 TEST(SolveCare, BalancingHelpsABadlyScaledState) {
@@ -591,12 +590,7 @@ TEST(SolveCare, FallsBackToTheUnbalancedProblemWhenBalancingTipsTheSubspace) {
   constexpr int n = 200, m = 6;
   auto randn = [](int r, int c, unsigned seed) {
     std::mt19937_64 rng(seed);
-    std::normal_distribution<double> normal;
-    MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j) {
-      for (int i = 0; i < r; ++i) M(i, j) = normal(rng);
-    }
-    return M;
+    return ::vibiso::testing::RandomNormal(r, c, rng);
   };
   const MatrixXd A = randn(n, n, 1) / std::sqrt(static_cast<double>(n)), B = randn(n, m, 2);
   const MatrixXd Q = MatrixXd::Identity(n, n), R = MatrixXd::Identity(m, m);
