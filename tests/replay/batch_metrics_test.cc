@@ -7,10 +7,11 @@
 
 #include <cmath>
 
+#include "test_util.h"
+
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFs = 100.0;
 constexpr int kR = 100;      // one repetition = 1 s = 5 whole periods of the 5 Hz tone
 constexpr double kF = 5.0;   // Hz
@@ -36,9 +37,9 @@ Record Decaying() {
   d.noise.resize(n, 1);
   for (int k = 0; k < n; ++k) {
     const double t = k / kFs;
-    d.noise(k, 0) = kNoise * std::sin(2 * kPi * kF * t);
-    d.y0(k, 0) = std::cos(2 * kPi * kF * t) + d.noise(k, 0);
-    d.y(k, 0) = std::pow(kMu, k / kR) * std::cos(2 * kPi * kF * t) + d.noise(k, 0);
+    d.noise(k, 0) = kNoise * std::sin(2 * testing::kPi * kF * t);
+    d.y0(k, 0) = std::cos(2 * testing::kPi * kF * t) + d.noise(k, 0);
+    d.y(k, 0) = std::pow(kMu, k / kR) * std::cos(2 * testing::kPi * kF * t) + d.noise(k, 0);
   }
   DirectionPrediction p;
   p.frequency_hz = kF;

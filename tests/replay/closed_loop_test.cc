@@ -87,14 +87,16 @@ StateSpace OneSampleDelay(double dt) {
   return s;
 }
 
+// A replay plant whose model is OneSampleDelay(dt).
+ReplayPlant DelayPlant(double dt) {
+  ReplayPlant p;
+  p.model = OneSampleDelay(dt);
+  return p;
+}
+
 Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
   std::mt19937_64 gen(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = n(gen);
-  }
-  return m;
+  return testing::RandomNormal(rows, cols, gen);
 }
 
 TEST(RunClosedLoop, StateSpacePlantAddsItsResponseToTheUncontrolledRecord) {
@@ -170,9 +172,7 @@ TEST(RunClosedLoop, GrowingErrorIsReportedAsDivergenceAndTheCommandZeroed) {
   Eigen::MatrixXd u(n, 1);
   for (Eigen::Index k = 0; k < n; ++k) u(k, 0) = std::pow(1.01, static_cast<double>(k));
   ScriptedController c(u, 1);
-  const StateSpace s = OneSampleDelay(1e-3);
-  ReplayPlant p;
-  p.model = s;
+  const ReplayPlant p = DelayPlant(1e-3);
   const Eigen::MatrixXd y0 = Eigen::MatrixXd::Constant(n, 1, 1.0);
   const ClosedLoopResult r = RunClosedLoop(p, y0, Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -191,9 +191,7 @@ TEST(RunClosedLoop, NonFiniteCommandNeverReachesTheRecord) {
   Eigen::MatrixXd u = Eigen::MatrixXd::Ones(50, 1);
   u(20, 0) = std::numeric_limits<double>::quiet_NaN();
   ScriptedController c(u, 1);
-  const StateSpace s = OneSampleDelay(1e-3);
-  ReplayPlant p;
-  p.model = s;
+  const ReplayPlant p = DelayPlant(1e-3);
   const ClosedLoopResult r =
       RunClosedLoop(p, Eigen::MatrixXd::Ones(50, 1), Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -206,9 +204,7 @@ TEST(RunClosedLoop, NonFiniteCommandNeverReachesTheRecord) {
 TEST(RunClosedLoop, UnhealthyControllerIsReportedWithItsReason) {
   ScriptedController c(Eigen::MatrixXd::Zero(400, 1), 1);
   c.unhealthy_after_ = 150;
-  const StateSpace s = OneSampleDelay(1e-3);
-  ReplayPlant p;
-  p.model = s;
+  const ReplayPlant p = DelayPlant(1e-3);
   const ClosedLoopResult r =
       RunClosedLoop(p, Eigen::MatrixXd::Ones(400, 1), Eigen::MatrixXd(), 1000.0, c);
   ASSERT_TRUE(r.diverged);
@@ -218,9 +214,7 @@ TEST(RunClosedLoop, UnhealthyControllerIsReportedWithItsReason) {
 
 TEST(RunClosedLoop, AdaptationWaitsForTheStartTime) {
   ScriptedController c(Eigen::MatrixXd::Zero(100, 1), 1);
-  const StateSpace s = OneSampleDelay(0.01);
-  ReplayPlant p;
-  p.model = s;
+  const ReplayPlant p = DelayPlant(0.01);
   ClosedLoopOptions o;
   o.adapt_start_s = 0.3;
   RunClosedLoop(p, Eigen::MatrixXd::Zero(100, 1), Eigen::MatrixXd(), 100.0, c, o);
@@ -229,9 +223,7 @@ TEST(RunClosedLoop, AdaptationWaitsForTheStartTime) {
 
 TEST(RunClosedLoop, SnapshotsFollowTheInterval) {
   ScriptedController c(Eigen::MatrixXd::Zero(1000, 1), 1);
-  ReplayPlant p;
-  const StateSpace s = OneSampleDelay(1e-3);
-  p.model = s;
+  const ReplayPlant p = DelayPlant(1e-3);
   ClosedLoopOptions o;
   o.snapshot_interval_s = 0.25;
   const ClosedLoopResult r =

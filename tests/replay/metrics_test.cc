@@ -43,12 +43,10 @@ constexpr double kToneOverFloorDb = 0.5;
 // Sample sums of sin^2 over whole periods: exact but for rounding.
 constexpr double kSumTol = 1e-12;
 
-constexpr double kPi = 3.14159265358979323846;
-
 MatrixXd Tone(Index n, double fs, double f, double amplitude, double phase = 0.3) {
   MatrixXd x(n, 1);
   for (Index k = 0; k < n; ++k) {
-    x(k, 0) = amplitude * std::sin(2 * kPi * f * static_cast<double>(k) / fs + phase);
+    x(k, 0) = amplitude * std::sin(2 * testing::kPi * f * static_cast<double>(k) / fs + phase);
   }
   return x;
 }
@@ -92,7 +90,7 @@ struct Decay {
     after.resize(n, 1);
     for (Index k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) / fs;
-      const double s = std::sqrt(2.0) * std::sin(2 * kPi * 100.0 * t + 0.2);
+      const double s = std::sqrt(2.0) * std::sin(2 * testing::kPi * 100.0 * t + 0.2);
       before(k, 0) = std::sqrt(pf + dp) * s;
       after(k, 0) = std::sqrt(pf + dp * std::exp(-t / tau)) * s;
     }
@@ -365,29 +363,30 @@ TEST(AttenuationErrors, NoiseShapeIsNamed) {
       ErrorKind::kInput, "noise");
 }
 
+// Options `o` on a 10 s record at 100 Hz: a usage error naming `option`.
+void ExpectRecordOptionNamed(const AttenuationOptions& o, const std::string& option) {
+  const MatrixXd before = MatrixXd::Ones(1000, 1);
+  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
+                             ErrorKind::kUsage, option);
+}
+
 TEST(AttenuationErrors, SteadyEndOutsideTheRecordIsNamed) {
-  const MatrixXd before = MatrixXd::Ones(1000, 1);  // 10 s at 100 Hz
   AttenuationOptions o;
   o.steady_start_s = 2.0;
   o.steady_end_s = 12.0;
-  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
-                             ErrorKind::kUsage, "steady_end_s");
+  ExpectRecordOptionNamed(o, "steady_end_s");
 }
 
 TEST(AttenuationErrors, SteadyStartOutsideTheRecordIsNamed) {
-  const MatrixXd before = MatrixXd::Ones(1000, 1);
   AttenuationOptions o;
   o.steady_start_s = 10.0;
-  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
-                             ErrorKind::kUsage, "steady_start_s");
+  ExpectRecordOptionNamed(o, "steady_start_s");
 }
 
 TEST(AttenuationErrors, EvaluationWindowOutsideTheRecordIsNamed) {
-  const MatrixXd before = MatrixXd::Ones(1000, 1);
   AttenuationOptions o;
   o.windows.push_back({"ramp", 4.0, 16.0});
-  testing::ExpectErrorNaming([&] { ComputeAttenuation(before, before, kNoU, Inputs(100), o); },
-                             ErrorKind::kUsage, "windows.ramp.end_s");
+  ExpectRecordOptionNamed(o, "windows.ramp.end_s");
 }
 
 TEST(AttenuationErrors, WindowTooShortForThePsdIsNamed) {

@@ -17,6 +17,7 @@
 namespace vibiso {
 namespace {
 
+using testing::RandomNormal;
 using Complex = std::complex<double>;
 
 // Noise-free records: tones over whole periods (FFT bins) or the joint fit, both exact for
@@ -37,15 +38,6 @@ constexpr double kNoisySlowTol = 0.002;
 // b = 0.3 / lambda_max per period); the fit over the periods here: worst 0.008 measured.
 constexpr double kAdjointCausalTol = 0.03;
 constexpr double kNoisyFastTol = 0.08;
-
-Eigen::MatrixXd RandomNormal(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd x(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) x(i, j) = normal(rng);
-  }
-  return x;
-}
 
 // Adds Re(a e^{i w k}) (a: q, k absolute) to rows [start, start + rows) of y.
 void AddTone(Eigen::MatrixXd* y, Eigen::Index start, Eigen::Index rows, double f, double fs,

@@ -14,18 +14,10 @@ namespace vibiso {
 namespace {
 
 using testing::MatrixNear;
+using testing::RandomNormal;
 
 // Sums of a few O(1) products per sample.
 constexpr double kRoundingTol = 1e-13;
-
-Eigen::MatrixXd RandomNormal(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> n;
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = n(rng);
-  }
-  return m;
-}
 
 Signals Block(const Eigen::MatrixXd& data) {
   Signals s;
