@@ -6,21 +6,16 @@
 #include <cmath>
 #include <random>
 
+#include "report_test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
 
+using testing::Ax;
+
 // Decimation picks samples, it never computes new values: comparisons are exact.
 constexpr double kExact = 0.0;
-
-FigureAxis Ax(const std::string& label, const std::string& unit, bool log = false) {
-  FigureAxis a;
-  a.label = label;
-  a.unit = unit;
-  a.log = log;
-  return a;
-}
 
 Figure Simple() {
   Figure f;

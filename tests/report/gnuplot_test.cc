@@ -8,21 +8,18 @@
 #include <regex>
 #include <string>
 
+#include "report_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
 
+using testing::Ax;
+using testing::Count;
+using testing::ExpectErrorNaming;
+using testing::HaveGnuplot;
 using testing::ScratchDir;
-
-FigureAxis Ax(const std::string& label, const std::string& unit, bool log = false) {
-  FigureAxis a;
-  a.label = label;
-  a.unit = unit;
-  a.log = log;
-  return a;
-}
 
 Figure Psd(const std::string& name) {
   Figure f;
@@ -36,21 +33,6 @@ Figure Psd(const std::string& name) {
   f.markers.push_back({MarkerLine::Orientation::kVertical, 1.0, "120 Hz"});
   f.markers.push_back({MarkerLine::Orientation::kHorizontal, 1e-4, "threshold"});
   return f;
-}
-
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
-bool HaveGnuplot() {
-  try {
-    FindGnuplot({});
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
 }
 
 std::string WriteFakeGnuplot(const ScratchDir& dir, const std::string& body) {
@@ -129,13 +111,7 @@ TEST(GnuplotScript, RejectsInvalidFigure) {
 TEST(FindGnuplot, NamesThePackageWhenMissing) {
   GnuplotOptions o;
   o.executable = "vibiso-no-such-gnuplot";
-  try {
-    FindGnuplot(o);
-    FAIL() << "expected OutputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
-    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming([&] { FindGnuplot(o); }, ErrorKind::kOutput, "gnuplot-nox");
 }
 
 TEST(RenderFigures, NamesTheFigureGnuplotFailedOn) {
@@ -146,14 +122,11 @@ TEST(RenderFigures, NamesTheFigureGnuplotFailedOn) {
   o.executable =
       WriteFakeGnuplot(dir, "echo '\"figures.gp\" line " + std::to_string(lines[1].first_line + 2) +
                                 ": invalid command' >&2; exit 1");
-  try {
-    RenderFigures({Psd("first"), Psd("second")}, dir.path().string(), dir.path().string(), o);
-    FAIL() << "expected OutputError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
-    EXPECT_NE(std::string(e.what()).find("figure 'second'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("invalid command"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(
+      [&] {
+        RenderFigures({Psd("first"), Psd("second")}, dir.path().string(), dir.path().string(), o);
+      },
+      ErrorKind::kOutput, "figure 'second'", "invalid command");
 }
 
 TEST(RenderFigures, ReportsAFigureGnuplotDidNotWrite) {

@@ -4,10 +4,13 @@
 
 #include <string>
 
+#include "report_test_util.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
+
+using testing::Count;
 
 // A trimmed SVG as gnuplot 5.4 writes it (declaration, namespaces, ids in both quote styles).
 constexpr const char* kSvg =
@@ -18,12 +21,6 @@ constexpr const char* kSvg =
     "<use xlink:href='#gpPt5' id='gpPt6'/>\n<filter id='textbox'/></defs>\n"
     "<text style=\"filter:url(#textbox)\">x</text>\n<g id=\"gnuplot_plot_1\"></g>\n"
     "<g id=\"gnuplot_plot_1\"></g>\n</g>\n</svg>\n";
-
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
 
 TEST(HtmlEscape, EscapesMarkup) {
   EXPECT_EQ(HtmlEscape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "report/report_test_util.h"
 #include "test_util.h"
 #include "vibiso/control/feedforward_design.h"
 #include "vibiso/core/error.h"
@@ -25,6 +26,7 @@ namespace vibiso {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::HaveGnuplot;
 using testing::ScratchDir;
 
 // Table I's printed values have 7 significant digits and vibiso agrees with them to that
@@ -50,13 +52,11 @@ std::string Slurp(const std::string& path) {
   return s.str();
 }
 
-bool HaveGnuplot() {
-  try {
-    FindGnuplot({});
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
+// `text` as report/<name> in `dir`, the report folder made first: what an earlier run or the
+// user left there.
+void WriteInReportFolder(const ScratchDir& dir, const std::string& name, const std::string& text) {
+  fs::create_directory(dir.File("report"));
+  std::ofstream(dir.File("report/" + name)) << text;
 }
 
 // A small replay file written by the replay file's own writer (files/replay_file.h), with
@@ -148,13 +148,7 @@ ReportRequest Request(const ScratchDir& dir, std::vector<std::string> inputs) {
 }
 
 std::string ErrorOf(const ReportRequest& q, ErrorKind* kind) {
-  try {
-    RunReport(q);
-  } catch (const Error& e) {
-    *kind = e.kind();
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { RunReport(q); }, kind);
 }
 
 TEST(ReportInputs, RefusesALogNamingFileAndAcceptedSchemas) {
@@ -216,8 +210,7 @@ TEST(RunReport, RefusesMissingParentDirectory) {
 TEST(RunReport, RefusesToReplaceADirectoryThatIsNotAReport) {
   ScratchDir dir;
   WriteFakeReplay(dir.File("r.h5"), 20.0);
-  fs::create_directory(dir.File("report"));
-  std::ofstream(dir.File("report/thesis.tex")) << "precious\n";
+  WriteInReportFolder(dir, "thesis.tex", "precious\n");
   ErrorKind kind{};
   ErrorOf(Request(dir, {dir.File("r.h5")}), &kind);
   EXPECT_EQ(kind, ErrorKind::kOutput);
@@ -226,8 +219,7 @@ TEST(RunReport, RefusesToReplaceADirectoryThatIsNotAReport) {
 
 TEST(RunReport, RefusesAFolderHoldingAnInput) {
   ScratchDir dir;
-  fs::create_directory(dir.File("report"));
-  std::ofstream(dir.File("report/index.html")) << "old\n";
+  WriteInReportFolder(dir, "index.html", "old\n");
   WriteFakeReplay(dir.File("report/r.h5"), 20.0);
   ErrorKind kind{};
   const std::string msg = ErrorOf(Request(dir, {dir.File("report/r.h5")}), &kind);
@@ -239,8 +231,7 @@ TEST(RunReport, RefusesAFolderHoldingAnInput) {
 TEST(RunReport, FailureLeavesTheEarlierReportUntouched) {
   ScratchDir dir;
   WriteFakeReplay(dir.File("r.h5"), 20.0);
-  fs::create_directory(dir.File("report"));
-  std::ofstream(dir.File("report/index.html")) << "earlier report\n";
+  WriteInReportFolder(dir, "index.html", "earlier report\n");
   ReportRequest q = Request(dir, {dir.File("r.h5")});
   q.gnuplot.executable = "/bin/false";  // gnuplot "fails"
   ErrorKind kind{};
@@ -331,8 +322,7 @@ TEST_F(RunReportWithGnuplot, InlinesEveryFigureAndListsEveryFile) {
 TEST_F(RunReportWithGnuplot, ReplacesAnEarlierReport) {
   ScratchDir dir;
   WriteFakeReplay(dir.File("a.h5"), 20.0);
-  fs::create_directory(dir.File("report"));
-  std::ofstream(dir.File("report/index.html")) << "earlier\n";
+  WriteInReportFolder(dir, "index.html", "earlier\n");
   std::ofstream(dir.File("report/stale.txt")) << "stale\n";
   RunReport(Request(dir, {dir.File("a.h5")}));
   EXPECT_FALSE(fs::exists(dir.File("report/stale.txt")));
