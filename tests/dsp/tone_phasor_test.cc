@@ -24,7 +24,7 @@ using testing::MatrixNear;
 constexpr double kExactTol = 1e-11;
 // The naive bin of a tone 3.7 bins away from another picks up |sin(pi 3.7) / (pi 3.7)| ~ 0.07 of
 // the other tone's amplitude (1.2 here: ~0.08, the Dirichlet kernel): well above this floor.
-constexpr double kLeakageFloor = 0.05;
+constexpr double kPhasorLeakageFloor = 0.05;
 
 constexpr double kFs = 2000.0;
 const std::vector<double> kUqpTones = {60.0, 75.0, 95.0, 120.0, 150.0};
@@ -117,7 +117,7 @@ TEST(TonePhasorEstimator, JointFitRemovesTheLeakageANaiveBinWouldSuffer) {
       2.0 / 400.0 * bin * std::polar(1.0, -std::fmod(w * static_cast<double>(k0), 2.0 * M_PI));
   const double naive_error = std::abs(naive - a(0, 0));
   EXPECT_LT(fit_error, kExactTol);
-  EXPECT_GT(naive_error, kLeakageFloor);
+  EXPECT_GT(naive_error, kPhasorLeakageFloor);
   RecordProperty("naive_bin_error", std::to_string(naive_error));
   std::printf(
       "[ figures  ] 100 Hz phasor error, 118.5 Hz tone beside it: naive bin %.3g "

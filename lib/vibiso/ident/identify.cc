@@ -16,8 +16,6 @@
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Complex pairs are listed once (the member with Im z > 0); real modes always.
 bool Listed(const Mode& m) { return m.pair < 0 || m.z.imag() > 0.0; }
 
@@ -27,7 +25,7 @@ std::vector<double> ToneStarts(const ModalDecomposition& md, double fs) {
   std::vector<double> starts;
   for (const Mode& m : md.modes) {
     if (!m.disturbance || m.pair < 0 || m.z.imag() <= 0.0) continue;
-    const double f = std::arg(m.z) * fs / (2.0 * kPi);  // the damped frequency, where it rings
+    const double f = std::arg(m.z) * fs / (2.0 * M_PI);  // the damped frequency, where it rings
     if (f > 0.0 && f < 0.5 * fs) starts.push_back(f);
   }
   std::sort(starts.begin(), starts.end());
@@ -39,7 +37,7 @@ std::vector<SensorTone> ToSensors(const ToneFitResult& fit, const ArxModel& free
   std::vector<SensorTone> out;
   const Eigen::Index q = free.outputs();
   for (const ToneEstimate& t : fit.tones) {
-    const double w = 2.0 * kPi * t.frequency_hz / fs;
+    const double w = 2.0 * M_PI * t.frequency_hz / fs;
     Eigen::MatrixXcd abar = Eigen::MatrixXcd::Identity(q, q);
     for (int i = 0; i < free.order(); ++i) {
       abar -= free.alpha[i].cast<std::complex<double>>() * std::polar(1.0, -w * (i + 1));

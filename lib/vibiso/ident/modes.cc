@@ -14,7 +14,6 @@
 namespace vibiso {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Damping ratios below this are rounding-level (exact tones): floor them for the log-scale rule.
 constexpr double kDampingFloor = 1e-12;
 
@@ -33,7 +32,7 @@ Mode ModeFromEigenvalue(std::complex<double> z, double fs) {
   if (z.imag() == 0.0) z = std::complex<double>(z.real(), 0.0);
   const std::complex<double> s = std::log(z) * fs;
   const double wn = std::abs(s);
-  mode.frequency_hz = wn / (2.0 * kPi);
+  mode.frequency_hz = wn / (2.0 * M_PI);
   mode.damping_ratio = wn > 0.0 ? -s.real() / wn : 0.0;
   return mode;
 }

@@ -16,7 +16,7 @@ struct Entry {
   std::function<PlantModel(const ParamMap&)> make;
 };
 
-const std::vector<Entry>& Registry() {
+const std::vector<Entry>& BuiltinRegistry() {
   static const std::vector<Entry> entries = {
       {{"uqp",
         "Ultra Quiet Platform (Agrawal & Chen 2004): cubic Stewart hexapod, 6 piezo struts (V), "
@@ -46,16 +46,16 @@ const std::vector<Entry>& Registry() {
 
 std::vector<BuiltinPlantInfo> ListBuiltinPlants() {
   std::vector<BuiltinPlantInfo> out;
-  for (const Entry& e : Registry()) out.push_back(e.info);
+  for (const Entry& e : BuiltinRegistry()) out.push_back(e.info);
   return out;
 }
 
 PlantModel MakeBuiltinPlant(const std::string& name, const ParamMap& params) {
-  for (const Entry& e : Registry()) {
+  for (const Entry& e : BuiltinRegistry()) {
     if (e.info.name == name) return e.make(params);
   }
   std::string valid;
-  for (const Entry& e : Registry()) valid += (valid.empty() ? "" : ", ") + e.info.name;
+  for (const Entry& e : BuiltinRegistry()) valid += (valid.empty() ? "" : ", ") + e.info.name;
   throw UsageError("unknown built-in plant '" + name + "'; valid plants: " + valid);
 }
 

@@ -28,11 +28,11 @@ struct LqParams {
   int integral_state = 0;
 };
 
-using Field = plant_internal::ParamField<LqParams>;
-using Fields = std::vector<Field>;
+using LqField = plant_internal::ParamField<LqParams>;
+using LqFields = std::vector<LqField>;
 
-const Fields& SingleMassFields() {
-  static const Fields fields = {
+const LqFields& SingleMassFields() {
+  static const LqFields fields = {
       {"mass", &LqParams::mass, 0, kInf, true, "kg"},
       {"stiffness", &LqParams::stiffness, 0, kInf, true, "N/m"},
       {"damping", &LqParams::damping, 0, kInf, false, "N s/m"},
@@ -41,9 +41,9 @@ const Fields& SingleMassFields() {
   return fields;
 }
 
-const Fields& AccelerometerFields() {
-  static const Fields fields = [] {
-    Fields f = SingleMassFields();
+const LqFields& AccelerometerFields() {
+  static const LqFields fields = [] {
+    LqFields f = SingleMassFields();
     f.push_back({"accel_mass", &LqParams::accel_mass, 0, kInf, true, "kg"});
     f.push_back({"accel_frequency", &LqParams::accel_frequency, 0, kInf, true, "Hz"});
     f.push_back({"accel_damping", &LqParams::accel_damping, 0, kInf, true, "1"});
@@ -53,9 +53,9 @@ const Fields& AccelerometerFields() {
   return fields;
 }
 
-const Fields& LoadCellFields() {
-  static const Fields fields = [] {
-    Fields f = SingleMassFields();
+const LqFields& LoadCellFields() {
+  static const LqFields fields = [] {
+    LqFields f = SingleMassFields();
     f.push_back({"plate_mass", &LqParams::plate_mass, 0, kInf, true, "kg"});
     f.push_back({"cell_stiffness", &LqParams::cell_stiffness, 0, kInf, true, "N/m"});
     f.push_back({"cell_damping", &LqParams::cell_damping, 0, kInf, false, "1"});
@@ -65,7 +65,7 @@ const Fields& LoadCellFields() {
   return fields;
 }
 
-std::string UmbilicalText(double m, double k, double c) {
+std::string LqUmbilicalText(double m, double k, double c) {
   return "m = " + FormatValue(m) + " kg, k = " + FormatValue(k) + " N/m, c = " + FormatValue(c) +
          " N s/m";
 }
@@ -95,7 +95,7 @@ HamptonLqModel Sdof(const LqParams& p) {
   model.description =
       "Hampton et al. 1992 model 1 (eq. 3): absolute-state single-mass isolator, states x and "
       "x', input i, disturbance (k d + c d')/m; " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      LqUmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
   return model;
 }
 
@@ -124,7 +124,7 @@ HamptonLqModel SdofRelative(const LqParams& p) {
   model.description =
       "Hampton et al. 1992 model 2 (eq. 4, reconstructed): single-mass isolator with states "
       "x - d and x', input i, disturbance the wall velocity d'; " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      LqUmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
   return model;
 }
 
@@ -159,7 +159,7 @@ HamptonLqModel SdofAccel(const LqParams& p) {
       "Hampton et al. 1992 model 3 (eqs. 5-8): single-mass isolator with states x - d, x' - d' "
       "and the current i, input the slew rate di/dt, disturbance the wall acceleration d''; "
       "x'' = [-k/m, -c/m, -alpha/m] x is weighted through W11 of eq. (5b); " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      LqUmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
   return model;
 }
 
@@ -212,7 +212,7 @@ HamptonLqModel TwoMassAccel(const LqParams& p) {
     model.state_units.insert(model.state_units.begin(), "m s");
   }
   model.description =
-      "Hampton et al. 1992 model 4 (eqs. 9-10): experiment m1 (" + UmbilicalText(m1, k1, c1) +
+      "Hampton et al. 1992 model 4 (eqs. 9-10): experiment m1 (" + LqUmbilicalText(m1, k1, c1) +
       ") with an accelerometer proof mass m2 = " + FormatValue(m2) +
       " kg on k2 = " + FormatValue(k2) + " N/m, c2 = " + FormatValue(c2) +
       " N s/m; relative states, input i, disturbance the wall acceleration d''; alpha = " +
@@ -261,11 +261,11 @@ HamptonLqModel TwoMassLoadCell(const LqParams& p) {
 
 struct ModelEntry {
   const char* name;
-  const Fields& (*fields)();
+  const LqFields& (*fields)();
   HamptonLqModel (*make)(const LqParams&);
 };
 
-const std::vector<ModelEntry>& Registry() {
+const std::vector<ModelEntry>& LqModelRegistry() {
   static const std::vector<ModelEntry> entries = {
       {"sdof", &SingleMassFields, &Sdof},
       {"sdof-relative", &SingleMassFields, &SdofRelative},
@@ -307,13 +307,13 @@ void CheckDiagonalSize(const HamptonLqModel& model, const HamptonLqWeights& w) {
 
 std::vector<std::string> HamptonLqModelNames() {
   std::vector<std::string> names;
-  for (const auto& e : Registry()) names.push_back(e.name);
+  for (const auto& e : LqModelRegistry()) names.push_back(e.name);
   return names;
 }
 
 HamptonLqModel MakeHamptonLqModel(const std::string& name, const ParamMap& overrides) {
   const ModelEntry* entry = nullptr;
-  for (const auto& e : Registry()) {
+  for (const auto& e : LqModelRegistry()) {
     if (name == e.name) entry = &e;
   }
   if (entry == nullptr) {
@@ -321,7 +321,7 @@ HamptonLqModel MakeHamptonLqModel(const std::string& name, const ParamMap& overr
     for (const auto& n : HamptonLqModelNames()) valid += (valid.empty() ? "" : ", ") + n;
     throw UsageError("unknown Hampton LQ model '" + name + "'; valid models: " + valid);
   }
-  const Fields& fields = entry->fields();
+  const LqFields& fields = entry->fields();
   const LqParams p = plant_internal::ApplyOverrides(name, fields, LqParams{}, overrides);
   plant_internal::ValidateParams(name, fields, p);
   HamptonLqModel model = entry->make(p);

@@ -15,10 +15,10 @@ namespace {
 using plant_internal::kInf;
 using plant_internal::PointAlong;
 using P = NavalMountParams;
-using Field = plant_internal::ParamField<P>;
+using NavalMountField = plant_internal::ParamField<P>;
 
-const std::vector<Field>& Fields() {
-  static const std::vector<Field> fields = {
+const std::vector<NavalMountField>& NavalMountFields() {
+  static const std::vector<NavalMountField> fields = {
       {"raft_mass", &P::raft_mass, 0, kInf, true, "kg"},
       {"raft_ixx", &P::raft_ixx, 0, kInf, true, "kg m^2"},
       {"raft_iyy", &P::raft_iyy, 0, kInf, true, "kg m^2"},
@@ -59,11 +59,11 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& r) {
 }  // namespace
 
 NavalMountParams NavalMountParamsWithOverrides(const ParamMap& overrides) {
-  return plant_internal::ApplyOverrides("naval-mount", Fields(), P{}, overrides);
+  return plant_internal::ApplyOverrides("naval-mount", NavalMountFields(), P{}, overrides);
 }
 
 NavalMountStructure MakeNavalMountStructure(const P& p) {
-  plant_internal::ValidateParams("naval-mount", Fields(), p);
+  plant_internal::ValidateParams("naval-mount", NavalMountFields(), p);
   NavalMountStructure s;
   s.M = Eigen::MatrixXd::Zero(6, 6);
   s.M.diagonal() << p.raft_mass, p.raft_mass, p.raft_mass, p.raft_ixx, p.raft_iyy, p.raft_izz;
@@ -178,7 +178,7 @@ PlantModel MakeNavalMount(const P& p) {
       "60 Hz like the paper's Table 1; see docs/plants.md.";
   model.default_fs = p.fs;
   model.actuator_limit = p.shaker_rated_force / p.shaker_force_constant;
-  model.parameters = plant_internal::ParamsToMap(Fields(), p);
+  model.parameters = plant_internal::ParamsToMap(NavalMountFields(), p);
   return model;
 }
 

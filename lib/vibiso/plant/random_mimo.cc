@@ -13,10 +13,10 @@ namespace vibiso {
 namespace {
 
 using plant_internal::kInf;
-using Field = plant_internal::ParamField<RandomMimoParams>;
+using RandomMimoField = plant_internal::ParamField<RandomMimoParams>;
 
-const std::vector<Field>& Fields() {
-  static const std::vector<Field> fields = {
+const std::vector<RandomMimoField>& RandomMimoFields() {
+  static const std::vector<RandomMimoField> fields = {
       {"states", &RandomMimoParams::states, 1, 200, false, "1"},
       {"inputs", &RandomMimoParams::inputs, 1, 50, false, "1"},
       {"outputs", &RandomMimoParams::outputs, 1, 50, false, "1"},
@@ -50,11 +50,11 @@ std::vector<std::string> Numbered(const std::string& prefix, int count) {
 }  // namespace
 
 RandomMimoParams RandomMimoParamsWithOverrides(const ParamMap& overrides) {
-  return plant_internal::ApplyOverrides("random-mimo", Fields(), RandomMimoParams{}, overrides);
+  return plant_internal::ApplyOverrides("random-mimo", RandomMimoFields(), RandomMimoParams{}, overrides);
 }
 
 PlantModel MakeRandomMimo(const RandomMimoParams& p) {
-  plant_internal::ValidateParams("random-mimo", Fields(), p);
+  plant_internal::ValidateParams("random-mimo", RandomMimoFields(), p);
   if (p.f_max < p.f_min) {
     throw UsageError(
         "plant 'random-mimo': parameter f_max = " + plant_internal::FormatValue(p.f_max) +
@@ -131,7 +131,7 @@ PlantModel MakeRandomMimo(const RandomMimoParams& p) {
   model.disturbance_units.assign(d, "V");
   model.default_fs = p.fs;
   model.actuator_limit = 0.0;
-  model.parameters = plant_internal::ParamsToMap(Fields(), p);
+  model.parameters = plant_internal::ParamsToMap(RandomMimoFields(), p);
   return model;
 }
 

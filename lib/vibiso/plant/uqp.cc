@@ -13,10 +13,10 @@ namespace {
 
 using plant_internal::kInf;
 using plant_internal::PointAlong;
-using Field = plant_internal::ParamField<UqpParams>;
+using UqpField = plant_internal::ParamField<UqpParams>;
 
-const std::vector<Field>& Fields() {
-  static const std::vector<Field> fields = {
+const std::vector<UqpField>& UqpFields() {
+  static const std::vector<UqpField> fields = {
       {"payload_mass", &UqpParams::payload_mass, 0, kInf, true, "kg"},
       {"payload_ixx", &UqpParams::payload_ixx, 0, kInf, true, "kg m^2"},
       {"payload_iyy", &UqpParams::payload_iyy, 0, kInf, true, "kg m^2"},
@@ -82,11 +82,11 @@ Geometry CubeGeometry(double L, double bus_cg_depth) {
 }  // namespace
 
 UqpParams UqpParamsWithOverrides(const ParamMap& overrides) {
-  return plant_internal::ApplyOverrides("uqp", Fields(), UqpParams{}, overrides);
+  return plant_internal::ApplyOverrides("uqp", UqpFields(), UqpParams{}, overrides);
 }
 
 UqpStructure MakeUqpStructure(const UqpParams& p) {
-  plant_internal::ValidateParams("uqp", Fields(), p);
+  plant_internal::ValidateParams("uqp", UqpFields(), p);
   const Geometry g = CubeGeometry(p.cube_edge, p.bus_cg_depth);
   const double k = p.strut_stiffness, c = p.strut_damping;
 
@@ -195,7 +195,7 @@ PlantModel MakeUqp(const UqpParams& p) {
       "resonance). Units SI; see docs/plants.md.";
   model.default_fs = p.fs;
   model.actuator_limit = p.piezo_stroke / (2 * p.piezo_gain);
-  model.parameters = plant_internal::ParamsToMap(Fields(), p);
+  model.parameters = plant_internal::ParamsToMap(UqpFields(), p);
   return model;
 }
 

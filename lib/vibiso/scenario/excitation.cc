@@ -7,7 +7,7 @@
 namespace vibiso {
 namespace {
 
-constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kExcitationTwoPi = 2.0 * M_PI;
 
 // Feedback stages (1-based) of a primitive polynomial per register length; the test suite checks
 // that each gives period 2^n - 1.
@@ -53,7 +53,7 @@ int Parity(std::uint32_t v) {
   return static_cast<int>(v & 1u);
 }
 
-double Frac(double x) { return x - std::floor(x); }
+double ExcitationFrac(double x) { return x - std::floor(x); }
 
 }  // namespace
 
@@ -134,7 +134,7 @@ Eigen::VectorXd SchroederMultisine(std::int64_t period_samples,
   // cos(2 pi k n / N + phi) from a table of cos/sin(2 pi j / N): index (k n) mod N is exact.
   Eigen::VectorXd c(N), s(N);
   for (std::int64_t j = 0; j < N; ++j) {
-    const double a = kTwoPi * static_cast<double>(j) / static_cast<double>(N);
+    const double a = kExcitationTwoPi * static_cast<double>(j) / static_cast<double>(N);
     c(j) = std::cos(a);
     s(j) = std::sin(a);
   }
@@ -272,7 +272,7 @@ void ExcitationGenerator::Next(Eigen::Ref<Eigen::MatrixXd> u) {
           std::int64_t n = (k_ + i + P - delay) % P;
           const double tau = static_cast<double>(n) / fs_;
           const double c = ChirpCycles(tau, spec_.band_lo_hz, spec_.band_hi_hz, T, spec_.sweep);
-          col(i) = spec_.amplitude * std::sin(kTwoPi * Frac(c));
+          col(i) = spec_.amplitude * std::sin(kExcitationTwoPi * ExcitationFrac(c));
         }
         break;
       }

@@ -11,12 +11,10 @@ namespace vibiso {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double Wrap(double phase) {
   // (-pi, pi]; one step at a time suffices since |omega| <= pi per sample.
-  if (phase > kPi) phase -= 2.0 * kPi;
-  if (phase <= -kPi) phase += 2.0 * kPi;
+  if (phase > M_PI) phase -= 2.0 * M_PI;
+  if (phase <= -M_PI) phase += 2.0 * M_PI;
   return phase;
 }
 
@@ -74,7 +72,7 @@ void ClearBoxSineCosine::SetFrequencies(const std::vector<double>& hz) {
   assert(static_cast<int>(hz.size()) == tones_);
   for (int i = 0; i < tones_; ++i) {
     frequencies_hz_[i] = hz[i];
-    omega_(i) = 2.0 * kPi * hz[i] / fs_;  // the phase is kept: continuity across updates
+    omega_(i) = 2.0 * M_PI * hz[i] / fs_;  // the phase is kept: continuity across updates
   }
   have_frequencies_ = true;
 }
@@ -106,7 +104,7 @@ void ClearBoxSineCosine::Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
     if (static_cast<int>(update.frequencies_hz.size()) == tones_) {
       const double threshold = options_.reset_threshold_hz != 0.0
                                    ? options_.reset_threshold_hz
-                                   : 0.1 * fs_ * (1.0 - options_.rls.forgetting) / (2.0 * kPi);
+                                   : 0.1 * fs_ * (1.0 - options_.rls.forgetting) / (2.0 * M_PI);
       double largest = 0.0;
       for (int i = 0; i < tones_; ++i) {
         largest = std::max(largest, std::abs(update.frequencies_hz[i] - frequencies_hz_[i]));
