@@ -15,20 +15,15 @@
 set -euo pipefail
 BUILD="${1:?usage: bench/care_peers.sh BUILD_DIR}"
 HERE="$(cd "$(dirname "$0")" && pwd)"
-PEERS="${PEERS:-$HERE/../../shared/peers}"
+source "$HERE/peers_common.sh"
 SIZES="${SIZES:-50 100 200}"; M="${M:-6}"; REPEAT="${REPEAT:-3}"
 BENCH="$BUILD/bench/riccati_bench"
 PY=/usr/bin/python3
-[[ -x "$BENCH" ]] || { echo "care_peers.sh: $BENCH not found; build with -DVIBISO_BUILD_BENCH=ON" >&2; exit 2; }
-[[ -f "$PEERS/care_scipy.py" ]] || { echo "care_peers.sh: peers not found in $PEERS" >&2; exit 2; }
+peers_setup care_peers.sh "$BENCH" care_scipy.py
 ms() { sed -E 's/.*: ([0-9.]+) ms.*/\1/'; }
 resid() { sed -E 's/^[^:]*: [0-9.]+ ms, relative residual ([0-9a-zA-Z.+-]+).*/\1/'; }
-median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", a / b }'; }
-tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 export VIBISO_CARE_CASE_DIR="$tmp"
-have_octave=0; command -v octave-cli >/dev/null && have_octave=1
-echo "# CARE, Q = I, R = I, m = $M; $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# CARE, Q = I, R = I, m = $M; $(machine)"
 echo "# BLAS/LAPACK: $(readlink -f /usr/lib/x86_64-linux-gnu/liblapack.so.3 2>/dev/null || echo unknown)"
 for n in $SIZES; do
   "$PY" "$HERE/peers/make_care_case.py" "$n" "$M" "$tmp/care_${n}_${M}.txt"

@@ -62,6 +62,20 @@ VB_REPORT = $(RUN) $(VIBISO_REPORT) $(VIBISO_FLAGS)
 #   MODEL: LOG IDENTIFY.toml $(VIBISO)              -> $(IDENTIFY)  (options from the toml)
 SIMULATE = $(VB) simulate --scenario $< $(SIM_FLAGS) -o $@
 IDENTIFY = $(VB) identify $< --config $(word 2,$^) -o $@
+# The later stages' recipes, likewise:
+#   replay-%.h5: ff-%.h5 MODEL LOG $(VIBISO)         -> $(REPLAY)  (with the study's REPLAY_FLAGS)
+#   REPORT: INPUT.h5 ... $(VIBISO_REPORT) | $(WORK)  -> $(WRITE_REPORT): every prerequisite but
+#           the binary, in the order the rule lists them, shown under the study's TITLE
+REPLAY = $(VB) replay --model $(MODEL) --ff $< --log $(LOG) $(REPLAY_FLAGS) -o $@
+WRITE_REPORT = $(VB_REPORT) report $(filter-out $(VIBISO_REPORT),$^) --title "$(TITLE)" \
+  $(REPORT_FLAGS) -o $(OUT)
+
+# The files most studies name alike: the study file, the simulated log, the identified model and
+# the report's page (a study with other files names its own).
+STUDY_FILE := $(STUDY_DIR)/study.toml
+LOG := $(WORK)/log.h5
+MODEL := $(WORK)/model.h5
+REPORT := $(OUT)/index.html
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:

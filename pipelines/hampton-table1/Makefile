@@ -33,13 +33,10 @@ TONES ?= 0.1,1,3.2,8.5
 REPLAY_FLAGS ?= --divergence-db 80
 TITLE ?= hampton-table1: LQR + optimal preview feedforward (Hampton et al. 1992), Table I and the replay
 
-STUDY_FILE := $(STUDY_DIR)/study.toml
 TABLE1 := $(WORK)/table1.csv
 SDOF := $(WORK)/sdof.h5
-LOG := $(WORK)/log.h5
 DESIGN_FILES := $(DESIGNS:%=$(WORK)/design-%.h5)
 REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(TABLE1) $(REPORT)

@@ -31,13 +31,9 @@ SYN_adjoint-bound ?= --method adjoint --frequencies $(HARMONICS) --period $(PERI
 SYN_svd ?= --method fdcb --law svd --frequencies $(HARMONICS)
 TITLE ?= naval-mount-adjoint: adjoint repetitive control, its eigenvalue spread, and the svd law (Hatonen et al. 2007)
 
-STUDY_FILE := $(STUDY_DIR)/study.toml
-LOG := $(WORK)/log.h5
-MODEL := $(WORK)/model.h5
 FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 PREDICTION := $(filter $(WORK)/ff-adjoint-paper.h5,$(FFS))
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(REPORT)
@@ -55,4 +51,4 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
 	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) -o $@
 
 $(REPORT): $(MODEL) $(PREDICTION) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(VB_REPORT) report $(MODEL) $(PREDICTION) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+	$(WRITE_REPORT)

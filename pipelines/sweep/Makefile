@@ -36,7 +36,6 @@ SYN_basis ?=
 REPLAY_FLAGS ?= --allow-divergence --tones 120
 TITLE ?= sweep: sensor noise x damping threshold x controller on uqp-120hz ($(or $(DURATION),3) s runs)
 
-STUDY_FILE := $(STUDY_DIR)/study.toml
 log = $(WORK)/log-n$(1).h5
 model = $(WORK)/model-n$(1)-z$(2).h5
 ff = $(WORK)/ff-n$(1)-z$(2)-$(3).h5
@@ -45,7 +44,6 @@ replay = $(WORK)/replay-n$(1)-z$(2)-$(3).h5
 LOGS := $(foreach n,$(NOISES),$(call log,$(n)))
 MODELS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(call model,$(n),$(z))))
 REPLAYS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(foreach c,$(CONTROLLERS),$(call replay,$(n),$(z),$(c)))))
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(REPORT)
@@ -72,4 +70,4 @@ $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(eval $(call model_rule,$(n),$(
 $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(foreach c,$(CONTROLLERS),$(eval $(call run_rules,$(n),$(z),$(c))))))
 
 $(REPORT): $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(VB_REPORT) report $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+	$(WRITE_REPORT)

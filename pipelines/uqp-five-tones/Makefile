@@ -37,13 +37,9 @@ ALLOC_fdcb := none
 ALLOC_yesno := yesno --u-max $(U_MAX)
 ALLOC_qp := qp --u-max $(U_MAX)
 
-STUDY_FILE := $(STUDY_DIR)/study.toml
-LOG := $(WORK)/log.h5
-MODEL := $(WORK)/model.h5
 DESIGNS := $(sort $(foreach c,$(CASES),$(FF_$(c))))
 FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(CASES:%=$(WORK)/replay-%.h5)
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(REPORT)
@@ -63,4 +59,4 @@ $(REPLAYS): $(WORK)/replay-%.h5: $(MODEL) $(LOG) $(VIBISO)
 	$(VB) replay --model $(MODEL) --ff $(WORK)/ff-$(FF_$*).h5 --log $(LOG) $(SAT_$*) -o $@
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+	$(WRITE_REPORT)

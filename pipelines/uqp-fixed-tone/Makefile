@@ -25,12 +25,8 @@ SYN_basis ?=
 REPLAY_FLAGS ?=
 TITLE ?= uqp-fixed-tone: multiple-error LMS and the time-domain clear box on a 120 Hz tone
 
-STUDY_FILE := $(STUDY_DIR)/study.toml
-LOG := $(WORK)/log.h5
-MODEL := $(WORK)/model.h5
 FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(REPORT)
@@ -47,7 +43,7 @@ $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
 $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
-	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) $(REPLAY_FLAGS) -o $@
+	$(REPLAY)
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+	$(WRITE_REPORT)

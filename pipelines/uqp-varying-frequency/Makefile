@@ -28,13 +28,9 @@ REPLAY_FLAGS ?= --tones 100,140 --eval-window hold=2:4 --eval-window ramp=4:6 --
 TITLE ?= uqp-varying-frequency: a 40 Hz/s frequency ramp (Agrawal & Chen 2004, Figs. 6-9)
 
 ID_FILE := $(STUDY_DIR)/identification.toml
-STUDY_FILE := $(STUDY_DIR)/study.toml
 ID_LOG := $(WORK)/id-log.h5
-LOG := $(WORK)/log.h5
-MODEL := $(WORK)/model.h5
 FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
-REPORT := $(OUT)/index.html
 
 .PHONY: all
 all: $(REPORT)
@@ -53,7 +49,7 @@ $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
 $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
-	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) $(REPLAY_FLAGS) -o $@
+	$(REPLAY)
 
 $(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(VB_REPORT) report $(MODEL) $(REPLAYS) --title "$(TITLE)" $(REPORT_FLAGS) -o $(OUT)
+	$(WRITE_REPORT)
