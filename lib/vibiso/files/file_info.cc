@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/log_file.h"
@@ -24,8 +25,6 @@ const SchemaId* FindSchema(const std::string& name) {
   }
   return nullptr;
 }
-
-std::string G(double v) { return fmt::format("{:.6g}", v); }
 
 std::string HumanBytes(int64_t b) {
   if (b < 1024) return std::to_string(b) + " B";
@@ -245,7 +244,7 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
       f.AttributeKind("sample_rate_hz") == h5::AttrKind::kInteger) {
     info.sample_rate_hz = f.GetDouble("sample_rate_hz");
     if (!(info.sample_rate_hz > 0)) {
-      info.notes.push_back(path + ": sample_rate_hz is " + G(info.sample_rate_hz) +
+      info.notes.push_back(path + ": sample_rate_hz is " + ShortNumber(info.sample_rate_hz) +
                            ", expected > 0");
     }
   }
@@ -280,8 +279,8 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
     }
     if (s.sample_rate_hz > 0 && info.sample_rate_hz > 0 &&
         s.sample_rate_hz != info.sample_rate_hz) {
-      info.notes.push_back(path + ":" + s.path + ": sample rate " + G(s.sample_rate_hz) +
-                           " Hz, the file says " + G(info.sample_rate_hz) + " Hz");
+      info.notes.push_back(path + ":" + s.path + ": sample rate " + ShortNumber(s.sample_rate_hz) +
+                           " Hz, the file says " + ShortNumber(info.sample_rate_hz) + " Hz");
     }
   }
   if (info.sample_rate_hz > 0) {
@@ -299,7 +298,8 @@ std::string FileInfo::ToText() const {
   row("schema", schema + " version " + std::to_string(schema_version) +
                     (schema_known ? "" : "  (not fully known to this vibiso)"));
   if (sample_rate_hz > 0) {
-    row("samples", fmt::format("{} at {} Hz = {} s", n_samples, G(sample_rate_hz), G(duration_s)));
+    row("samples", fmt::format("{} at {} Hz = {} s", n_samples, ShortNumber(sample_rate_hz),
+                               ShortNumber(duration_s)));
   } else {
     row("samples", std::to_string(n_samples));
   }
@@ -341,7 +341,7 @@ std::string FileInfo::ToText() const {
     for (const auto& c : s.channels) {
       o << fmt::format(
           "      {:<{}}  {:<{}}  {:>12}  {:>12}{}\n", c.name, w, c.unit.empty() ? "-" : c.unit, wu,
-          G(c.rms), G(c.peak),
+          ShortNumber(c.rms), ShortNumber(c.peak),
           c.non_finite > 0 ? "  (" + std::to_string(c.non_finite) + " non-finite)" : "");
     }
   }

@@ -8,7 +8,6 @@
 namespace vibiso {
 namespace {
 
-using plant_internal::FormatValue;
 using plant_internal::kInf;
 using S = HamptonSdofParams;
 using T = HamptonTwoMassParams;
@@ -39,9 +38,9 @@ const std::vector<plant_internal::ParamField<T>>& TwoMassFields() {
 }
 
 std::string UmbilicalText(double m, double k, double c) {
-  return "m = " + FormatValue(m) + " kg, k = " + FormatValue(k) + " N/m, c = " + FormatValue(c) +
-         " N s/m (f_n = " + FormatValue(std::sqrt(k / m) / (2 * M_PI)) +
-         " Hz, zeta = " + FormatValue(c / (2 * std::sqrt(k * m))) + ")";
+  return "m = " + ShortNumber(m) + " kg, k = " + ShortNumber(k) + " N/m, c = " + ShortNumber(c) +
+         " N s/m (f_n = " + ShortNumber(std::sqrt(k / m) / (2 * M_PI)) +
+         " Hz, zeta = " + ShortNumber(c / (2 * std::sqrt(k * m))) + ")";
 }
 
 }  // namespace
@@ -81,7 +80,7 @@ PlantModel MakeHamptonSdof(const S& p) {
   model.description =
       "Hampton et al. 1992 single-mass microgravity isolator (relative-state model, wall "
       "acceleration disturbance): " +
-      UmbilicalText(m, k, c) + ", magnetic actuator alpha = " + FormatValue(a) +
+      UmbilicalText(m, k, c) + ", magnetic actuator alpha = " + ShortNumber(a) +
       " N/A. Outputs: experiment absolute acceleration (m/s^2) and relative "
       "position (m). SI units; see docs/plants.md for the paper's 0.1 % damping discrepancy.";
   model.default_fs = p.fs;
@@ -128,9 +127,9 @@ PlantModel MakeHamptonTwoMass(const T& p) {
   model.name = "two-mass";
   model.description =
       "Hampton et al. 1992 two-mass model: experiment (" + UmbilicalText(m1, k1, c1) +
-      ") with an attached accelerometer (proof mass " + FormatValue(m2) + " kg, resonance " +
-      FormatValue(p.accel_frequency) + " Hz, damping " + FormatValue(p.accel_damping) +
-      "), magnetic actuator alpha = " + FormatValue(a) +
+      ") with an attached accelerometer (proof mass " + ShortNumber(m2) + " kg, resonance " +
+      ShortNumber(p.accel_frequency) + " Hz, damping " + ShortNumber(p.accel_damping) +
+      "), magnetic actuator alpha = " + ShortNumber(a) +
       " N/A. Outputs: calibrated accelerometer reading (m/s^2) and relative position (m); "
       "disturbance: wall acceleration (m/s^2). SI units; see docs/plants.md.";
   model.default_fs = p.fs;

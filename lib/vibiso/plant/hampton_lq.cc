@@ -10,7 +10,6 @@
 namespace vibiso {
 namespace {
 
-using plant_internal::FormatValue;
 using plant_internal::kInf;
 
 // One parameter set for all five models; each model's table lists the fields it uses.
@@ -66,7 +65,7 @@ const Fields& LoadCellFields() {
 }
 
 std::string UmbilicalText(double m, double k, double c) {
-  return "m = " + FormatValue(m) + " kg, k = " + FormatValue(k) + " N/m, c = " + FormatValue(c) +
+  return "m = " + ShortNumber(m) + " kg, k = " + ShortNumber(k) + " N/m, c = " + ShortNumber(c) +
          " N s/m";
 }
 
@@ -95,7 +94,7 @@ HamptonLqModel Sdof(const LqParams& p) {
   model.description =
       "Hampton et al. 1992 model 1 (eq. 3): absolute-state single-mass isolator, states x and "
       "x', input i, disturbance (k d + c d')/m; " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      UmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
   return model;
 }
 
@@ -124,7 +123,7 @@ HamptonLqModel SdofRelative(const LqParams& p) {
   model.description =
       "Hampton et al. 1992 model 2 (eq. 4, reconstructed): single-mass isolator with states "
       "x - d and x', input i, disturbance the wall velocity d'; " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      UmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
   return model;
 }
 
@@ -159,7 +158,7 @@ HamptonLqModel SdofAccel(const LqParams& p) {
       "Hampton et al. 1992 model 3 (eqs. 5-8): single-mass isolator with states x - d, x' - d' "
       "and the current i, input the slew rate di/dt, disturbance the wall acceleration d''; "
       "x'' = [-k/m, -c/m, -alpha/m] x is weighted through W11 of eq. (5b); " +
-      UmbilicalText(m, k, c) + ", alpha = " + FormatValue(a) + " N/A.";
+      UmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
   return model;
 }
 
@@ -213,10 +212,10 @@ HamptonLqModel TwoMassAccel(const LqParams& p) {
   }
   model.description =
       "Hampton et al. 1992 model 4 (eqs. 9-10): experiment m1 (" + UmbilicalText(m1, k1, c1) +
-      ") with an accelerometer proof mass m2 = " + FormatValue(m2) +
-      " kg on k2 = " + FormatValue(k2) + " N/m, c2 = " + FormatValue(c2) +
+      ") with an accelerometer proof mass m2 = " + ShortNumber(m2) +
+      " kg on k2 = " + ShortNumber(k2) + " N/m, c2 = " + ShortNumber(c2) +
       " N s/m; relative states, input i, disturbance the wall acceleration d''; alpha = " +
-      FormatValue(a) + " N/A." +
+      ShortNumber(a) + " N/A." +
       (p.integral_state == 1
            ? " Includes the paper's integral state x0 (x0' = x2), an uncontrollable mode at s = 0."
            : "");
@@ -246,13 +245,13 @@ HamptonLqModel TwoMassLoadCell(const LqParams& p) {
     model.state_units.insert(model.state_units.begin(), "m s");
   }
   model.description =
-      "Hampton et al. 1992 model 5 (eq. 11, reconstructed): a plate m1 = " + FormatValue(m1) +
-      " kg on the actuator, tied to the wall by the umbilicals (k = " + FormatValue(k1) +
-      " N/m, c = " + FormatValue(c1) + " N s/m), carries the experiment m2 = " + FormatValue(m2) +
-      " kg on a load cell k2 = " + FormatValue(k2) + " N/m, c2 = " + FormatValue(c2) +
+      "Hampton et al. 1992 model 5 (eq. 11, reconstructed): a plate m1 = " + ShortNumber(m1) +
+      " kg on the actuator, tied to the wall by the umbilicals (k = " + ShortNumber(k1) +
+      " N/m, c = " + ShortNumber(c1) + " N s/m), carries the experiment m2 = " + ShortNumber(m2) +
+      " kg on a load cell k2 = " + ShortNumber(k2) + " N/m, c2 = " + ShortNumber(c2) +
       " N s/m; experiment acceleration -(k2 x2 + c2 x4)/m2; input i, disturbance the wall "
       "acceleration d''; alpha = " +
-      FormatValue(a) + " N/A." +
+      ShortNumber(a) + " N/A." +
       (p.integral_state == 1
            ? " Includes the paper's integral state x0 (x0' = x2), an uncontrollable mode at s = 0."
            : "");
@@ -290,7 +289,7 @@ double SensorStiffnessPerMass(const HamptonLqModel& m) {
 void CheckWeight(const std::string& model, const std::string& what, double v, bool positive) {
   const bool ok = std::isfinite(v) && (positive ? v > 0 : v >= 0);
   if (!ok) {
-    throw UsageError("LQ weights for model '" + model + "': " + what + " = " + FormatValue(v) +
+    throw UsageError("LQ weights for model '" + model + "': " + what + " = " + ShortNumber(v) +
                      (positive ? " must be finite and > 0" : " must be finite and >= 0"));
   }
 }
@@ -377,7 +376,7 @@ Eigen::MatrixXd HamptonLqStateWeight(const HamptonLqModel& model, const HamptonL
       const double g = SensorStiffnessPerMass(model);
       W1(n - 3, n - 3) += w.rho * g * g;
     } else {
-      throw UsageError("LQ weights for model '" + model.name + "': rho = " + FormatValue(w.rho) +
+      throw UsageError("LQ weights for model '" + model.name + "': rho = " + ShortNumber(w.rho) +
                        " needs an acceleration state; model '" + model.name +
                        "' has none (use sdof-accel or a two-mass model, or rho = 0)");
     }

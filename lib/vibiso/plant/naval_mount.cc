@@ -167,13 +167,13 @@ PlantModel MakeNavalMount(const P& p) {
   model.disturbance_units = {"N", "N", "N m"};
   model.name = "naval-mount";
   model.description =
-      "Active naval mount (Hatonen et al. 2007): a " + plant_internal::FormatValue(p.raft_mass) +
+      "Active naval mount (Hatonen et al. 2007): a " + ShortNumber(p.raft_mass) +
       " kg raft on an elastomeric mount with its fundamental resonance at " +
-      plant_internal::FormatValue(p.mount_resonance) +
+      ShortNumber(p.mount_resonance) +
       " Hz, six electrodynamic shakers in a shallow hexapod (input: amplifier command, V, " +
-      plant_internal::FormatValue(p.shaker_force_constant) +
+      ShortNumber(p.shaker_force_constant) +
       " N/V) and six collocated accelerometers along the stingers (V, " +
-      plant_internal::FormatValue(p.accelerometer_sensitivity) +
+      ShortNumber(p.accelerometer_sensitivity) +
       " V/(m/s^2)); disturbance is machinery force/moment on the raft. Badly conditioned at "
       "60 Hz like the paper's Table 1; see docs/plants.md.";
   model.default_fs = p.fs;

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <string>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/plant/plant_model.h"
 
 namespace vibiso::plant_internal {
@@ -34,16 +34,10 @@ double GetField(const P& p, const ParamField<P>& f) {
   return std::visit([&](auto m) { return static_cast<double>(p.*m); }, f.member);
 }
 
-inline std::string FormatValue(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 template <typename P>
 std::string RangeText(const ParamField<P>& f) {
-  std::string lo = f.lo == -kInf ? "-inf" : FormatValue(f.lo);
-  std::string hi = f.hi == kInf ? "inf" : FormatValue(f.hi);
+  std::string lo = f.lo == -kInf ? "-inf" : ShortNumber(f.lo);
+  std::string hi = f.hi == kInf ? "inf" : ShortNumber(f.hi);
   return std::string(f.lo_open ? "(" : "[") + lo + ", " + hi + "]";
 }
 
@@ -56,7 +50,7 @@ void ValidateParams(const std::string& plant, const std::vector<ParamField<P>>& 
     const double v = GetField(p, f);
     const bool ok = std::isfinite(v) && (f.lo_open ? v > f.lo : v >= f.lo) && v <= f.hi;
     if (!ok) {
-      throw UsageError("plant '" + plant + "': parameter " + f.name + " = " + FormatValue(v) +
+      throw UsageError("plant '" + plant + "': parameter " + f.name + " = " + ShortNumber(v) +
                        " is not physical; expected a value in " + RangeText(f) + " " + f.unit);
     }
   }
@@ -95,7 +89,7 @@ P ApplyOverrides(const std::string& plant, const std::vector<ParamField<P>>& fie
                                   value >= field->lo && value <= field->hi;
             if (!integral) {
               throw UsageError("plant '" + plant + "': parameter " + name + " = " +
-                               FormatValue(value) + " must be an integer in " + RangeText(*field));
+                               ShortNumber(value) + " must be an integer in " + RangeText(*field));
             }
             p.*m = static_cast<T>(value);
           }

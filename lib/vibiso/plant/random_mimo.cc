@@ -56,14 +56,12 @@ RandomMimoParams RandomMimoParamsWithOverrides(const ParamMap& overrides) {
 PlantModel MakeRandomMimo(const RandomMimoParams& p) {
   plant_internal::ValidateParams("random-mimo", Fields(), p);
   if (p.f_max < p.f_min) {
-    throw UsageError(
-        "plant 'random-mimo': parameter f_max = " + plant_internal::FormatValue(p.f_max) +
-        " Hz must be >= f_min = " + plant_internal::FormatValue(p.f_min) + " Hz");
+    throw UsageError("plant 'random-mimo': parameter f_max = " + ShortNumber(p.f_max) +
+                     " Hz must be >= f_min = " + ShortNumber(p.f_min) + " Hz");
   }
   if (p.zeta_max < p.zeta_min) {
-    throw UsageError(
-        "plant 'random-mimo': parameter zeta_max = " + plant_internal::FormatValue(p.zeta_max) +
-        " must be >= zeta_min = " + plant_internal::FormatValue(p.zeta_min));
+    throw UsageError("plant 'random-mimo': parameter zeta_max = " + ShortNumber(p.zeta_max) +
+                     " must be >= zeta_min = " + ShortNumber(p.zeta_min));
   }
   const int n = p.states, m = p.inputs, q = p.outputs, d = p.disturbances;
   std::mt19937_64 rng(p.seed);
@@ -109,13 +107,11 @@ PlantModel MakeRandomMimo(const RandomMimoParams& p) {
 
   PlantModel model;
   model.name = "random-mimo";
-  model.description =
-      "Random stable continuous-time plant: " + std::to_string(n) + " states, " +
-      std::to_string(m) + " inputs, " + std::to_string(q) + " outputs, seed " +
-      std::to_string(p.seed) + "; modes log-uniform in [" + plant_internal::FormatValue(p.f_min) +
-      ", " + plant_internal::FormatValue(p.f_max) + "] Hz, damping in [" +
-      plant_internal::FormatValue(p.zeta_min) + ", " + plant_internal::FormatValue(p.zeta_max) +
-      "], hidden by a random real similarity.";
+  model.description = "Random stable continuous-time plant: " + std::to_string(n) + " states, " +
+                      std::to_string(m) + " inputs, " + std::to_string(q) + " outputs, seed " +
+                      std::to_string(p.seed) + "; modes log-uniform in [" + ShortNumber(p.f_min) +
+                      ", " + ShortNumber(p.f_max) + "] Hz, damping in [" + ShortNumber(p.zeta_min) +
+                      ", " + ShortNumber(p.zeta_max) + "], hidden by a random real similarity.";
   model.plant.A = T * Am * Tinv;
   model.plant.B = T * Bm;
   model.plant.C = Cm * Tinv;

@@ -186,11 +186,10 @@ PlantModel MakeUqp(const UqpParams& p) {
   model.description =
       "Ultra Quiet Platform (Agrawal & Chen 2004): cubic Stewart platform with six piezo struts "
       "(input: amplifier command, V, " +
-      plant_internal::FormatValue(p.piezo_gain * 1e6) +
+      ShortNumber(p.piezo_gain * 1e6) +
       " um/V) carrying a rigid payload on a spacecraft-bus mockup; outputs are the six strut "
       "geophones (GS-11D-like, " +
-      plant_internal::FormatValue(p.geophone_sensitivity) + " V/(m/s), " +
-      plant_internal::FormatValue(p.geophone_frequency) +
+      ShortNumber(p.geophone_sensitivity) + " V/(m/s), " + ShortNumber(p.geophone_frequency) +
       " Hz); disturbance is the bass shaker's coil force on the bus (N, 89 N peak, ~40 Hz "
       "resonance). Units SI; see docs/plants.md.";
   model.default_fs = p.fs;

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 extern char** environ;
 
@@ -43,9 +44,7 @@ std::string Quote(const std::string& s) {
 
 std::string Num(double v) {
   if (!std::isfinite(v)) return "NaN";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  return ShortNumber(v, 9);
 }
 
 // The script lines for one axis (which = "x" or "y").

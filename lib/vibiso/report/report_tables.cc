@@ -1,11 +1,11 @@
 #include "vibiso/report/report_tables.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso {
 
@@ -47,17 +47,13 @@ std::string ColumnTitle(const TableColumn& c) {
 std::string CsvNumber(double v) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", CsvDigits(), v);
-  return buf;
+  return ShortNumber(v, CsvDigits());
 }
 
 std::string HumanNumber(double v, int digits) {
   if (std::isnan(v)) return "\u2013";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return ShortNumber(v, digits);
 }
 
 std::string CsvField(const std::string& t) {
@@ -130,9 +126,7 @@ std::string TexEscape(const std::string& t) {
 std::string TexNumber(double v, int digits) {
   if (std::isnan(v)) return "--";
   if (std::isinf(v)) return v > 0 ? "$\\infty$" : "$-\\infty$";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, std::fabs(v));
-  std::string s = buf;
+  std::string s = ShortNumber(std::fabs(v), digits);
   const std::size_t e = s.find('e');
   if (e != std::string::npos) {
     const std::string mantissa = s.substr(0, e);

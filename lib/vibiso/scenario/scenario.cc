@@ -1,7 +1,6 @@
 #include "vibiso/scenario/scenario.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -31,14 +30,6 @@ std::string ProfileText(const std::vector<ProfilePoint>& p) {
 }
 
 }  // namespace
-
-std::string FormatNumber(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (std::isfinite(v) && s.find_first_of(".eE") == std::string::npos) s += ".0";
-  return s;
-}
 
 std::vector<double> DefaultSensorNoiseRms(const PlantModel& model) {
   const auto& units = model.plant.output_units;

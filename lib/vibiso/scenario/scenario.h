@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/core/format.h"  // FormatNumber, which the scenario TOML writes numbers with
 #include "vibiso/plant/plant_model.h"
 #include "vibiso/scenario/disturbance.h"
 #include "vibiso/scenario/excitation.h"
@@ -76,8 +77,5 @@ std::string DescribeScenario(const Scenario& scenario);
 // its output unit, from the sensing chain each built-in plant models (docs/scenarios.md says
 // where each comes from); zeros for a plant it does not know.
 std::vector<double> DefaultSensorNoiseRms(const PlantModel& model);
-
-// Shortest decimal text that reads back as the same double (std::to_chars), as in the TOML.
-std::string FormatNumber(double v);
 
 }  // namespace vibiso

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/core/toml_text.h"
 #include "vibiso/files/atomic_output.h"
@@ -108,21 +109,6 @@ std::string TomlList(const std::vector<std::string>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + TomlQuote(v[i]);
   return s + "]";
-}
-
-// Shortest text that reads back as the same double, as a TOML float.
-std::string TomlDouble(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  std::string s(buf, r.ptr);
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s;
-}
-
-std::string HumanDouble(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
 }
 
 // One selected channel: where it comes from in the file, and what it is called in the log.
@@ -256,7 +242,7 @@ std::string ResolvedToml(const IngestOptions& o, const IngestResult& r) {
   s += "\n[ingest.resolved]\n";
   s += "format = " + TomlQuote(r.format) + "\n";
   s += "format_detail = " + TomlQuote(r.format_detail) + "\n";
-  s += "fs_hz = " + TomlDouble(r.fs) + "\n";
+  s += "fs_hz = " + FormatNumber(r.fs) + "\n";
   s += "input_names = " + TomlList(r.u.names) + "\n";
   s += "output_names = " + TomlList(r.y.names) + "\n";
   if (r.x) s += "reference_names = " + TomlList(r.x->names) + "\n";
@@ -348,8 +334,8 @@ std::string IngestResult::BriefReport() const {
   std::string s = output + ": " + std::to_string(rows) + " rows x (" + std::to_string(u.size()) +
                   " u, " + std::to_string(y.size()) + " y";
   if (x) s += ", " + std::to_string(x->size()) + " x";
-  s += ") at " + HumanDouble(fs) + " Hz (" + HumanDouble(duration_s) + " s) from " + input + " (" +
-       format_detail + ")";
+  s += ") at " + RoundTripNumber(fs) + " Hz (" + RoundTripNumber(duration_s) + " s) from " + input +
+       " (" + format_detail + ")";
   return s;
 }
 
@@ -454,7 +440,7 @@ IngestResult Ingest(const IngestOptions& o) {
       }
       fs = mat->ReadScalar(var);
       if (!(fs > 0) || !std::isfinite(fs)) {
-        throw InputError(in + ": variable '" + var + "' = " + HumanDouble(fs) +
+        throw InputError(in + ": variable '" + var + "' = " + RoundTripNumber(fs) +
                          " is not a positive sample rate in Hz");
       }
     }
@@ -477,7 +463,7 @@ IngestResult Ingest(const IngestOptions& o) {
       CheckHz(*fs_number, o.fs);
       if (std::abs(*fs_number - fs) > 1e-9 * fs) {
         throw UsageError("--fs " + Trim(o.fs) + " disagrees with the sample rate of " + in + " (" +
-                         HumanDouble(fs) + " Hz); leave --fs out to use the file's rate");
+                         RoundTripNumber(fs) + " Hz); leave --fs out to use the file's rate");
       }
     }
   }
