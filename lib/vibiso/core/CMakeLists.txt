@@ -1,5 +1,6 @@
 add_library(vibiso_core
   error.cc
+  checks.cc
   log.cc
   allocator.cc
   format.cc

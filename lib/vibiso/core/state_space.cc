@@ -2,47 +2,39 @@
 
 #include <cmath>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
-namespace {
-
-bool AllFinite(const Eigen::MatrixXd& m) { return m.allFinite(); }
-
-std::string Shape(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
-}  // namespace
-
 bool StateSpace::IsValid(const std::string& what, std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = what + ": " + m;
     return false;
   };
   const Eigen::Index n = A.rows();
-  if (A.cols() != n) return fail("A must be square, got " + Shape(A));
-  if (B.rows() != n) return fail("B must have " + std::to_string(n) + " rows, got " + Shape(B));
-  if (C.cols() != n) return fail("C must have " + std::to_string(n) + " columns, got " + Shape(C));
+  if (A.cols() != n) return fail("A must be square, got " + CompactShapeText(A));
+  if (B.rows() != n)
+    return fail("B must have " + std::to_string(n) + " rows, got " + CompactShapeText(B));
+  if (C.cols() != n)
+    return fail("C must have " + std::to_string(n) + " columns, got " + CompactShapeText(C));
   if (D.rows() != C.rows() || D.cols() != B.cols()) {
     return fail("D must be " + std::to_string(C.rows()) + "x" + std::to_string(B.cols()) +
-                ", got " + Shape(D));
+                ", got " + CompactShapeText(D));
   }
   if (!(dt >= 0.0) || !std::isfinite(dt)) return fail("dt must be >= 0 s and finite");
-  if (!AllFinite(A) || !AllFinite(B) || !AllFinite(C) || !AllFinite(D)) {
+  if (!A.allFinite() || !B.allFinite() || !C.allFinite() || !D.allFinite()) {
     return fail("a matrix entry is not finite");
   }
   auto check_len = [&](const std::vector<std::string>& v, Eigen::Index len, const char* label) {
-    return v.empty() || v.size() == static_cast<size_t>(len) ? std::string()
-                                                             : std::string(label) +
-                                                                   " must have " +
-                                                                   std::to_string(len) +
-                                                                   " entries";
+    return v.empty() || v.size() == static_cast<size_t>(len)
+               ? std::string()
+               : std::string(label) + " must have " + std::to_string(len) + " entries";
   };
-  for (const std::string& m :
-       {check_len(input_names, B.cols(), "input_names"), check_len(input_units, B.cols(), "input_units"),
-        check_len(output_names, C.rows(), "output_names"),
-        check_len(output_units, C.rows(), "output_units"), check_len(state_names, n, "state_names")}) {
+  for (const std::string& m : {check_len(input_names, B.cols(), "input_names"),
+                               check_len(input_units, B.cols(), "input_units"),
+                               check_len(output_names, C.rows(), "output_names"),
+                               check_len(output_units, C.rows(), "output_units"),
+                               check_len(state_names, n, "state_names")}) {
     if (!m.empty()) return fail(m);
   }
   return true;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/dsp/fftw_handle.h"
 
@@ -13,15 +14,6 @@ namespace vibiso {
 namespace {
 
 using Eigen::Index;
-
-bool AllFinite(const Eigen::MatrixXcd& h) {
-  for (Index j = 0; j < h.cols(); ++j) {
-    for (Index i = 0; i < h.rows(); ++i) {
-      if (!std::isfinite(h(i, j).real()) || !std::isfinite(h(i, j).imag())) return false;
-    }
-  }
-  return true;
-}
 
 bool IsFinite(std::complex<double> z) { return std::isfinite(z.real()) && std::isfinite(z.imag()); }
 
@@ -77,11 +69,10 @@ FirModel FirFromFrf(const FrfEstimate& estimate, int taps) {
   for (Index j = 0; j < F; ++j) {
     const Eigen::MatrixXcd& h = estimate.response[static_cast<std::size_t>(j)];
     if (h.rows() != q || h.cols() != m) {
-      throw InputError("FirFromFrf: FRF bin " + std::to_string(j) + " is " +
-                       std::to_string(h.rows()) + " x " + std::to_string(h.cols()) + ", expected " +
-                       std::to_string(q) + " x " + std::to_string(m));
+      throw InputError("FirFromFrf: FRF bin " + std::to_string(j) + " is " + ShapeText(h) +
+                       ", expected " + std::to_string(q) + " x " + std::to_string(m));
     }
-    if (AllFinite(h)) {
+    if (h.allFinite()) {
       ++finite_bins;
     } else {
       ++model.filled_bins;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -15,13 +16,9 @@ namespace {
 using Eigen::Index;
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* name) {
-  for (Index c = 0; c < x.cols(); ++c) {
-    for (Index n = 0; n < x.rows(); ++n) {
-      if (!std::isfinite(x(n, c))) {
-        throw InputError(std::string("EstimateFrf: ") + name + " column " + std::to_string(c) +
-                         " has a non-finite value at sample " + std::to_string(n));
-      }
-    }
+  if (const auto e = FirstNonFinite(x)) {
+    throw InputError(std::string("EstimateFrf: ") + name + " column " + std::to_string(e->col) +
+                     " has a non-finite value at sample " + std::to_string(e->row));
   }
 }
 

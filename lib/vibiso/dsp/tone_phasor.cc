@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/dsp/fftw_handle.h"
@@ -221,14 +222,14 @@ void TonePhasorEstimator::Estimate(const Eigen::Ref<const Eigen::MatrixXd>& x, l
                                    Eigen::Ref<Eigen::MatrixXcd> out) {
   Impl& s = *impl_;
   if (x.rows() != s.n || x.cols() != s.channels) {
-    throw UsageError("TonePhasorEstimator::Estimate: x is " + std::to_string(x.rows()) + " x " +
-                     std::to_string(x.cols()) + ", expected window x channels = " +
-                     std::to_string(s.n) + " x " + std::to_string(s.channels));
+    throw UsageError("TonePhasorEstimator::Estimate: x is " + ShapeText(x) +
+                     ", expected window x channels = " + std::to_string(s.n) + " x " +
+                     std::to_string(s.channels));
   }
   if (out.rows() != s.tones || out.cols() != s.channels) {
-    throw UsageError("TonePhasorEstimator::Estimate: out is " + std::to_string(out.rows()) + " x " +
-                     std::to_string(out.cols()) + ", expected tones x channels = " +
-                     std::to_string(s.tones) + " x " + std::to_string(s.channels));
+    throw UsageError("TonePhasorEstimator::Estimate: out is " + ShapeText(out) +
+                     ", expected tones x channels = " + std::to_string(s.tones) + " x " +
+                     std::to_string(s.channels));
   }
   if (!s.bins.empty()) {
     const double two_over_n = 2.0 / static_cast<double>(s.n);

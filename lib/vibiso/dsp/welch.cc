@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/dsp/fftw_handle.h"
@@ -31,13 +32,9 @@ void CheckOverlap(double overlap) {
 }
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& label) {
-  for (Index c = 0; c < x.cols(); ++c) {
-    for (Index n = 0; n < x.rows(); ++n) {
-      if (!std::isfinite(x(n, c))) {
-        throw InputError("WelchCrossSpectra: " + label + " column " + std::to_string(c) +
-                         " has a non-finite value at sample " + std::to_string(n));
-      }
-    }
+  if (const auto e = FirstNonFinite(x)) {
+    throw InputError("WelchCrossSpectra: " + label + " column " + std::to_string(e->col) +
+                     " has a non-finite value at sample " + std::to_string(e->row));
   }
 }
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/version.h"
 
 namespace vibiso::h5 {
@@ -706,9 +707,7 @@ Eigen::VectorXd Location::ReadVector(const std::string& name) const {
   const Dataset d = OpenDataset(name);
   if (d.rank() > 2 ||
       (d.rank() == 2 && d.rows() != 1 && d.cols() != 1 && d.rows() * d.cols() != 0)) {
-    d.Fail("expected a 1-D dataset, got shape " + std::to_string(d.rows()) + " x " +
-               std::to_string(d.cols()),
-           false);
+    d.Fail("expected a 1-D dataset, got shape " + ShapeText(d.rows(), d.cols()), false);
   }
   const Eigen::MatrixXd m = d.ReadMatrix();
   return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());

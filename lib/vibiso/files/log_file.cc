@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/hdf5_util.h"
@@ -33,15 +34,11 @@ void CheckChannels(const ChannelSet& c, double fs, const std::string& where) {
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& block, const ChannelSet& c,
                  int64_t first_row, const std::string& where) {
-  for (Eigen::Index j = 0; j < block.cols(); ++j) {
-    for (Eigen::Index k = 0; k < block.rows(); ++k) {
-      const double v = block(k, j);
-      if (!std::isfinite(v)) {
-        throw InputError(where + ": channel '" + c.names[static_cast<size_t>(j)] +
-                         "' has a non-finite value (" + (std::isnan(v) ? "NaN" : "Inf") +
-                         ") at sample " + std::to_string(first_row + k));
-      }
-    }
+  if (const auto e = FirstNonFinite(block)) {
+    const double v = block(e->row, e->col);
+    throw InputError(where + ": channel '" + c.names[static_cast<size_t>(e->col)] +
+                     "' has a non-finite value (" + (std::isnan(v) ? "NaN" : "Inf") +
+                     ") at sample " + std::to_string(first_row + e->row));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "vibiso/files/model_groups.h"
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -93,8 +94,7 @@ FirModel ReadFirGroup(const h5::Location& where, const std::string& name, Eigen:
   const Eigen::MatrixXd taps = g.ReadMatrix("taps");
   if (taps.cols() != q * m || taps.rows() < 1) {
     throw InputError(g.Where() + "/taps: expected at least one row and " + std::to_string(q * m) +
-                     " columns (outputs x inputs), found " + std::to_string(taps.rows()) + " x " +
-                     std::to_string(taps.cols()));
+                     " columns (outputs x inputs), found " + ShapeText(taps));
   }
   FirModel fir;
   fir.dt = g.GetDouble("dt");
@@ -142,9 +142,8 @@ std::vector<Eigen::MatrixXcd> ReadComplexMatrices(const h5::Location& where,
   if (re.cols() != rows * cols || im.rows() != re.rows() || im.cols() != re.cols()) {
     throw InputError(where.Where() + "/" + name + "_real, _imag: expected " +
                      std::to_string(rows * cols) + " columns (" + std::to_string(rows) + " x " +
-                     std::to_string(cols) + " entries) in both, found " +
-                     std::to_string(re.rows()) + " x " + std::to_string(re.cols()) + " and " +
-                     std::to_string(im.rows()) + " x " + std::to_string(im.cols()));
+                     std::to_string(cols) + " entries) in both, found " + ShapeText(re) + " and " +
+                     ShapeText(im));
   }
   std::vector<Eigen::MatrixXcd> out;
   for (Eigen::Index k = 0; k < re.rows(); ++k) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -16,13 +17,9 @@ namespace {
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& caller,
                  const char* what, const char* prefix) {
-  for (Eigen::Index c = 0; c < x.cols(); ++c) {
-    for (Eigen::Index k = 0; k < x.rows(); ++k) {
-      if (!std::isfinite(x(k, c))) {
-        throw InputError(caller + ": " + what + " channel " + prefix + std::to_string(c + 1) +
-                         " sample " + std::to_string(k) + " is not finite");
-      }
-    }
+  if (const auto e = FirstNonFinite(x)) {
+    throw InputError(caller + ": " + what + " channel " + prefix + std::to_string(e->col + 1) +
+                     " sample " + std::to_string(e->row) + " is not finite");
   }
 }
 
@@ -190,11 +187,10 @@ Eigen::MatrixXd ArxResidual(const ArxModel& model, const Eigen::Ref<const Eigen:
   const Eigen::Index m = model.inputs();
   if (p < 1 || y.cols() != model.outputs() || u.cols() != m || !InputRowsMatch(u, y.rows()) ||
       y.rows() < p) {
-    throw InputError("ArxResidual: data (y " + std::to_string(y.rows()) + " x " +
-                     std::to_string(y.cols()) + ", u " + std::to_string(u.rows()) + " x " +
-                     std::to_string(u.cols()) + ") does not fit an ARX model of order " +
-                     std::to_string(p) + " with " + std::to_string(model.outputs()) +
-                     " outputs and " + std::to_string(m) + " inputs");
+    throw InputError("ArxResidual: data (y " + ShapeText(y) + ", u " + ShapeText(u) +
+                     ") does not fit an ARX model of order " + std::to_string(p) + " with " +
+                     std::to_string(model.outputs()) + " outputs and " + std::to_string(m) +
+                     " inputs");
   }
   const Eigen::Index rows = y.rows() - p;
   Eigen::MatrixXd e = y.middleRows(p, rows);

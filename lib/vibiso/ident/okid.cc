@@ -8,15 +8,12 @@
 #include <limits>
 #include <sstream>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
 namespace vibiso {
 namespace {
-
-std::string Dims(const Eigen::MatrixXd& x) {
-  return std::to_string(x.rows()) + " x " + std::to_string(x.cols());
-}
 
 struct EraCore {
   EraResult result;
@@ -120,12 +117,13 @@ void CheckMarkov(const std::vector<Eigen::MatrixXd>& markov, int alpha, int beta
                      std::to_string(need - 1) + ", got " + std::to_string(markov.size()));
   }
   if (markov[0].rows() < 1 || markov[0].cols() < 1) {
-    throw UsageError(who + ": Markov parameters must be at least 1 x 1, got " + Dims(markov[0]));
+    throw UsageError(who + ": Markov parameters must be at least 1 x 1, got " +
+                     ShapeText(markov[0]));
   }
   for (std::size_t k = 0; k < need; ++k) {
     if (markov[k].rows() != markov[0].rows() || markov[k].cols() != markov[0].cols()) {
-      throw UsageError(who + ": Markov parameter " + std::to_string(k) + " is " + Dims(markov[k]) +
-                       ", parameter 0 is " + Dims(markov[0]));
+      throw UsageError(who + ": Markov parameter " + std::to_string(k) + " is " +
+                       ShapeText(markov[k]) + ", parameter 0 is " + ShapeText(markov[0]));
     }
     if (!markov[k].allFinite()) {
       throw UsageError(who + ": Markov parameter " + std::to_string(k) + " is not finite");

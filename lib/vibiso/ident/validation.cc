@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -21,10 +22,6 @@ double ChiSquared99(int d) {
   const double a = 2.0 / (9.0 * d);
   const double t = 1.0 - a + kUpper99 * std::sqrt(a);
   return d * t * t * t;
-}
-
-std::string Shape(Eigen::Index r, Eigen::Index c) {
-  return std::to_string(r) + " x " + std::to_string(c);
 }
 
 void CheckLags(int lags, Eigen::Index n, const char* who) {
@@ -47,8 +44,8 @@ ArxModel WithInputs(const ArxModel& model, Eigen::Index m) {
 Eigen::VectorXd FitPercent(const Eigen::Ref<const Eigen::MatrixXd>& y,
                            const Eigen::Ref<const Eigen::MatrixXd>& yhat) {
   if (y.rows() != yhat.rows() || y.cols() != yhat.cols()) {
-    throw InputError("FitPercent: measured y is " + Shape(y.rows(), y.cols()) +
-                     " but prediction is " + Shape(yhat.rows(), yhat.cols()));
+    throw InputError("FitPercent: measured y is " + ShapeText(y.rows(), y.cols()) +
+                     " but prediction is " + ShapeText(yhat.rows(), yhat.cols()));
   }
   if (y.rows() == 0) throw InputError("FitPercent: no samples (n = 0)");
   Eigen::VectorXd fit(y.cols());
@@ -99,8 +96,8 @@ Validation ValidateArx(const ArxModel& model, const Eigen::Ref<const Eigen::Matr
   for (int i = 0; i < p; ++i) {
     if (model.alpha[i].rows() != q || model.alpha[i].cols() != q) {
       throw InputError("ValidateArx: alpha_" + std::to_string(i + 1) + " is " +
-                       Shape(model.alpha[i].rows(), model.alpha[i].cols()) + ", expected " +
-                       Shape(q, q) + " for y with " + std::to_string(q) + " outputs");
+                       ShapeText(model.alpha[i].rows(), model.alpha[i].cols()) + ", expected " +
+                       ShapeText(q, q) + " for y with " + std::to_string(q) + " outputs");
     }
   }
   if (!(model.beta.empty() && m == 0) && static_cast<int>(model.beta.size()) != p) {
@@ -110,8 +107,8 @@ Validation ValidateArx(const ArxModel& model, const Eigen::Ref<const Eigen::Matr
   for (size_t i = 0; i < model.beta.size(); ++i) {
     if (model.beta[i].rows() != q || model.beta[i].cols() != m) {
       throw InputError("ValidateArx: beta_" + std::to_string(i + 1) + " is " +
-                       Shape(model.beta[i].rows(), model.beta[i].cols()) + ", expected " +
-                       Shape(q, m) + " for u with " + std::to_string(m) + " inputs");
+                       ShapeText(model.beta[i].rows(), model.beta[i].cols()) + ", expected " +
+                       ShapeText(q, m) + " for u with " + std::to_string(m) + " inputs");
     }
   }
   if (u.rows() != n) {
@@ -170,14 +167,14 @@ Validation ValidateStateSpace(const StateSpace& model, const Eigen::Ref<const Ei
   const Eigen::Index nx = model.states(), m = model.inputs(), q = model.outputs();
   const Eigen::Index n = y.rows();
   if (y.cols() != q || u.cols() != m || u.rows() != n) {
-    throw InputError("ValidateStateSpace: data (y " + Shape(y.rows(), y.cols()) + ", u " +
-                     Shape(u.rows(), u.cols()) + ") does not fit a model with " +
+    throw InputError("ValidateStateSpace: data (y " + ShapeText(y.rows(), y.cols()) + ", u " +
+                     ShapeText(u.rows(), u.cols()) + ") does not fit a model with " +
                      std::to_string(q) + " outputs and " + std::to_string(m) + " inputs");
   }
   const bool observer = K.size() > 0;
   if (observer && (K.rows() != nx || K.cols() != q)) {
-    throw InputError("ValidateStateSpace: observer gain K is " + Shape(K.rows(), K.cols()) +
-                     ", expected " + Shape(nx, q) + " (states x outputs) or empty");
+    throw InputError("ValidateStateSpace: observer gain K is " + ShapeText(K.rows(), K.cols()) +
+                     ", expected " + ShapeText(nx, q) + " (states x outputs) or empty");
   }
   if (n == 0) throw InputError("ValidateStateSpace: no samples (N = 0)");
   CheckLags(whiteness_lags, n, "ValidateStateSpace");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
@@ -137,7 +138,7 @@ ClosedLoopResult RunClosedLoop(const ReplayPlant& plant,
   if (r > 0 && (reference.rows() != n || reference.cols() != r)) {
     throw InputError("replay: the controller needs a reference of " + std::to_string(r) +
                      " channels over " + std::to_string(n) + " samples, got " +
-                     std::to_string(reference.rows()) + " x " + std::to_string(reference.cols()));
+                     ShapeText(reference));
   }
   CheckOptions(options, m);
 

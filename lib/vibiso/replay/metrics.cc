@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/signals.h"
@@ -39,13 +40,9 @@ nlohmann::json J(double v) {
 }
 
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& what) {
-  for (Index c = 0; c < x.cols(); ++c) {
-    for (Index k = 0; k < x.rows(); ++k) {
-      if (!std::isfinite(x(k, c))) {
-        throw InputError("attenuation metrics: " + what + " column " + std::to_string(c + 1) +
-                         " has a non-finite value at sample " + std::to_string(k));
-      }
-    }
+  if (const auto e = FirstNonFinite(x)) {
+    throw InputError("attenuation metrics: " + what + " column " + std::to_string(e->col + 1) +
+                     " has a non-finite value at sample " + std::to_string(e->row));
   }
 }
 
@@ -357,9 +354,7 @@ std::string Fixed(double v, int decimals) {
 
 std::string Sci(double v) {
   if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
+  return ShortNumber(v, 4);
 }
 
 std::string Pad(const std::string& s, std::size_t width, bool right = false) {
@@ -457,16 +452,13 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
     throw InputError("attenuation metrics: before (uncontrolled sensors) is empty (" +
                      std::to_string(n) + " x " + std::to_string(q) + ")");
   }
-  auto shape = [](const Eigen::Ref<const Eigen::MatrixXd>& x) {
-    return std::to_string(x.rows()) + " x " + std::to_string(x.cols());
-  };
   if (after.rows() != n || after.cols() != q) {
-    throw InputError("attenuation metrics: after (controlled sensors) is " + shape(after) +
-                     ", expected " + shape(before) + " like before");
+    throw InputError("attenuation metrics: after (controlled sensors) is " + ShapeText(after) +
+                     ", expected " + ShapeText(before) + " like before");
   }
   if (noise.size() != 0 && (noise.rows() != n || noise.cols() != q)) {
-    throw InputError("attenuation metrics: noise is " + shape(noise) + ", expected " +
-                     shape(before) + " like before (or empty)");
+    throw InputError("attenuation metrics: noise is " + ShapeText(noise) + ", expected " +
+                     ShapeText(before) + " like before (or empty)");
   }
   if (u.rows() != n && !(m == 0)) {
     throw InputError("attenuation metrics: u (actuators) has " + std::to_string(u.rows()) +

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "vibiso/control/batch/learning_gain.h"
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/dsp/tone_phasor.h"
@@ -18,10 +19,6 @@ namespace {
 using Eigen::Index;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Shape(Index rows, Index cols) {
-  return std::to_string(rows) + " x " + std::to_string(cols);
-}
 
 // JSON has no infinity or NaN: those are null.
 nlohmann::json J(double v) {
@@ -116,8 +113,8 @@ RepetitionMetrics ComputeRepetitionMetrics(const Eigen::Ref<const Eigen::MatrixX
   const std::string what = "repetition metrics";
   const int reps = CheckRecord(y, fs, repetition_samples, what);
   if (y0.rows() != y.rows() || y0.cols() != y.cols()) {
-    throw InputError(what + ": y is " + Shape(y.rows(), y.cols()) + " but y0 is " +
-                     Shape(y0.rows(), y0.cols()) + " (expected the same samples x sensors)");
+    throw InputError(what + ": y is " + ShapeText(y.rows(), y.cols()) + " but y0 is " +
+                     ShapeText(y0.rows(), y0.cols()) + " (expected the same samples x sensors)");
   }
   if (!y0.allFinite()) throw InputError(what + ": y0 has non-finite samples");
   const Index R = repetition_samples;
@@ -180,8 +177,8 @@ DirectionDecay MeasureDirectionDecay(const Eigen::Ref<const Eigen::MatrixXd>& y,
   const Index q = y.cols();
   if (prediction.coordinates.rows() != q || prediction.coordinates.cols() != q) {
     throw InputError(what + ": prediction.coordinates is " +
-                     Shape(prediction.coordinates.rows(), prediction.coordinates.cols()) +
-                     ", expected " + Shape(q, q) + " for the record's " + std::to_string(q) +
+                     ShapeText(prediction.coordinates.rows(), prediction.coordinates.cols()) +
+                     ", expected " + ShapeText(q, q) + " for the record's " + std::to_string(q) +
                      " sensors");
   }
   if (prediction.contraction.size() != q) {

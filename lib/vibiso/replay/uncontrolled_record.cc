@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/plant/simulate.h"
 
@@ -15,8 +16,7 @@ UncontrolledRecord UncontrolledFromTruth(const LogTruth& truth) {
         truth.sensor_noise.data.cols() != r.y0.cols()) {
       throw InputError("truth: sensor_noise is " + std::to_string(truth.sensor_noise.samples()) +
                        " x " + std::to_string(truth.sensor_noise.channels()) +
-                       ", the disturbance " + std::to_string(r.y0.rows()) + " x " +
-                       std::to_string(r.y0.cols()));
+                       ", the disturbance " + ShapeText(r.y0));
     }
     r.noise = truth.sensor_noise.data;
     r.y0 += r.noise;
@@ -30,9 +30,8 @@ Eigen::MatrixXd UncontrolledFromRecording(const Signals& y, const Signals& u,
   if (u.channels() > 0) {
     const Eigen::MatrixXd gu = PlantResponse(plant, u.data);
     if (gu.rows() != y0.rows() || gu.cols() != y0.cols()) {
-      throw InputError("recorded log: the plant's response to u is " + std::to_string(gu.rows()) +
-                       " x " + std::to_string(gu.cols()) + ", y is " + std::to_string(y0.rows()) +
-                       " x " + std::to_string(y0.cols()));
+      throw InputError("recorded log: the plant's response to u is " + ShapeText(gu) + ", y is " +
+                       ShapeText(y0));
     }
     y0 -= gu;
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -28,9 +29,8 @@ void CheckFir(const std::string& who, const FirModel& model, Eigen::Index* l, Ei
   for (size_t j = 0; j < model.taps.size(); ++j) {
     const Eigen::MatrixXd& g = model.taps[j];
     if (g.rows() != *l || g.cols() != *m) {
-      throw InputError(who + ": plant FIR tap " + std::to_string(j) + " is " +
-                       std::to_string(g.rows()) + " x " + std::to_string(g.cols()) + ", expected " +
-                       std::to_string(*l) + " x " + std::to_string(*m));
+      throw InputError(who + ": plant FIR tap " + std::to_string(j) + " is " + ShapeText(g) +
+                       ", expected " + std::to_string(*l) + " x " + std::to_string(*m));
     }
     if (!g.allFinite()) {
       throw InputError(who + ": plant FIR tap " + std::to_string(j) + " has a non-finite entry");

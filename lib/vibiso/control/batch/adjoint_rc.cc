@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/dsp/real_fft.h"
 
@@ -34,9 +35,8 @@ void CheckFir(const FirModel& plant, const std::string& prefix) {
   for (std::size_t j = 0; j < plant.taps.size(); ++j) {
     if (plant.taps[j].rows() != q || plant.taps[j].cols() != m) {
       throw InputError(prefix + ": plant model: tap " + std::to_string(j) + " is " +
-                       std::to_string(plant.taps[j].rows()) + " x " +
-                       std::to_string(plant.taps[j].cols()) + ", expected " + std::to_string(q) +
-                       " x " + std::to_string(m) + " as tap 0");
+                       ShapeText(plant.taps[j]) + ", expected " + std::to_string(q) + " x " +
+                       std::to_string(m) + " as tap 0");
     }
     if (!plant.taps[j].allFinite()) {
       throw InputError(prefix + ": plant model: tap " + std::to_string(j) +
@@ -311,8 +311,7 @@ void AdjointRepetitiveController::UpdateBatch(const Eigen::Ref<const Eigen::Matr
   }
   if (y_period.rows() != s.N || y_period.cols() != s.q) {
     throw InputError("adjoint: UpdateBatch: expected one period of y, " + std::to_string(s.N) +
-                     " x " + std::to_string(s.q) + ", got " + std::to_string(y_period.rows()) +
-                     " x " + std::to_string(y_period.cols()));
+                     " x " + std::to_string(s.q) + ", got " + ShapeText(y_period));
   }
   // U_p(k) = U_{p-1}(k) - b G(k)^H Y_{p-1}(k): the circular correlation sum_i G_i^T y(tau + i)
   // over the period, bin by bin.

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -209,9 +210,9 @@ FrequencyDomainClearBox::FrequencyDomainClearBox(
   for (Index i = 0; i < f; ++i) {
     const Eigen::MatrixXcd& g = plant_response[static_cast<std::size_t>(i)];
     if (g.rows() != q || g.cols() != m) {
-      throw UsageError("fdcb: plant_response[" + std::to_string(i + 1) + "] is " +
-                       std::to_string(g.rows()) + " x " + std::to_string(g.cols()) + ", expected " +
-                       std::to_string(q) + " x " + std::to_string(m) + " like plant_response[1]");
+      throw UsageError("fdcb: plant_response[" + std::to_string(i + 1) + "] is " + ShapeText(g) +
+                       ", expected " + std::to_string(q) + " x " + std::to_string(m) +
+                       " like plant_response[1]");
     }
   }
 
@@ -305,9 +306,8 @@ const CancellationAllocation& FrequencyDomainClearBox::last_allocation() const {
 
 void FrequencyDomainClearBox::SetPhasors(const Eigen::Ref<const Eigen::MatrixXcd>& U) {
   if (U.rows() != s_->f || U.cols() != s_->m) {
-    throw UsageError("fdcb: SetPhasors: U is " + std::to_string(U.rows()) + " x " +
-                     std::to_string(U.cols()) + ", expected f x m = " + std::to_string(s_->f) +
-                     " x " + std::to_string(s_->m));
+    throw UsageError("fdcb: SetPhasors: U is " + ShapeText(U) +
+                     ", expected f x m = " + std::to_string(s_->f) + " x " + std::to_string(s_->m));
   }
   s_->U = U;
 }
@@ -352,9 +352,9 @@ void FrequencyDomainClearBox::Update(const Eigen::Ref<const Eigen::MatrixXd>& wi
                                      long long k0) {
   State& s = *s_;
   if (window.rows() != s.batch || window.cols() != s.q) {
-    throw UsageError("fdcb: Update: the window is " + std::to_string(window.rows()) + " x " +
-                     std::to_string(window.cols()) + ", expected batch x q = " +
-                     std::to_string(s.batch) + " x " + std::to_string(s.q));
+    throw UsageError("fdcb: Update: the window is " + ShapeText(window) +
+                     ", expected batch x q = " + std::to_string(s.batch) + " x " +
+                     std::to_string(s.q));
   }
   s.estimator.Estimate(window, k0, s.Y);
   ++s.repetitions;

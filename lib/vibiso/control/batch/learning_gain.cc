@@ -9,6 +9,7 @@
 #include <numeric>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -29,10 +30,6 @@ constexpr double kZeroSingularRel = 1e-12;
 // back-substituted ones when eigenvalues cluster, e.g. G L = gamma I).
 constexpr double kNormalRel = 1e-10;
 
-std::string Dims(const Eigen::Ref<const Eigen::MatrixXcd>& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
 void CheckFinite(const Eigen::Ref<const Eigen::MatrixXcd>& m, const std::string& who) {
   if (!m.allFinite()) throw NumericalError(who + " has non-finite entries");
 }
@@ -42,8 +39,8 @@ Eigen::MatrixXcd PhaseCancellation(const Eigen::Ref<const Eigen::MatrixXcd>& G, 
   const Eigen::Index q = G.rows();
   if (G.rows() != G.cols()) {
     throw NumericalError(
-        "LearningGain: the phase-cancellation law (eqs. 33-34) needs a square G, got " + Dims(G) +
-        " (use --law svd or reginv)");
+        "LearningGain: the phase-cancellation law (eqs. 33-34) needs a square G, got " +
+        CompactShapeText(G) + " (use --law svd or reginv)");
   }
   const double smax = Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues()(0);
   if (!(smax > 0.0)) throw NumericalError("LearningGain: G is zero (no actuator reaches a sensor)");
@@ -148,7 +145,8 @@ Eigen::MatrixXcd LearningGain(const Eigen::Ref<const Eigen::MatrixXcd>& G,
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
   if (G.rows() < 1 || G.cols() < 1) {
-    throw UsageError("LearningGain: G is empty (" + Dims(G) + "), expected q x m with q, m >= 1");
+    throw UsageError("LearningGain: G is empty (" + CompactShapeText(G) +
+                     "), expected q x m with q, m >= 1");
   }
   CheckFinite(G, "LearningGain: G");
   const double gamma = options.gain;
@@ -180,8 +178,8 @@ Eigen::MatrixXcd LearningGain(const Eigen::Ref<const Eigen::MatrixXcd>& G,
 IterationAnalysis AnalyseIteration(const Eigen::Ref<const Eigen::MatrixXcd>& G,
                                    const Eigen::Ref<const Eigen::MatrixXcd>& L) {
   if (G.rows() < 1 || G.cols() < 1 || L.rows() != G.cols() || L.cols() != G.rows()) {
-    throw UsageError("AnalyseIteration: G is " + Dims(G) + " and L is " + Dims(L) +
-                     ", expected q x m and m x q with q, m >= 1");
+    throw UsageError("AnalyseIteration: G is " + CompactShapeText(G) + " and L is " +
+                     CompactShapeText(L) + ", expected q x m and m x q with q, m >= 1");
   }
   CheckFinite(G, "AnalyseIteration: G");
   CheckFinite(L, "AnalyseIteration: L");

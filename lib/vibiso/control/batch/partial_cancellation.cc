@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -28,18 +29,15 @@ constexpr double kRefineActive = 1e-9;
 // NLopt's tolerance on the scaled command rows (C_k (1 - beta) / u_k - 1 <= tol).
 constexpr double kSlsqpConstraintTol = 1e-10;
 
-std::string Dims(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
-}
-
 void Validate(const PartialCancellationProblem& p) {
   const std::string who = "partial cancellation: ";
   if (p.D.rows() < 1 || p.D.cols() < 1) {
-    throw UsageError(who + "D is " + Dims(p.D) +
+    throw UsageError(who + "D is " + CompactShapeText(p.D) +
                      ", expected q x f with q >= 1 outputs and f >= 1 frequencies");
   }
   if (p.C.rows() < 1 || p.C.cols() != p.D.cols()) {
-    throw UsageError(who + "C is " + Dims(p.C) + ", expected m x " + std::to_string(p.D.cols()) +
+    throw UsageError(who + "C is " + CompactShapeText(p.C) + ", expected m x " +
+                     std::to_string(p.D.cols()) +
                      " (m >= 1 actuators, one column per frequency as in D)");
   }
   if (p.u_max.size() != p.C.rows()) {

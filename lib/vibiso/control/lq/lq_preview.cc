@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -24,10 +25,6 @@ constexpr double kEigenPImagTol = 1e-8;
 // A complex frequency is taken as a pole of the transfer when (sI - M) is this close to singular.
 constexpr double kPoleRcond = 1e-15;
 
-std::string Shape(const Eigen::Ref<const Eigen::MatrixXd>& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
-
 // Shapes A n x n, B n x m, Q n x n, R m x m; every entry finite. `what` prefixes the message.
 void CheckShapes(const std::string& what, const char* a_name, const char* b_name,
                  const char* q_name, const char* r_name, const Eigen::Ref<const Eigen::MatrixXd>& A,
@@ -36,20 +33,21 @@ void CheckShapes(const std::string& what, const char* a_name, const char* b_name
                  const Eigen::Ref<const Eigen::MatrixXd>& R) {
   const Eigen::Index n = A.rows();
   if (n == 0 || A.cols() != n) {
-    throw UsageError(what + ": " + a_name + " must be square and non-empty, got " + Shape(A));
+    throw UsageError(what + ": " + a_name + " must be square and non-empty, got " +
+                     CompactShapeText(A));
   }
   if (B.rows() != n || B.cols() == 0) {
     throw UsageError(what + ": " + b_name + " must be " + std::to_string(n) +
-                     " x m (m >= 1), got " + Shape(B));
+                     " x m (m >= 1), got " + CompactShapeText(B));
   }
   const Eigen::Index m = B.cols();
   if (Q.rows() != n || Q.cols() != n) {
     throw UsageError(what + ": " + q_name + " must be " + std::to_string(n) + "x" +
-                     std::to_string(n) + ", got " + Shape(Q));
+                     std::to_string(n) + ", got " + CompactShapeText(Q));
   }
   if (R.rows() != m || R.cols() != m) {
     throw UsageError(what + ": " + r_name + " must be " + std::to_string(m) + "x" +
-                     std::to_string(m) + ", got " + Shape(R));
+                     std::to_string(m) + ", got " + CompactShapeText(R));
   }
   const std::pair<const char*, const Eigen::Ref<const Eigen::MatrixXd>*> all[] = {
       {a_name, &A}, {b_name, &B}, {q_name, &Q}, {r_name, &R}};

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 
 // Fortran LAPACK (gfortran ABI: every argument by reference, hidden CHARACTER lengths last).
@@ -56,8 +57,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // enough for matrices formed as C' C in floating point, tight enough to catch a wrong matrix.
 constexpr double kSymmetryTol = 1e-10;
 
-std::string Shape(Index r, Index c) { return std::to_string(r) + " x " + std::to_string(c); }
-
 void CheckFinite(const Mat& M, const char* name) {
   if (!M.allFinite()) throw UsageError(std::string(name) + ": contains NaN or Inf");
 }
@@ -91,25 +90,25 @@ Prepared Prepare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const M
   const Index n = A.rows();
   if (n < 1 || A.cols() != n) {
     throw UsageError(std::string(who) + ": A: expected a non-empty square matrix, got " +
-                     Shape(A.rows(), A.cols()));
+                     ShapeText(A.rows(), A.cols()));
   }
   if (B.rows() != n || B.cols() < 1) {
     throw UsageError(std::string(who) + ": B: expected " + std::to_string(n) +
-                     " rows (as A) and >= 1 column, got " + Shape(B.rows(), B.cols()));
+                     " rows (as A) and >= 1 column, got " + ShapeText(B.rows(), B.cols()));
   }
   const Index m = B.cols();
   if (Q.rows() != n || Q.cols() != n) {
-    throw UsageError(std::string(who) + ": Q: expected " + Shape(n, n) + " (as A), got " +
-                     Shape(Q.rows(), Q.cols()));
+    throw UsageError(std::string(who) + ": Q: expected " + ShapeText(n, n) + " (as A), got " +
+                     ShapeText(Q.rows(), Q.cols()));
   }
   if (R.rows() != m || R.cols() != m) {
-    throw UsageError(std::string(who) + ": R: expected " + Shape(m, m) + " (B has " +
-                     std::to_string(m) + " columns), got " + Shape(R.rows(), R.cols()));
+    throw UsageError(std::string(who) + ": R: expected " + ShapeText(m, m) + " (B has " +
+                     std::to_string(m) + " columns), got " + ShapeText(R.rows(), R.cols()));
   }
   const bool has_s = S.size() > 0;
   if (has_s && (S.rows() != n || S.cols() != m)) {
-    throw UsageError(std::string(who) + ": S: expected " + Shape(n, m) +
-                     " (rows of A x columns of B) or empty, got " + Shape(S.rows(), S.cols()));
+    throw UsageError(std::string(who) + ": S: expected " + ShapeText(n, m) +
+                     " (rows of A x columns of B) or empty, got " + ShapeText(S.rows(), S.cols()));
   }
   CheckFinite(A, "A");
   CheckFinite(B, "B");
@@ -646,19 +645,19 @@ ComplexRiccatiResult SolveDareComplex(const Eigen::Ref<const MatrixXcd>& A,
   const Index n = A.rows(), m = B.cols();
   if (n < 1 || A.cols() != n) {
     throw UsageError("SolveDareComplex: A: expected a non-empty square matrix, got " +
-                     Shape(A.rows(), A.cols()));
+                     ShapeText(A.rows(), A.cols()));
   }
   if (B.rows() != n || B.cols() < 1) {
     throw UsageError("SolveDareComplex: B: expected " + std::to_string(n) +
-                     " rows (as A) and >= 1 column, got " + Shape(B.rows(), B.cols()));
+                     " rows (as A) and >= 1 column, got " + ShapeText(B.rows(), B.cols()));
   }
   if (Q.rows() != n || Q.cols() != n) {
-    throw UsageError("SolveDareComplex: Q: expected " + Shape(n, n) + " (as A), got " +
-                     Shape(Q.rows(), Q.cols()));
+    throw UsageError("SolveDareComplex: Q: expected " + ShapeText(n, n) + " (as A), got " +
+                     ShapeText(Q.rows(), Q.cols()));
   }
   if (R.rows() != m || R.cols() != m) {
-    throw UsageError("SolveDareComplex: R: expected " + Shape(m, m) + " (B has " +
-                     std::to_string(m) + " columns), got " + Shape(R.rows(), R.cols()));
+    throw UsageError("SolveDareComplex: R: expected " + ShapeText(m, m) + " (B has " +
+                     std::to_string(m) + " columns), got " + ShapeText(R.rows(), R.cols()));
   }
   auto hermitian = [](const Eigen::Ref<const MatrixXcd>& M, const char* name) {
     const double scale = M.cwiseAbs().maxCoeff();
