@@ -23,6 +23,25 @@ std::optional<T> IfGiven(const CLI::Option* option, const T& value) {
   return option->count() > 0 ? std::optional<T>(value) : std::nullopt;
 }
 
+// The value-taking option a subcommand leaves unset unless it is given: CLI11 converts and checks
+// it as a T, and `target` holds it only when it was on the command line.
+template <typename T>
+CLI::Option* AddOptional(CLI::App* sub, const std::string& name, std::optional<T>& target,
+                         const std::string& help) {
+  return sub->add_option_function<T>(
+      name, [&target](const T& v) { target = v; }, help);
+}
+
+// The flags every subcommand ends with: -q/--quiet (`quiet_help` says what it silences) and
+// --json.
+inline void AddQuietAndJson(
+    CLI::App* sub, GlobalFlags& flags,
+    const std::string& quiet_help = "No progress or informational messages on stderr",
+    const std::string& json_help = "Print a machine-readable summary on stdout") {
+  sub->add_flag("-q,--quiet", flags.quiet, quiet_help);
+  sub->add_flag("--json", flags.json, json_help);
+}
+
 // A stage's summary: with --json its ToJson() on stdout; otherwise, unless --quiet, its
 // BriefReport() and "wrote OUTPUT" on stderr.
 template <typename Summary>

@@ -19,27 +19,16 @@ namespace {
 struct IdentifyFlags {
   IdentifyRequest request;
   // CLI11 binds plain values; presence is read from the option objects.
-  std::string method, damping_threshold, solver, window;
-  int order = 0, plant_order = 0, tones = 0, model_order = 0, fir_taps = 0, segment_length = 0;
-  double overlap = 0.0;
+  std::string method, solver, window;
   bool no_refine = false;
-  CLI::Option *o_method, *o_damping, *o_solver, *o_window, *o_order, *o_plant, *o_tones,
-      *o_model_order, *o_fir, *o_segment, *o_overlap;
+  CLI::Option *o_method, *o_solver, *o_window;
 };
 
 void Run(IdentifyFlags& f, const GlobalFlags& g) {
   IdentifyRequest& q = f.request;
   if (f.o_method->count() > 0) q.method = IdentifyMethodFromString(f.method, "--method");
-  q.damping_threshold = IfGiven(f.o_damping, f.damping_threshold);
   if (f.o_solver->count() > 0) q.solver = ArxSolverFromString(f.solver, "--solver");
   if (f.o_window->count() > 0) q.window = WindowKindFromString(f.window, "--window");
-  q.order = IfGiven(f.o_order, f.order);
-  q.plant_order = IfGiven(f.o_plant, f.plant_order);
-  q.tones = IfGiven(f.o_tones, f.tones);
-  q.model_order = IfGiven(f.o_model_order, f.model_order);
-  q.fir_taps = IfGiven(f.o_fir, f.fir_taps);
-  q.segment_length = IfGiven(f.o_segment, f.segment_length);
-  q.overlap = IfGiven(f.o_overlap, f.overlap);
   if (f.no_refine) q.refine_tones = false;
   q.command_line = g.command_line;
   q.progress = !g.quiet;
@@ -64,28 +53,28 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   f->o_method = sub->add_option("--method", f->method,
                                 "clearbox (ARX + disturbance modes, default), okid (OKID/ERA "
                                 "state space) or frf (Welch H1 FRF + FIR model)");
-  f->o_order = sub->add_option("--order", f->order,
-                               "ARX order p (clearbox) or observer order (okid); default: the "
-                               "smallest p of eq. (10) from --plant-order and --tones");
-  f->o_plant = sub->add_option("--plant-order", f->plant_order,
-                               "Upper bound n on the plant's state dimension");
-  f->o_tones = sub->add_option("--tones", f->tones,
-                               "Upper bound f on the number of disturbance frequencies");
-  f->o_damping = sub->add_option("--damping-threshold", f->damping_threshold,
-                                 "Modes less damped than this ratio are disturbances, (0, 1], "
-                                 "or 'auto' for the largest-gap rule (default 0.01)");
+  AddOptional(sub, "--order", f->request.order,
+              "ARX order p (clearbox) or observer order (okid); default: the "
+              "smallest p of eq. (10) from --plant-order and --tones");
+  AddOptional(sub, "--plant-order", f->request.plant_order,
+              "Upper bound n on the plant's state dimension");
+  AddOptional(sub, "--tones", f->request.tones,
+              "Upper bound f on the number of disturbance frequencies");
+  AddOptional(sub, "--damping-threshold", f->request.damping_threshold,
+              "Modes less damped than this ratio are disturbances, (0, 1], "
+              "or 'auto' for the largest-gap rule (default 0.01)");
   f->o_solver = sub->add_option("--solver", f->solver,
                                 "Least squares: auto (Cholesky, QR when ill-conditioned), "
                                 "cholesky or qr");
-  f->o_model_order = sub->add_option("--model-order", f->model_order,
-                                     "okid: ERA model order (default: from the singular values)");
-  f->o_fir = sub->add_option("--fir-taps", f->fir_taps,
-                             "frf: FIR taps J per channel pair (default: segment length / 2)");
-  f->o_segment = sub->add_option("--segment-length", f->segment_length,
-                                 "frf: Welch segment length in samples (default: N/8 rounded "
-                                 "down to a power of two)");
-  f->o_overlap = sub->add_option("--overlap", f->overlap,
-                                 "frf: segment overlap fraction, [0, 1) (default 0.5)");
+  AddOptional(sub, "--model-order", f->request.model_order,
+              "okid: ERA model order (default: from the singular values)");
+  AddOptional(sub, "--fir-taps", f->request.fir_taps,
+              "frf: FIR taps J per channel pair (default: segment length / 2)");
+  AddOptional(sub, "--segment-length", f->request.segment_length,
+              "frf: Welch segment length in samples (default: N/8 rounded "
+              "down to a power of two)");
+  AddOptional(sub, "--overlap", f->request.overlap,
+              "frf: segment overlap fraction, [0, 1) (default 0.5)");
   f->o_window = sub->add_option("--window", f->window,
                                 "frf: hann (default), hamming, rectangular or blackman-harris");
   sub->add_flag("--no-refine-tones", f->no_refine,
@@ -95,8 +84,7 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--validate", f->request.validate,
                   "A second log (same channels) to validate the identified model on");
   sub->add_option("-o,--output", f->request.output, "Model file to write (HDF5)")->required();
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
-  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  AddQuietAndJson(sub, flags);
   sub->callback([f, &flags]() { Run(*f, flags); });
 }
 

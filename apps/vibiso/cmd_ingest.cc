@@ -102,8 +102,7 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
       ->capture_default_str();
   sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")
       ->capture_default_str();
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress or summary on stderr");
-  sub->add_flag("--json", flags.json, "Print a JSON summary on stdout");
+  AddQuietAndJson(sub, flags, "No progress or summary on stderr", "Print a JSON summary on stdout");
   sub->callback([f, &flags] { Run(*f, flags); });
 }
 

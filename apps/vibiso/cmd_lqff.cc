@@ -21,20 +21,13 @@ namespace {
 
 struct LqffFlags {
   LqffRequest request;
-  double w11 = 0, w22 = 0, w3 = 0, rho = 0, fs = 0, sensor_noise = 0;
   std::string bode;
   std::vector<std::string> params;
-  CLI::Option *o_w11, *o_w22, *o_w3, *o_rho, *o_fs, *o_sensor_noise, *o_w1, *o_bode;
+  CLI::Option *o_w1, *o_bode;
 };
 
 void Run(LqffFlags& f, const GlobalFlags& g) {
   LqffRequest& q = f.request;
-  q.w11 = IfGiven(f.o_w11, f.w11);
-  q.w22 = IfGiven(f.o_w22, f.w22);
-  q.w3 = IfGiven(f.o_w3, f.w3);
-  q.rho = IfGiven(f.o_rho, f.rho);
-  q.fs = IfGiven(f.o_fs, f.fs);
-  q.sensor_noise = IfGiven(f.o_sensor_noise, f.sensor_noise);
   if (f.o_bode->count() > 0) {
     const auto [lo, hi] = ParseRange(f.bode, "--bode", "LO:HI in Hz", false);
     q.bode_lo_hz = *lo;
@@ -83,11 +76,11 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--param", f->params,
                   "Model parameter override NAME=VALUE in SI units (repeatable; docs/plants.md "
                   "lists the names)");
-  f->o_w11 = sub->add_option("--w11", f->w11, "State weight on the first state (per m^2)");
-  f->o_w22 = sub->add_option("--w22", f->w22, "State weight on the second state (per (m/s)^2)");
-  f->o_w3 = sub->add_option("--w3", f->w3, "Control weight W3 (> 0)");
-  f->o_rho = sub->add_option("--rho", f->rho,
-                             "Acceleration weight rho_1 of eq. 7 (sdof-accel, two-mass models)");
+  AddOptional(sub, "--w11", f->request.w11, "State weight on the first state (per m^2)");
+  AddOptional(sub, "--w22", f->request.w22, "State weight on the second state (per (m/s)^2)");
+  AddOptional(sub, "--w3", f->request.w3, "Control weight W3 (> 0)");
+  AddOptional(sub, "--rho", f->request.rho,
+              "Acceleration weight rho_1 of eq. 7 (sdof-accel, two-mass models)");
   f->o_w1 = sub->add_option("--w1", f->request.w1_diagonal,
                             "The whole diagonal of W1, comma-separated (one entry per state)")
                 ->delimiter(',');
@@ -100,14 +93,14 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
                 "R = W3 dt) and the discrete preview gain");
   sub->add_flag("--feedback-only", f->request.feedback_only,
                 "Run the LQR feedback alone in the digital controller (for comparison)");
-  f->o_fs = sub->add_option("--fs", f->fs,
-                            "Sample rate of the digital controller, Hz (default: the log's, "
-                            "else 50)");
+  AddOptional(sub, "--fs", f->request.fs,
+              "Sample rate of the digital controller, Hz (default: the log's, "
+              "else 50)");
   sub->add_option("--log", f->request.log,
                   "A log to take the rate, the sensor names and the sensor noise from");
-  f->o_sensor_noise = sub->add_option("--sensor-noise", f->sensor_noise,
-                                      "Sensor noise RMS for the state predictor (default: the "
-                                      "log's truth, else 1e-6)");
+  AddOptional(sub, "--sensor-noise", f->request.sensor_noise,
+              "Sensor noise RMS for the state predictor (default: the "
+              "log's truth, else 1e-6)");
   sub->add_option("--process-noise", f->request.process_noise,
                   "RMS of what the measured disturbance w misses, in w's unit (default 1e-6)");
   sub->add_option("--input-noise", f->request.input_noise,
@@ -119,8 +112,7 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
   sub->add_flag("--table1", f->request.table1,
                 "Reproduce Table I of the paper beside its printed values (-o writes a CSV)");
   sub->add_option("-o,--output", f->request.output, "Design file to write (HDF5)");
-  sub->add_flag("-q,--quiet", flags.quiet, "No informational messages on stderr");
-  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  AddQuietAndJson(sub, flags, "No informational messages on stderr");
   sub->callback([f, &flags] { Run(*f, flags); });
 }
 

@@ -18,8 +18,6 @@ namespace {
 struct ReplayFlags {
   ReplayRequest request;
   std::string plant = "auto";
-  std::string saturation, rate_limit, window;
-  CLI::Option *o_saturation, *o_rate, *o_window;
 };
 
 ReplayPlantChoice ReplayPlantFromString(const std::string& name) {
@@ -32,9 +30,6 @@ ReplayPlantChoice ReplayPlantFromString(const std::string& name) {
 void Run(ReplayFlags& f, const GlobalFlags& g) {
   ReplayRequest& q = f.request;
   q.plant = ReplayPlantFromString(f.plant);
-  q.saturation = IfGiven(f.o_saturation, f.saturation);
-  q.rate_limit = IfGiven(f.o_rate, f.rate_limit);
-  q.window = IfGiven(f.o_window, f.window);
   q.command_line = g.command_line;
   q.progress = !g.quiet;
   PrintSummary(RunReplay(q), g, q.output);
@@ -55,14 +50,14 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--plant", f->plant,
                   "auto (truth for simulated logs, else model), truth (the log's true plant) or "
                   "model (the identified one)");
-  f->o_saturation = sub->add_option("--saturation", f->saturation,
-                                    "Actuator limit |u| <= V: 'none', one value or one per "
-                                    "actuator (default: the simulated plant's limit)");
-  f->o_rate = sub->add_option("--rate-limit", f->rate_limit,
-                              "Actuator rate limit in units/s: 'none', one value or one per "
-                              "actuator (default none)");
-  f->o_window = sub->add_option("--window", f->window,
-                                "Steady-state window T0:T1 in s (default: after convergence)");
+  AddOptional(sub, "--saturation", f->request.saturation,
+              "Actuator limit |u| <= V: 'none', one value or one per "
+              "actuator (default: the simulated plant's limit)");
+  AddOptional(sub, "--rate-limit", f->request.rate_limit,
+              "Actuator rate limit in units/s: 'none', one value or one per "
+              "actuator (default none)");
+  AddOptional(sub, "--window", f->request.window,
+              "Steady-state window T0:T1 in s (default: after convergence)");
   sub->add_option("--eval-window", f->request.eval_windows,
                   "Further named window NAME=T0:T1 to report, repeatable");
   sub->add_option("--tones", f->request.tones_hz,
@@ -78,8 +73,7 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
   sub->add_flag("--allow-divergence", f->request.allow_divergence,
                 "Write the record even when the loop diverged (exit 0)");
   sub->add_option("-o,--output", f->request.output, "Replay file to write (HDF5)")->required();
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
-  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  AddQuietAndJson(sub, flags);
   sub->callback([f, &flags]() { Run(*f, flags); });
 }
 

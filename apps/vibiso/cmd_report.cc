@@ -49,8 +49,7 @@ void RegisterReport(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("-o,--output", f->request.output,
                   "Report folder to write (replaced atomically if it holds an earlier report)")
       ->required();
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
-  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  AddQuietAndJson(sub, flags);
   sub->callback([f, &flags]() { Run(*f, flags); });
 }
 

@@ -115,8 +115,7 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off)..9")
       ->check(CLI::Range(0, 9));
   sub->add_flag("--list", f->list, "List the built-in scenarios, one per line, and exit");
-  sub->add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
-  sub->add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
+  AddQuietAndJson(sub, flags);
   sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
