@@ -8,9 +8,10 @@
 # still compiles with it, so every source keeps including what it uses; -DVIBISO_PCH=OFF builds
 # without it (and shows any such omission).
 #
-# Measured and left out: lld or gold instead of GNU ld (the same CPU time on these links), one
-# test binary per module (links are about 2% of either build), Ninja instead of make (a 2-core
-# schedule of the measured compile times finishes at the same time).
+# Measured and left out: lld or gold instead of GNU ld (the same CPU time on these links), Ninja
+# instead of make (a 2-core schedule of the measured compile times finishes at the same time).
+# The tests are grouped into one executable per module or family (tests/*/CMakeLists.txt) so
+# that the unity build below has batches to share.
 
 # ccache (Debian package ccache; scripts/install-deps.sh installs it), when it is on the PATH and
 # VIBISO_CCACHE is ON (the default): every compile goes through it. CCACHE_BASEDIR is the source
@@ -31,6 +32,19 @@ if(VIBISO_CCACHE AND VIBISO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 option(VIBISO_PCH "Precompile the common standard, Eigen and GoogleTest headers" ON)
+
+# VIBISO_UNITY (default ON): each library and test executable compiles its sources in batches of
+# VIBISO_UNITY_BATCH, one translation unit a batch (CMake's unity build). The Eigen
+# decompositions and products a batch's files use are then instantiated and compiled once a
+# batch instead of once a file, which is where the build's time goes (docs/build.md). It needs
+# every file-scope name (anonymous namespace, static) to be unique within its library or test
+# executable. -DVIBISO_UNITY=OFF compiles file by file (quicker to rebuild one edited file).
+option(VIBISO_UNITY "Compile each target's sources in batches (unity build)" ON)
+set(VIBISO_UNITY_BATCH 6 CACHE STRING "Sources per unity-build batch")
+if(VIBISO_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${VIBISO_UNITY_BATCH})
+endif()
 
 # Measured per translation unit (g++ 12, -O3): parsing <Eigen/Core> with the standard headers
 # costs about 1.7 s, loading it precompiled about 0.6 s; <gtest/gtest.h> adds about 1.5 s parsed.

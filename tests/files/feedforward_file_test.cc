@@ -18,7 +18,7 @@ using testing::ExpectErrorNaming;
 using testing::MatrixNear;
 
 // HDF5 stores float64 exactly; the controllers then run the same arithmetic.
-constexpr double kExact = 0.0;
+constexpr double kFfExact = 0.0;
 
 Eigen::MatrixXd Random(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
   std::mt19937_64 g(seed);
@@ -227,16 +227,16 @@ TEST_P(FeedforwardFileRoundTrip, ReadBackControllerActsIdentically) {
   auto a = MakeController(d);
   auto b = MakeController(r);
   EXPECT_EQ(a->Describe(), b->Describe());
-  EXPECT_TRUE(MatrixNear(Drive(*b), Drive(*a), kExact));
+  EXPECT_TRUE(MatrixNear(Drive(*b), Drive(*a), kFfExact));
   ASSERT_EQ(r.predictions.size(), d.predictions.size());
   for (size_t i = 0; i < d.predictions.size(); ++i) {
     const IterationAnalysis &x = d.predictions[i].iteration, &y = r.predictions[i].iteration;
     EXPECT_EQ(r.predictions[i].frequency_hz, d.predictions[i].frequency_hz);
-    EXPECT_TRUE(MatrixNear(y.contraction, x.contraction, kExact));
+    EXPECT_TRUE(MatrixNear(y.contraction, x.contraction, kFfExact));
     EXPECT_TRUE(y.coordinates == x.coordinates);
     EXPECT_TRUE(y.eigenvalues == x.eigenvalues);
-    EXPECT_TRUE(
-        MatrixNear(r.predictions[i].plant_eigenvalues, d.predictions[i].plant_eigenvalues, kExact));
+    EXPECT_TRUE(MatrixNear(r.predictions[i].plant_eigenvalues, d.predictions[i].plant_eigenvalues,
+                           kFfExact));
   }
 }
 
@@ -260,7 +260,7 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   EXPECT_EQ(r->model_scale, -1.0);
   EXPECT_EQ(r->model_delay, 2);
   EXPECT_EQ(r->options.error_band_high_hz, 200.0);
-  EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kExact));
+  EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kFfExact));
 }
 
 // The plant model part the melms and adjoint groups share: source, deliberate model error, taps.
@@ -276,7 +276,7 @@ TEST(FeedforwardFile, AdjointPlantModelSurvivesTheRoundTrip) {
   ASSERT_EQ(r->plant_fir.length(), e.plant_fir.length());
   for (Eigen::Index k = 0; k < e.plant_fir.length(); ++k) {
     EXPECT_TRUE(MatrixNear(r->plant_fir.taps[static_cast<size_t>(k)],
-                           e.plant_fir.taps[static_cast<size_t>(k)], kExact));
+                           e.plant_fir.taps[static_cast<size_t>(k)], kFfExact));
   }
 }
 
@@ -291,17 +291,17 @@ TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
   EXPECT_EQ(r.state_names, e.state_names);
   EXPECT_EQ(r.state_units, e.state_units);
   EXPECT_EQ(r.disturbance_unit, e.disturbance_unit);
-  EXPECT_TRUE(MatrixNear(r.A, e.A, kExact));
-  EXPECT_TRUE(MatrixNear(r.W3, e.W3, kExact));
+  EXPECT_TRUE(MatrixNear(r.A, e.A, kFfExact));
+  EXPECT_TRUE(MatrixNear(r.W3, e.W3, kFfExact));
   EXPECT_EQ(r.discrete_design, e.discrete_design);
-  EXPECT_TRUE(MatrixNear(r.P, e.P, kExact));
+  EXPECT_TRUE(MatrixNear(r.P, e.P, kFfExact));
   ASSERT_EQ(r.feedforward.size(), e.feedforward.size());
-  EXPECT_TRUE(MatrixNear(r.feedforward[1], e.feedforward[1], kExact));
+  EXPECT_TRUE(MatrixNear(r.feedforward[1], e.feedforward[1], kFfExact));
   EXPECT_TRUE(r.poles == e.poles);
   EXPECT_EQ(r.newton_steps, e.newton_steps);
   EXPECT_EQ(r.dc_gain_reduction, e.dc_gain_reduction);
-  EXPECT_TRUE(MatrixNear(r.bode_lqr_ff, e.bode_lqr_ff, kExact));
-  EXPECT_TRUE(MatrixNear(r.sensor_noise, e.sensor_noise, kExact));
+  EXPECT_TRUE(MatrixNear(r.bode_lqr_ff, e.bode_lqr_ff, kFfExact));
+  EXPECT_TRUE(MatrixNear(r.sensor_noise, e.sensor_noise, kFfExact));
   EXPECT_EQ(r.input_noise, e.input_noise);
   EXPECT_EQ(r.controller.current_input, e.controller.current_input);
   EXPECT_EQ(r.controller.current_state, e.controller.current_state);

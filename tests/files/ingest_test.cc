@@ -29,7 +29,7 @@ namespace ref = testing::ingest_reference;
 
 // Values in the log are the source numbers bit for bit (text: correctly rounded parse; .mat
 // and WAV: exact widening); the tests compare with memcmp, so there is no tolerance at all.
-constexpr double kRoundTripTol = 0.0;
+constexpr double kIngestRoundTripTol = 0.0;
 // Column sums against math.fsum: only this test's own summation rounding, N <= 2048 terms.
 constexpr double kIngestSumRelTol = 1e-12;
 
@@ -99,7 +99,7 @@ TEST(Ingest, CdPlayerArmRoundTripsBitExactWithReferenceColumnSums) {
   EXPECT_THAT(log.y.units, ElementsAre("", ""));  // unknown unless --units says
   EXPECT_FALSE(log.x.has_value());
   EXPECT_EQ(log.fs(), 1.0);
-  EXPECT_EQ(kRoundTripTol, 0.0);
+  EXPECT_EQ(kIngestRoundTripTol, 0.0);
 }
 
 TEST(Ingest, CwruExcerptIsOutputOnlyWithHeaderNamesAndUnits) {

@@ -100,7 +100,7 @@ StateSpace LightlyDampedTwoMode(std::mt19937_64& rng) {
 }
 
 // Simulation written out here (not plant/simulate) so the test data is independent of vibiso.
-Eigen::MatrixXd Simulate(const StateSpace& sys, const Eigen::MatrixXd& u) {
+Eigen::MatrixXd OkidSimulate(const StateSpace& sys, const Eigen::MatrixXd& u) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(sys.A.rows());
   Eigen::MatrixXd y(u.rows(), sys.C.rows());
   for (Eigen::Index k = 0; k < u.rows(); ++k) {
@@ -150,17 +150,17 @@ Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& a) { return a.eigenvalues();
 
 double SpectralRadius(const Eigen::MatrixXd& a) { return a.eigenvalues().cwiseAbs().maxCoeff(); }
 
-struct Data {
+struct OkidData {
   StateSpace truth;
   Eigen::MatrixXd u, y;
 };
 
-Data MimoData(std::uint64_t seed, bool feedthrough = true, Eigen::Index n = 2000) {
+OkidData MimoData(std::uint64_t seed, bool feedthrough = true, Eigen::Index n = 2000) {
   std::mt19937_64 rng(seed);
-  Data d;
+  OkidData d;
   d.truth = RandomStableDiscrete(6, 2, 2, 0.5, 0.9, feedthrough, rng);
   d.u = RandomNormal(n, 2, rng);
-  d.y = Simulate(d.truth, d.u);
+  d.y = OkidSimulate(d.truth, d.u);
   return d;
 }
 
@@ -174,7 +174,7 @@ OkidOptions ExactOptions(int p) {
 }
 
 TEST(Okid, RecoversMarkovParametersOfRandomMimoPlant) {
-  const Data d = MimoData(31);
+  const OkidData d = MimoData(31);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   ASSERT_LT(r.condition, 1e3);
   ASSERT_EQ(r.markov.size(), 13u);  // Y_0 .. Y_{alpha + beta}
@@ -188,13 +188,13 @@ TEST(Okid, RecoversMarkovParametersOfRandomMimoPlant) {
 }
 
 TEST(Okid, RecoversEigenvaluesOfRandomMimoPlant) {
-  const Data d = MimoData(32);
+  const OkidData d = MimoData(32);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   EXPECT_LT(EigenvalueMismatch(Eigenvalues(r.model.A), Eigenvalues(d.truth.A)), kEigenvalueTol);
 }
 
 TEST(Okid, AutomaticOrderEqualsTrueStateDimension) {
-  const Data d = MimoData(33);
+  const OkidData d = MimoData(33);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   EXPECT_EQ(r.order, 6);
   EXPECT_EQ(r.model.A.rows(), 6);
@@ -205,7 +205,7 @@ TEST(Okid, AutomaticOrderEqualsTrueStateDimension) {
 }
 
 TEST(Okid, ObserverGainMakesAMinusKCDeadbeat) {
-  const Data d = MimoData(34);
+  const OkidData d = MimoData(34);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   ASSERT_EQ(r.observer_gain.rows(), 6);
   ASSERT_EQ(r.observer_gain.cols(), 2);
@@ -218,7 +218,7 @@ TEST(Okid, ObserverGainMakesAMinusKCDeadbeat) {
 // The sign convention of K: run xhat(k+1) = A xhat + B u + K (y - C xhat - D u) from xhat = 0 on
 // the data; the prediction error must vanish after p steps.
 TEST(Okid, IdentifiedObserverPredictsOutputsAfterPSteps) {
-  const Data d = MimoData(35);
+  const OkidData d = MimoData(35);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   const StateSpace& s = r.model;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(s.A.rows());
@@ -233,7 +233,7 @@ TEST(Okid, IdentifiedObserverPredictsOutputsAfterPSteps) {
 }
 
 TEST(Okid, GainMarkovParametersAreThoseOfTheRealisedObserver) {
-  const Data d = MimoData(36);
+  const OkidData d = MimoData(36);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   const auto realised = MarkovOf(r.model.A, r.observer_gain, r.model.C, Eigen::MatrixXd::Zero(2, 2),
                                  12);  // C A^(k-1) K
@@ -244,7 +244,7 @@ TEST(Okid, GainMarkovParametersAreThoseOfTheRealisedObserver) {
 
 // Observer Markov parameters are C (A - K C)^(i-1) [B - K D, K] of the identified observer.
 TEST(Okid, ObserverMarkovParametersMatchIdentifiedObserver) {
-  const Data d = MimoData(37);
+  const OkidData d = MimoData(37);
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, ExactOptions(3));
   const Eigen::MatrixXd& k = r.observer_gain;
   const Eigen::MatrixXd abar = r.model.A - k * r.model.C;
@@ -264,7 +264,7 @@ TEST(Okid, SisoLightlyDampedTwoModePlant) {
   std::mt19937_64 rng(41);
   const StateSpace truth = LightlyDampedTwoMode(rng);
   const Eigen::MatrixXd u = RandomNormal(3000, 1, rng);
-  const Eigen::MatrixXd y = Simulate(truth, u);
+  const Eigen::MatrixXd y = OkidSimulate(truth, u);
   OkidOptions opt;
   opt.observer_order = 4;  // p q = n
   opt.plant_order_bound = 4;
@@ -278,7 +278,7 @@ TEST(Okid, SisoLightlyDampedTwoModePlant) {
 }
 
 TEST(Okid, StrictlyProperFitFixesFeedthroughAtZero) {
-  const Data d = MimoData(38, /*feedthrough=*/false);
+  const OkidData d = MimoData(38, /*feedthrough=*/false);
   OkidOptions opt = ExactOptions(3);
   opt.estimate_feedthrough = false;
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, opt);
@@ -289,7 +289,7 @@ TEST(Okid, StrictlyProperFitFixesFeedthroughAtZero) {
 }
 
 TEST(Okid, GivenOrderIsRespected) {
-  const Data d = MimoData(39);
+  const OkidData d = MimoData(39);
   OkidOptions opt = ExactOptions(3);
   opt.order = 4;
   const OkidResult r = IdentifyOkid(d.y, d.u, 1e-3, opt);
@@ -305,7 +305,7 @@ TEST(Okid, GivenOrderIsRespected) {
 // With output noise p = 0 picks p q >= 4 n_bound and the Hankel size follows; the dominant
 // dynamics are still found (noise 1e-3 of the output scale: eigenvalues to ~1e-2).
 TEST(Okid, DefaultsFollowTheDocumentedRules) {
-  Data d = MimoData(40, true, 4000);
+  OkidData d = MimoData(40, true, 4000);
   std::mt19937_64 rng(7);
   d.y += 1e-3 * d.y.norm() / std::sqrt(8000.0) * RandomNormal(4000, 2, rng);
   OkidOptions opt;
@@ -362,21 +362,21 @@ TEST(OkidErrors, NoInputsIsAnInputError) {
 }
 
 TEST(OkidErrors, TooFewSamplesForObserverOrderIsAnInputError) {
-  const Data d = MimoData(42, true, 40);
+  const OkidData d = MimoData(42, true, 40);
   // Observer order 8: r = 2 + 8 x 4 = 34, so N >= 42 is needed.
   ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, ExactOptions(8)); }, ErrorKind::kInput,
                     "N >= 42, got N = 40");
 }
 
 TEST(OkidErrors, NonFiniteSampleIsAnInputErrorNamingIt) {
-  Data d = MimoData(43, true, 300);
+  OkidData d = MimoData(43, true, 300);
   d.y(17, 1) = std::numeric_limits<double>::infinity();
   ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, ExactOptions(3)); }, ErrorKind::kInput,
                     "y2 sample 17 is not finite");
 }
 
 TEST(OkidErrors, OrderAboveHankelRankIsANumericalError) {
-  const Data d = MimoData(44);
+  const OkidData d = MimoData(44);
   OkidOptions opt = ExactOptions(3);
   opt.order = 7;  // the true n is 6: sigma_7 ~ 1e-14 sigma_1
   ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kNumerical,
@@ -384,7 +384,7 @@ TEST(OkidErrors, OrderAboveHankelRankIsANumericalError) {
 }
 
 TEST(OkidErrors, OrderAboveHankelSizeIsAUsageErrorNamingTheOptions) {
-  const Data d = MimoData(45);
+  const OkidData d = MimoData(45);
   OkidOptions opt = ExactOptions(3);
   opt.hankel_rows = 3;
   opt.order = 7;  // alpha q = 6 < 7
@@ -392,7 +392,7 @@ TEST(OkidErrors, OrderAboveHankelSizeIsAUsageErrorNamingTheOptions) {
 }
 
 TEST(OkidErrors, OverParameterisedNoiseFreeObserverIsSingular) {
-  const Data d = MimoData(46);
+  const OkidData d = MimoData(46);
   OkidOptions opt = ExactOptions(5);  // p q = 10 > n = 6: many exact solutions
   opt.solver = ArxSolver::kCholesky;
   ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kNumerical,
@@ -400,7 +400,7 @@ TEST(OkidErrors, OverParameterisedNoiseFreeObserverIsSingular) {
 }
 
 TEST(OkidErrors, AutomaticSizesWithoutPlantOrderBoundIsAUsageError) {
-  const Data d = MimoData(47, true, 200);
+  const OkidData d = MimoData(47, true, 200);
   OkidOptions opt;
   ExpectErrorNaming([&] { IdentifyOkid(d.y, d.u, 1.0, opt); }, ErrorKind::kUsage,
                     "plant_order_bound");

@@ -20,9 +20,9 @@ using testing::MatrixNear;
 // Noise-free data: the fit stops at rounding. The model is evaluated with a trigonometric
 // recurrence restarted every 256 samples (drift ~1e-14) and the truth with exact cos(), so the
 // residual floor is ~1e-14 and the parameters are recovered to ~1e-12; 1e-9 leaves a margin.
-constexpr double kNoiseFreeTol = 1e-9;
+constexpr double kToneNoiseFreeTol = 1e-9;
 // Noise-free frequency, Hz: its sensitivity is N / fs times larger than the amplitudes' (the
-// frequency column grows with k), so it is pinned down even more tightly than kNoiseFreeTol.
+// frequency column grows with k), so it is pinned down even more tightly than kToneNoiseFreeTol.
 constexpr double kNoiseFreeFreqTolHz = 1e-9;
 // The requirement of issue 3: an off-bin tone at realistic SNR refined to better than 1e-3 Hz.
 constexpr double kRealisticFreqTolHz = 1e-3;
@@ -87,7 +87,7 @@ double Mean(const std::vector<double>& x) {
 
 // fs = 2000 Hz, f = 120 + sqrt(2)/100 Hz: f N / fs is not an integer for any N used here and
 // f / fs is irrational, so the tone is neither on an FFT bin nor synchronised with the sampling.
-const double kFs = 2000.0;
+const double kToneFitFs = 2000.0;
 const double kOffBinHz = 120.0 + std::sqrt(2.0) / 100.0;
 
 // The "realistic" case: amplitudes ~1 on 3 channels, white noise sigma 0.3 (SNR per channel
@@ -100,26 +100,26 @@ const std::vector<double> kRealisticBias{0.1, -0.2, 0.05};
 TEST(ToneFit, RecoversOffBinToneExactlyWithoutNoise) {
   const Eigen::Index n = 4000;
   const Tone tone{kOffBinHz, {0.8}, {0.7}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.25});
-  const double start = kOffBinHz + 0.3 * kFs / n;  // 0.3 bins off
-  const ToneFitResult fit = FitTones(s, kFs, {start}, ToneFitOptions{});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {tone}, {0.25});
+  const double start = kOffBinHz + 0.3 * kToneFitFs / n;  // 0.3 bins off
+  const ToneFitResult fit = FitTones(s, kToneFitFs, {start}, ToneFitOptions{});
   ASSERT_EQ(fit.tones.size(), 1u);
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   EXPECT_TRUE(fit.tones[0].converged);
   EXPECT_NEAR(fit.tones[0].frequency_hz, kOffBinHz, kNoiseFreeFreqTolHz);
-  EXPECT_NEAR(fit.tones[0].amplitude(0), 0.8, kNoiseFreeTol);
-  EXPECT_LT(PhaseError(fit.tones[0].phase_rad(0), 0.7), kNoiseFreeTol);
-  EXPECT_NEAR(fit.bias(0), 0.25, kNoiseFreeTol);
-  EXPECT_LT(fit.residual_rms(0), kNoiseFreeTol);
+  EXPECT_NEAR(fit.tones[0].amplitude(0), 0.8, kToneNoiseFreeTol);
+  EXPECT_LT(PhaseError(fit.tones[0].phase_rad(0), 0.7), kToneNoiseFreeTol);
+  EXPECT_NEAR(fit.bias(0), 0.25, kToneNoiseFreeTol);
+  EXPECT_LT(fit.residual_rms(0), kToneNoiseFreeTol);
   EXPECT_DOUBLE_EQ(fit.tones[0].start_hz, start);
 }
 
 TEST(ToneFit, RefinesOffBinToneBetterThanMilliHertzAtRealisticSnr) {
   std::mt19937_64 rng(20240);
-  Eigen::MatrixXd s = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  Eigen::MatrixXd s = MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   AddNoise(kRealisticSigma, rng, &s);
-  const double start = kOffBinHz - 0.3 * kFs / kRealisticN;
-  const ToneFitResult fit = FitTones(s, kFs, {start}, ToneFitOptions{});
+  const double start = kOffBinHz - 0.3 * kToneFitFs / kRealisticN;
+  const ToneFitResult fit = FitTones(s, kToneFitFs, {start}, ToneFitOptions{});
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   EXPECT_LT(std::abs(fit.tones[0].frequency_hz - kOffBinHz), kRealisticFreqTolHz);
   EXPECT_LT(std::abs(fit.tones[0].frequency_hz - kOffBinHz), 4.0 * fit.tones[0].frequency_se_hz);
@@ -129,18 +129,18 @@ TEST(ToneFit, RefinesOffBinToneBetterThanMilliHertzAtRealisticSnr) {
 
 TEST(ToneFit, StandardErrorsMatchCramerRaoBound) {
   std::mt19937_64 rng(77);
-  Eigen::MatrixXd s = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  Eigen::MatrixXd s = MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   AddNoise(kRealisticSigma, rng, &s);
   const ToneFitResult fit =
-      FitTones(s, kFs, {kOffBinHz + 0.2 * kFs / kRealisticN}, ToneFitOptions{});
+      FitTones(s, kToneFitFs, {kOffBinHz + 0.2 * kToneFitFs / kRealisticN}, ToneFitOptions{});
   ASSERT_TRUE(fit.converged) << fit.BriefReport();
   // Kay (1993) sec. 3.7: one real tone in white noise, SNR A^2 / (2 sigma^2) per channel;
   // the channels share f, so their Fisher informations for f add.
   const double n = static_cast<double>(kRealisticN), s2 = kRealisticSigma * kRealisticSigma;
   double sum_a2 = 0.0;
   for (double a : kRealisticTone.amplitude) sum_a2 += a * a;
-  const double var_f =
-      24.0 * s2 * kFs * kFs / (4.0 * testing::kPi * testing::kPi * n * n * n * sum_a2);
+  const double var_f = 24.0 * s2 * kToneFitFs * kToneFitFs /
+                       (4.0 * testing::kPi * testing::kPi * n * n * n * sum_a2);
   const ToneEstimate& t = fit.tones[0];
   EXPECT_NEAR(t.frequency_se_hz / std::sqrt(var_f), 1.0, kCramerRaoRelTol);
   const double k_mid = 0.5 * (n - 1.0);
@@ -148,7 +148,7 @@ TEST(ToneFit, StandardErrorsMatchCramerRaoBound) {
     const double a = kRealisticTone.amplitude[c];
     EXPECT_NEAR(t.amplitude_se(c) / std::sqrt(2.0 * s2 / n), 1.0, kCramerRaoRelTol) << c;
     // Phase at k = 0: the middle-sample phase plus the frequency's lever arm k_mid.
-    const double dphi_df = 2.0 * testing::kPi * k_mid / kFs;
+    const double dphi_df = 2.0 * testing::kPi * k_mid / kToneFitFs;
     const double var_phi = 2.0 * s2 / (a * a * n) + dphi_df * dphi_df * var_f;
     EXPECT_NEAR(t.phase_se_rad(c) / std::sqrt(var_phi), 1.0, kCramerRaoRelTol) << c;
     EXPECT_NEAR(fit.bias_se(c) / std::sqrt(s2 / n), 1.0, kCramerRaoRelTol) << c;
@@ -157,13 +157,14 @@ TEST(ToneFit, StandardErrorsMatchCramerRaoBound) {
 
 TEST(ToneFit, EmpiricalSpreadOverSeedsAgreesWithReportedStandardErrors) {
   std::vector<double> f, f_se, amp, amp_se, phase, phase_se, bias, bias_se;
-  const Eigen::MatrixXd clean = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  const Eigen::MatrixXd clean =
+      MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   for (int seed = 0; seed < kSeeds; ++seed) {
     std::mt19937_64 rng(1000 + seed);
     Eigen::MatrixXd s = clean;
     AddNoise(kRealisticSigma, rng, &s);
     const ToneFitResult fit =
-        FitTones(s, kFs, {kOffBinHz + 0.3 * kFs / kRealisticN}, ToneFitOptions{});
+        FitTones(s, kToneFitFs, {kOffBinHz + 0.3 * kToneFitFs / kRealisticN}, ToneFitOptions{});
     ASSERT_TRUE(fit.converged) << "seed " << seed << "\n" << fit.BriefReport();
     const ToneEstimate& t = fit.tones[0];
     f.push_back(t.frequency_hz);
@@ -196,17 +197,18 @@ TEST(ToneFit, ResolvesTwoTonesThreeBinsApart) {
   const Eigen::Index n = 4000;
   const Tone a{60.0 + std::sqrt(3.0) / 1000.0, {1.0, 0.3}, {0.2, -1.1}};
   const Tone b{61.5 - std::sqrt(5.0) / 1000.0, {0.5, 0.9}, {2.5, 1.0}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {a, b}, {0.0, 0.0});
-  const double bin = kFs / n;
-  const ToneFitResult fit = FitTones(s, kFs, {a.f + 0.3 * bin, b.f - 0.3 * bin}, ToneFitOptions{});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {a, b}, {0.0, 0.0});
+  const double bin = kToneFitFs / n;
+  const ToneFitResult fit =
+      FitTones(s, kToneFitFs, {a.f + 0.3 * bin, b.f - 0.3 * bin}, ToneFitOptions{});
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   EXPECT_NEAR(fit.tones[0].frequency_hz, a.f, kNoiseFreeFreqTolHz);
   EXPECT_NEAR(fit.tones[1].frequency_hz, b.f, kNoiseFreeFreqTolHz);
   for (Eigen::Index c = 0; c < 2; ++c) {
-    EXPECT_NEAR(fit.tones[0].amplitude(c), a.amplitude[c], kNoiseFreeTol);
-    EXPECT_NEAR(fit.tones[1].amplitude(c), b.amplitude[c], kNoiseFreeTol);
-    EXPECT_LT(PhaseError(fit.tones[0].phase_rad(c), a.phase[c]), kNoiseFreeTol);
-    EXPECT_LT(PhaseError(fit.tones[1].phase_rad(c), b.phase[c]), kNoiseFreeTol);
+    EXPECT_NEAR(fit.tones[0].amplitude(c), a.amplitude[c], kToneNoiseFreeTol);
+    EXPECT_NEAR(fit.tones[1].amplitude(c), b.amplitude[c], kToneNoiseFreeTol);
+    EXPECT_LT(PhaseError(fit.tones[0].phase_rad(c), a.phase[c]), kToneNoiseFreeTol);
+    EXPECT_LT(PhaseError(fit.tones[1].phase_rad(c), b.phase[c]), kToneNoiseFreeTol);
   }
 }
 
@@ -221,45 +223,45 @@ std::vector<Tone> FiveTones() {
 TEST(ToneFit, FitsFiveTonesOnTwoChannelsWithoutNoise) {
   const Eigen::Index n = 6000;
   const std::vector<Tone> tones = FiveTones();
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, tones, {-0.5, 1.25});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, tones, {-0.5, 1.25});
   std::vector<double> start;
-  const double bin = kFs / n;
+  const double bin = kToneFitFs / n;
   for (size_t t = 0; t < tones.size(); ++t)
     start.push_back(tones[t].f + (t % 2 ? 0.3 : -0.3) * bin);
-  const ToneFitResult fit = FitTones(s, kFs, start, ToneFitOptions{});
+  const ToneFitResult fit = FitTones(s, kToneFitFs, start, ToneFitOptions{});
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   for (size_t t = 0; t < tones.size(); ++t) {
     EXPECT_NEAR(fit.tones[t].frequency_hz, tones[t].f, kNoiseFreeFreqTolHz) << t;
     for (Eigen::Index c = 0; c < 2; ++c) {
-      EXPECT_NEAR(fit.tones[t].amplitude(c), tones[t].amplitude[c], kNoiseFreeTol) << t;
-      EXPECT_LT(PhaseError(fit.tones[t].phase_rad(c), tones[t].phase[c]), kNoiseFreeTol) << t;
+      EXPECT_NEAR(fit.tones[t].amplitude(c), tones[t].amplitude[c], kToneNoiseFreeTol) << t;
+      EXPECT_LT(PhaseError(fit.tones[t].phase_rad(c), tones[t].phase[c]), kToneNoiseFreeTol) << t;
     }
   }
-  EXPECT_NEAR(fit.bias(0), -0.5, kNoiseFreeTol);
-  EXPECT_NEAR(fit.bias(1), 1.25, kNoiseFreeTol);
+  EXPECT_NEAR(fit.bias(0), -0.5, kToneNoiseFreeTol);
+  EXPECT_NEAR(fit.bias(1), 1.25, kToneNoiseFreeTol);
 }
 
 TEST(ToneFit, EvaluateTonesReproducesNoiseFreeSignal) {
   const Eigen::Index n = 6000;
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, FiveTones(), {-0.5, 1.25});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, FiveTones(), {-0.5, 1.25});
   std::vector<double> start;
-  for (const Tone& t : FiveTones()) start.push_back(t.f + 0.2 * kFs / n);
-  const ToneFitResult fit = FitTones(s, kFs, start, ToneFitOptions{});
+  for (const Tone& t : FiveTones()) start.push_back(t.f + 0.2 * kToneFitFs / n);
+  const ToneFitResult fit = FitTones(s, kToneFitFs, start, ToneFitOptions{});
   ASSERT_TRUE(fit.converged) << fit.BriefReport();
-  EXPECT_TRUE(MatrixNear(EvaluateTones(fit, n), s, kNoiseFreeTol));
+  EXPECT_TRUE(MatrixNear(EvaluateTones(fit, n), s, kToneNoiseFreeTol));
   EXPECT_EQ(EvaluateTones(fit, 0).rows(), 0);
 }
 
 TEST(ToneFit, WithoutBiasReportsZeroBiasAndFitsZeroMeanSignal) {
   const Eigen::Index n = 3000;
   const Tone tone{kOffBinHz, {0.6, 1.1}, {1.0, -0.3}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.0, 0.0});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {tone}, {0.0, 0.0});
   ToneFitOptions opt;
   opt.fit_bias = false;
-  const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz + 0.25 * kFs / n}, opt);
+  const ToneFitResult fit = FitTones(s, kToneFitFs, {kOffBinHz + 0.25 * kToneFitFs / n}, opt);
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   EXPECT_NEAR(fit.tones[0].frequency_hz, kOffBinHz, kNoiseFreeFreqTolHz);
-  EXPECT_NEAR(fit.tones[0].amplitude(1), 1.1, kNoiseFreeTol);
+  EXPECT_NEAR(fit.tones[0].amplitude(1), 1.1, kToneNoiseFreeTol);
   EXPECT_EQ(fit.bias, Eigen::VectorXd::Zero(2));
   EXPECT_EQ(fit.bias_se, Eigen::VectorXd::Zero(2));
 }
@@ -267,10 +269,10 @@ TEST(ToneFit, WithoutBiasReportsZeroBiasAndFitsZeroMeanSignal) {
 TEST(ToneFit, WithoutBiasAnOffsetIsLeftInTheResidual) {
   const Eigen::Index n = 3000;
   const Tone tone{kOffBinHz, {0.6}, {1.0}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.4});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {tone}, {0.4});
   ToneFitOptions opt;
   opt.fit_bias = false;
-  const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz}, opt);
+  const ToneFitResult fit = FitTones(s, kToneFitFs, {kOffBinHz}, opt);
   // The offset is (nearly) orthogonal to the tone, so it stays in e(k): RMS ~ 0.4.
   EXPECT_NEAR(fit.residual_rms(0), 0.4, 1e-3);
 }
@@ -279,14 +281,15 @@ TEST(ToneFit, PhaseNearPlusMinusPiIsWrappedIntoHalfOpenInterval) {
   const Eigen::Index n = 4000;
   const Tone tone{
       kOffBinHz, {1.0, 1.0, 1.0}, {testing::kPi - 1e-4, -testing::kPi + 1e-4, testing::kPi}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.0, 0.0, 0.0});
-  const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz - 0.3 * kFs / n}, ToneFitOptions{});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {tone}, {0.0, 0.0, 0.0});
+  const ToneFitResult fit =
+      FitTones(s, kToneFitFs, {kOffBinHz - 0.3 * kToneFitFs / n}, ToneFitOptions{});
   ASSERT_TRUE(fit.converged) << fit.BriefReport();
   for (Eigen::Index c = 0; c < 3; ++c) {
     const double phi = fit.tones[0].phase_rad(c);
     EXPECT_GT(phi, -testing::kPi) << c;
     EXPECT_LE(phi, testing::kPi) << c;
-    EXPECT_LT(PhaseError(phi, tone.phase[c]), kNoiseFreeTol) << c;
+    EXPECT_LT(PhaseError(phi, tone.phase[c]), kToneNoiseFreeTol) << c;
   }
   EXPECT_GT(fit.tones[0].phase_rad(0), 3.0);   // stays just below +pi
   EXPECT_LT(fit.tones[0].phase_rad(1), -3.0);  // stays just above -pi
@@ -296,21 +299,22 @@ TEST(ToneFit, ChannelWithoutTheToneDoesNotBreakTheFit) {
   // Channel 2 holds only a bias: its frequency column is identically zero.
   const Eigen::Index n = 4000;
   const Tone tone{kOffBinHz, {0.9, 0.0}, {0.3, 0.0}};
-  const Eigen::MatrixXd s = MakeSignal(n, kFs, {tone}, {0.0, 2.0});
-  const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz + 0.3 * kFs / n}, ToneFitOptions{});
+  const Eigen::MatrixXd s = MakeSignal(n, kToneFitFs, {tone}, {0.0, 2.0});
+  const ToneFitResult fit =
+      FitTones(s, kToneFitFs, {kOffBinHz + 0.3 * kToneFitFs / n}, ToneFitOptions{});
   EXPECT_TRUE(fit.converged) << fit.BriefReport();
   EXPECT_NEAR(fit.tones[0].frequency_hz, kOffBinHz, kNoiseFreeFreqTolHz);
-  EXPECT_NEAR(fit.tones[0].amplitude(1), 0.0, kNoiseFreeTol);
-  EXPECT_NEAR(fit.bias(1), 2.0, kNoiseFreeTol);
+  EXPECT_NEAR(fit.tones[0].amplitude(1), 0.0, kToneNoiseFreeTol);
+  EXPECT_NEAR(fit.bias(1), 2.0, kToneNoiseFreeTol);
 }
 
 TEST(ToneFit, StartFiveBinsOffIsReportedUnconvergedWithoutThrowing) {
   std::mt19937_64 rng(5);
-  Eigen::MatrixXd s = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  Eigen::MatrixXd s = MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   AddNoise(kRealisticSigma, rng, &s);
-  const double start = kOffBinHz + 5.0 * kFs / kRealisticN;
+  const double start = kOffBinHz + 5.0 * kToneFitFs / kRealisticN;
   ToneFitResult fit;
-  ASSERT_NO_THROW(fit = FitTones(s, kFs, {start}, ToneFitOptions{}));
+  ASSERT_NO_THROW(fit = FitTones(s, kToneFitFs, {start}, ToneFitOptions{}));
   EXPECT_FALSE(fit.converged) << fit.BriefReport();
   EXPECT_FALSE(fit.tones[0].converged);
   EXPECT_GE(fit.tones[0].nearby_residual_ratio, 1.0);
@@ -321,83 +325,84 @@ TEST(ToneFit, StartOneBinOffIsRescuedByTheStartScan) {
   // One bin off, the least-squares amplitude at the start sits on the Dirichlet kernel's null:
   // without the scan the frequency gradient vanishes and the fit wanders off (3.5 bins here).
   std::mt19937_64 rng(8);
-  Eigen::MatrixXd s = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  Eigen::MatrixXd s = MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   AddNoise(kRealisticSigma, rng, &s);
-  const double start = kOffBinHz + 1.0 * kFs / kRealisticN;
-  const ToneFitResult scanned = FitTones(s, kFs, {start}, ToneFitOptions{});
+  const double start = kOffBinHz + 1.0 * kToneFitFs / kRealisticN;
+  const ToneFitResult scanned = FitTones(s, kToneFitFs, {start}, ToneFitOptions{});
   EXPECT_TRUE(scanned.converged) << scanned.BriefReport();
   EXPECT_LT(std::abs(scanned.tones[0].frequency_hz - kOffBinHz), kRealisticFreqTolHz);
   ToneFitOptions no_scan;
   no_scan.start_scan_bins = 0.0;
-  const ToneFitResult plain = FitTones(s, kFs, {start}, no_scan);
+  const ToneFitResult plain = FitTones(s, kToneFitFs, {start}, no_scan);
   EXPECT_FALSE(plain.converged) << plain.BriefReport();
 }
 
 TEST(ToneFit, FoundToneHasSmallNearbyResidualRatio) {
   std::mt19937_64 rng(6);
-  Eigen::MatrixXd s = MakeSignal(kRealisticN, kFs, {kRealisticTone}, kRealisticBias);
+  Eigen::MatrixXd s = MakeSignal(kRealisticN, kToneFitFs, {kRealisticTone}, kRealisticBias);
   AddNoise(kRealisticSigma, rng, &s);
-  const ToneFitResult fit = FitTones(s, kFs, {kOffBinHz}, ToneFitOptions{});
+  const ToneFitResult fit = FitTones(s, kToneFitFs, {kOffBinHz}, ToneFitOptions{});
   // Residual amplitude ~2 sigma / sqrt(N) per channel against |A| = 1.75 (RSS of 3 channels).
   EXPECT_LT(fit.tones[0].nearby_residual_ratio, 0.02);
 }
 
 TEST(ToneFit, RejectsStartFrequencyOutsideOpenNyquistBand) {
-  const Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
+  const Eigen::MatrixXd s = MakeSignal(1000, kToneFitFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   for (double bad : {0.0, -5.0, 1000.0, 1500.0, std::nan("")}) {
     ExpectErrorNaming(
         [&] {
-          FitTones(s, kFs, {100.0, bad}, ToneFitOptions{});
+          FitTones(s, kToneFitFs, {100.0, bad}, ToneFitOptions{});
         },
         ErrorKind::kUsage, "start_hz[1]");
   }
 }
 
 TEST(ToneFit, RejectsBadSampleRateAndOptions) {
-  const Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
+  const Eigen::MatrixXd s = MakeSignal(1000, kToneFitFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   const auto expect_usage = [&](double fs, const ToneFitOptions& o, const char* name) {
     ExpectErrorNaming([&] { FitTones(s, fs, {100.0}, o); }, ErrorKind::kUsage, name);
   };
   expect_usage(0.0, {}, "fs");
   ToneFitOptions o;
   o.max_iterations = 0;
-  expect_usage(kFs, o, "max_iterations");
+  expect_usage(kToneFitFs, o, "max_iterations");
   o = {};
   o.max_shift_bins = 0.0;
-  expect_usage(kFs, o, "max_shift_bins");
+  expect_usage(kToneFitFs, o, "max_shift_bins");
   o = {};
   o.parameter_tolerance = -1.0;
-  expect_usage(kFs, o, "parameter_tolerance");
+  expect_usage(kToneFitFs, o, "parameter_tolerance");
   o = {};
   o.start_scan_bins = -0.5;
-  expect_usage(kFs, o, "start_scan_bins");
-  ExpectErrorNaming([&] { FitTones(s, kFs, {}, ToneFitOptions{}); }, ErrorKind::kUsage, "start_hz");
+  expect_usage(kToneFitFs, o, "start_scan_bins");
+  ExpectErrorNaming([&] { FitTones(s, kToneFitFs, {}, ToneFitOptions{}); }, ErrorKind::kUsage,
+                    "start_hz");
 }
 
 TEST(ToneFit, RejectsTooFewSamplesForTheParameterCount) {
   // 2 tones, 1 channel, bias: P = 2 + 5 = 7 parameters, so N = 7 is one too few.
-  const Eigen::MatrixXd s = MakeSignal(7, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
+  const Eigen::MatrixXd s = MakeSignal(7, kToneFitFs, {{100.0, {1.0}, {0.0}}}, {0.0});
   ExpectErrorNaming(
       [&] {
-        FitTones(s, kFs, {100.0, 300.0}, ToneFitOptions{});
+        FitTones(s, kToneFitFs, {100.0, 300.0}, ToneFitOptions{});
       },
       ErrorKind::kInput, "too few samples");
-  const Eigen::MatrixXd eight = MakeSignal(8, kFs, {{100.0, {1.0}, {0.0}}}, {0.0});
-  EXPECT_NO_THROW(FitTones(eight, kFs, {100.0, 300.0}, ToneFitOptions{}));
+  const Eigen::MatrixXd eight = MakeSignal(8, kToneFitFs, {{100.0, {1.0}, {0.0}}}, {0.0});
+  EXPECT_NO_THROW(FitTones(eight, kToneFitFs, {100.0, 300.0}, ToneFitOptions{}));
 }
 
 TEST(ToneFit, RejectsNonFiniteSampleNamingChannelAndSample) {
-  Eigen::MatrixXd s = MakeSignal(1000, kFs, {{100.0, {1.0, 1.0}, {0.0, 0.0}}}, {0.0, 0.0});
+  Eigen::MatrixXd s = MakeSignal(1000, kToneFitFs, {{100.0, {1.0, 1.0}, {0.0, 0.0}}}, {0.0, 0.0});
   s(17, 1) = std::nan("");
-  ExpectErrorNaming([&] { FitTones(s, kFs, {100.0}, ToneFitOptions{}); }, ErrorKind::kInput,
+  ExpectErrorNaming([&] { FitTones(s, kToneFitFs, {100.0}, ToneFitOptions{}); }, ErrorKind::kInput,
                     "channel 2 sample 17");
 }
 
 TEST(ToneFit, BriefReportListsEachToneWithItsStandardError) {
-  const Eigen::MatrixXd s = MakeSignal(4000, kFs, FiveTones(), {0.0, 0.0});
+  const Eigen::MatrixXd s = MakeSignal(4000, kToneFitFs, FiveTones(), {0.0, 0.0});
   std::vector<double> start;
   for (const Tone& t : FiveTones()) start.push_back(t.f);
-  const std::string report = FitTones(s, kFs, start, ToneFitOptions{}).BriefReport();
+  const std::string report = FitTones(s, kToneFitFs, start, ToneFitOptions{}).BriefReport();
   EXPECT_THAT(report, HasSubstr("tone 5: 778.031662"));
   EXPECT_THAT(report, HasSubstr("+-"));
   EXPECT_THAT(report, HasSubstr("ch2: amplitude"));

@@ -29,7 +29,7 @@ constexpr double kPerfectFitTolPct = 1e-9;
 // points); 1 percentage point is ~5 of those.
 constexpr double kClosedFormFitTolPct = 1.0;
 // Exact arithmetic cases (a prediction that is a scaled copy of y about its mean).
-constexpr double kExactTol = 1e-12;
+constexpr double kValidationExactTol = 1e-12;
 // AR(1) with coefficient 0.5: r(1) = 0.5 with a sampling SD of ~sqrt((1 - 0.25) / N) = 0.012 for
 // N = 5000; 0.05 is ~4 of those.
 constexpr double kAr1LagOneTol = 0.05;
@@ -54,8 +54,9 @@ StateSpace RandomStableStateSpace(Eigen::Index n, Eigen::Index m, Eigen::Index q
 
 // y(k) = C x + D u, x(k+1) = A x + B u + w(k) (w: n x N, may be empty), written out here
 // independently of vibiso's simulation code.
-Eigen::MatrixXd Simulate(const StateSpace& ss, const Eigen::MatrixXd& u, Eigen::VectorXd x,
-                         const Eigen::MatrixXd& w = Eigen::MatrixXd()) {
+Eigen::MatrixXd ValidationSimulate(const StateSpace& ss, const Eigen::MatrixXd& u,
+                                   Eigen::VectorXd x,
+                                   const Eigen::MatrixXd& w = Eigen::MatrixXd()) {
   Eigen::MatrixXd y(u.rows(), ss.C.rows());
   for (Eigen::Index k = 0; k < u.rows(); ++k) {
     y.row(k) = (ss.C * x + ss.D * u.row(k).transpose()).transpose();
@@ -80,7 +81,7 @@ TEST(FitPercent, PerfectPredictionIs100AndTheMeanIs0) {
   const Eigen::VectorXd zero = FitPercent(y, mean);
   for (Eigen::Index c = 0; c < 3; ++c) {
     EXPECT_EQ(perfect(c), 100.0);
-    EXPECT_NEAR(zero(c), 0.0, kExactTol);
+    EXPECT_NEAR(zero(c), 0.0, kValidationExactTol);
   }
 }
 
@@ -90,10 +91,10 @@ TEST(FitPercent, HalfwayPredictionScoresFifty) {
   const Eigen::MatrixXd y = RandomNormal(300, 2, rng);
   const Eigen::MatrixXd mean = y.colwise().mean().replicate(300, 1);
   const Eigen::VectorXd fit = FitPercent(y, mean + 0.5 * (y - mean));
-  EXPECT_NEAR(fit(0), 50.0, kExactTol);
-  EXPECT_NEAR(fit(1), 50.0, kExactTol);
+  EXPECT_NEAR(fit(0), 50.0, kValidationExactTol);
+  EXPECT_NEAR(fit(1), 50.0, kValidationExactTol);
   // Worse than the mean is negative: yhat = mean - (y - mean) scores 100 (1 - 2) = -100.
-  EXPECT_NEAR(FitPercent(y, mean - (y - mean))(0), -100.0, kExactTol);
+  EXPECT_NEAR(FitPercent(y, mean - (y - mean))(0), -100.0, kValidationExactTol);
 }
 
 TEST(FitPercent, ConstantChannelIsNaN) {
@@ -307,7 +308,7 @@ TEST(ValidateStateSpace, PerfectModelOnNoiseFreeDataFits100PercentBothWays) {
   std::mt19937_64 rng(51);
   const StateSpace ss = RandomStableStateSpace(4, 2, 2, 0.9, rng);
   const Eigen::MatrixXd u = RandomNormal(2000, 2, rng);
-  const Eigen::MatrixXd y = Simulate(ss, u, Eigen::VectorXd::Zero(4));
+  const Eigen::MatrixXd y = ValidationSimulate(ss, u, Eigen::VectorXd::Zero(4));
   const Eigen::MatrixXd K = 0.1 * RandomNormal(4, 2, rng);  // any gain: zero innovation
   const Validation v = ValidateStateSpace(ss, K, y, u);
   EXPECT_EQ(v.first_sample, 0);
@@ -322,7 +323,7 @@ TEST(ValidateStateSpace, FreeRunRecoversANonzeroInitialStateByLeastSquares) {
   const StateSpace ss = RandomStableStateSpace(5, 1, 2, 0.95, rng);
   const Eigen::MatrixXd u = RandomNormal(1500, 1, rng);
   const Eigen::VectorXd x0 = 3.0 * RandomNormal(5, 1, rng);
-  const Eigen::MatrixXd y = Simulate(ss, u, x0);
+  const Eigen::MatrixXd y = ValidationSimulate(ss, u, x0);
   const Validation v = ValidateStateSpace(ss, Eigen::MatrixXd(), y, u);
   EXPECT_NEAR(v.free_run_fit_pct(0), 100.0, kPerfectFitTolPct);
   EXPECT_NEAR(v.free_run_fit_pct(1), 100.0, kPerfectFitTolPct);
@@ -339,7 +340,7 @@ TEST(ValidateStateSpace, ObserverStartedAtZeroRecoversFromANonzeroInitialState) 
   std::mt19937_64 rng(53);
   const StateSpace ss = RandomStableStateSpace(3, 1, 3, 0.9, rng);
   const Eigen::MatrixXd u = RandomNormal(1000, 1, rng);
-  const Eigen::MatrixXd y = Simulate(ss, u, Eigen::VectorXd::Constant(3, 5.0));
+  const Eigen::MatrixXd y = ValidationSimulate(ss, u, Eigen::VectorXd::Constant(3, 5.0));
   // C is 3 x 3 (invertible): K = A C^-1 makes A - K C = 0, the state is known after one sample.
   const Eigen::MatrixXd K = ss.A * ss.C.inverse();
   const Validation v = ValidateStateSpace(ss, K, y, u);
@@ -361,8 +362,8 @@ TEST(ValidateStateSpace, KalmanPredictorBeatsFreeRunAndHasWhiteInnovations) {
   const double q_w = 0.5, r_v = 0.1;
   const Eigen::MatrixXd u = RandomNormal(n, 1, rng);
   const Eigen::MatrixXd w = std::sqrt(q_w) * RandomNormal(2, n, rng);
-  const Eigen::MatrixXd y =
-      Simulate(ss, u, Eigen::VectorXd::Zero(2), w) + std::sqrt(r_v) * RandomNormal(n, 1, rng);
+  const Eigen::MatrixXd y = ValidationSimulate(ss, u, Eigen::VectorXd::Zero(2), w) +
+                            std::sqrt(r_v) * RandomNormal(n, 1, rng);
   // Predictor-form Riccati iteration to its fixed point.
   Eigen::MatrixXd p = Eigen::MatrixXd::Identity(2, 2), K;
   const Eigen::MatrixXd qm = q_w * Eigen::MatrixXd::Identity(2, 2);
@@ -383,7 +384,7 @@ TEST(ValidateStateSpace, OutputNoiseGivesClosedFormFreeRunFit) {
   const StateSpace ss = RandomStableStateSpace(4, 2, 2, 0.9, rng);
   const Eigen::Index n = 20000;
   const Eigen::MatrixXd u = RandomNormal(n, 2, rng);
-  const Eigen::MatrixXd y_true = Simulate(ss, u, Eigen::VectorXd::Zero(4));
+  const Eigen::MatrixXd y_true = ValidationSimulate(ss, u, Eigen::VectorXd::Zero(4));
   const double sigma_e = 0.4;
   const Eigen::MatrixXd y = y_true + sigma_e * RandomNormal(n, 2, rng);
   const Validation v = ValidateStateSpace(ss, Eigen::MatrixXd(), y, u);
@@ -399,7 +400,7 @@ TEST(ValidateStateSpace, RejectsContinuousModelAndMisshapenGain) {
   std::mt19937_64 rng(56);
   StateSpace ss = RandomStableStateSpace(3, 1, 2, 0.9, rng);
   const Eigen::MatrixXd u = RandomNormal(100, 1, rng);
-  const Eigen::MatrixXd y = Simulate(ss, u, Eigen::VectorXd::Zero(3));
+  const Eigen::MatrixXd y = ValidationSimulate(ss, u, Eigen::VectorXd::Zero(3));
   ExpectErrorNaming([&] { ValidateStateSpace(ss, Eigen::MatrixXd::Zero(2, 3), y, u); },
                     ErrorKind::kInput, "K is 2 x 3, expected 3 x 2");
   EXPECT_THROW(ValidateStateSpace(ss, Eigen::MatrixXd(), y.leftCols(1), u), Error);

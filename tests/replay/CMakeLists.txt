@@ -1,6 +1,7 @@
-vibiso_test(NAME replay_metrics_test SOURCES metrics_test.cc LIBS vibiso::replay)
-vibiso_test(NAME replay_closed_loop_test SOURCES closed_loop_test.cc
-  LIBS vibiso::replay vibiso::plant)
+vibiso_test(NAME replay_test
+  SOURCES metrics_test.cc closed_loop_test.cc repetition_metrics_test.cc
+          uncontrolled_record_test.cc batch_metrics_test.cc
+  LIBS vibiso::replay vibiso::control vibiso::plant)
 # The section 4 comparison shares one expensive set-up (two simulations, an identification, six
 # replays) between its tests, so it runs as one CTest entry rather than one process per test.
 add_executable(replay_paper_comparison_test paper_comparison_test.cc)
@@ -11,7 +12,3 @@ vibiso_use_pch(replay_paper_comparison_test TEST)
 add_test(NAME replay_paper_comparison COMMAND replay_paper_comparison_test)
 # COST: one of the longest entries; ctest starts the costliest first, so it does not end the run.
 set_tests_properties(replay_paper_comparison PROPERTIES TIMEOUT 600 COST 60)
-vibiso_test(NAME replay_repetition_metrics_test SOURCES repetition_metrics_test.cc
-  LIBS vibiso::replay vibiso::control)
-vibiso_test(NAME replay_uncontrolled_record_test
-  SOURCES uncontrolled_record_test.cc batch_metrics_test.cc LIBS vibiso::replay vibiso::plant)

@@ -26,28 +26,30 @@ static_assert(kAlternativeIs<FeedforwardMethod::kAdjoint, AdjointRcDesign>);
 static_assert(kAlternativeIs<FeedforwardMethod::kLqff, LqffDesign>);
 static_assert(std::variant_size_v<FeedforwardMethodDesign> == kMethodCount);
 
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign&, const MeLmsDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign&, const MeLmsDesign& m) {
   const Eigen::Index r =
       std::max<Eigen::Index>(1, static_cast<Eigen::Index>(m.reference_names.size()));
   auto c = std::make_unique<MultipleErrorLms>(m.plant_fir, r, m.options, m.mu);
   if (m.bound) c->SetStepBound(*m.bound);
   return c;
 }
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign& d, const SineCosineDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign& d,
+                                                  const SineCosineDesign& m) {
   return std::make_unique<ClearBoxSineCosine>(m.disturbance_free, d.fs, m.options);
 }
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign& d,
-                                            const AdaptiveBasisDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign& d,
+                                                  const AdaptiveBasisDesign& m) {
   return std::make_unique<ClearBoxAdaptiveBasis>(m.disturbance_free, d.fs, m.options);
 }
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign& d,
-                                            const FrequencyDomainClearBoxDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign& d,
+                                                  const FrequencyDomainClearBoxDesign& m) {
   return std::make_unique<FrequencyDomainClearBox>(m.plant_response, d.fs, m.options);
 }
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign& d, const AdjointRcDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign& d,
+                                                  const AdjointRcDesign& m) {
   return std::make_unique<AdjointRepetitiveController>(m.plant_fir, d.fs, m.options);
 }
-std::unique_ptr<FeedforwardController> Make(const FeedforwardDesign&, const LqffDesign& m) {
+std::unique_ptr<FeedforwardController> MakeMethod(const FeedforwardDesign&, const LqffDesign& m) {
   return std::make_unique<LqffController>(m.controller);
 }
 
@@ -64,7 +66,7 @@ FeedforwardMethod FeedforwardMethodFromString(const std::string& name, const std
 }
 
 std::unique_ptr<FeedforwardController> MakeController(const FeedforwardDesign& d) {
-  return std::visit([&d](const auto& m) { return Make(d, m); }, d.method_design);
+  return std::visit([&d](const auto& m) { return MakeMethod(d, m); }, d.method_design);
 }
 
 }  // namespace vibiso

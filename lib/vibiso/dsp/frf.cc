@@ -15,7 +15,7 @@ namespace {
 
 using Eigen::Index;
 
-void CheckFinite(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* name) {
+void CheckFiniteFrf(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* name) {
   if (const auto e = FirstNonFinite(x)) {
     throw InputError(std::string("EstimateFrf: ") + name + " column " + std::to_string(e->col) +
                      " has a non-finite value at sample " + std::to_string(e->row));
@@ -42,8 +42,8 @@ FrfEstimate EstimateFrf(const Eigen::Ref<const Eigen::MatrixXd>& y,
                      std::to_string(m) + " inputs; S_uu needs at least as many segments as " +
                      "inputs (use a shorter segment_length or a longer record)");
   }
-  CheckFinite(u, "u");
-  CheckFinite(y, "y");
+  CheckFiniteFrf(u, "u");
+  CheckFiniteFrf(y, "y");
 
   const CrossSpectra s = WelchCrossSpectra(u, y, fs, options, "u", "y");
   const Index F = s.frequency_hz.size();

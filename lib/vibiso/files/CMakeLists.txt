@@ -26,7 +26,7 @@ add_library(vibiso_files
 add_library(vibiso::files ALIAS vibiso_files)
 vibiso_use_pch(vibiso_files LIB)
 target_link_libraries(vibiso_files
-  PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario
+  PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario vibiso::replay
          nlohmann_json::nlohmann_json
   PRIVATE vibiso_hdf5 vibiso::plant OpenSSL::Crypto PkgConfig::MATIO PkgConfig::SNDFILE fmt::fmt
           tomlplusplus::tomlplusplus)

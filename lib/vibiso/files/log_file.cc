@@ -14,7 +14,7 @@ namespace vibiso {
 namespace {
 
 // Shortest text that reads back as the same double ("250", "0.002").
-std::string Num(double v) { return fmt::format("{}", v); }
+std::string LogNumber(double v) { return fmt::format("{}", v); }
 
 constexpr const char* kDescU = "actuator commands";
 constexpr const char* kDescY = "sensor outputs";
@@ -137,7 +137,8 @@ LogWriter::LogWriter(const std::string& path, double fs, const ChannelSet& u, co
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(path + ": " + why);
   if (!(fs > 0) || !std::isfinite(fs)) {
-    throw InputError(path + ": sample rate must be a positive finite number of Hz, got " + Num(fs));
+    throw InputError(path + ": sample rate must be a positive finite number of Hz, got " +
+                     LogNumber(fs));
   }
   CheckChannels(u, fs, path + ":/u");
   CheckChannels(y, fs, path + ":/y");
@@ -223,8 +224,8 @@ void LogWriter::SetTruth(const LogTruth& truth) {
                      " channels, expected " + std::to_string(m.cy.size()) + " like /y");
   }
   if (truth.disturbance.fs != m.fs) {
-    throw InputError(where + "/disturbance: sample rate " + Num(truth.disturbance.fs) +
-                     " Hz differs from the log's " + Num(m.fs) + " Hz");
+    throw InputError(where + "/disturbance: sample rate " + LogNumber(truth.disturbance.fs) +
+                     " Hz differs from the log's " + LogNumber(m.fs) + " Hz");
   }
   const bool has_noise = !truth.sensor_noise.empty();
   if (has_noise) {
@@ -246,7 +247,7 @@ void LogWriter::SetTruth(const LogTruth& truth) {
                        std::to_string(m.cy.size()) + " outputs like /u, /y");
     }
     if (std::abs(p.dt * m.fs - 1.0) > 1e-9) {
-      throw InputError(where + "/plant: dt must be 1/fs = " + Num(1.0 / m.fs) + " s");
+      throw InputError(where + "/plant: dt must be 1/fs = " + LogNumber(1.0 / m.fs) + " s");
     }
   }
 
@@ -347,8 +348,8 @@ Signals ReadSeries(const h5::Location& loc, const std::string& name, double fs,
   if (d.HasAttribute("sample_rate_hz")) {
     const double own = d.GetDouble("sample_rate_hz");
     if (own != fs) {
-      throw InputError(d.WhereAttr("sample_rate_hz") + " is " + Num(own) +
-                       " Hz but the file's root says " + Num(fs) + " Hz");
+      throw InputError(d.WhereAttr("sample_rate_hz") + " is " + LogNumber(own) +
+                       " Hz but the file's root says " + LogNumber(fs) + " Hz");
     }
   }
   s.data = d.ReadMatrix();
@@ -384,7 +385,7 @@ Log ReadLog(const std::string& path) {
     throw InputError(f.WhereAttr("sample_rate_hz") +
                      " must be a positive finite number of Hz, "
                      "got " +
-                     Num(fs));
+                     LogNumber(fs));
   }
   Log log;
   log.y = ReadSeries(f, "y", fs, "sensor outputs; every log needs it");

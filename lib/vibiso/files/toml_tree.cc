@@ -37,7 +37,7 @@ bool IsIndex(const std::string& s) {
   return true;
 }
 
-std::string Trim(const std::string& s) {
+std::string TomlTrim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t");
@@ -87,8 +87,8 @@ void ApplyOverride(toml::table& root, const ScenarioOverride& o) {
   if (eq == std::string::npos) {
     throw UsageError(label + ": expected key.path=value, e.g. disturbance.tones.0.amplitude=2");
   }
-  const std::string path = Trim(o.assignment.substr(0, eq));
-  const std::string value_text = Trim(o.assignment.substr(eq + 1));
+  const std::string path = TomlTrim(o.assignment.substr(0, eq));
+  const std::string value_text = TomlTrim(o.assignment.substr(eq + 1));
   std::vector<std::string> keys;
   size_t start = 0;
   while (true) {

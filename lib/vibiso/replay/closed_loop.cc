@@ -74,7 +74,7 @@ class PlantStepper {
   Eigen::Index inputs_ = 0, outputs_ = 0;
 };
 
-void CheckOptions(const ClosedLoopOptions& o, Eigen::Index m) {
+void CheckClosedLoopOptions(const ClosedLoopOptions& o, Eigen::Index m) {
   if (!(o.snapshot_interval_s > 0) || !std::isfinite(o.snapshot_interval_s)) {
     throw UsageError("snapshot interval: expected a positive number of seconds, got " +
                      ShortNumber(o.snapshot_interval_s));
@@ -140,7 +140,7 @@ ClosedLoopResult RunClosedLoop(const ReplayPlant& plant,
                      " channels over " + std::to_string(n) + " samples, got " +
                      ShapeText(reference));
   }
-  CheckOptions(options, m);
+  CheckClosedLoopOptions(options, m);
 
   ClosedLoopResult out;
   out.fs = fs;

@@ -18,17 +18,17 @@ namespace {
 
 using Eigen::Index;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRepetitionNaN = std::numeric_limits<double>::quiet_NaN();
 
 // JSON has no infinity or NaN: those are null.
-nlohmann::json J(double v) {
+nlohmann::json RepetitionJson(double v) {
   if (!std::isfinite(v)) return nullptr;
   return v;
 }
 
 nlohmann::json VectorJson(const Eigen::VectorXd& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (Index i = 0; i < v.size(); ++i) a.push_back(J(v(i)));
+  for (Index i = 0; i < v.size(); ++i) a.push_back(RepetitionJson(v(i)));
   return a;
 }
 
@@ -67,7 +67,7 @@ double BlockRms(const Eigen::Ref<const Eigen::MatrixXd>& x, Index start, Index r
 // than 3 points.
 double FittedFactor(const Eigen::Ref<const Eigen::VectorXd>& v, int first, int last) {
   const int n = last - first + 1;
-  if (n < 3) return kNaN;
+  if (n < 3) return kRepetitionNaN;
   double mean_r = 0.0, mean_l = 0.0;
   for (int r = first; r <= last; ++r) {
     mean_r += r;
@@ -84,7 +84,7 @@ double FittedFactor(const Eigen::Ref<const Eigen::VectorXd>& v, int first, int l
 }
 
 double RepetitionsTo20Db(double contraction) {
-  if (!(contraction >= 0.0)) return kNaN;  // NaN: not measured
+  if (!(contraction >= 0.0)) return kRepetitionNaN;  // NaN: not measured
   return RepetitionsToReach(contraction, -20.0);
 }
 
@@ -92,7 +92,7 @@ double RepetitionsTo20Db(double contraction) {
 
 nlohmann::json RepetitionMetrics::ToJson() const {
   nlohmann::json j;
-  j["fs"] = J(fs);
+  j["fs"] = RepetitionJson(fs);
   j["repetition_samples"] = repetition_samples;
   j["repetitions"] = repetitions;
   j["time_s"] = VectorJson(time_s);
@@ -158,7 +158,7 @@ RepetitionMetrics ComputeRepetitionMetrics(const Eigen::Ref<const Eigen::MatrixX
 
 nlohmann::json DirectionDecay::ToJson() const {
   nlohmann::json j;
-  j["frequency_hz"] = J(frequency_hz);
+  j["frequency_hz"] = RepetitionJson(frequency_hz);
   j["magnitude"] = MatrixJson(magnitude);
   j["predicted_contraction"] = VectorJson(predicted_contraction);
   j["measured_contraction"] = VectorJson(measured_contraction);
@@ -222,7 +222,7 @@ DirectionDecay MeasureDirectionDecay(const Eigen::Ref<const Eigen::MatrixXd>& y,
     d.measured_contraction(i) = FittedFactor(d.magnitude.col(i), skip, last);
     d.predicted_repetitions_to_20db(i) = RepetitionsTo20Db(d.predicted_contraction(i));
     d.measured_repetitions_to_20db(i) = RepetitionsTo20Db(d.measured_contraction(i));
-    d.observed_repetitions_to_20db(i) = kNaN;
+    d.observed_repetitions_to_20db(i) = kRepetitionNaN;
     for (int r = 0; r < reps; ++r) {
       if (d.magnitude(r, i) <= 0.1 * d.magnitude(0, i)) {
         d.observed_repetitions_to_20db(i) = r;

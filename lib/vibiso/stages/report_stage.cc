@@ -33,7 +33,7 @@ void WriteText(const fs::path& path, const std::string& text) {
   if (!out) throw OutputError(path.string() + ": cannot write");
 }
 
-std::string ReadText(const fs::path& path) {
+std::string ReadReportText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
@@ -227,7 +227,8 @@ ReportSummary RunReport(const ReportRequest& q) {
   Say(q, "drawing " + std::to_string(b.figures.size()) + " figure(s) with gnuplot");
   RenderFigures(b.figures, (root / "figures").string(), root.string(), go);
   std::map<std::string, std::string> svgs;
-  for (const Figure& f : b.figures) svgs[f.name] = ReadText(root / "figures" / (f.name + ".svg"));
+  for (const Figure& f : b.figures)
+    svgs[f.name] = ReadReportText(root / "figures" / (f.name + ".svg"));
   WriteText(root / "index.html", RenderHtml(b.doc, svgs, q.pdf));
   WriteText(root / "report.md", RenderMarkdown(b.doc, true, q.pdf));
 

@@ -50,7 +50,7 @@ constexpr double kGridTol = 1e-10;
 
 // A square q x q FIR with one sample of delay (G_0 = 0), dominated by G_1 = 1.5 I so G(e^{iw})
 // is invertible at every frequency (Proposition 1 can hold), with decaying random cross-coupling.
-FirModel RandomFir(int q, int taps, double dt, std::mt19937_64& rng) {
+FirModel AdjointRandomFir(int q, int taps, double dt, std::mt19937_64& rng) {
   FirModel fir;
   fir.dt = dt;
   fir.taps.push_back(Eigen::MatrixXd::Zero(q, q));
@@ -173,7 +173,7 @@ struct Case {
 const Case kCases[] = {{2, 16, 5}, {3, 24, 12}, {4, 24, 24}, {5, 20, 9}, {6, 32, 32}};
 const std::vector<int> kHarmonics = {1, 2, 5};
 
-AdjointRcOptions Options(int N, double b, AdjointForm form) {
+AdjointRcOptions AdjointOptions(int N, double b, AdjointForm form) {
   AdjointRcOptions o;
   o.period = N;
   o.gain = b;
@@ -198,10 +198,10 @@ TEST(AdjointRc, BatchFormContractsEachDirectionByExactlyOneMinusBLambda) {
   std::mt19937_64 rng(101);
   double worst = 0.0;
   for (const Case& cs : kCases) {
-    const FirModel fir = RandomFir(cs.q, cs.J, 1e-3, rng);
+    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
     const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
     const double b = 0.9 * CheckProposition1(fir, 1.0).gain_bound;
-    AdjointRepetitiveController c(fir, 1000.0, Options(cs.N, b, AdjointForm::kBatch));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kBatch));
     const int periods = 6;
     const Eigen::MatrixXd y = RunPeriodicSteadyState(c, fir, d, periods);
     for (int n : kHarmonics) {
@@ -234,10 +234,10 @@ TEST(AdjointRc, CausalFormContractsEachDirectionApproximatelyByOneMinusBLambda) 
   std::mt19937_64 rng(102);
   double worst = 0.0;
   for (const Case& cs : kCases) {
-    const FirModel fir = RandomFir(cs.q, cs.J, 1e-3, rng);
+    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
     const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
     const double b = 0.3 * CheckProposition1(fir, 1.0).gain_bound;
-    AdjointRepetitiveController c(fir, 1000.0, Options(cs.N, b, AdjointForm::kCausal));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
     const int periods = 6;
     const Record r = RunPerSample(c, fir, d, periods);
     for (int n : kHarmonics) {
@@ -263,10 +263,10 @@ TEST(AdjointRc, CausalFormContractsEachDirectionApproximatelyByOneMinusBLambda) 
 TEST(AdjointRc, CausalCommandIsTheAdjointLawOnThePastErrors) {
   std::mt19937_64 rng(103);
   const int q = 3, N = 10, J = 7;
-  FirModel fir = RandomFir(q, J, 1e-3, rng);
+  FirModel fir = AdjointRandomFir(q, J, 1e-3, rng);
   fir.taps[0] = RandomNormal(q, q, rng);  // a feedthrough tap too
   const double b = 0.05;
-  AdjointRepetitiveController c(fir, 1000.0, Options(N, b, AdjointForm::kCausal));
+  AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(N, b, AdjointForm::kCausal));
   const int T = 5 * N;
   const Eigen::MatrixXd y = RandomNormal(T, q, rng);
   const Eigen::MatrixXd u = DriveOpenLoop(c, y);
@@ -285,9 +285,9 @@ TEST(AdjointRc, BatchCommandIsTheCircularAdjointLawOnThePreviousPeriod) {
   std::mt19937_64 rng(104);
   for (int N : {9, 12}) {  // odd and even FFT lengths
     const int q = 2, J = N;
-    const FirModel fir = RandomFir(q, J, 1e-3, rng);
+    const FirModel fir = AdjointRandomFir(q, J, 1e-3, rng);
     const double b = 0.05;
-    AdjointRepetitiveController c(fir, 1000.0, Options(N, b, AdjointForm::kBatch));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(N, b, AdjointForm::kBatch));
     const int T = 4 * N;
     const Eigen::MatrixXd y = RandomNormal(T, q, rng);
     const Eigen::MatrixXd u = DriveOpenLoop(c, y);
@@ -310,7 +310,7 @@ TEST(AdjointRc, BatchCommandIsTheCircularAdjointLawOnThePreviousPeriod) {
 TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
   std::mt19937_64 rng(105);
   for (const Case& cs : kCases) {
-    const FirModel fir = RandomFir(cs.q, cs.J, 1e-3, rng);
+    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
     const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
     const double b = 0.99 * CheckProposition1(fir, 1.0).gain_bound;
     const Proposition1Check check = CheckProposition1(fir, b);
@@ -318,7 +318,7 @@ TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
     // Enough periods for the slowest frequency (contraction <= sup_norm) to fall 1e-10.
     const int periods = static_cast<int>(std::ceil(std::log(1e-10) / std::log(check.sup_norm))) + 5;
     ASSERT_LT(periods, 3000) << "q = " << cs.q;
-    AdjointRepetitiveController c(fir, 1000.0, Options(cs.N, b, AdjointForm::kCausal));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
     const Record r = RunPerSample(c, fir, d, periods);
     EXPECT_LT(PeriodRms(r.y, cs.N, periods - 1), kConvergedFraction * PeriodRms(r.y, cs.N, 0))
         << "q = " << cs.q << " after " << periods << " periods";
@@ -329,12 +329,12 @@ TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
 TEST(AdjointRc, CausalAndBatchFormsReachTheSameCancellingCommand) {
   std::mt19937_64 rng(106);
   for (const Case& cs : kCases) {
-    const FirModel fir = RandomFir(cs.q, cs.J, 1e-3, rng);
+    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
     const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
     const double b = 0.5 * CheckProposition1(fir, 1.0).gain_bound;
     const int periods = 150;
-    AdjointRepetitiveController causal(fir, 1000.0, Options(cs.N, b, AdjointForm::kCausal));
-    AdjointRepetitiveController batch(fir, 1000.0, Options(cs.N, b, AdjointForm::kBatch));
+    AdjointRepetitiveController causal(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
+    AdjointRepetitiveController batch(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kBatch));
     const Record rc = RunPerSample(causal, fir, d, periods);
     const Record rb = RunPerSample(batch, fir, d, periods);
     // u* = sum_h Re(U_h e^{i w_h t}), U_h = -G(w_h)^-1 a_h: the command that cancels d.
@@ -361,7 +361,7 @@ TEST(AdjointRc, CausalAndBatchFormsReachTheSameCancellingCommand) {
 
 TEST(AdjointRc, Proposition1HoldsJustBelowTheSufficientBound) {
   std::mt19937_64 rng(107);
-  const FirModel fir = RandomFir(4, 12, 1e-3, rng);
+  const FirModel fir = AdjointRandomFir(4, 12, 1e-3, rng);
   const int grid = 257;
   const Proposition1Check unit = CheckProposition1(fir, 1.0, grid);
   // sup_w sigma_max(G)^2 on the same grid, from FirFrequencyResponse's SVD.
@@ -404,10 +404,11 @@ TEST(AdjointRc, Proposition1FailsWhereThePlantIsSingular) {
 TEST(AdjointRc, GainWellAboveTwoOverLambdaMaxDiverges) {
   std::mt19937_64 rng(109);
   const Case cs = kCases[2];
-  const FirModel fir = RandomFir(cs.q, cs.J, 1e-3, rng);
+  const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
   const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
   const double lambda_max = CheckProposition1(fir, 1.0).sup_gain_squared;
-  AdjointRepetitiveController c(fir, 1000.0, Options(cs.N, 4.0 / lambda_max, AdjointForm::kCausal));
+  AdjointRepetitiveController c(fir, 1000.0,
+                                AdjointOptions(cs.N, 4.0 / lambda_max, AdjointForm::kCausal));
   const int periods = 30;
   const Record r = RunPerSample(c, fir, d, periods);
   const double last = PeriodRms(r.y, cs.N, periods - 1);
@@ -476,22 +477,24 @@ TEST(AdjointRcNavalMount, CancellingTheFastestDirectionInOnePeriodLeavesTheSlowe
 
 TEST(AdjointRc, TapsDefaultToTheModelOrThePeriodWhicheverIsShorter) {
   std::mt19937_64 rng(110);
-  const FirModel fir = RandomFir(2, 12, 1e-3, rng);
-  EXPECT_EQ(AdjointRepetitiveController(fir, 1000.0, Options(20, 0.1, AdjointForm::kCausal)).taps(),
+  const FirModel fir = AdjointRandomFir(2, 12, 1e-3, rng);
+  EXPECT_EQ(AdjointRepetitiveController(fir, 1000.0, AdjointOptions(20, 0.1, AdjointForm::kCausal))
+                .taps(),
             12);
-  EXPECT_EQ(AdjointRepetitiveController(fir, 1000.0, Options(8, 0.1, AdjointForm::kCausal)).taps(),
-            8);
-  AdjointRcOptions o = Options(20, 0.1, AdjointForm::kBatch);
+  EXPECT_EQ(
+      AdjointRepetitiveController(fir, 1000.0, AdjointOptions(8, 0.1, AdjointForm::kCausal)).taps(),
+      8);
+  AdjointRcOptions o = AdjointOptions(20, 0.1, AdjointForm::kBatch);
   o.taps = 5;
   EXPECT_EQ(AdjointRepetitiveController(fir, 1000.0, o).taps(), 5);
 }
 
 TEST(AdjointRc, ReportsItsInterface) {
   std::mt19937_64 rng(111);
-  FirModel fir = RandomFir(3, 6, 1e-3, rng);
+  FirModel fir = AdjointRandomFir(3, 6, 1e-3, rng);
   fir.taps[1].conservativeResize(3, 2);  // 3 sensors, 2 actuators
   for (auto& g : fir.taps) g.conservativeResize(3, 2);
-  AdjointRepetitiveController c(fir, 1000.0, Options(10, 0.1, AdjointForm::kCausal));
+  AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(10, 0.1, AdjointForm::kCausal));
   EXPECT_EQ(c.method(), "adjoint");
   EXPECT_EQ(c.sensors(), 3);
   EXPECT_EQ(c.actuators(), 2);
@@ -508,9 +511,9 @@ TEST(AdjointRc, ReportsItsInterface) {
 TEST(AdjointRc, CoefficientsAreTheCommandRmsPerActuatorAndTrackedCountsPeriods) {
   std::mt19937_64 rng(112);
   const int q = 2, N = 8;
-  const FirModel fir = RandomFir(q, 4, 1e-3, rng);
+  const FirModel fir = AdjointRandomFir(q, 4, 1e-3, rng);
   for (AdjointForm form : {AdjointForm::kCausal, AdjointForm::kBatch}) {
-    AdjointRepetitiveController c(fir, 1000.0, Options(N, 0.1, form));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(N, 0.1, form));
     const Eigen::MatrixXd y = RandomNormal(3 * N, q, rng);
     Eigen::MatrixXd u(3 * N, q);
     Eigen::VectorXd x(0), ut(q);
@@ -543,9 +546,9 @@ TEST(AdjointRc, CoefficientsAreTheCommandRmsPerActuatorAndTrackedCountsPeriods) 
 TEST(AdjointRc, FrozenControllerRepeatsTheAppliedPeriod) {
   std::mt19937_64 rng(113);
   const int q = 2, N = 6;
-  const FirModel fir = RandomFir(q, 4, 1e-3, rng);
+  const FirModel fir = AdjointRandomFir(q, 4, 1e-3, rng);
   for (AdjointForm form : {AdjointForm::kCausal, AdjointForm::kBatch}) {
-    AdjointRepetitiveController c(fir, 1000.0, Options(N, 0.2, form));
+    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(N, 0.2, form));
     Eigen::VectorXd x(0), u(q);
     for (int t = 0; t < 2 * N; ++t) {
       c.Command(x, u);
@@ -569,8 +572,8 @@ TEST(AdjointRc, FrozenControllerRepeatsTheAppliedPeriod) {
 
 TEST(AdjointRc, NonFiniteSensorMakesItUnhealthy) {
   std::mt19937_64 rng(114);
-  const FirModel fir = RandomFir(2, 4, 1e-3, rng);
-  AdjointRepetitiveController c(fir, 1000.0, Options(6, 0.1, AdjointForm::kCausal));
+  const FirModel fir = AdjointRandomFir(2, 4, 1e-3, rng);
+  AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(6, 0.1, AdjointForm::kCausal));
   Eigen::VectorXd x(0), u(2), y = Eigen::VectorXd::Zero(2);
   std::string why;
   EXPECT_TRUE(c.Healthy(&why));
@@ -584,16 +587,16 @@ TEST(AdjointRc, NonFiniteSensorMakesItUnhealthy) {
 
 TEST(AdjointRc, RejectsBadOptionsNamingThem) {
   std::mt19937_64 rng(115);
-  const FirModel fir = RandomFir(2, 6, 1e-3, rng);
+  const FirModel fir = AdjointRandomFir(2, 6, 1e-3, rng);
   auto make = [&](AdjointRcOptions o) { AdjointRepetitiveController c(fir, 1000.0, o); };
-  AdjointRcOptions o = Options(10, 0.1, AdjointForm::kCausal);
+  AdjointRcOptions o = AdjointOptions(10, 0.1, AdjointForm::kCausal);
   o.period = 1;
   testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.period");
   for (double b : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
-    o = Options(10, b, AdjointForm::kCausal);
+    o = AdjointOptions(10, b, AdjointForm::kCausal);
     testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.gain");
   }
-  o = Options(10, 0.1, AdjointForm::kCausal);
+  o = AdjointOptions(10, 0.1, AdjointForm::kCausal);
   o.taps = 11;  // J > N
   testing::ExpectErrorNaming([&] { make(o); }, ErrorKind::kUsage, "adjoint.taps");
   o.taps = -1;
@@ -608,8 +611,8 @@ TEST(AdjointRc, RejectsBadOptionsNamingThem) {
 
 TEST(AdjointRc, RejectsBadModelsAndCalls) {
   std::mt19937_64 rng(116);
-  const FirModel fir = RandomFir(2, 6, 1e-3, rng);
-  const AdjointRcOptions o = Options(10, 0.1, AdjointForm::kCausal);
+  const FirModel fir = AdjointRandomFir(2, 6, 1e-3, rng);
+  const AdjointRcOptions o = AdjointOptions(10, 0.1, AdjointForm::kCausal);
   testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(FirModel{}, 1000.0, o); },
                              ErrorKind::kUsage, "no taps");
   testing::ExpectErrorNaming([&] { AdjointRepetitiveController c(fir, 500.0, o); },
@@ -635,7 +638,7 @@ TEST(AdjointRc, RejectsBadModelsAndCalls) {
   AdjointRepetitiveController causal(fir, 1000.0, o);
   testing::ExpectErrorNaming([&] { causal.UpdateBatch(Eigen::MatrixXd::Zero(10, 2)); },
                              ErrorKind::kUsage, "adjoint.form");
-  AdjointRepetitiveController batch(fir, 1000.0, Options(10, 0.1, AdjointForm::kBatch));
+  AdjointRepetitiveController batch(fir, 1000.0, AdjointOptions(10, 0.1, AdjointForm::kBatch));
   testing::ExpectErrorNaming([&] { batch.UpdateBatch(Eigen::MatrixXd::Zero(9, 2)); },
                              ErrorKind::kInput, "10 x 2");
 }

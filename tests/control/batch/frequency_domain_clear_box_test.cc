@@ -96,7 +96,7 @@ constexpr double kExactTol = 1e-9;
 constexpr double kConvergedDb = -50.0;
 // The allocation's worst-case command meets u_max to the QP's tolerance (1e-12 relative) and
 // the command reaches it to the convergence reached (0.5^20 ~ 1e-6 short of it).
-constexpr double kLimitTol = 1e-6;
+constexpr double kFdcbLimitTol = 1e-6;
 
 // y(k) = sum_j taps[j] u(k - j) (from rest) + d(k).
 struct FirPlant {
@@ -369,7 +369,7 @@ TEST(FrequencyDomainClearBox, QpAllocationKeepsTheTimeDomainCommandWithinUMax) {
                              c.Options(CancellationAllocationRule::kQp));
   const LoopRecord run = Simulate(qp, c.plant, c.d, kFs, 20);
   const double peak = run.u.cwiseAbs().maxCoeff();
-  EXPECT_LE(peak, c.u_limit * (1.0 + kLimitTol));
+  EXPECT_LE(peak, c.u_limit * (1.0 + kFdcbLimitTol));
   EXPECT_FALSE(qp.last_allocation().full);
   // The same loop without allocation needs more than u_max: the limit really binds.
   FrequencyDomainClearBox none(c.plant.Responses(kBinTones, kFs), kFs,
@@ -405,7 +405,7 @@ TEST(FrequencyDomainClearBox, QpLeavesLessWorstCaseResidualThanYesNo) {
   EXPECT_NEAR(residual[0], predicted[0], 1e-5 * predicted[0]);
   EXPECT_NEAR(residual[1], predicted[1], 1e-5 * predicted[1]);
   EXPECT_LT(residual[0], 0.95 * residual[1]);
-  EXPECT_LE(peak[1], c.u_limit * (1.0 + kLimitTol));
+  EXPECT_LE(peak[1], c.u_limit * (1.0 + kFdcbLimitTol));
   std::printf(
       "[ figures  ] worst-case residual |D beta|: QP %.4g, yes/no %.4g (%.1f dB); command "
       "peaks %.4g / %.4g, u_max %.4g\n",

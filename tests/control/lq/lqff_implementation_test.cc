@@ -20,7 +20,7 @@ using testing::MatrixNear;
 // A scaled-and-squared Pade matrix exponential of an O(1) block: a few ulps of O(1) entries.
 constexpr double kExponentialTol = 1e-13;
 // Sums of two or three O(1) products.
-constexpr double kExactish = 1e-15;
+constexpr double kImplementationExactish = 1e-15;
 
 TEST(SampleLqffModel, MatchesTheClosedFormOfADoubleIntegrator) {
   // x'' = u + 2 w: Ad = [1 dt; 0 1], Bd = [dt^2/2; dt], Ed = 2 Bd (w held like u).
@@ -61,7 +61,7 @@ TEST(FeedforwardOnDisturbance, IsEachPreviewGainTimesE) {
   const std::vector<Eigen::MatrixXd> kf = {Eigen::RowVector2d(1.0, 2.0),
                                            Eigen::RowVector2d(3.0, 4.0)};
   const Eigen::VectorXd g = FeedforwardOnDisturbance(kf, Eigen::Vector2d(0.5, -1.0));
-  EXPECT_TRUE(MatrixNear(g, Eigen::Vector2d(-1.5, -2.5), kExactish));
+  EXPECT_TRUE(MatrixNear(g, Eigen::Vector2d(-1.5, -2.5), kImplementationExactish));
   ExpectErrorNaming([&] { FeedforwardOnDisturbance(kf, Eigen::Vector3d::Ones()); },
                     ErrorKind::kUsage, "Kf_0 must be 1 x 3");
 }
@@ -74,9 +74,9 @@ TEST(CheckSampledLoop, GivesThePolesOfTheSampledFeedback) {
   ASSERT_EQ(loop.poles.size(), 2);
   Eigen::VectorXd re = loop.poles.real();
   std::sort(re.data(), re.data() + re.size());
-  EXPECT_TRUE(MatrixNear(re, Eigen::Vector2d(0.2, 0.9), kExactish));
+  EXPECT_TRUE(MatrixNear(re, Eigen::Vector2d(0.2, 0.9), kImplementationExactish));
   EXPECT_EQ(loop.poles.imag().cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_NEAR(loop.spectral_radius, 0.9, kExactish);
+  EXPECT_NEAR(loop.spectral_radius, 0.9, kImplementationExactish);
 }
 
 // The integrator x' = u with W1 = 100, W3 = 1 has the CARE gain K = 10 (P = 10); sampled at dt it

@@ -25,7 +25,7 @@ std::string Str(double v) {
 }
 
 // Shapes and values of the model's taps; the first `taps` are used.
-void CheckFir(const FirModel& plant, const std::string& prefix) {
+void CheckAdjointFir(const FirModel& plant, const std::string& prefix) {
   if (plant.taps.empty()) throw UsageError(prefix + ": plant model: the FIR has no taps");
   const Eigen::Index q = plant.taps[0].rows(), m = plant.taps[0].cols();
   if (q < 1 || m < 1) {
@@ -109,7 +109,7 @@ bool AdjointRcOptions::IsValid(std::string* why) const {
 }
 
 Proposition1Check CheckProposition1(const FirModel& plant, double gain, int grid) {
-  CheckFir(plant, "adjoint");
+  CheckAdjointFir(plant, "adjoint");
   if (!(gain > 0.0) || !std::isfinite(gain)) {
     throw UsageError("adjoint.gain: expected a finite b > 0, got " + Str(gain));
   }
@@ -148,7 +148,7 @@ Proposition1Check CheckProposition1(const FirModel& plant, double gain, int grid
 
 AdjointConvergencePrediction PredictAdjointConvergence(const FirModel& plant, double gain,
                                                        double frequency_hz) {
-  CheckFir(plant, "adjoint");
+  CheckAdjointFir(plant, "adjoint");
   if (!(gain > 0.0) || !std::isfinite(gain)) {
     throw UsageError("adjoint.gain: expected a finite b > 0, got " + Str(gain));
   }
@@ -210,7 +210,7 @@ AdjointRepetitiveController::AdjointRepetitiveController(const FirModel& plant, 
   if (!(fs > 0.0) || !std::isfinite(fs)) {
     throw UsageError("adjoint: sample rate: expected fs > 0 Hz, got " + Str(fs));
   }
-  CheckFir(plant, "adjoint");
+  CheckAdjointFir(plant, "adjoint");
   if (plant.dt < 0.0 || (plant.dt > 0.0 && std::abs(plant.dt * fs - 1.0) > 1e-6)) {
     throw InputError("adjoint: plant model: sampled at " + Str(1.0 / plant.dt) +
                      " Hz (dt = " + Str(plant.dt) + " s), but the loop runs at " + Str(fs) + " Hz");

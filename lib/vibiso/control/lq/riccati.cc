@@ -57,7 +57,7 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // enough for matrices formed as C' C in floating point, tight enough to catch a wrong matrix.
 constexpr double kSymmetryTol = 1e-10;
 
-void CheckFinite(const Mat& M, const char* name) {
+void CheckFiniteCare(const Mat& M, const char* name) {
   if (!M.allFinite()) throw UsageError(std::string(name) + ": contains NaN or Inf");
 }
 
@@ -110,11 +110,11 @@ Prepared Prepare(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const M
     throw UsageError(std::string(who) + ": S: expected " + ShapeText(n, m) +
                      " (rows of A x columns of B) or empty, got " + ShapeText(S.rows(), S.cols()));
   }
-  CheckFinite(A, "A");
-  CheckFinite(B, "B");
-  CheckFinite(Q, "Q");
-  CheckFinite(R, "R");
-  if (has_s) CheckFinite(S, "S");
+  CheckFiniteCare(A, "A");
+  CheckFiniteCare(B, "B");
+  CheckFiniteCare(Q, "Q");
+  CheckFiniteCare(R, "R");
+  if (has_s) CheckFiniteCare(S, "S");
   CheckSymmetric(Q, "Q");
   CheckSymmetric(R, "R");
 

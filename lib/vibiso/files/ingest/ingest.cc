@@ -25,13 +25,13 @@ namespace {
 
 enum class Format { kText, kMat, kWav };
 
-std::string Trim(std::string_view s) {
+std::string IngestTrim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
   return std::string(s);
 }
 
-std::string Lower(std::string s) {
+std::string IngestLower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
@@ -40,11 +40,11 @@ std::string Extension(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  return Lower(path.substr(dot + 1));
+  return IngestLower(path.substr(dot + 1));
 }
 
 bool IsNone(const std::string& spec) {
-  const std::string t = Lower(Trim(spec));
+  const std::string t = IngestLower(IngestTrim(spec));
   return t.empty() || t == "none";
 }
 
@@ -54,7 +54,8 @@ std::vector<std::string> SplitList(const std::string& spec, const std::string& o
   size_t i = 0;
   while (true) {
     const size_t j = spec.find(',', i);
-    std::string tok = Trim(std::string_view(spec).substr(i, j == std::string::npos ? j : j - i));
+    std::string tok =
+        IngestTrim(std::string_view(spec).substr(i, j == std::string::npos ? j : j - i));
     if (tok.empty()) {
       throw UsageError(option + ": empty entry in '" + spec +
                        "' (expected a comma-separated list)");
@@ -86,8 +87,8 @@ bool ParseIndexOrRange(const std::string& tok, int* first, int* last) {
     *last = *first;
     return true;
   }
-  return ParsePositive(Trim(std::string_view(tok).substr(0, dash)), first) &&
-         ParsePositive(Trim(std::string_view(tok).substr(dash + 1)), last);
+  return ParsePositive(IngestTrim(std::string_view(tok).substr(0, dash)), first) &&
+         ParsePositive(IngestTrim(std::string_view(tok).substr(dash + 1)), last);
 }
 
 std::string AvailableColumns(const std::vector<std::string>& names, int columns) {
@@ -168,7 +169,7 @@ std::vector<Channel> MatChannels(const std::string& spec, const std::string& opt
   if (IsNone(spec)) return out;
   for (const std::string& tok : SplitList(spec, option)) {
     const size_t colon = tok.find(':');
-    const std::string var = Trim(std::string_view(tok).substr(0, colon));
+    const std::string var = IngestTrim(std::string_view(tok).substr(0, colon));
     const MatVariable* v = mat.Find(var);
     if (v == nullptr) {
       throw UsageError(mat.path() + ": " + option + ": no variable '" + var +
@@ -181,7 +182,7 @@ std::vector<Channel> MatChannels(const std::string& spec, const std::string& opt
     const int k = static_cast<int>(v->channels());
     int first = 1, last = k;
     if (colon != std::string::npos) {
-      const std::string cols = Trim(std::string_view(tok).substr(colon + 1));
+      const std::string cols = IngestTrim(std::string_view(tok).substr(colon + 1));
       if (!ParseIndexOrRange(cols, &first, &last) || first < 1 || last > k || first > last) {
         throw UsageError(mat.path() + ": " + option + ": '" + tok + "': expected " + var +
                          ":COL or " + var + ":A-B with columns in 1.." + std::to_string(k) +
@@ -221,7 +222,7 @@ ChannelSet MakeSet(const std::vector<Channel>& ch, const std::vector<std::string
 
 // A number of Hz, or nothing when the text is not a number.
 std::optional<double> ParseHz(const std::string& text) {
-  const std::string t = Trim(text);
+  const std::string t = IngestTrim(text);
   double v = 0;
   const char* b = t.data();
   const char* e = b + t.size();
@@ -258,10 +259,10 @@ bool IngestOptions::IsValid(std::string* why) const {
   };
   if (input.empty()) return fail("ingest: no input file given");
   if (output.empty()) return fail("-o: no output file given");
-  if (Trim(outputs).empty() || IsNone(outputs)) {
+  if (IngestTrim(outputs).empty() || IsNone(outputs)) {
     return fail("--outputs: at least one sensor column is required");
   }
-  if (Trim(inputs).empty()) {
+  if (IngestTrim(inputs).empty()) {
     return fail("--inputs: give the actuator columns, or 'none' for an output-only record");
   }
   std::string w;
@@ -300,11 +301,11 @@ std::vector<int> ParseColumnList(const std::string& spec, const std::vector<std:
 
 std::vector<std::string> SplitUnitList(const std::string& text) {
   std::vector<std::string> out;
-  if (Trim(text).empty()) return out;
+  if (IngestTrim(text).empty()) return out;
   size_t i = 0;
   while (true) {
     const size_t j = text.find(',', i);
-    out.push_back(Trim(std::string_view(text).substr(i, j == std::string::npos ? j : j - i)));
+    out.push_back(IngestTrim(std::string_view(text).substr(i, j == std::string::npos ? j : j - i)));
     if (j == std::string::npos) break;
     i = j + 1;
   }
@@ -407,7 +408,7 @@ IngestResult Ingest(const IngestOptions& o) {
                                                                                 : "whitespace") +
                       "-separated text, " + (table->has_header() ? "header" : "no header") + ", " +
                       std::to_string(cols) + (cols == 1 ? " column" : " columns");
-    if (Trim(o.fs).empty()) {
+    if (IngestTrim(o.fs).empty()) {
       throw UsageError("--fs: required for text input (" + in +
                        " does not record its sample rate); give it in Hz");
     }
@@ -423,7 +424,7 @@ IngestResult Ingest(const IngestOptions& o) {
     if (has_x) sel.x = MatChannels(o.reference, "--reference", *mat, &dup);
     r.format = "mat";
     r.format_detail = "MAT-file v" + mat->version();
-    if (Trim(o.fs).empty()) {
+    if (IngestTrim(o.fs).empty()) {
       throw UsageError(
           "--fs: required for .mat input: a rate in Hz or the name of a scalar "
           "variable holding it (variables: " +
@@ -432,7 +433,7 @@ IngestResult Ingest(const IngestOptions& o) {
     if (fs_number) {
       fs = *fs_number;
     } else {
-      const std::string var = Trim(o.fs);
+      const std::string var = IngestTrim(o.fs);
       const MatVariable* v = mat->Find(var);
       if (v == nullptr || !v->IsSignal() || v->rows != 1 || v->cols != 1) {
         throw UsageError("--fs: '" + o.fs + "' is neither a number of Hz nor a numeric scalar " +
@@ -456,14 +457,15 @@ IngestResult Ingest(const IngestOptions& o) {
     r.format_detail = wav->format_name() + ", " + wav->encoding_name() + ", " +
                       std::to_string(cols) + (cols == 1 ? " channel" : " channels");
     fs = wav->fs();
-    if (!Trim(o.fs).empty()) {
+    if (!IngestTrim(o.fs).empty()) {
       if (!fs_number) {
         throw UsageError("--fs: expected a positive sample rate in Hz, got '" + o.fs + "'");
       }
       CheckHz(*fs_number, o.fs);
       if (std::abs(*fs_number - fs) > 1e-9 * fs) {
-        throw UsageError("--fs " + Trim(o.fs) + " disagrees with the sample rate of " + in + " (" +
-                         RoundTripNumber(fs) + " Hz); leave --fs out to use the file's rate");
+        throw UsageError("--fs " + IngestTrim(o.fs) + " disagrees with the sample rate of " + in +
+                         " (" + RoundTripNumber(fs) +
+                         " Hz); leave --fs out to use the file's rate");
       }
     }
   }
