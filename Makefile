@@ -26,8 +26,16 @@ all: build
 deps:
 	@scripts/install-deps.sh
 
+# A new build tree uses Ninja when it is installed (scripts/install-deps.sh installs it): Ninja
+# compiles a target's sources without waiting for the libraries it links to be built, which
+# keeps both cores busy through the unity build's long units (docs/build.md). A tree configured
+# before keeps its generator.
 configure: deps
-	@cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) >/dev/null
+	@if [ ! -f $(BUILD_DIR)/CMakeCache.txt ] && command -v ninja >/dev/null; then \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja $(CMAKE_FLAGS) >/dev/null; \
+	else \
+	  cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) >/dev/null; \
+	fi
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)

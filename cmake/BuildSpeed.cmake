@@ -8,9 +8,10 @@
 # still compiles with it, so every source keeps including what it uses; -DVIBISO_PCH=OFF builds
 # without it (and shows any such omission).
 #
-# Measured and left out: lld or gold instead of GNU ld (the same CPU time on these links), Ninja
-# instead of make (a 2-core schedule of the measured compile times finishes at the same time).
-# The tests are grouped into one executable per module or family (tests/*/CMakeLists.txt) so
+# Measured and left out: lld or gold instead of GNU ld (the same CPU time on these links). The
+# Makefile configures new build trees with Ninja when it is installed: with the unity build's
+# few long units, make's rule that a target's sources wait for the libraries it links left a
+# core idle for much of the build. The tests are grouped into one executable per module or family (tests/*/CMakeLists.txt) so
 # that the unity build below has batches to share.
 
 # ccache (Debian package ccache; scripts/install-deps.sh installs it), when it is on the PATH and

@@ -6,7 +6,7 @@ set -euo pipefail
 [[ "${VIBISO_SKIP_DEPS:-0}" == 1 ]] && exit 0
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libfftw3-dev libhdf5-dev libceres-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev
   libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
