@@ -12,6 +12,8 @@ function(vibiso_test_path var path)
   set(${var} "${rel}" PARENT_SCOPE)
 endfunction()
 
+set(VIBISO_SANITIZE_SHARDS 4 CACHE STRING "CTest entries per test executable under the sanitizers")
+
 # vibiso_test(NAME <target> SOURCES <files...> LIBS <targets...>): one gtest binary per module
 # file group, discovered into CTest. Tests may read data/ (VIBISO_DATA_DIR) and ../shared/data
 # (VIBISO_SHARED_DATA_DIR, skipped when absent).
@@ -26,8 +28,24 @@ function(vibiso_test)
   target_compile_definitions(${T_NAME} PRIVATE
     VIBISO_DATA_DIR="${data}" VIBISO_SHARED_DATA_DIR="${shared_data}")
   vibiso_use_pch(${T_NAME} TEST)
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  if(VIBISO_SANITIZE)
+    # Under ASan + UBSan each test executable runs as VIBISO_SANITIZE_SHARDS CTest entries, each
+    # a gtest shard (every shard-th test) in one process, rather than one process per test:
+    # there a process start and exit costs about 0.7 s of CPU (the sanitizers' static data is
+    # relocated at start and scanned for leaks at exit), which over a thousand one-test
+    # processes was half of the sanitizer run. The shards keep both cores busy. The Release
+    # build keeps one entry per test. --gtest_brief prints the failures only.
+    foreach(shard RANGE 1 ${VIBISO_SANITIZE_SHARDS})
+      math(EXPR index "${shard} - 1")
+      add_test(NAME ${T_NAME}_shard${shard} COMMAND ${T_NAME} --gtest_brief=1
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+      set_tests_properties(${T_NAME}_shard${shard} PROPERTIES TIMEOUT 1500
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${VIBISO_SANITIZE_SHARDS};GTEST_SHARD_INDEX=${index}")
+    endforeach()
+  else()
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  endif()
 endfunction()
 
 add_subdirectory(core)
