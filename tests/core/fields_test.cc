@@ -116,6 +116,18 @@ TEST(FieldRange, RejectsNonFiniteValuesEvenWhenUnbounded) {
   EXPECT_TRUE(Between(0, 1).Contains(1.0));
 }
 
+// Results such as a step bound 1 / 0 may be +inf; options never are.
+TEST(FieldRange, AtLeastOrInfiniteAdmitsPlusInfinityOnly) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(AtLeastOrInfinite(0).Contains(inf));
+  EXPECT_TRUE(AtLeastOrInfinite(0).Contains(2.5));
+  EXPECT_FALSE(AtLeastOrInfinite(0).Contains(-1.0));
+  EXPECT_FALSE(AtLeastOrInfinite(0).Contains(std::nan("")));
+  EXPECT_FALSE(AtLeast(0).Contains(inf));
+  EXPECT_EQ(AtLeastOrInfinite(0).Text(), "[0, inf]");
+  EXPECT_EQ(AtLeast(0).Text(), "[0, inf)");
+}
+
 TEST(EnumNames, FollowTheEnumsValuesInOrder) {
   EXPECT_EQ(EnumNames<Shade>(), (std::vector<std::string>{"light", "dark"}));
   Shade s = Shade::kLight;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <variant>
 
@@ -261,6 +262,39 @@ TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
   EXPECT_EQ(r->model_delay, 2);
   EXPECT_EQ(r->options.error_band_high_hz, 200.0);
   EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kFfExact));
+}
+
+// /melms/mu is the resolved step; the option mu (0 = from the bound) is /melms/mu_option.
+TEST(FeedforwardFile, LmsOptionMuIsStoredApartFromTheResolvedStep) {
+  FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
+  std::get<MeLmsDesign>(d.method_design).options.mu = 0.02;
+  testing::ScratchDir dir;
+  const std::string path = (dir.path() / "ff.h5").string();
+  WriteFeedforwardFile(d, path, Provenance{});
+  {
+    h5::File f(path, h5::File::Mode::kRead);
+    const h5::Group g = f.OpenGroup("melms");
+    EXPECT_EQ(g.GetDouble("mu"), 0.01);
+    EXPECT_EQ(g.GetDouble("mu_option"), 0.02);
+  }
+  const FeedforwardDesign got = ReadFeedforwardFile(path);
+  const auto& r = std::get<MeLmsDesign>(got.method_design);
+  EXPECT_EQ(r.mu, 0.01);
+  EXPECT_EQ(r.options.mu, 0.02);
+}
+
+// A plant model with no gain has no Proposition 1 bound: gain_bound = +inf must read back.
+TEST(FeedforwardFile, AnInfiniteProposition1BoundSurvivesTheRoundTrip) {
+  FeedforwardDesign d = BaseDesign(FeedforwardMethod::kAdjoint);
+  auto& m = std::get<AdjointRcDesign>(d.method_design);
+  ASSERT_TRUE(m.proposition1.has_value());
+  m.proposition1->sup_gain_squared = 0.0;
+  m.proposition1->gain_bound = std::numeric_limits<double>::infinity();
+  const FeedforwardDesign got = RoundTripped(d);
+  const auto& r = std::get<AdjointRcDesign>(got.method_design);
+  ASSERT_TRUE(r.proposition1.has_value());
+  EXPECT_EQ(r.proposition1->gain_bound, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(r.proposition1->satisfied, m.proposition1->satisfied);
 }
 
 // The plant model part the melms and adjoint groups share: source, deliberate model error, taps.
