@@ -54,7 +54,7 @@ endif()
 set(VIBISO_PCH_LIB_HEADERS
   <algorithm> <cassert> <cmath> <complex> <cstdint> <cstdio> <cstring> <functional> <limits>
   <memory> <optional> <random> <sstream> <string> <utility> <vector>
-  <Eigen/Core> <Eigen/Dense>)
+  <Eigen/Core> <Eigen/Dense> "${PROJECT_SOURCE_DIR}/lib/vibiso/core/eigen_instances.h")
 set(VIBISO_PCH_TEST_HEADERS ${VIBISO_PCH_LIB_HEADERS} <gtest/gtest.h>)
 
 # Test sources (not the libraries they test) compile at a lower optimisation level than the
@@ -67,6 +67,13 @@ set(VIBISO_PCH_TEST_HEADERS ${VIBISO_PCH_LIB_HEADERS} <gtest/gtest.h>)
 set(VIBISO_TEST_COMPILE_OPTIONS -O1)
 if(VIBISO_SANITIZE)
   set(VIBISO_TEST_COMPILE_OPTIONS -O0)
+endif()
+
+# lib/vibiso/core/eigen_instances.h declares the Eigen decompositions and kernels that vibiso_core
+# compiles once; every unit must see it (it is in the precompiled header; without one, it is
+# force-included).
+if(NOT VIBISO_PCH)
+  add_compile_options(-include "${PROJECT_SOURCE_DIR}/lib/vibiso/core/eigen_instances.h")
 endif()
 
 if(VIBISO_PCH)

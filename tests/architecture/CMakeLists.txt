@@ -6,6 +6,7 @@ add_test(NAME architecture_layering
 
 add_executable(architecture_standalone_arx standalone_arx_test.cc)
 target_link_libraries(architecture_standalone_arx PRIVATE vibiso::ident)
+vibiso_use_pch(architecture_standalone_arx TEST)
 add_test(NAME architecture_standalone_arx COMMAND architecture_standalone_arx)
 # Its shared libraries must not include HDF5, toml++ (header-only, so never), matio, libsndfile
 # or OpenSSL's libcrypto: the ident library links none of them.

@@ -12,3 +12,4 @@ vibiso_test(NAME files_test
 # (which finds it beside the vibiso binary's build tree, or via $VIBISO_SAMPLE_LOG_WRITER).
 add_executable(files_write_sample_log write_sample_log.cc)
 target_link_libraries(files_write_sample_log PRIVATE vibiso::files)
+vibiso_use_pch(files_write_sample_log TEST)

@@ -7,4 +7,5 @@ vibiso_test(NAME plant_test
 if(VIBISO_BUILD_TOOLS)
   add_executable(plant_modes plant_modes.cc)
   target_link_libraries(plant_modes PRIVATE vibiso::plant)
+  vibiso_use_pch(plant_modes TEST)
 endif()

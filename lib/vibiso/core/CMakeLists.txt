@@ -10,8 +10,18 @@ add_library(vibiso_core
   state_space.cc
   toml_text.cc
   fields.cc
+  eigen_instances_eigenvalues.cc
+  eigen_instances_orthogonal.cc
+  eigen_instances_lu.cc
+  eigen_instances_products.cc
 )
 add_library(vibiso::core ALIAS vibiso_core)
+# The Eigen instances (eigen_instances.h) are the longest units of the build: each compiles
+# alone so that they run beside the rest rather than in one batch.
+set_source_files_properties(
+  eigen_instances_eigenvalues.cc eigen_instances_orthogonal.cc eigen_instances_lu.cc
+  eigen_instances_products.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 vibiso_use_pch(vibiso_core LIB)
 target_include_directories(vibiso_core PUBLIC
   ${PROJECT_SOURCE_DIR}/lib
