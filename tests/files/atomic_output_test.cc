@@ -34,6 +34,12 @@ size_t CountFiles(const ScratchDir& dir) {
   return n;
 }
 
+// Writes an input file holding "input" at `path` and returns the path.
+std::string WriteInput(const std::string& path) {
+  std::ofstream(path) << "input";
+  return path;
+}
+
 // Expects construction to throw OutputError mentioning `part`.
 void ExpectRefused(const std::string& target, const std::vector<std::string>& inputs,
                    const std::string& part) {
@@ -98,16 +104,14 @@ TEST(AtomicOutput, TwoOutputsForTheSameTargetGetDifferentTemporaries) {
 
 TEST(AtomicOutput, RefusesOutputEqualToAnInput) {
   ScratchDir dir;
-  const std::string in = dir.File("log.h5");
-  std::ofstream(in) << "input";
+  const std::string in = WriteInput(dir.File("log.h5"));
   ExpectRefused(in, {dir.File("other.h5"), in}, "same file as input");
   EXPECT_EQ(Slurp(in), "input");
 }
 
 TEST(AtomicOutput, RefusesOutputThatIsAnInputThroughASymlink) {
   ScratchDir dir;
-  const std::string in = dir.File("log.h5");
-  std::ofstream(in) << "input";
+  const std::string in = WriteInput(dir.File("log.h5"));
   fs::create_symlink(in, dir.File("alias.h5"));
   ExpectRefused(dir.File("alias.h5"), {in}, "same file as input");
   ExpectRefused(in, {dir.File("alias.h5")}, "same file as input");
@@ -117,15 +121,13 @@ TEST(AtomicOutput, RefusesOutputThatIsAnInputThroughASymlink) {
 TEST(AtomicOutput, RefusesOutputThatIsAnInputSpelledDifferently) {
   ScratchDir dir;
   fs::create_directory(dir.path() / "sub");
-  const std::string in = dir.File("sub/log.h5");
-  std::ofstream(in) << "input";
+  const std::string in = WriteInput(dir.File("sub/log.h5"));
   ExpectRefused(dir.File("sub/../sub/./log.h5"), {in}, "same file as input");
 }
 
 TEST(AtomicOutput, RefusesOutputThatIsAnInputThroughAHardLink) {
   ScratchDir dir;
-  const std::string in = dir.File("log.h5");
-  std::ofstream(in) << "input";
+  const std::string in = WriteInput(dir.File("log.h5"));
   fs::create_hard_link(in, dir.File("hard.h5"));
   ExpectRefused(dir.File("hard.h5"), {in}, "same file as input");
 }

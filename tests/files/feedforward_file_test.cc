@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <random>
+#include <utility>
 #include <variant>
 
 #include "test_util.h"
@@ -202,6 +203,15 @@ FeedforwardDesign RoundTripped(const FeedforwardDesign& d) {
   return ReadFeedforwardFile(path);
 }
 
+// The method record of BaseDesign(method) as written (first) and as read back (second).
+template <typename Record>
+std::pair<Record, Record> RecordRoundTrip(FeedforwardMethod method) {
+  const FeedforwardDesign d = BaseDesign(method);
+  const FeedforwardDesign got = RoundTripped(d);
+  EXPECT_TRUE(std::holds_alternative<Record>(got.method_design)) << "read back another method";
+  return {std::get<Record>(d.method_design), std::get<Record>(got.method_design)};
+}
+
 // Runs a controller on a fixed pseudo-random record; returns the commands (N x m).
 Eigen::MatrixXd Drive(FeedforwardController& c) {
   const Eigen::Index n = 300;
@@ -249,19 +259,15 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, FeedforwardFileRoundTrip,
                                            FeedforwardMethod::kAdjoint, FeedforwardMethod::kLqff));
 
 TEST(FeedforwardFile, LmsDesignFiguresSurviveTheRoundTrip) {
-  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kMeLms);
-  const FeedforwardDesign got = RoundTripped(d);
-  const auto* r = std::get_if<MeLmsDesign>(&got.method_design);
-  ASSERT_NE(r, nullptr);
-  const MeLmsDesign& e = std::get<MeLmsDesign>(d.method_design);
-  ASSERT_TRUE(r->bound.has_value());
-  EXPECT_EQ(r->bound->lambda_max, 3.0);
-  EXPECT_EQ(r->bound_log, "log.h5");
-  EXPECT_EQ(r->mu, 0.01);
-  EXPECT_EQ(r->model_scale, -1.0);
-  EXPECT_EQ(r->model_delay, 2);
-  EXPECT_EQ(r->options.error_band_high_hz, 200.0);
-  EXPECT_TRUE(MatrixNear(r->plant_fir.taps[7], e.plant_fir.taps[7], kFfExact));
+  const auto [e, r] = RecordRoundTrip<MeLmsDesign>(FeedforwardMethod::kMeLms);
+  ASSERT_TRUE(r.bound.has_value());
+  EXPECT_EQ(r.bound->lambda_max, 3.0);
+  EXPECT_EQ(r.bound_log, "log.h5");
+  EXPECT_EQ(r.mu, 0.01);
+  EXPECT_EQ(r.model_scale, -1.0);
+  EXPECT_EQ(r.model_delay, 2);
+  EXPECT_EQ(r.options.error_band_high_hz, 200.0);
+  EXPECT_TRUE(MatrixNear(r.plant_fir.taps[7], e.plant_fir.taps[7], kFfExact));
 }
 
 // /melms/mu is the resolved step; the option mu (0 = from the bound) is /melms/mu_option.
@@ -299,27 +305,19 @@ TEST(FeedforwardFile, AnInfiniteProposition1BoundSurvivesTheRoundTrip) {
 
 // The plant model part the melms and adjoint groups share: source, deliberate model error, taps.
 TEST(FeedforwardFile, AdjointPlantModelSurvivesTheRoundTrip) {
-  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kAdjoint);
-  const FeedforwardDesign got = RoundTripped(d);
-  const auto* r = std::get_if<AdjointRcDesign>(&got.method_design);
-  ASSERT_NE(r, nullptr);
-  const AdjointRcDesign& e = std::get<AdjointRcDesign>(d.method_design);
-  EXPECT_EQ(r->plant_fir_source, e.plant_fir_source);
-  EXPECT_EQ(r->model_scale, e.model_scale);
-  EXPECT_EQ(r->model_delay, e.model_delay);
-  ASSERT_EQ(r->plant_fir.length(), e.plant_fir.length());
+  const auto [e, r] = RecordRoundTrip<AdjointRcDesign>(FeedforwardMethod::kAdjoint);
+  EXPECT_EQ(r.plant_fir_source, e.plant_fir_source);
+  EXPECT_EQ(r.model_scale, e.model_scale);
+  EXPECT_EQ(r.model_delay, e.model_delay);
+  ASSERT_EQ(r.plant_fir.length(), e.plant_fir.length());
   for (Eigen::Index k = 0; k < e.plant_fir.length(); ++k) {
-    EXPECT_TRUE(MatrixNear(r->plant_fir.taps[static_cast<size_t>(k)],
+    EXPECT_TRUE(MatrixNear(r.plant_fir.taps[static_cast<size_t>(k)],
                            e.plant_fir.taps[static_cast<size_t>(k)], kFfExact));
   }
 }
 
 TEST(FeedforwardFile, LqffDesignRecordSurvivesTheRoundTrip) {
-  const FeedforwardDesign d = BaseDesign(FeedforwardMethod::kLqff);
-  const FeedforwardDesign got = RoundTripped(d);
-  const auto* read = std::get_if<LqffDesign>(&got.method_design);
-  ASSERT_NE(read, nullptr);
-  const LqffDesign &r = *read, &e = std::get<LqffDesign>(d.method_design);
+  const auto [e, r] = RecordRoundTrip<LqffDesign>(FeedforwardMethod::kLqff);
   EXPECT_EQ(r.model, e.model);
   EXPECT_EQ(r.parameters, e.parameters);
   EXPECT_EQ(r.state_names, e.state_names);

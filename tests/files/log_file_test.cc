@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 
 #include "test_util.h"
@@ -127,6 +128,12 @@ std::vector<std::string> Listing(const ScratchDir& dir) {
   return out;
 }
 
+// A writer at `path` for the u and y channels of `log` (no x), with its provenance.
+LogWriter WriterFor(const std::string& path, const Log& log, const LogWriteOptions& options = {}) {
+  return LogWriter(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units},
+                   std::nullopt, log.provenance, options);
+}
+
 // Writes a valid log at `path` and returns it; the tests below then break one thing in it.
 Log WriteGood(const std::string& path) {
   Log log = MakeLog(40, true, true);
@@ -135,6 +142,30 @@ Log WriteGood(const std::string& path) {
 }
 
 h5::File Modify(const std::string& path) { return h5::File(path, h5::File::Mode::kModify); }
+
+// Overwrites sample `sample` of the 3-column `dataset` with zeros and a NaN in `column`.
+void WriteNaN(h5::File& f, const std::string& dataset, Eigen::Index sample, Eigen::Index column) {
+  Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, 3);
+  row(0, column) = std::nan("");
+  std::vector<double> buf;
+  f.OpenDataset(dataset).WriteRows(sample, row, &buf);
+}
+
+// Writes the good log as `name` in a fresh directory, breaks one thing in it with `spoil`, and
+// expects ReadLog to throw an input error whose message starts with the file's path followed by
+// `where` (":/y" for a dataset, empty for the root) and contains every one of `parts`.
+void ExpectSpoiledLogRejected(const std::function<void(h5::File&)>& spoil, const std::string& where,
+                              const std::vector<std::string>& parts,
+                              const std::string& name = "log.h5") {
+  ScratchDir dir;
+  const std::string path = dir.File(name);
+  WriteGood(path);
+  {
+    h5::File f = Modify(path);
+    spoil(f);
+  }
+  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + where, parts);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Round trips
@@ -336,8 +367,7 @@ TEST(LogWriter, ManySmallBlocksPastTheFirstChunkRoundTrip) {
   const Log log = MakeLog(100, false, false);
   LogWriteOptions o;
   o.chunk_rows = 16;
-  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-              log.provenance, o);
+  LogWriter w = WriterFor(path, log, o);
   for (Eigen::Index k = 0; k < 100; k += 3) {
     const Eigen::Index n = std::min<Eigen::Index>(3, 100 - k);
     w.Append(log.u.data.middleRows(k, n), log.y.data.middleRows(k, n), Eigen::MatrixXd(n, 0));
@@ -353,8 +383,7 @@ TEST(LogWriter, NonFiniteValueNamesDatasetChannelAndAbsoluteSample) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(30, false, false);
-  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-              log.provenance);
+  LogWriter w = WriterFor(path, log);
   w.Append(log.u.data.topRows(10), log.y.data.topRows(10), Eigen::MatrixXd(10, 0));
   Eigen::MatrixXd u = log.u.data.middleRows(10, 10);
   u(3, 1) = std::numeric_limits<double>::infinity();
@@ -371,8 +400,7 @@ TEST(LogWriter, ExceptionMidStreamLeavesNoFileAndNoTemporary) {
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(30, false, false);
   try {
-    LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-                log.provenance);
+    LogWriter w = WriterFor(path, log);
     w.Append(log.u.data.topRows(10), log.y.data.topRows(10), Eigen::MatrixXd(10, 0));
     EXPECT_EQ(Listing(dir).size(), 1u) << "the temporary exists while writing";
     Eigen::MatrixXd y = log.y.data.middleRows(10, 10);
@@ -399,8 +427,7 @@ TEST(LogWriter, DestroyedWithoutCloseRemovesTheTemporary) {
   ScratchDir dir;
   const Log log = MakeLog(30, false, false);
   {
-    LogWriter w(dir.File("log.h5"), kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units},
-                std::nullopt, log.provenance);
+    LogWriter w = WriterFor(dir.File("log.h5"), log);
     w.Append(log.u.data, log.y.data, Eigen::MatrixXd(30, 0));
   }
   EXPECT_TRUE(Listing(dir).empty());
@@ -411,8 +438,7 @@ TEST(LogWriter, CloseWithoutSamplesFailsAndLeavesNothing) {
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(1, false, false);
   {
-    LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-                log.provenance);
+    LogWriter w = WriterFor(path, log);
     ExpectError([&] { w.Close(); }, ErrorKind::kInput, path, {"no samples"});
   }
   EXPECT_TRUE(Listing(dir).empty());
@@ -422,8 +448,7 @@ TEST(LogWriter, BlockWithWrongColumnCountIsRejected) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(10, false, false);
-  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-              log.provenance);
+  LogWriter w = WriterFor(path, log);
   ExpectError([&] { w.Append(log.u.data, log.y.data.leftCols(2), Eigen::MatrixXd(10, 0)); },
               ErrorKind::kInput, path + ":/y", {"2 columns, expected 3"});
   ExpectError([&] { w.Append(log.u.data.topRows(9), log.y.data, Eigen::MatrixXd(10, 0)); },
@@ -477,8 +502,7 @@ TEST(LogWriter, TruthLengthMustMatchTheLog) {
   ScratchDir dir;
   const std::string path = dir.File("log.h5");
   const Log log = MakeLog(20, false, true);
-  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-              log.provenance);
+  LogWriter w = WriterFor(path, log);
   w.Append(log.u.data.topRows(19), log.y.data.topRows(19), Eigen::MatrixXd(19, 0));
   w.SetTruth(*log.truth);
   ExpectError([&] { w.Close(); }, ErrorKind::kInput, path + ":/truth/disturbance",
@@ -495,8 +519,7 @@ TEST(LogWriter, TruthPlantMustMatchTheChannels) {
   log.truth->plant->D.setZero();
   log.truth->plant->input_names = {"a"};
   log.truth->plant->input_units = {"V"};
-  LogWriter w(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units}, std::nullopt,
-              log.provenance);
+  LogWriter w = WriterFor(path, log);
   ExpectError([&] { w.SetTruth(*log.truth); }, ErrorKind::kInput, path + ":/truth/plant",
               {"2 inputs and 3 outputs"});
 }
@@ -547,54 +570,33 @@ TEST(ReadLog, HdfFileWithoutSchemaIsNotAVibisoFile) {
 }
 
 TEST(ReadLog, ForeignSchemaIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetString("schema", "acme.recording");
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path,
-              {"not a vibiso file", "'acme.recording'", "expected 'vibiso.log'"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetString("schema", "acme.recording"); }, "",
+                           {"not a vibiso file", "'acme.recording'", "expected 'vibiso.log'"});
 }
 
 TEST(ReadLog, OtherVibisoKindIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("model.h5");
-  WriteGood(path);
-  Modify(path).SetString("schema", "vibiso.model");
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path,
-              {"schema is 'vibiso.model', expected 'vibiso.log'"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetString("schema", "vibiso.model"); }, "",
+                           {"schema is 'vibiso.model', expected 'vibiso.log'"}, "model.h5");
 }
 
 TEST(ReadLog, SchemaThatIsNotTextIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetInt("schema", 1);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"'schema' attribute is not text"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetInt("schema", 1); }, "",
+                           {"'schema' attribute is not text"});
 }
 
 TEST(ReadLog, NewerSchemaVersionSaysWrittenByANewerVibiso) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetInt("schema_version", kLogSchemaVersion + 1);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path,
-              {"schema_version 2", "written by a newer vibiso"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetInt("schema_version", kLogSchemaVersion + 1); },
+                           "", {"schema_version 2", "written by a newer vibiso"});
 }
 
 TEST(ReadLog, UnknownSchemaVersionIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetInt("schema_version", 0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"unknown schema_version 0"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetInt("schema_version", 0); }, "",
+                           {"unknown schema_version 0"});
 }
 
 TEST(ReadLog, MissingSchemaVersionIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  ASSERT_GE(H5Adelete(Modify(path).id(), "schema_version"), 0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"'schema_version' is missing"});
+  ExpectSpoiledLogRejected([](h5::File& f) { ASSERT_GE(H5Adelete(f.id(), "schema_version"), 0); },
+                           "", {"'schema_version' is missing"});
 }
 
 TEST(ReadLog, SchemaVersionWrittenAsWholeDoubleIsAccepted) {
@@ -606,140 +608,82 @@ TEST(ReadLog, SchemaVersionWrittenAsWholeDoubleIsAccepted) {
 }
 
 TEST(ReadLog, MissingYIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).Remove("y");
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"missing dataset /y"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.Remove("y"); }, "", {"missing dataset /y"});
 }
 
 TEST(ReadLog, MissingUIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).Remove("u");
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"missing dataset /u"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.Remove("u"); }, "", {"missing dataset /u"});
 }
 
 TEST(ReadLog, NonFiniteValueNamesDatasetChannelAndSample) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  {
-    h5::File f = Modify(path);
-    Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, 3);
-    row(0, 1) = std::nan("");
-    std::vector<double> buf;
-    f.OpenDataset("y").WriteRows(17, row, &buf);
-  }
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/y",
-              {"'acc_2'", "non-finite", "sample 17"});
+  ExpectSpoiledLogRejected([](h5::File& f) { WriteNaN(f, "y", 17, 1); }, ":/y",
+                           {"'acc_2'", "non-finite", "sample 17"});
 }
 
 TEST(ReadLog, LengthMismatchNamesBothLengths) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  {
-    h5::File f = Modify(path);
-    f.OpenDataset("u").Resize(39);
-  }
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/u", {"39 samples, expected 40"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.OpenDataset("u").Resize(39); }, ":/u",
+                           {"39 samples, expected 40"});
 }
 
 TEST(ReadLog, ChannelNameCountMismatchIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).OpenDataset("y").SetStrings("channel_names", {"a", "b"});
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/y",
-              {"channel_names", "2 entries", "3 columns"});
+  ExpectSpoiledLogRejected(
+      [](h5::File& f) {
+        f.OpenDataset("y").SetStrings("channel_names", {"a", "b"});
+      },
+      ":/y", {"channel_names", "2 entries", "3 columns"});
 }
 
 TEST(ReadLog, UnitsCountMismatchIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).OpenDataset("u").SetStrings("units", {"V", "V", "V"});
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/u",
-              {"units", "3 entries", "2 columns"});
+  ExpectSpoiledLogRejected(
+      [](h5::File& f) {
+        f.OpenDataset("u").SetStrings("units", {"V", "V", "V"});
+      },
+      ":/u", {"units", "3 entries", "2 columns"});
 }
 
 TEST(ReadLog, MissingChannelNamesIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  ASSERT_GE(H5Adelete(Modify(path).OpenDataset("x").id(), "channel_names"), 0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/x",
-              {"'channel_names' is missing"});
+  ExpectSpoiledLogRejected(
+      [](h5::File& f) { ASSERT_GE(H5Adelete(f.OpenDataset("x").id(), "channel_names"), 0); }, ":/x",
+      {"'channel_names' is missing"});
 }
 
 TEST(ReadLog, ZeroSampleRateIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetDouble("sample_rate_hz", 0.0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"sample_rate_hz", "positive"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetDouble("sample_rate_hz", 0.0); }, "",
+                           {"sample_rate_hz", "positive"});
 }
 
 TEST(ReadLog, NegativeSampleRateIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetDouble("sample_rate_hz", -250.0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"sample_rate_hz", "-250"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetDouble("sample_rate_hz", -250.0); }, "",
+                           {"sample_rate_hz", "-250"});
 }
 
 TEST(ReadLog, DatasetSampleRateDisagreeingWithRootIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).OpenDataset("y").SetDouble("sample_rate_hz", 500.0);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/y",
-              {"sample_rate_hz", "500", "250"});
+  ExpectSpoiledLogRejected(
+      [](h5::File& f) { f.OpenDataset("y").SetDouble("sample_rate_hz", 500.0); }, ":/y",
+      {"sample_rate_hz", "500", "250"});
 }
 
 TEST(ReadLog, SampleCountAttributeDisagreeingWithDataIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).SetInt("n_samples", 41);
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"n_samples", "41", "40 rows"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.SetInt("n_samples", 41); }, "",
+                           {"n_samples", "41", "40 rows"});
 }
 
 TEST(ReadLog, OneDimensionalSeriesIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  {
-    h5::File f = Modify(path);
-    f.Remove("x");
-    f.WriteStrings("x", {"not", "numbers"});
-  }
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/x", {"2-D"});
+  ExpectSpoiledLogRejected(
+      [](h5::File& f) {
+        f.Remove("x");
+        f.WriteStrings("x", {"not", "numbers"});
+      },
+      ":/x", {"2-D"});
 }
 
 TEST(ReadLog, TruthPlantWithMissingMatrixIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  Modify(path).Remove("truth/plant/B");
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path, {"/truth/plant/B"});
+  ExpectSpoiledLogRejected([](h5::File& f) { f.Remove("truth/plant/B"); }, "", {"/truth/plant/B"});
 }
 
 TEST(ReadLog, NaNInTruthDisturbanceIsNamed) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
-  WriteGood(path);
-  {
-    h5::File f = Modify(path);
-    Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, 3);
-    row(0, 2) = std::nan("");
-    std::vector<double> buf;
-    f.OpenDataset("truth/disturbance").WriteRows(3, row, &buf);
-  }
-  ExpectError([&] { ReadLog(path); }, ErrorKind::kInput, path + ":/truth/disturbance",
-              {"'acc_3'", "sample 3"});
+  ExpectSpoiledLogRejected([](h5::File& f) { WriteNaN(f, "truth/disturbance", 3, 2); },
+                           ":/truth/disturbance", {"'acc_3'", "sample 3"});
 }
 
 }  // namespace

@@ -37,6 +37,14 @@ Scenario Resolve(const std::string& text, std::vector<std::string> sets = {}) {
   return ResolveScenario(text, "study.toml", o);
 }
 
+// The message of the error Resolve(kBase, sets) throws, which must be a usage error: an --set
+// assignment comes from the command line.
+std::string OverrideUsageError(const std::vector<std::string>& sets) {
+  const Error e = CaughtFrom([&] { Resolve(kBase, sets); });
+  EXPECT_EQ(e.kind(), ErrorKind::kUsage) << e.what();
+  return e.what();
+}
+
 TEST(ResolveScenario, FillsEveryDefault) {
   const Scenario s = Resolve(kBase);
   EXPECT_EQ(s.name, "t");
@@ -114,25 +122,22 @@ TEST(ScenarioOverride, AnyKeyAFileCanSetIncludingPlantParameters) {
 }
 
 TEST(ScenarioOverride, UnknownKeyIsAUsageErrorListingTheValidKeys) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.frequncy_hz=130"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), AllOf(StartsWith("--set disturbance.tones.0.frequncy_hz=130: "),
-                              HasSubstr("unknown key 'disturbance.tones.0.frequncy_hz'"),
-                              HasSubstr("frequency_hz, amplitude, phase_deg")));
-  EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  const std::string e = OverrideUsageError({"disturbance.tones.0.frequncy_hz=130"});
+  EXPECT_THAT(e, AllOf(StartsWith("--set disturbance.tones.0.frequncy_hz=130: "),
+                       HasSubstr("unknown key 'disturbance.tones.0.frequncy_hz'"),
+                       HasSubstr("frequency_hz, amplitude, phase_deg")));
+  EXPECT_EQ(e.find('\n'), std::string::npos);
 }
 
 TEST(ScenarioOverride, UnknownTopLevelTableIsRejected) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbanse.tones.0.amplitude=1"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), AllOf(HasSubstr("unknown key 'disturbanse'"),
-                              HasSubstr("valid top-level keys: name, summary")));
+  const std::string e = OverrideUsageError({"disturbanse.tones.0.amplitude=1"});
+  EXPECT_THAT(e, AllOf(HasSubstr("unknown key 'disturbanse'"),
+                       HasSubstr("valid top-level keys: name, summary")));
 }
 
 TEST(ScenarioOverride, IndexPastTheEndIsAUsageError) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.5.amplitude=1"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), HasSubstr("index 5 is past the end of 'disturbance.tones' (1 elements"));
+  const std::string e = OverrideUsageError({"disturbance.tones.5.amplitude=1"});
+  EXPECT_THAT(e, HasSubstr("index 5 is past the end of 'disturbance.tones' (1 elements"));
 }
 
 TEST(ScenarioOverride, MalformedAssignmentIsAUsageError) {
@@ -151,9 +156,8 @@ TEST(ScenarioOverride, OutOfRangeValueIsAUsageErrorNamingTheKey) {
 }
 
 TEST(ScenarioOverride, NonNumberWhereANumberIsExpectedIsRejected) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"duration_s=ten"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), HasSubstr("duration_s: expected a number (s), got a string"));
+  const std::string e = OverrideUsageError({"duration_s=ten"});
+  EXPECT_THAT(e, HasSubstr("duration_s: expected a number (s), got a string"));
 }
 
 TEST(ResolveScenario, UnknownKeyInAFileIsAnInputErrorWithFileAndLine) {
@@ -184,9 +188,8 @@ TEST(ResolveScenario, UnknownPlantNamesTheValidOnes) {
 }
 
 TEST(ResolveScenario, UnknownPlantParameterIsRejected) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"plant.parameters.stats=3"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), HasSubstr("plant.parameters.stats"));
+  const std::string e = OverrideUsageError({"plant.parameters.stats=3"});
+  EXPECT_THAT(e, HasSubstr("plant.parameters.stats"));
 }
 
 TEST(ResolveScenario, ToneAtOrAboveNyquistIsRejected) {
@@ -204,9 +207,8 @@ TEST(ResolveScenario, HarmonicsAboveNyquistAreRejected) {
 }
 
 TEST(ResolveScenario, RequiredKeyIsReported) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"excitation.type=white"}); });
-  EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  EXPECT_THAT(e.what(), HasSubstr("excitation: missing required key 'rms'"));
+  const std::string e = OverrideUsageError({"excitation.type=white"});
+  EXPECT_THAT(e, HasSubstr("excitation: missing required key 'rms'"));
 }
 
 TEST(ResolveScenario, UnknownEnumValueListsTheValidOnes) {

@@ -28,6 +28,14 @@ constexpr double kParseExactTol = 0.0;
 // difference is this test's own rounding, at most ~N * eps relative (N <= 2048).
 constexpr double kTableSumRelTol = 1e-12;
 
+// Writes `text` to `name` in `dir` and returns the message of the error ReadTable throws on it
+// (its kind in *kind), or "(no error)".
+std::string TableErrorOf(const ScratchDir& dir, const std::string& name, const std::string& text,
+                         const TableReadOptions& options = {}, ErrorKind* kind = nullptr) {
+  WriteText(dir.File(name), text);
+  return ErrorOf([&] { ReadTable(dir.File(name), options); }, kind);
+}
+
 Eigen::MatrixXd ReferenceColumn() {
   Eigen::MatrixXd m(std::size(ref::kNumberForms), 1);
   for (size_t i = 0; i < std::size(ref::kNumberForms); ++i) m(i, 0) = ref::kNumberForms[i].value;
@@ -130,10 +138,9 @@ TEST(TableReader, HeaderYesTakesANumericFirstRowAsNames) {
 
 TEST(TableReader, HeaderNoMakesATextFirstRowAnError) {
   ScratchDir dir;
-  WriteText(dir.File("h.csv"), "time,y1\n1,2\n");
   TableReadOptions o;
   o.header = HeaderMode::kNo;
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("h.csv"), o); }),
+  EXPECT_THAT(TableErrorOf(dir, "h.csv", "time,y1\n1,2\n", o),
               HasSubstr("h.csv: line 1, column 1: not a number: 'time'"));
 }
 
@@ -219,11 +226,10 @@ TEST(TableReader, MatchesStrtodOnSharedDaisyMechanicalFiles) {
 
 TEST(TableReader, LineBeyondTheLengthLimitIsRejectedNotBuffered) {
   ScratchDir dir;
-  WriteText(dir.File("b.csv"), "1,2\n" + std::string(5000, '7'));
   TableReadOptions o;
   o.buffer_bytes = 256;
   o.max_line_bytes = 1024;
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("b.csv"), o); }),
+  EXPECT_THAT(TableErrorOf(dir, "b.csv", "1,2\n" + std::string(5000, '7'), o),
               HasSubstr("b.csv: line 2 is longer than 1024 bytes; is this a text file?"));
 }
 
@@ -231,55 +237,47 @@ TEST(TableReader, LineBeyondTheLengthLimitIsRejectedNotBuffered) {
 
 TEST(TableReader, ShortRowNamesLineAndFieldCounts) {
   ScratchDir dir;
-  WriteText(dir.File("r.csv"), "a,b,c\n1,2,3\n4,5\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("r.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "r.csv", "a,b,c\n1,2,3\n4,5\n"),
               HasSubstr("r.csv: line 3 has 2 fields, expected 3 (as in the header)"));
 }
 
 TEST(TableReader, LongRowNamesLineAndFieldCounts) {
   ScratchDir dir;
-  WriteText(dir.File("r.dat"), "1 2\n3 4\n5 6 7\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("r.dat")); }),
+  EXPECT_THAT(TableErrorOf(dir, "r.dat", "1 2\n3 4\n5 6 7\n"),
               HasSubstr("r.dat: line 3 has 3 fields, expected 2 (as in the first row)"));
 }
 
 TEST(TableReader, NonNumericFieldNamesLineColumnAndText) {
   ScratchDir dir;
-  WriteText(dir.File("r.csv"), "u,y\n1,2\n3,4.5x\n");
   ErrorKind kind{};
-  EXPECT_EQ(ErrorOf([&] { ReadTable(dir.File("r.csv")); }, &kind),
+  EXPECT_EQ(TableErrorOf(dir, "r.csv", "u,y\n1,2\n3,4.5x\n", {}, &kind),
             dir.File("r.csv") + ": line 3, column 2 ('y'): not a number: '4.5x'");
   EXPECT_EQ(kind, ErrorKind::kInput);
 }
 
 TEST(TableReader, NanAndInfAreRejectedWithLineAndColumn) {
   ScratchDir dir;
-  WriteText(dir.File("n.csv"), "1,2\n3,NaN\n");
-  WriteText(dir.File("i.csv"), "1,2\n-inf,4\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("n.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "n.csv", "1,2\n3,NaN\n"),
               HasSubstr("n.csv: line 2, column 2: NaN is not allowed: 'NaN'"));
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("i.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "i.csv", "1,2\n-inf,4\n"),
               HasSubstr("i.csv: line 2, column 1: Inf is not allowed: '-inf'"));
 }
 
 TEST(TableReader, EmptyFieldIsRejected) {
   ScratchDir dir;
-  WriteText(dir.File("e.csv"), "1,2,3\n4,,6\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("e.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "e.csv", "1,2,3\n4,,6\n"),
               HasSubstr("line 2, column 2: empty field, expected a number"));
 }
 
 TEST(TableReader, DecimalCommaGetsAHint) {
   ScratchDir dir;
-  WriteText(dir.File("d.csv"), "u;y\n1,5;2,25\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("d.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "d.csv", "u;y\n1,5;2,25\n"),
               HasSubstr("column 1 ('u'): not a number: '1,5' (decimal commas are not supported"));
 }
 
 TEST(TableReader, OverflowIsRejectedButUnderflowRoundsLikePython) {
   ScratchDir dir;
-  WriteText(dir.File("o.csv"), "1e308\n1e309\n");
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("o.csv")); }),
+  EXPECT_THAT(TableErrorOf(dir, "o.csv", "1e308\n1e309\n"),
               HasSubstr("line 2, column 1: out of the double range"));
   WriteText(dir.File("u.csv"), "1e-400\n-3e-324\n");
   const Eigen::MatrixXd m = ReadTable(dir.File("u.csv"));
@@ -289,13 +287,10 @@ TEST(TableReader, OverflowIsRejectedButUnderflowRoundsLikePython) {
 
 TEST(TableReader, DoubleSignAndHexAreNotNumbers) {
   ScratchDir dir;
-  WriteText(dir.File("s.csv"), "+-1\n");
-  WriteText(dir.File("h.csv"), "1\n0x10\n");
   TableReadOptions no_header;
   no_header.header = HeaderMode::kNo;
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("s.csv"), no_header); }),
-              HasSubstr("not a number: '+-1'"));
-  EXPECT_THAT(ErrorOf([&] { ReadTable(dir.File("h.csv")); }), HasSubstr("not a number: '0x10'"));
+  EXPECT_THAT(TableErrorOf(dir, "s.csv", "+-1\n", no_header), HasSubstr("not a number: '+-1'"));
+  EXPECT_THAT(TableErrorOf(dir, "h.csv", "1\n0x10\n"), HasSubstr("not a number: '0x10'"));
 }
 
 TEST(TableReader, MissingEmptyBlankAndDirectoryInputsAreNamed) {
