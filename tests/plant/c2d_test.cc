@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/plant/random_mimo.h"
@@ -76,13 +77,7 @@ TEST(ZohDiscretisation, UndampedOscillatorBecomesRotation) {
 }
 
 TEST(ZohDiscretisation, PreservesDcGainOfStableSystem) {
-  RandomMimoParams p;
-  p.states = 9;
-  p.inputs = 3;
-  p.outputs = 2;
-  p.feedthrough = 0.5;
-  p.seed = 42;
-  const StateSpace c = MakeRandomMimo(p).plant;
+  const StateSpace c = testing::RandomMimoPlant(9, 3, 2, 0.5, 42);
   const StateSpace d = DiscretizeZoh(c, 1e-3);
   const Eigen::MatrixXd g0 = c.D - c.C * c.A.partialPivLu().solve(c.B);
   const Eigen::MatrixXd n = Eigen::MatrixXd::Identity(d.states(), d.states()) - d.A;

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <complex>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/plant/c2d.h"
@@ -65,12 +66,7 @@ TEST(FrequencyResponse, DiscreteFirstOrderMatchesClosedForm) {
 }
 
 TEST(FrequencyResponse, DiscreteAgreesWithContinuousAtLowFrequency) {
-  RandomMimoParams p;
-  p.states = 10;
-  p.inputs = 2;
-  p.outputs = 3;
-  p.seed = 3;
-  const StateSpace c = MakeRandomMimo(p).plant;
+  const StateSpace c = testing::RandomMimoPlant(10, 2, 3, 0.0, 3);
   const double dt = 1e-4;
   const StateSpace d = DiscretizeZoh(c, dt);
   for (double f : {0.5, 1.0}) {
@@ -95,12 +91,8 @@ TEST(FrequencyResponse, ThrowsNumericalErrorAtPoleOnAxis) {
   integrator.B = Eigen::MatrixXd::Ones(1, 1);
   integrator.C = Eigen::MatrixXd::Ones(1, 1);
   integrator.D = Eigen::MatrixXd::Zero(1, 1);
-  try {
-    FrequencyResponse(integrator, 0.0);
-    FAIL() << "expected NumericalError";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNumerical);
-  }
+  EXPECT_EQ(testing::CaughtFrom([&] { FrequencyResponse(integrator, 0.0); }).kind(),
+            ErrorKind::kNumerical);
   StateSpace accumulator = integrator;
   accumulator.A(0, 0) = 1.0;
   accumulator.dt = 1e-3;

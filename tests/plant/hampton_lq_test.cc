@@ -160,13 +160,18 @@ TEST(HamptonLqModels, ParameterMapRoundTripsAsOverrides) {
   }
 }
 
-TEST(HamptonLqSdof, MatchesHandDerivedEquation3) {
-  // m = 2, k = 8, c = 0.5, alpha = 3: k/m = 4, c/m = 0.25, alpha/m = 1.5.
-  const HamptonLqModel m = MakeHamptonLqModel("sdof", kSimple);
+// The A and B both single-degree-of-freedom forms share for kSimple: m = 2, k = 8, c = 0.5,
+// alpha = 3 give k/m = 4, c/m = 0.25, alpha/m = 1.5.
+void ExpectSimpleSdofAAndB(const HamptonLqModel& m) {
   Eigen::Matrix2d A;
   A << 0, 1, -4, -0.25;
   EXPECT_TRUE(MatrixNear(m.A, A, kEntryTol));
   EXPECT_TRUE(MatrixNear(m.B, Eigen::Vector2d(0, -1.5), kEntryTol));
+}
+
+TEST(HamptonLqSdof, MatchesHandDerivedEquation3) {
+  const HamptonLqModel m = MakeHamptonLqModel("sdof", kSimple);
+  ExpectSimpleSdofAAndB(m);
   EXPECT_TRUE(MatrixNear(m.E, Eigen::Vector2d(0, 1), kEntryTol));
   EXPECT_TRUE(MatrixNear(m.wall_polynomial, Eigen::Vector3d(4, 0.25, 0), kEntryTol));
   EXPECT_TRUE(MatrixNear(m.acceleration_row, Eigen::RowVector2d(-4, -0.25), kEntryTol));
@@ -179,10 +184,7 @@ TEST(HamptonLqSdof, MatchesHandDerivedEquation3) {
 TEST(HamptonLqSdofRelative, MatchesHandDerivedRelativePositionVelocityDisturbanceForm) {
   // x1 = x - d, x2 = x': x1' = x2 - d', x2' = -4 x1 - 0.25 x2 - 1.5 u + 0.25 d'.
   const HamptonLqModel m = MakeHamptonLqModel("sdof-relative", kSimple);
-  Eigen::Matrix2d A;
-  A << 0, 1, -4, -0.25;
-  EXPECT_TRUE(MatrixNear(m.A, A, kEntryTol));
-  EXPECT_TRUE(MatrixNear(m.B, Eigen::Vector2d(0, -1.5), kEntryTol));
+  ExpectSimpleSdofAAndB(m);
   EXPECT_TRUE(MatrixNear(m.E, Eigen::Vector2d(-1, 0.25), kEntryTol));
   EXPECT_TRUE(MatrixNear(m.wall_polynomial, Eigen::Vector3d(0, 1, 0), kEntryTol));
   EXPECT_NEAR(m.acceleration_disturbance, 0.25, kEntryTol);

@@ -119,16 +119,14 @@ TEST(NavalMount, ResponseMatchesMechanicalImpedanceThroughTheFilter) {
   const PlantModel m = MakeNavalMount(p);
   const NavalMountStructure s = MakeNavalMountStructure(p);
   const double wc = 2 * M_PI * p.antialias_frequency;
-  for (double f : {10.0, 60.0, 200.0, 900.0}) {
-    const double w = 2 * M_PI * f;
-    const cd jw(0, w);
-    const Eigen::MatrixXcd Z = testing::MechanicalImpedance(s, w);
-    const cd h = wc * wc / (jw * jw + std::sqrt(2.0) * wc * jw + wc * wc);
-    const Eigen::MatrixXcd expected = h * (-w * w) * p.accelerometer_sensitivity *
-                                      p.shaker_force_constant * s.J.cast<cd>() *
-                                      Z.partialPivLu().solve(s.J.transpose().cast<cd>());
-    EXPECT_LT((FrequencyResponse(m.plant, f) - expected).norm(), 1e-9 * expected.norm()) << f;
-  }
+  testing::ExpectResponseFromImpedance(
+      m.plant, s, {10.0, 60.0, 200.0, 900.0}, 1e-9, [&](double w, const Eigen::MatrixXcd& Z) {
+        const cd jw(0, w);
+        const cd h = wc * wc / (jw * jw + std::sqrt(2.0) * wc * jw + wc * wc);
+        return Eigen::MatrixXcd(h * (-w * w) * p.accelerometer_sensitivity *
+                                p.shaker_force_constant * s.J.cast<cd>() *
+                                Z.partialPivLu().solve(s.J.transpose().cast<cd>()));
+      });
 }
 
 TEST(NavalMount, DefaultRateHasWholeSamplesPer60HzPeriod) {

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "plant_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/plant/c2d.h"
@@ -18,15 +19,7 @@ constexpr double kBlockTol = 0;  // same operations in the same order: bit-exact
 // Markov parameters computed by a separate matrix-power product; differ only by rounding.
 constexpr double kMarkovTol = 1e-12;
 
-StateSpace TestSystem() {
-  RandomMimoParams p;
-  p.states = 7;
-  p.inputs = 3;
-  p.outputs = 2;
-  p.feedthrough = 1.0;
-  p.seed = 7;
-  return DiscretizeZoh(MakeRandomMimo(p).plant, 1e-3);
-}
+StateSpace TestSystem() { return DiscretizeZoh(testing::RandomMimoPlant(7, 3, 2, 1.0, 7), 1e-3); }
 
 Eigen::MatrixXd RandomInput(Eigen::Index rows, Eigen::Index cols, unsigned seed) {
   std::mt19937_64 rng(seed);

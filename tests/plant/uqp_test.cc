@@ -148,17 +148,14 @@ TEST(Uqp, GeophoneOutputIsFilteredStrutVelocity) {
   const UqpStructure s = MakeUqpStructure(p);
   const PlantModel m = MakeUqp(p);
   const double wg = 2 * M_PI * p.geophone_frequency;
-  for (double f : {2.0, 20.0, 41.0, 150.0}) {
-    const double w = 2 * M_PI * f;
-    const cd jw(0, w);
-    const Eigen::MatrixXcd Z = testing::MechanicalImpedance(s, w);
-    const Eigen::MatrixXcd q = Z.partialPivLu().solve(s.F_u.cast<cd>());
-    const cd filter =
-        p.geophone_sensitivity * jw * jw / (jw * jw + 2 * p.geophone_damping * wg * jw + wg * wg);
-    const Eigen::MatrixXcd expected = filter * jw * s.J.cast<cd>() * q.topRows(6);
-    const Eigen::MatrixXcd got = FrequencyResponse(m.plant, f);
-    EXPECT_LT((got - expected).norm(), kStaticTol * expected.norm()) << f << " Hz";
-  }
+  testing::ExpectResponseFromImpedance(
+      m.plant, s, {2.0, 20.0, 41.0, 150.0}, kStaticTol, [&](double w, const Eigen::MatrixXcd& Z) {
+        const cd jw(0, w);
+        const Eigen::MatrixXcd q = Z.partialPivLu().solve(s.F_u.cast<cd>());
+        const cd filter = p.geophone_sensitivity * jw * jw /
+                          (jw * jw + 2 * p.geophone_damping * wg * jw + wg * wg);
+        return Eigen::MatrixXcd(filter * jw * s.J.cast<cd>() * q.topRows(6));
+      });
 }
 
 TEST(Uqp, StaticCommandDisplacesPayloadByKInverseJTransposeKDelta) {
