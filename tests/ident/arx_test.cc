@@ -42,6 +42,15 @@ Data NoiseFree(const ArxModel& model, Eigen::Index n, std::mt19937_64& rng) {
   return d;
 }
 
+// Data driven by a smooth input, a 0.9995 first-order low-pass of white noise: cond(Phi) > 1e3.
+Data SmoothlyDriven(const ArxModel& model, Eigen::Index n, std::mt19937_64& rng) {
+  Data d;
+  d.u = RandomNormal(n, model.inputs(), rng);
+  for (Eigen::Index k = 1; k < n; ++k) d.u.row(k) = 0.9995 * d.u.row(k - 1) + 0.01 * d.u.row(k);
+  d.y = SimulateArx(model, d.u);
+  return d;
+}
+
 double MaxRelError(const ArxModel& a, const ArxModel& b) {
   double worst = 0.0;
   for (int i = 0; i < b.order(); ++i) {
@@ -79,21 +88,19 @@ TEST(ArxFit, QrSolverRecoversNoiseFreeMimoCoefficients) {
   EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
 }
 
-// Smooth input (a 0.9995 first-order low-pass of white noise) makes cond(Phi) > 1e3: the normal
-// equations lose ~cond^2 * eps ~ 1e-10 (measured 7e-10), QR only ~cond * eps (measured 2e-13).
+// Smooth input makes cond(Phi) > 1e3: the normal equations lose ~cond^2 * eps ~ 1e-10 (measured
+// 7e-10), QR only ~cond * eps (measured 2e-13).
 TEST(ArxFit, QrIsMoreAccurateThanCholeskyOnPoorlyConditionedData) {
   std::mt19937_64 rng(13);
   const ArxModel truth = RandomStableArx(3, 2, 2, 0.9, rng);
-  Eigen::MatrixXd u = RandomNormal(4000, 2, rng);
-  for (Eigen::Index k = 1; k < u.rows(); ++k) u.row(k) = 0.9995 * u.row(k - 1) + 0.01 * u.row(k);
-  const Eigen::MatrixXd y = SimulateArx(truth, u);
+  const Data d = SmoothlyDriven(truth, 4000, rng);
   ArxOptions opt;
   opt.order = 3;
   opt.solver = ArxSolver::kCholesky;
   opt.min_rcond = 0.0;
-  const ArxFit chol = FitArx(y, u, 0.0, opt);
+  const ArxFit chol = FitArx(d.y, d.u, 0.0, opt);
   opt.solver = ArxSolver::kQr;
-  const ArxFit qr = FitArx(y, u, 0.0, opt);
+  const ArxFit qr = FitArx(d.y, d.u, 0.0, opt);
   ASSERT_GT(qr.condition, 1e3);
   const double chol_err = MaxRelError(chol.model, truth), qr_err = MaxRelError(qr.model, truth);
   EXPECT_LT(100.0 * qr_err, chol_err);
@@ -103,16 +110,14 @@ TEST(ArxFit, QrIsMoreAccurateThanCholeskyOnPoorlyConditionedData) {
 TEST(ArxFit, AutoSolverFallsBackToQrWhenGramIsPoorlyConditioned) {
   std::mt19937_64 rng(19);
   const ArxModel truth = RandomStableArx(2, 2, 2, 0.9, rng);
-  Eigen::MatrixXd u = RandomNormal(3000, 2, rng);
-  for (Eigen::Index k = 1; k < u.rows(); ++k) u.row(k) = 0.9995 * u.row(k - 1) + 0.01 * u.row(k);
-  const Eigen::MatrixXd y = SimulateArx(truth, u);
+  const Data d = SmoothlyDriven(truth, 3000, rng);
   ArxOptions opt;
   opt.order = 2;
   opt.min_rcond = 1e-4;  // artificially strict: this data's Gram has rcond ~1e-6
   opt.solver = ArxSolver::kCholesky;
-  EXPECT_THROW(FitArx(y, u, 0.0, opt), Error);
+  EXPECT_THROW(FitArx(d.y, d.u, 0.0, opt), Error);
   opt.solver = ArxSolver::kAuto;
-  const ArxFit fit = FitArx(y, u, 0.0, opt);
+  const ArxFit fit = FitArx(d.y, d.u, 0.0, opt);
   EXPECT_EQ(fit.solver_used, ArxSolver::kQr);
   EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
 }
