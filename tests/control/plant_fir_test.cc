@@ -123,12 +123,7 @@ TEST(FirFromStateSpace, RejectsContinuousModelAndTooFewTaps) {
 TEST(FirFromStateSpace, RejectsInvalidModel) {
   StateSpace s = FirstOrder(0.5, 1.0, 1.0, 0.0);
   s.C = Eigen::MatrixXd::Zero(1, 2);
-  try {
-    FirFromStateSpace(s, 4);
-    FAIL() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInput);
-  }
+  EXPECT_EQ(testing::CaughtFrom([&] { FirFromStateSpace(s, 4); }).kind(), ErrorKind::kInput);
 }
 
 TEST(FirFromArx, FirstOrderTapsAreZeroThenPowersOfAlpha) {

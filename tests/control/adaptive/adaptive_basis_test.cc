@@ -39,8 +39,7 @@ TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
   // U = sum Psi_i E e^{-i w Delta_i}; cancellation needs U = -Bbar(w)^-1 Abar(w) D.
   const ArxModel plant = testing::TwoByTwoPlant(kBasisFs);
   const double hz = 37.0, w = 2.0 * testing::kPi * hz / kBasisFs;
-  Eigen::VectorXcd D(2);
-  D << std::polar(1.0, 0.3), std::polar(0.5, -1.0);
+  const Eigen::VectorXcd D = testing::TwoByTwoDisturbancePhasor();
   Eigen::VectorXd phase(4000);
   for (Eigen::Index k = 0; k < 4000; ++k) phase(k) = w * k;
   ClearBoxAdaptiveBasis controller(plant, kBasisFs, AdaptiveBasisOptions{});
@@ -55,7 +54,7 @@ TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
     const Eigen::Map<const Eigen::MatrixXd> psi(c.data() + i * 4, 2, 2);
     U += psi.cast<std::complex<double>>() * E * std::polar(1.0, -w * controller.delays()[i]);
   }
-  const Eigen::VectorXcd expected = -testing::ArxB(plant, w).lu().solve(E);
+  const Eigen::VectorXcd expected = testing::CancellingPhasor(plant, w, D);
   EXPECT_LE((U - expected).norm(), kBasisPhasorTol * expected.norm()) << U.transpose();
   EXPECT_LE(testing::RmsRows(y, 3500, 500), kBasisPhasorTol);
 }

@@ -20,6 +20,16 @@ bool DifferencesDistinct(const std::vector<int>& d) {
   return true;
 }
 
+// The check of `delays`, expected to fail `guideline` with `first` (0-based) as the first delay
+// it names.
+BasisDelayCheck ExpectFailsAt(const std::vector<int>& delays, BasisDelayGuideline guideline,
+                              int first) {
+  const BasisDelayCheck check = CheckBasisDelays(delays);
+  EXPECT_EQ(check.failed, guideline);
+  EXPECT_EQ(check.first, first);
+  return check;
+}
+
 TEST(GreedyGolombRuler, IsTheKnownGreedySequence) {
   // 0, 1, 3, 7, 12, 20, 30, 44, 65, 80: each mark the smallest with all differences new
   // (checked by hand for the first six; the rest by the property test below).
@@ -37,25 +47,20 @@ TEST(CheckBasisDelays, AcceptsAGolombRuler) {
 }
 
 TEST(CheckBasisDelays, RejectsANonCausalDelayByIndex) {
-  const BasisDelayCheck check = CheckBasisDelays({3, 0, 7});
-  EXPECT_EQ(check.failed, BasisDelayGuideline::kCausal);
-  EXPECT_EQ(check.first, 1);
+  const BasisDelayCheck check = ExpectFailsAt({3, 0, 7}, BasisDelayGuideline::kCausal, 1);
   EXPECT_NE(check.message.find("Delta_2 = 0"), std::string::npos) << check.message;
 }
 
 TEST(CheckBasisDelays, RejectsEqualDelaysNamingThePair) {
-  const BasisDelayCheck check = CheckBasisDelays({1, 5, 5});
-  EXPECT_EQ(check.failed, BasisDelayGuideline::kDistinct);
-  EXPECT_EQ(check.first, 1);
+  const BasisDelayCheck check = ExpectFailsAt({1, 5, 5}, BasisDelayGuideline::kDistinct, 1);
   EXPECT_EQ(check.second, 2);
   EXPECT_NE(check.message.find("eq. 20b"), std::string::npos) << check.message;
 }
 
 TEST(CheckBasisDelays, RejectsTheLiteralEq20cCaseOfAnArithmeticProgression) {
   // |Delta_1 - Delta_2| = |Delta_2 - Delta_3|: the paper's printed form.
-  const BasisDelayCheck check = CheckBasisDelays({1, 2, 3});
-  EXPECT_EQ(check.failed, BasisDelayGuideline::kDistinctDifferences);
-  EXPECT_EQ(check.first, 0);
+  const BasisDelayCheck check =
+      ExpectFailsAt({1, 2, 3}, BasisDelayGuideline::kDistinctDifferences, 0);
   EXPECT_EQ(check.second, 1);
   EXPECT_EQ(check.third, 1);
   EXPECT_EQ(check.fourth, 2);

@@ -51,6 +51,19 @@ inline Eigen::MatrixXcd ArxB(const ArxModel& m, double w) {
   return b;
 }
 
+// The sensor disturbance phasors of the 2 x 2 tone tests: 1 at 0.3 rad and 0.5 at -1 rad.
+inline Eigen::VectorXcd TwoByTwoDisturbancePhasor() {
+  Eigen::VectorXcd D(2);
+  D << std::polar(1.0, 0.3), std::polar(0.5, -1.0);
+  return D;
+}
+
+// The input phasor that cancels a disturbance of phasor D at w rad/sample on y = Abar^-1 Bbar u
+// + d: U = -Bbar(w)^-1 Abar(w) D.
+inline Eigen::VectorXcd CancellingPhasor(const ArxModel& m, double w, const Eigen::VectorXcd& D) {
+  return -ArxB(m, w).lu().solve(ArxA(m, w) * D);
+}
+
 // y(k) = [ARX response to u from rest](k) + d(k), with u(k) = controller.Command(k), for
 // k = 0 .. N-1 (d is N x q). Returns y; *u_out (if set) gets u.
 inline Eigen::MatrixXd RunArxLoop(const ArxModel& plant, const Eigen::MatrixXd& d,

@@ -33,8 +33,7 @@ TEST(ClearBoxSineCosine, ConvergesToTheExactCancellingAmplitudeAndPhase) {
   // U = -Bbar(w)^-1 Abar(w) D, and u = a cos + b sin = Re((a - i b) e^{i w k}).
   const ArxModel plant = testing::TwoByTwoPlant(kSineCosineFs);
   const double hz = 37.0, w = 2.0 * testing::kPi * hz / kSineCosineFs;
-  Eigen::VectorXcd D(2);
-  D << std::polar(1.0, 0.3), std::polar(0.5, -1.0);
+  const Eigen::VectorXcd D = testing::TwoByTwoDisturbancePhasor();
   SineCosineOptions options;
   options.frequencies_hz = {hz};
   options.track = false;
@@ -43,8 +42,7 @@ TEST(ClearBoxSineCosine, ConvergesToTheExactCancellingAmplitudeAndPhase) {
       testing::RunArxLoop(plant, testing::ToneFromPhase(LinearPhase(hz, 4000), D), controller);
   Eigen::VectorXd c(controller.CoefficientCount());
   controller.Coefficients(c);
-  const Eigen::VectorXcd expected =
-      -testing::ArxB(plant, w).lu().solve(testing::ArxA(plant, w) * D);
+  const Eigen::VectorXcd expected = testing::CancellingPhasor(plant, w, D);
   const Eigen::VectorXcd got =
       c.head(2).cast<std::complex<double>>() -
       std::complex<double>(0.0, 1.0) * c.tail(2).cast<std::complex<double>>();
