@@ -238,6 +238,29 @@ FrequencyDomainClearBoxOptions BinOptions(const std::vector<double>& hz = kBinTo
   return o;
 }
 
+// Residual RMS of repetition 10 relative to repetition 0 (no control yet), in dB.
+double Repetition10Db(const FrequencyDomainClearBox& ctrl, const LoopRecord& run) {
+  return Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0));
+}
+
+// Over repetitions 1 .. 10 of `run` the error phasors at `hz` are `ratio` times the previous
+// repetition's (to kExactTol of repetition 0's largest), and repetition 10 is below kConvergedDb;
+// returns Repetition10Db.
+double ExpectContractionByRatio(const FrequencyDomainClearBox& ctrl, const LoopRecord& run,
+                                const std::vector<double>& hz, double ratio) {
+  MatrixXcd previous = WindowPhasors(ctrl, run, hz, kFs, 0);
+  const double scale = previous.cwiseAbs().maxCoeff();
+  for (int j = 1; j <= 10; ++j) {
+    const MatrixXcd E = WindowPhasors(ctrl, run, hz, kFs, j);
+    EXPECT_LT((E - ratio * previous).cwiseAbs().maxCoeff(), kExactTol * scale)
+        << "repetition " << j;
+    previous = E;
+  }
+  const double db = Repetition10Db(ctrl, run);
+  EXPECT_LT(db, kConvergedDb);
+  return db;
+}
+
 TEST(FrequencyDomainClearBox, SisoErrorHalvesEachRepetitionWithGammaHalf) {
   const FirPlant plant = SisoFir();
   const Tones d = RandomTones(kBinTones, 1, 3);
@@ -311,7 +334,7 @@ TEST(FrequencyDomainClearBox, SixBySixUqpTonesConvergeBelowMinus50DbByRepetition
   ASSERT_EQ(ctrl.batch(), 400);
   ASSERT_TRUE(ctrl.synchronous());
   const LoopRecord run = Simulate(ctrl, plant, d, fs, 11);
-  const double db = Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0));
+  const double db = Repetition10Db(ctrl, run);
   EXPECT_LT(db, kConvergedDb);
   std::printf(
       "[ figures  ] 6x6, 5 tones: residual RMS at repetition 10: %.1f dB (0.5^10 = %.1f dB)\n", db,
@@ -327,15 +350,7 @@ TEST(FrequencyDomainClearBox, NonSynchronousBatchConvergesThroughTheJointFit) {
   FrequencyDomainClearBox ctrl(plant.Responses(hz, kFs), kFs, o);
   ASSERT_FALSE(ctrl.synchronous());
   const LoopRecord run = Simulate(ctrl, plant, d, kFs, 11);
-  MatrixXcd previous = WindowPhasors(ctrl, run, hz, kFs, 0);
-  const double scale = previous.cwiseAbs().maxCoeff();
-  for (int j = 1; j <= 10; ++j) {
-    const MatrixXcd E = WindowPhasors(ctrl, run, hz, kFs, j);
-    EXPECT_LT((E - 0.5 * previous).cwiseAbs().maxCoeff(), kExactTol * scale) << "repetition " << j;
-    previous = E;
-  }
-  const double db = Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0));
-  EXPECT_LT(db, kConvergedDb);
+  const double db = ExpectContractionByRatio(ctrl, run, hz, 0.5);
   std::printf("[ figures  ] off-bin tones, batch 333: residual at repetition 10: %.1f dB\n", db);
 }
 
@@ -412,26 +427,25 @@ TEST(FrequencyDomainClearBox, QpLeavesLessWorstCaseResidualThanYesNo) {
       residual[0], residual[1], Db(residual[0] / residual[1]), peak[0], peak[1], c.u_limit);
 }
 
-TEST(FrequencyDomainClearBox, NoneAllocationWithAmpleAuthorityCancelsFully) {
+// The limited case with 100 times the authority: under `rule` the loop cancels every tone fully
+// (alpha = 1) and is below kConvergedDb by repetition 10; returns the last allocation.
+CancellationAllocation ExpectAmpleAuthorityCancelsFully(CancellationAllocationRule rule) {
   const LimitedCase c;
-  FrequencyDomainClearBoxOptions o = c.Options(CancellationAllocationRule::kNone);
+  FrequencyDomainClearBoxOptions o = c.Options(rule);
   o.u_max *= 100.0;
   FrequencyDomainClearBox ctrl(c.plant.Responses(kBinTones, kFs), kFs, o);
   const LoopRecord run = Simulate(ctrl, c.plant, c.d, kFs, 11);
-  EXPECT_LT(Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0)), kConvergedDb);
-  EXPECT_EQ(ctrl.last_allocation().solver, "none");
+  EXPECT_LT(Repetition10Db(ctrl, run), kConvergedDb);
   EXPECT_TRUE(ctrl.last_allocation().alpha.isOnes());
+  return ctrl.last_allocation();
+}
+
+TEST(FrequencyDomainClearBox, NoneAllocationWithAmpleAuthorityCancelsFully) {
+  EXPECT_EQ(ExpectAmpleAuthorityCancelsFully(CancellationAllocationRule::kNone).solver, "none");
 }
 
 TEST(FrequencyDomainClearBox, QpAllocationWithAmpleAuthorityCancelsFully) {
-  const LimitedCase c;
-  FrequencyDomainClearBoxOptions o = c.Options(CancellationAllocationRule::kQp);
-  o.u_max *= 100.0;
-  FrequencyDomainClearBox ctrl(c.plant.Responses(kBinTones, kFs), kFs, o);
-  const LoopRecord run = Simulate(ctrl, c.plant, c.d, kFs, 11);
-  EXPECT_LT(Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0)), kConvergedDb);
-  EXPECT_TRUE(ctrl.last_allocation().full);
-  EXPECT_TRUE(ctrl.last_allocation().alpha.isOnes());
+  EXPECT_TRUE(ExpectAmpleAuthorityCancelsFully(CancellationAllocationRule::kQp).full);
 }
 
 TEST(FrequencyDomainClearBox, TwentyPercentModelGainErrorStillConvergesAtThePredictedRate) {
@@ -445,15 +459,7 @@ TEST(FrequencyDomainClearBox, TwentyPercentModelGainErrorStillConvergesAtThePred
     const IterationAnalysis truth = AnalyseIteration(gain * model[i], ctrl.learning_matrices()[i]);
     EXPECT_NEAR(truth.spectral_radius, 0.4, 1e-12);  // |1 - 1.2 x 0.5|
   }
-  MatrixXcd previous = WindowPhasors(ctrl, run, kBinTones, kFs, 0);
-  const double scale = previous.cwiseAbs().maxCoeff();
-  for (int j = 1; j <= 10; ++j) {
-    const MatrixXcd E = WindowPhasors(ctrl, run, kBinTones, kFs, j);
-    EXPECT_LT((E - 0.4 * previous).cwiseAbs().maxCoeff(), kExactTol * scale) << "repetition " << j;
-    previous = E;
-  }
-  const double db = Db(WindowRms(ctrl, run, 10) / WindowRms(ctrl, run, 0));
-  EXPECT_LT(db, kConvergedDb);
+  const double db = ExpectContractionByRatio(ctrl, run, kBinTones, 0.4);
   std::printf(
       "[ figures  ] 20 %% gain error: contraction 0.4 per repetition, %.1f dB at "
       "repetition 10\n",
