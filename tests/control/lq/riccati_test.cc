@@ -438,34 +438,47 @@ MatrixXd MakeTransform(int n, unsigned seed) {
   return T;
 }
 
-TEST(SolveCare, SolutionTransformsWithTheState) {
-  const RandomSystem s = MakeSystem(6, 2, 11, false);
-  const MatrixXd T = MakeTransform(6, 12);
+// A random 6-state, 2-input system in the state x = T z: X becomes T' X T and K becomes K T.
+void ExpectSolutionTransformsWithTheState(unsigned system_seed, unsigned transform_seed,
+                                          bool discrete) {
+  const RandomSystem s = MakeSystem(6, 2, system_seed, discrete);
+  const MatrixXd T = MakeTransform(6, transform_seed);
   const MatrixXd Ti = T.inverse();
-  const RiccatiResult r = SolveCare(s.A, s.B, s.Q, s.R, s.S);
-  const RiccatiResult t =
-      SolveCare(Ti * s.A * T, Ti * s.B, T.transpose() * s.Q * T, s.R, T.transpose() * s.S);
+  const auto solve = discrete ? SolveDare : SolveCare;
+  const RiccatiResult r = solve(s.A, s.B, s.Q, s.R, s.S, RiccatiOptions{});
+  const RiccatiResult t = solve(Ti * s.A * T, Ti * s.B, T.transpose() * s.Q * T, s.R,
+                                T.transpose() * s.S, RiccatiOptions{});
   EXPECT_TRUE(MatrixNear(t.X, MatrixXd(T.transpose() * r.X * T), kInvarianceTol));
   EXPECT_TRUE(MatrixNear(t.K, MatrixXd(r.K * T), kInvarianceTol));
 }
 
+TEST(SolveCare, SolutionTransformsWithTheState) {
+  ExpectSolutionTransformsWithTheState(11, 12, false);
+}
+
 TEST(SolveDare, SolutionTransformsWithTheState) {
-  const RandomSystem s = MakeSystem(6, 2, 21, true);
-  const MatrixXd T = MakeTransform(6, 22);
-  const MatrixXd Ti = T.inverse();
-  const RiccatiResult r = SolveDare(s.A, s.B, s.Q, s.R, s.S);
-  const RiccatiResult t =
-      SolveDare(Ti * s.A * T, Ti * s.B, T.transpose() * s.Q * T, s.R, T.transpose() * s.S);
-  EXPECT_TRUE(MatrixNear(t.X, MatrixXd(T.transpose() * r.X * T), kInvarianceTol));
-  EXPECT_TRUE(MatrixNear(t.K, MatrixXd(r.K * T), kInvarianceTol));
+  ExpectSolutionTransformsWithTheState(21, 22, true);
+}
+
+// The solution for the random 8-state, 3-input system `s` with its cross term: a residual below
+// 1e-13 of X and a stable closed loop (poles in the left half plane or the unit disc).
+RiccatiResult ExpectCrossTermSolution(const RandomSystem& s, bool discrete) {
+  const auto solve = discrete ? SolveDare : SolveCare;
+  const auto residual = discrete ? DareResidual : CareResidual;
+  const RiccatiResult r = solve(s.A, s.B, s.Q, s.R, s.S, RiccatiOptions{});
+  const MatrixXd res = residual(s.A, s.B, s.Q, s.R, s.S, r.X);
+  EXPECT_LT(res.norm() / r.X.norm(), 1e-13);
+  if (discrete) {
+    EXPECT_LT(r.closed_loop_poles.cwiseAbs().maxCoeff(), 1.0);
+  } else {
+    EXPECT_LT(r.closed_loop_poles.real().maxCoeff(), 0.0);
+  }
+  return r;
 }
 
 TEST(SolveCare, CrossTermSolutionHasSmallResidualAndStableLoop) {
   const RandomSystem s = MakeSystem(8, 3, 31, false);
-  const RiccatiResult r = SolveCare(s.A, s.B, s.Q, s.R, s.S);
-  const MatrixXd res = CareResidual(s.A, s.B, s.Q, s.R, s.S, r.X);
-  EXPECT_LT(res.norm() / r.X.norm(), 1e-13);
-  EXPECT_LT(r.closed_loop_poles.real().maxCoeff(), 0.0);
+  const RiccatiResult r = ExpectCrossTermSolution(s, false);
   // K = R^-1 (B' X + S'), so u = -K x: the documented gain.
   EXPECT_TRUE(
       MatrixNear(r.K, MatrixXd(s.R.ldlt().solve(s.B.transpose() * r.X + s.S.transpose())), 1e-12));
@@ -473,10 +486,7 @@ TEST(SolveCare, CrossTermSolutionHasSmallResidualAndStableLoop) {
 
 TEST(SolveDare, CrossTermSolutionHasSmallResidualAndStableLoop) {
   const RandomSystem s = MakeSystem(8, 3, 41, true);
-  const RiccatiResult r = SolveDare(s.A, s.B, s.Q, s.R, s.S);
-  const MatrixXd res = DareResidual(s.A, s.B, s.Q, s.R, s.S, r.X);
-  EXPECT_LT(res.norm() / r.X.norm(), 1e-13);
-  EXPECT_LT(r.closed_loop_poles.cwiseAbs().maxCoeff(), 1.0);
+  const RiccatiResult r = ExpectCrossTermSolution(s, true);
   const MatrixXd Rt = s.R + s.B.transpose() * r.X * s.B;
   EXPECT_TRUE(MatrixNear(
       r.K, MatrixXd(Rt.ldlt().solve(s.B.transpose() * r.X * s.A + s.S.transpose())), 1e-12));
@@ -603,14 +613,21 @@ TEST(SolveCare, FallsBackToTheUnbalancedProblemWhenBalancingTipsTheSubspace) {
   EXPECT_LT(r.relative_residual, r.schur_relative_residual);
 }
 
+// The scalar problem A = a, B = 0, Q = R = 1 has no stabilising solution: a numerical error
+// naming `naming`.
+void ExpectScalarProblemWithoutInputRejected(bool discrete, double a, const std::string& naming) {
+  const auto solve = discrete ? SolveDare : SolveCare;
+  ExpectErrorNaming(
+      [&] {
+        solve(MatrixXd::Constant(1, 1, a), MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1),
+              MatrixXd::Ones(1, 1), MatrixXd(), RiccatiOptions{});
+      },
+      ErrorKind::kNumerical, naming);
+}
+
 TEST(SolveCare, RejectsUnstabilisableSystemNamingU11) {
   // A = 1 unstable and B = 0: the stable subspace of H is [0; 1], U11 = 0.
-  ExpectErrorNaming(
-      [] {
-        SolveCare(MatrixXd::Ones(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1),
-                  MatrixXd::Ones(1, 1));
-      },
-      ErrorKind::kNumerical, "U11");
+  ExpectScalarProblemWithoutInputRejected(false, 1.0, "U11");
 }
 
 TEST(SolveCare, RejectsAnUncontrollableUnstableModeInsteadOfReturningNaN) {
@@ -627,22 +644,12 @@ TEST(SolveCare, RejectsAnUncontrollableUnstableModeInsteadOfReturningNaN) {
 
 TEST(SolveCare, RejectsImaginaryAxisEigenvalues) {
   // A = 0, B = 0: H = [0, 0; -1, 0] has a double eigenvalue 0.
-  ExpectErrorNaming(
-      [] {
-        SolveCare(MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1),
-                  MatrixXd::Ones(1, 1));
-      },
-      ErrorKind::kNumerical, "imaginary axis");
+  ExpectScalarProblemWithoutInputRejected(false, 0.0, "imaginary axis");
 }
 
 TEST(SolveDare, RejectsUnitCircleEigenvalues) {
   // A = 1, B = 0: the pencil has a double eigenvalue 1.
-  ExpectErrorNaming(
-      [] {
-        SolveDare(MatrixXd::Ones(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1),
-                  MatrixXd::Ones(1, 1));
-      },
-      ErrorKind::kNumerical, "unit circle");
+  ExpectScalarProblemWithoutInputRejected(true, 1.0, "unit circle");
 }
 
 TEST(SolveCare, RejectsWrongShapesNamingTheMatrix) {
@@ -673,24 +680,25 @@ TEST(SolveCare, RejectsNonSymmetricWeightsNamingTheMatrix) {
       ErrorKind::kUsage, "R:");
 }
 
-TEST(SolveCare, RejectsIndefiniteR) {
+// R = [1, 2; 2, 1] (eigenvalues 3 and -1) with A = Q = I, B = ones: a usage error naming R.
+void ExpectIndefiniteRRejected(bool discrete, const std::string& naming) {
   MatrixXd R(2, 2);
-  R << 1, 2, 2, 1;  // eigenvalues 3 and -1
+  R << 1, 2, 2, 1;
+  const auto solve = discrete ? SolveDare : SolveCare;
   ExpectErrorNaming(
       [&] {
-        SolveCare(MatrixXd::Identity(2, 2), MatrixXd::Ones(2, 2), MatrixXd::Identity(2, 2), R);
+        solve(MatrixXd::Identity(2, 2), MatrixXd::Ones(2, 2), MatrixXd::Identity(2, 2), R,
+              MatrixXd(), RiccatiOptions{});
       },
-      ErrorKind::kUsage, "R: expected a symmetric positive definite");
+      ErrorKind::kUsage, naming);
+}
+
+TEST(SolveCare, RejectsIndefiniteR) {
+  ExpectIndefiniteRRejected(false, "R: expected a symmetric positive definite");
 }
 
 TEST(SolveDare, RejectsIndefiniteR) {
-  MatrixXd R(2, 2);
-  R << 1, 2, 2, 1;
-  ExpectErrorNaming(
-      [&] {
-        SolveDare(MatrixXd::Identity(2, 2), MatrixXd::Ones(2, 2), MatrixXd::Identity(2, 2), R);
-      },
-      ErrorKind::kUsage, "R: expected a symmetric positive semidefinite");
+  ExpectIndefiniteRRejected(true, "R: expected a symmetric positive semidefinite");
 }
 
 TEST(SolveDare, AcceptsZeroRWhenBPrimeXBIsDefinite) {
