@@ -1,44 +1,33 @@
 #include "vibiso/dsp/window.h"
 
 #include <cmath>
+#include <iterator>
 
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 namespace {
 
-constexpr WindowKind kAllKinds[] = {WindowKind::kRectangular, WindowKind::kHann,
-                                    WindowKind::kHamming, WindowKind::kBlackmanHarris};
+// Indexed by WindowKind.
+constexpr const char* kWindowKindNames[] = {"rectangular", "hann", "hamming", "blackman-harris"};
+static_assert(std::size(kWindowKindNames) == EnumCount<WindowKind>::value);
 
 std::string AcceptedNames() {
   std::string names;
-  for (WindowKind k : kAllKinds) {
+  for (const char* k : kWindowKindNames) {
     if (!names.empty()) names += ", ";
-    names += ToString(k);
+    names += k;
   }
   return names;
 }
 
 }  // namespace
 
-std::string ToString(WindowKind kind) {
-  switch (kind) {
-    case WindowKind::kRectangular:
-      return "rectangular";
-    case WindowKind::kHann:
-      return "hann";
-    case WindowKind::kHamming:
-      return "hamming";
-    case WindowKind::kBlackmanHarris:
-      return "blackman-harris";
-  }
-  return "unknown";
-}
+std::string ToString(WindowKind kind) { return NameAt(kWindowKindNames, kind, "unknown"); }
 
 WindowKind WindowKindFromString(const std::string& name, const std::string& option) {
-  for (WindowKind k : kAllKinds) {
-    if (name == ToString(k)) return k;
-  }
+  if (const auto kind = ValueNamed<WindowKind>(kWindowKindNames, name)) return *kind;
   throw UsageError(option + ": unknown window '" + name + "'; expected one of " + AcceptedNames());
 }
 

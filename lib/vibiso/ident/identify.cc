@@ -6,8 +6,10 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <iterator>
 #include <sstream>
 
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
@@ -266,43 +268,27 @@ std::string FitTable(const Validation& v, const std::vector<std::string>& output
   return s.str();
 }
 
+// Indexed by IdentifyMethod.
+constexpr const char* kIdentifyMethodNames[] = {"clearbox", "okid", "frf"};
+static_assert(std::size(kIdentifyMethodNames) == EnumCount<IdentifyMethod>::value);
+
+// Indexed by ArxSolver.
+constexpr const char* kArxSolverNames[] = {"cholesky", "qr", "auto"};
+static_assert(std::size(kArxSolverNames) == EnumCount<ArxSolver>::value);
+
 }  // namespace
 
-std::string ToString(IdentifyMethod method) {
-  switch (method) {
-    case IdentifyMethod::kClearBox:
-      return "clearbox";
-    case IdentifyMethod::kOkid:
-      return "okid";
-    case IdentifyMethod::kFrf:
-      return "frf";
-  }
-  return "?";
-}
+std::string ToString(IdentifyMethod method) { return NameAt(kIdentifyMethodNames, method, "?"); }
 
 IdentifyMethod IdentifyMethodFromString(const std::string& name, const std::string& option) {
-  if (name == "clearbox") return IdentifyMethod::kClearBox;
-  if (name == "okid") return IdentifyMethod::kOkid;
-  if (name == "frf") return IdentifyMethod::kFrf;
+  if (const auto method = ValueNamed<IdentifyMethod>(kIdentifyMethodNames, name)) return *method;
   throw UsageError(option + ": unknown method '" + name + "'; expected clearbox, okid or frf");
 }
 
-std::string ToString(ArxSolver solver) {
-  switch (solver) {
-    case ArxSolver::kCholesky:
-      return "cholesky";
-    case ArxSolver::kQr:
-      return "qr";
-    case ArxSolver::kAuto:
-      return "auto";
-  }
-  return "?";
-}
+std::string ToString(ArxSolver solver) { return NameAt(kArxSolverNames, solver, "?"); }
 
 ArxSolver ArxSolverFromString(const std::string& name, const std::string& option) {
-  if (name == "cholesky") return ArxSolver::kCholesky;
-  if (name == "qr") return ArxSolver::kQr;
-  if (name == "auto") return ArxSolver::kAuto;
+  if (const auto solver = ValueNamed<ArxSolver>(kArxSolverNames, name)) return *solver;
   throw UsageError(option + ": unknown solver '" + name + "'; expected auto, cholesky or qr");
 }
 

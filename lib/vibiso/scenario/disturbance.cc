@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "vibiso/core/enum_names.h"
+
 namespace vibiso {
 namespace {
 
@@ -179,39 +181,26 @@ void BandNoise::Fill(Eigen::Ref<Eigen::VectorXd> out) {
 
 // ---------------------------------------------------------------------------------------------
 
-const char* ToString(ReferenceType t) {
-  switch (t) {
-    case ReferenceType::kNone:
-      return "none";
-    case ReferenceType::kDrive:
-      return "drive";
-    case ReferenceType::kTachometer:
-      return "tachometer";
-  }
-  return "?";
-}
+namespace {
+
+// Indexed by ReferenceType.
+constexpr const char* kReferenceTypeNames[] = {"none", "drive", "tachometer"};
+
+// Indexed by TachWaveform.
+constexpr const char* kTachWaveformNames[] = {"pulse", "sine"};
+
+}  // namespace
+
+const char* ToString(ReferenceType t) { return NameAt(kReferenceTypeNames, t, "?"); }
 
 const char* ToString(TachWaveform w) { return w == TachWaveform::kPulse ? "pulse" : "sine"; }
 
 bool FromString(const std::string& s, ReferenceType* t) {
-  for (ReferenceType v :
-       {ReferenceType::kNone, ReferenceType::kDrive, ReferenceType::kTachometer}) {
-    if (s == ToString(v)) {
-      *t = v;
-      return true;
-    }
-  }
-  return false;
+  return AssignValueNamed(kReferenceTypeNames, s, t);
 }
 
 bool FromString(const std::string& s, TachWaveform* w) {
-  for (TachWaveform v : {TachWaveform::kPulse, TachWaveform::kSine}) {
-    if (s == ToString(v)) {
-      *w = v;
-      return true;
-    }
-  }
-  return false;
+  return AssignValueNamed(kTachWaveformNames, s, w);
 }
 
 // ---------------------------------------------------------------------------------------------

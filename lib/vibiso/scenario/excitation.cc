@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "vibiso/core/enum_names.h"
+
 namespace vibiso {
 namespace {
 
@@ -55,45 +57,24 @@ int Parity(std::uint32_t v) {
 
 double ExcitationFrac(double x) { return x - std::floor(x); }
 
+// Indexed by ExcitationType.
+constexpr const char* kExcitationTypeNames[] = {"none", "white", "prbs", "multisine", "chirp"};
+
+// Indexed by ChirpSweep.
+constexpr const char* kChirpSweepNames[] = {"linear", "log"};
+
 }  // namespace
 
-const char* ToString(ExcitationType t) {
-  switch (t) {
-    case ExcitationType::kNone:
-      return "none";
-    case ExcitationType::kWhite:
-      return "white";
-    case ExcitationType::kPrbs:
-      return "prbs";
-    case ExcitationType::kMultisine:
-      return "multisine";
-    case ExcitationType::kChirp:
-      return "chirp";
-  }
-  return "?";
-}
+const char* ToString(ExcitationType t) { return NameAt(kExcitationTypeNames, t, "?"); }
 
 const char* ToString(ChirpSweep s) { return s == ChirpSweep::kLinear ? "linear" : "log"; }
 
 bool FromString(const std::string& s, ExcitationType* t) {
-  for (ExcitationType v : {ExcitationType::kNone, ExcitationType::kWhite, ExcitationType::kPrbs,
-                           ExcitationType::kMultisine, ExcitationType::kChirp}) {
-    if (s == ToString(v)) {
-      *t = v;
-      return true;
-    }
-  }
-  return false;
+  return AssignValueNamed(kExcitationTypeNames, s, t);
 }
 
 bool FromString(const std::string& s, ChirpSweep* c) {
-  for (ChirpSweep v : {ChirpSweep::kLinear, ChirpSweep::kLog}) {
-    if (s == ToString(v)) {
-      *c = v;
-      return true;
-    }
-  }
-  return false;
+  return AssignValueNamed(kChirpSweepNames, s, c);
 }
 
 MaximumLengthLfsr::MaximumLengthLfsr(int order)

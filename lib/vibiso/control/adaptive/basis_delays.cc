@@ -6,24 +6,22 @@
 #include <set>
 #include <utility>
 
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
 
+namespace {
+
+// Indexed by BasisDelayGuideline.
+constexpr const char* kBasisDelayGuidelineNames[] = {"none", "empty", "eq. 20a (delay >= 1)",
+                                                     "eq. 20b (distinct delays)",
+                                                     "eq. 20c (distinct differences)"};
+
+}  // namespace
+
 std::string ToString(BasisDelayGuideline guideline) {
-  switch (guideline) {
-    case BasisDelayGuideline::kNone:
-      return "none";
-    case BasisDelayGuideline::kEmpty:
-      return "empty";
-    case BasisDelayGuideline::kCausal:
-      return "eq. 20a (delay >= 1)";
-    case BasisDelayGuideline::kDistinct:
-      return "eq. 20b (distinct delays)";
-    case BasisDelayGuideline::kDistinctDifferences:
-      return "eq. 20c (distinct differences)";
-  }
-  return "unknown";
+  return NameAt(kBasisDelayGuidelineNames, guideline, "unknown");
 }
 
 BasisDelayCheck CheckBasisDelays(const std::vector<int>& delays) {

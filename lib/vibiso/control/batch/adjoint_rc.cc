@@ -5,10 +5,12 @@
 #include <cassert>
 #include <cmath>
 #include <complex>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
 #include "vibiso/core/checks.h"
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 #include "vibiso/dsp/real_fft.h"
 
@@ -72,21 +74,16 @@ Eigen::MatrixXcd BinMatrix(const Eigen::MatrixXcd& response, int k, Eigen::Index
   return g;
 }
 
+// Indexed by AdjointForm.
+constexpr const char* kAdjointFormNames[] = {"causal", "batch"};
+static_assert(std::size(kAdjointFormNames) == EnumCount<AdjointForm>::value);
+
 }  // namespace
 
-std::string ToString(AdjointForm form) {
-  switch (form) {
-    case AdjointForm::kCausal:
-      return "causal";
-    case AdjointForm::kBatch:
-      return "batch";
-  }
-  return "causal";
-}
+std::string ToString(AdjointForm form) { return NameAt(kAdjointFormNames, form, "causal"); }
 
 AdjointForm AdjointFormFromString(const std::string& name, const std::string& what) {
-  if (name == "causal") return AdjointForm::kCausal;
-  if (name == "batch") return AdjointForm::kBatch;
+  if (const auto form = ValueNamed<AdjointForm>(kAdjointFormNames, name)) return *form;
   throw UsageError(what + ": unknown adjoint form '" + name + "' (expected causal or batch)");
 }
 

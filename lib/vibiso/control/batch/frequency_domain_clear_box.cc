@@ -6,10 +6,12 @@
 #include <climits>
 #include <cmath>
 #include <complex>
+#include <iterator>
 #include <sstream>
 #include <utility>
 
 #include "vibiso/core/checks.h"
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -43,27 +45,22 @@ long long CeilSamples(double seconds, double fs) {
   return static_cast<long long>(n);
 }
 
+// Indexed by CancellationAllocationRule.
+constexpr const char* kAllocationRuleNames[] = {"none", "yesno", "qp"};
+static_assert(std::size(kAllocationRuleNames) == EnumCount<CancellationAllocationRule>::value);
+
 }  // namespace
 
 std::string ToString(CancellationAllocationRule rule) {
-  switch (rule) {
-    case CancellationAllocationRule::kNone:
-      return "none";
-    case CancellationAllocationRule::kYesNo:
-      return "yesno";
-    case CancellationAllocationRule::kQp:
-      return "qp";
-  }
-  assert(false);
-  return "?";
+  const char* name = NameAt(kAllocationRuleNames, rule, nullptr);
+  assert(name != nullptr);
+  return name != nullptr ? name : "?";
 }
 
 CancellationAllocationRule CancellationAllocationRuleFromString(const std::string& name,
                                                                 const std::string& what) {
-  for (CancellationAllocationRule rule :
-       {CancellationAllocationRule::kNone, CancellationAllocationRule::kYesNo,
-        CancellationAllocationRule::kQp}) {
-    if (name == ToString(rule)) return rule;
+  if (const auto rule = ValueNamed<CancellationAllocationRule>(kAllocationRuleNames, name)) {
+    return *rule;
   }
   throw UsageError(what + ": unknown allocation rule '" + name +
                    "', expected one of none, yesno, qp");

@@ -5,11 +5,13 @@
 #include <cassert>
 #include <cmath>
 #include <complex>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <vector>
 
 #include "vibiso/core/checks.h"
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 
@@ -89,28 +91,20 @@ Eigen::MatrixXcd FromSvd(const Eigen::Ref<const Eigen::MatrixXcd>& G, Weight wei
   return svd.matrixV() * w.asDiagonal() * svd.matrixU().adjoint();
 }
 
+// Indexed by LearningLaw.
+constexpr const char* kLearningLawNames[] = {"phase", "svd", "reginv", "adjoint"};
+static_assert(std::size(kLearningLawNames) == EnumCount<LearningLaw>::value);
+
 }  // namespace
 
 std::string ToString(LearningLaw law) {
-  switch (law) {
-    case LearningLaw::kPhaseCancellation:
-      return "phase";
-    case LearningLaw::kSvd:
-      return "svd";
-    case LearningLaw::kRegularizedInverse:
-      return "reginv";
-    case LearningLaw::kAdjoint:
-      return "adjoint";
-  }
-  assert(false);
-  return "?";
+  const char* name = NameAt(kLearningLawNames, law, nullptr);
+  assert(name != nullptr);
+  return name != nullptr ? name : "?";
 }
 
 LearningLaw LearningLawFromString(const std::string& name, const std::string& what) {
-  for (LearningLaw law : {LearningLaw::kPhaseCancellation, LearningLaw::kSvd,
-                          LearningLaw::kRegularizedInverse, LearningLaw::kAdjoint}) {
-    if (name == ToString(law)) return law;
-  }
+  if (const auto law = ValueNamed<LearningLaw>(kLearningLawNames, name)) return *law;
   throw UsageError(what + ": unknown learning law '" + name +
                    "', expected one of phase, svd, reginv, adjoint");
 }

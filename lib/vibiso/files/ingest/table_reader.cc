@@ -12,6 +12,7 @@
 #include <cstring>
 #include <string_view>
 
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -191,6 +192,14 @@ bool IsNumberText(std::string_view s) {
   return next == s.data() + s.size();
 }
 
+// The canonical names ToString gives; the parsers below also take the separators themselves and
+// other spellings.
+// Indexed by Delimiter.
+constexpr const char* kDelimiterNames[] = {"auto", "comma", "semicolon", "tab", "whitespace"};
+
+// Indexed by HeaderMode.
+constexpr const char* kHeaderModeNames[] = {"auto", "yes", "no"};
+
 }  // namespace
 
 Delimiter DelimiterFromString(const std::string& text) {
@@ -205,21 +214,7 @@ Delimiter DelimiterFromString(const std::string& text) {
                    "'");
 }
 
-const char* ToString(Delimiter d) {
-  switch (d) {
-    case Delimiter::kAuto:
-      return "auto";
-    case Delimiter::kComma:
-      return "comma";
-    case Delimiter::kSemicolon:
-      return "semicolon";
-    case Delimiter::kTab:
-      return "tab";
-    case Delimiter::kWhitespace:
-      return "whitespace";
-  }
-  return "?";
-}
+const char* ToString(Delimiter d) { return NameAt(kDelimiterNames, d, "?"); }
 
 HeaderMode HeaderModeFromString(const std::string& text) {
   const std::string t = Lower(text);
@@ -229,17 +224,7 @@ HeaderMode HeaderModeFromString(const std::string& text) {
   throw UsageError("--header: expected auto, yes or no, got '" + text + "'");
 }
 
-const char* ToString(HeaderMode h) {
-  switch (h) {
-    case HeaderMode::kAuto:
-      return "auto";
-    case HeaderMode::kYes:
-      return "yes";
-    case HeaderMode::kNo:
-      return "no";
-  }
-  return "?";
-}
+const char* ToString(HeaderMode h) { return NameAt(kHeaderModeNames, h, "?"); }
 
 bool TableReadOptions::IsValid(std::string* why) const {
   if (buffer_bytes < 64) {
