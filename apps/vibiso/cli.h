@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -32,6 +33,23 @@ CLI::Option* AddOptional(CLI::App* sub, const std::string& name, std::optional<T
       name, [&target](const T& v) { target = v; }, help);
 }
 
+// A subcommand whose flags live in one F, shared with the callback, which calls run(*f, global)
+// after CLI11 has parsed the command line. The caller binds the options to `f` on `sub`.
+template <typename F>
+struct Subcommand {
+  CLI::App* sub;
+  std::shared_ptr<F> f;
+};
+
+template <typename F>
+Subcommand<F> AddSubcommand(CLI::App& app, const GlobalFlags& global, const std::string& name,
+                            const std::string& description, void (*run)(F&, const GlobalFlags&)) {
+  auto f = std::make_shared<F>();
+  CLI::App* sub = app.add_subcommand(name, description);
+  sub->callback([f, &global, run] { run(*f, global); });
+  return {sub, f};
+}
+
 // The flags every subcommand ends with: -q/--quiet (`quiet_help` says what it silences) and
 // --json.
 inline void AddQuietAndJson(
@@ -42,16 +60,28 @@ inline void AddQuietAndJson(
   sub->add_flag("--json", flags.json, json_help);
 }
 
-// A stage's summary: with --json its ToJson() on stdout; otherwise, unless --quiet, its
-// BriefReport() and "wrote OUTPUT" on stderr.
+// A stage's summary: with --json its ToJson() (with "output" added when `json_output`) on
+// stdout; otherwise, unless --quiet, its BriefReport() and, when `output` is not empty,
+// "wrote OUTPUT" on stderr.
 template <typename Summary>
-void PrintSummary(const Summary& summary, const GlobalFlags& flags, const std::string& output) {
+void PrintSummary(const Summary& summary, const GlobalFlags& flags, const std::string& output,
+                  bool json_output = false) {
   if (flags.json) {
-    std::cout << summary.ToJson().dump(2) << "\n";
+    auto j = summary.ToJson();
+    if (json_output) j["output"] = output;
+    std::cout << j.dump(2) << "\n";
   } else if (!flags.quiet) {
     std::fputs(summary.BriefReport().c_str(), stderr);
-    std::fprintf(stderr, "wrote %s\n", output.c_str());
+    if (!output.empty()) std::fprintf(stderr, "wrote %s\n", output.c_str());
   }
+}
+
+// Fills a stage request's provenance from the global flags: the command line, and progress on
+// stderr unless --quiet.
+template <typename Request>
+void SetProvenance(Request& q, const GlobalFlags& flags) {
+  q.command_line = flags.command_line;
+  q.progress = !flags.quiet;
 }
 
 // Each registers one subcommand on `app`; its callback does the work and may throw vibiso::Error.

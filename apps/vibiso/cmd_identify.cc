@@ -30,25 +30,16 @@ void Run(IdentifyFlags& f, const GlobalFlags& g) {
   if (f.o_solver->count() > 0) q.solver = ArxSolverFromString(f.solver, "--solver");
   if (f.o_window->count() > 0) q.window = WindowKindFromString(f.window, "--window");
   if (f.no_refine) q.refine_tones = false;
-  q.command_line = g.command_line;
-  q.progress = !g.quiet;
-  const IdentifyResult r = RunIdentify(q);
-  if (g.json) {
-    nlohmann::json j = r.ToJson();
-    j["output"] = q.output;
-    std::cout << j.dump(2) << "\n";
-  } else if (!g.quiet) {
-    std::fputs(r.BriefReport().c_str(), stderr);
-    std::fprintf(stderr, "wrote %s\n", q.output.c_str());
-  }
+  SetProvenance(q, g);
+  PrintSummary(RunIdentify(q), g, q.output, /*json_output=*/true);
 }
 
 }  // namespace
 
 void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<IdentifyFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "identify", "Identify the plant and its periodic disturbances from a log (model file out)");
+  const auto [sub, f] = AddSubcommand<IdentifyFlags>(
+      app, flags, "identify",
+      "Identify the plant and its periodic disturbances from a log (model file out)", &Run);
   sub->add_option("log", f->request.log, "The log to identify (vibiso.log HDF5)")->required();
   f->o_method = sub->add_option("--method", f->method,
                                 "clearbox (ARX + disturbance modes, default), okid (OKID/ERA "
@@ -85,7 +76,6 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
                   "A second log (same channels) to validate the identified model on");
   sub->add_option("-o,--output", f->request.output, "Model file to write (HDF5)")->required();
   AddQuietAndJson(sub, flags);
-  sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

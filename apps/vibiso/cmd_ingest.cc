@@ -66,12 +66,12 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
 }  // namespace
 
 void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<IngestFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "ingest",
+  const auto [sub, f] = AddSubcommand<IngestFlags>(
+      app, flags, "ingest",
       "Convert a recording (CSV/.dat text, MATLAB .mat v5/v7.3, WAV) into a vibiso log. "
       "Columns are header names, 1-based indices or ranges (1,2 / u1,u2 / 3-4); for .mat, "
-      "variable names or VAR:COL.");
+      "variable names or VAR:COL.",
+      &Run);
   IngestOptions& o = f->options;
   sub->add_option("input", o.input, "Recorded file (never modified)")->required();
   sub->add_option("-o,--output", o.output, "Log file to write (HDF5, schema vibiso.log)")
@@ -103,7 +103,6 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")
       ->capture_default_str();
   AddQuietAndJson(sub, flags, "No progress or summary on stderr", "Print a JSON summary on stdout");
-  sub->callback([f, &flags] { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

@@ -53,22 +53,17 @@ void Run(LqffFlags& f, const GlobalFlags& g) {
   }
   q.command_line = g.command_line;
   const LqffSummary s = RunLqff(q);
-  if (g.json) {
-    std::cout << s.ToJson().dump(2) << "\n";
-  } else if (!g.quiet) {
-    std::fputs(s.BriefReport().c_str(), stderr);
-    if (!s.output.empty()) std::fprintf(stderr, "wrote %s\n", s.output.c_str());
-  }
+  PrintSummary(s, g, s.output);
 }
 
 }  // namespace
 
 void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<LqffFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "lqff",
+  const auto [sub, f] = AddSubcommand<LqffFlags>(
+      app, flags, "lqff",
       "LQR + optimal preview feedforward for microgravity isolation (Hampton et al. 1992): "
-      "design file out, or --table1");
+      "design file out, or --table1",
+      &Run);
   sub->add_option("--model", f->request.model,
                   "sdof (eq. 3, absolute states), sdof-relative, sdof-accel (eqs. 5-8, "
                   "acceleration weighting), two-mass-accel (eqs. 9-10) or two-mass-loadcell "
@@ -113,7 +108,6 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
                 "Reproduce Table I of the paper beside its printed values (-o writes a CSV)");
   sub->add_option("-o,--output", f->request.output, "Design file to write (HDF5)");
   AddQuietAndJson(sub, flags, "No informational messages on stderr");
-  sub->callback([f, &flags] { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

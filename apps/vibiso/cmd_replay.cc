@@ -30,17 +30,16 @@ ReplayPlantChoice ReplayPlantFromString(const std::string& name) {
 void Run(ReplayFlags& f, const GlobalFlags& g) {
   ReplayRequest& q = f.request;
   q.plant = ReplayPlantFromString(f.plant);
-  q.command_line = g.command_line;
-  q.progress = !g.quiet;
+  SetProvenance(q, g);
   PrintSummary(RunReplay(q), g, q.output);
 }
 
 }  // namespace
 
 void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<ReplayFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "replay", "Run a feedforward controller in closed loop against a plant (replay file out)");
+  const auto [sub, f] = AddSubcommand<ReplayFlags>(
+      app, flags, "replay",
+      "Run a feedforward controller in closed loop against a plant (replay file out)", &Run);
   sub->add_option("--model", f->request.model,
                   "The model file (vibiso identify's output); needed for --plant model and "
                   "recorded logs");
@@ -74,7 +73,6 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
                 "Write the record even when the loop diverged (exit 0)");
   sub->add_option("-o,--output", f->request.output, "Replay file to write (HDF5)")->required();
   AddQuietAndJson(sub, flags);
-  sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

@@ -27,11 +27,11 @@ void Run(ReportFlags& f, const GlobalFlags& g) {
 }  // namespace
 
 void RegisterReport(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<ReportFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "report",
+  const auto [sub, f] = AddSubcommand<ReportFlags>(
+      app, flags, "report",
       "Write a report folder (HTML, Markdown, figures, tables) from replay, model and "
-      "feedforward files");
+      "feedforward files",
+      &Run);
   sub->add_option("inputs", f->request.inputs,
                   "Replay, model and ff files (vibiso replay / identify / synthesize / lqff "
                   "outputs), shown in this order");
@@ -50,7 +50,6 @@ void RegisterReport(CLI::App& app, GlobalFlags& flags) {
                   "Report folder to write (replaced atomically if it holds an earlier report)")
       ->required();
   AddQuietAndJson(sub, flags);
-  sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

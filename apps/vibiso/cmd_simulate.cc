@@ -56,7 +56,7 @@ void PrintList(bool json) {
   }
 }
 
-void Run(const SimulateFlags& f, const GlobalFlags& g) {
+void Run(SimulateFlags& f, const GlobalFlags& g) {
   if (f.list) {
     if (!f.scenario.empty() || !f.output.empty()) {
       throw UsageError("simulate: --list takes no --scenario or -o");
@@ -71,8 +71,7 @@ void Run(const SimulateFlags& f, const GlobalFlags& g) {
   if (!f.seed.empty()) req.seed = f.seed;
   req.output = f.output;
   req.compression = f.compression;
-  req.command_line = g.command_line;
-  req.progress = !g.quiet;
+  SetProvenance(req, g);
   const SimulateSummary s = RunSimulate(req);
   if (g.json) {
     nlohmann::json rms = nlohmann::json::array();
@@ -99,9 +98,9 @@ void Run(const SimulateFlags& f, const GlobalFlags& g) {
 }  // namespace
 
 void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<SimulateFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "simulate", "Simulate a built-in or TOML scenario on a built-in plant and write a log");
+  const auto [sub, f] = AddSubcommand<SimulateFlags>(
+      app, flags, "simulate",
+      "Simulate a built-in or TOML scenario on a built-in plant and write a log", &Run);
   sub->add_option("--scenario", f->scenario,
                   "Built-in scenario name (see --list) or a scenario .toml file");
   sub->add_option("--duration", f->duration, "Record length in seconds (sets duration_s)");
@@ -116,7 +115,6 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
       ->check(CLI::Range(0, 9));
   sub->add_flag("--list", f->list, "List the built-in scenarios, one per line, and exit");
   AddQuietAndJson(sub, flags);
-  sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli

@@ -37,17 +37,16 @@ void Run(SynthesizeFlags& f, const GlobalFlags& g) {
     const auto [lo, hi] = ParseRange(f.error_band, "--error-band", "LO:HI in Hz", false);
     q.error_band = std::make_pair(*lo, *hi);
   }
-  q.command_line = g.command_line;
-  q.progress = !g.quiet;
+  SetProvenance(q, g);
   PrintSummary(RunSynthesize(q), g, q.output);
 }
 
 }  // namespace
 
 void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
-  auto f = std::make_shared<SynthesizeFlags>();
-  CLI::App* sub = app.add_subcommand(
-      "synthesize", "Set a cancellation controller up from a model file (feedforward file out)");
+  const auto [sub, f] = AddSubcommand<SynthesizeFlags>(
+      app, flags, "synthesize",
+      "Set a cancellation controller up from a model file (feedforward file out)", &Run);
   sub->add_option("model", f->request.model, "The model file (vibiso identify's output)")
       ->required();
   sub->add_option("--method", f->method,
@@ -141,7 +140,6 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
                 "fdcb / adjoint: accept a gain the prediction says diverges");
   sub->add_option("-o,--output", f->request.output, "Feedforward file to write (HDF5)")->required();
   AddQuietAndJson(sub, flags);
-  sub->callback([f, &flags]() { Run(*f, flags); });
 }
 
 }  // namespace vibiso::cli
