@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vibiso/core/error.h"
+#include "vibiso/plant/hampton_fields.h"
 #include "vibiso/plant/param_table.h"
 
 namespace vibiso {
@@ -13,27 +14,23 @@ using S = HamptonSdofParams;
 using T = HamptonTwoMassParams;
 
 const std::vector<plant_internal::ParamField<S>>& SdofFields() {
-  static const std::vector<plant_internal::ParamField<S>> fields = {
-      {"mass", &S::mass, 0, kInf, true, "kg"},
-      {"stiffness", &S::stiffness, 0, kInf, true, "N/m"},
-      {"damping", &S::damping, 0, kInf, false, "N s/m"},
-      {"alpha", &S::alpha, 0, kInf, true, "N/A"},
-      {"fs", &S::fs, 0, kInf, true, "Hz"},
-  };
+  static const std::vector<plant_internal::ParamField<S>> fields = [] {
+    auto f = plant_internal::HamptonSingleMassFields<S>();
+    f.push_back({"fs", &S::fs, 0, kInf, true, "Hz"});
+    return f;
+  }();
   return fields;
 }
 
 const std::vector<plant_internal::ParamField<T>>& TwoMassFields() {
-  static const std::vector<plant_internal::ParamField<T>> fields = {
-      {"mass", &T::mass, 0, kInf, true, "kg"},
-      {"stiffness", &T::stiffness, 0, kInf, true, "N/m"},
-      {"damping", &T::damping, 0, kInf, false, "N s/m"},
-      {"alpha", &T::alpha, 0, kInf, true, "N/A"},
-      {"accel_mass", &T::accel_mass, 0, kInf, true, "kg"},
-      {"accel_frequency", &T::accel_frequency, 0, kInf, true, "Hz"},
-      {"accel_damping", &T::accel_damping, 0, kInf, true, "1"},
-      {"fs", &T::fs, 0, kInf, true, "Hz"},
-  };
+  static const std::vector<plant_internal::ParamField<T>> fields = [] {
+    auto f = plant_internal::HamptonSingleMassFields<T>();
+    f.push_back({"accel_mass", &T::accel_mass, 0, kInf, true, "kg"});
+    f.push_back({"accel_frequency", &T::accel_frequency, 0, kInf, true, "Hz"});
+    f.push_back({"accel_damping", &T::accel_damping, 0, kInf, true, "1"});
+    f.push_back({"fs", &T::fs, 0, kInf, true, "Hz"});
+    return f;
+  }();
   return fields;
 }
 

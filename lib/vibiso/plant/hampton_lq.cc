@@ -5,6 +5,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/plant/hampton.h"
+#include "vibiso/plant/hampton_fields.h"
 #include "vibiso/plant/param_table.h"
 
 namespace vibiso {
@@ -31,12 +32,7 @@ using LqField = plant_internal::ParamField<LqParams>;
 using LqFields = std::vector<LqField>;
 
 const LqFields& SingleMassFields() {
-  static const LqFields fields = {
-      {"mass", &LqParams::mass, 0, kInf, true, "kg"},
-      {"stiffness", &LqParams::stiffness, 0, kInf, true, "N/m"},
-      {"damping", &LqParams::damping, 0, kInf, false, "N s/m"},
-      {"alpha", &LqParams::alpha, 0, kInf, true, "N/A"},
-  };
+  static const LqFields fields = plant_internal::HamptonSingleMassFields<LqParams>();
   return fields;
 }
 
@@ -69,8 +65,15 @@ std::string LqUmbilicalText(double m, double k, double c) {
          " N s/m";
 }
 
-// Model 1 (eq. 3): absolute states, the umbilical force of the wall per unit mass as disturbance.
-HamptonLqModel Sdof(const LqParams& p) {
+// The end of the single-mass models' descriptions: their parameters.
+std::string SingleMassText(const LqParams& p) {
+  return LqUmbilicalText(p.mass, p.stiffness, p.damping) + ", alpha = " + ShortNumber(p.alpha) +
+         " N/A.";
+}
+
+// What models 1 and 2 share: states x (or x - d) and the absolute velocity x', so that
+// x'' = (-k x - c x' - alpha i)/m plus a disturbance term, and the position is the first state.
+HamptonLqModel SingleMassAbsoluteVelocity(const LqParams& p) {
   const double m = p.mass, k = p.stiffness, c = p.damping, a = p.alpha;
   HamptonLqModel model;
   model.A.resize(2, 2);
@@ -78,52 +81,48 @@ HamptonLqModel Sdof(const LqParams& p) {
   model.B.resize(2, 1);
   model.B << 0, -a / m;
   model.E.resize(2, 1);
+  model.position_row.resize(2);
+  model.position_row << 1, 0;
+  model.acceleration_row.resize(2);
+  model.acceleration_row << -k / m, -c / m;
+  model.acceleration_input = -a / m;
+  model.state_units = {"m", "m/s"};
+  return model;
+}
+
+// Model 1 (eq. 3): absolute states, the umbilical force of the wall per unit mass as disturbance.
+HamptonLqModel Sdof(const LqParams& p) {
+  const double m = p.mass, k = p.stiffness, c = p.damping;
+  HamptonLqModel model = SingleMassAbsoluteVelocity(p);
   model.E << 0, 1;
   model.disturbance_name = "umbilical forcing per unit mass (k d + c d')/m";
   model.disturbance_unit = "m/s^2";
   model.wall_polynomial << k / m, c / m, 0;
-  model.position_row.resize(2);
-  model.position_row << 1, 0;
   model.position_wall = 0;
-  model.acceleration_row.resize(2);
-  model.acceleration_row << -k / m, -c / m;
-  model.acceleration_input = -a / m;
   model.acceleration_disturbance = 1;
   model.state_names = {"experiment_position", "experiment_velocity"};
-  model.state_units = {"m", "m/s"};
   model.description =
       "Hampton et al. 1992 model 1 (eq. 3): absolute-state single-mass isolator, states x and "
       "x', input i, disturbance (k d + c d')/m; " +
-      LqUmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
+      SingleMassText(p);
   return model;
 }
 
 // Model 2 (eq. 4 lost): relative position and absolute velocity keep the disturbance a velocity.
 HamptonLqModel SdofRelative(const LqParams& p) {
-  const double m = p.mass, k = p.stiffness, c = p.damping, a = p.alpha;
-  HamptonLqModel model;
-  model.A.resize(2, 2);
-  model.A << 0, 1, -k / m, -c / m;
-  model.B.resize(2, 1);
-  model.B << 0, -a / m;
-  model.E.resize(2, 1);
-  model.E << -1, c / m;
+  const double c_per_m = p.damping / p.mass;
+  HamptonLqModel model = SingleMassAbsoluteVelocity(p);
+  model.E << -1, c_per_m;
   model.disturbance_name = "wall velocity d'";
   model.disturbance_unit = "m/s";
   model.wall_polynomial << 0, 1, 0;
-  model.position_row.resize(2);
-  model.position_row << 1, 0;
   model.position_wall = 1;
-  model.acceleration_row.resize(2);
-  model.acceleration_row << -k / m, -c / m;
-  model.acceleration_input = -a / m;
-  model.acceleration_disturbance = c / m;
+  model.acceleration_disturbance = c_per_m;
   model.state_names = {"relative_position", "experiment_velocity"};
-  model.state_units = {"m", "m/s"};
   model.description =
       "Hampton et al. 1992 model 2 (eq. 4, reconstructed): single-mass isolator with states "
       "x - d and x', input i, disturbance the wall velocity d'; " +
-      LqUmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
+      SingleMassText(p);
   return model;
 }
 
@@ -158,7 +157,7 @@ HamptonLqModel SdofAccel(const LqParams& p) {
       "Hampton et al. 1992 model 3 (eqs. 5-8): single-mass isolator with states x - d, x' - d' "
       "and the current i, input the slew rate di/dt, disturbance the wall acceleration d''; "
       "x'' = [-k/m, -c/m, -alpha/m] x is weighted through W11 of eq. (5b); " +
-      LqUmbilicalText(m, k, c) + ", alpha = " + ShortNumber(a) + " N/A.";
+      SingleMassText(p);
   return model;
 }
 
@@ -198,6 +197,21 @@ HamptonLqModel TwoMassChain(double m1, double k1, double c1, double m2, double k
   return model;
 }
 
+// The two-mass models' state units; with the integral state x0, its name and unit come first.
+void SetTwoMassStateUnits(const LqParams& p, const char* integral_name, HamptonLqModel* model) {
+  model->state_units = {"m", "m", "m/s", "m/s"};
+  if (p.integral_state == 1) {
+    model->state_names.insert(model->state_names.begin(), integral_name);
+    model->state_units.insert(model->state_units.begin(), "m s");
+  }
+}
+
+std::string IntegralStateNote(const LqParams& p) {
+  return p.integral_state == 1 ? " Includes the paper's integral state x0 (x0' = x2), an "
+                                 "uncontrollable mode at s = 0."
+                               : "";
+}
+
 HamptonLqModel TwoMassAccel(const LqParams& p) {
   const double m1 = p.mass, k1 = p.stiffness, c1 = p.damping, a = p.alpha, m2 = p.accel_mass;
   const double wa = 2 * M_PI * p.accel_frequency;
@@ -205,20 +219,13 @@ HamptonLqModel TwoMassAccel(const LqParams& p) {
   HamptonLqModel model = TwoMassChain(m1, k1, c1, m2, k2, c2, a, p.integral_state == 1);
   model.state_names = {"relative_position", "accelerometer_deflection", "relative_velocity",
                        "accelerometer_deflection_rate"};
-  model.state_units = {"m", "m", "m/s", "m/s"};
-  if (p.integral_state == 1) {
-    model.state_names.insert(model.state_names.begin(), "accelerometer_deflection_integral");
-    model.state_units.insert(model.state_units.begin(), "m s");
-  }
+  SetTwoMassStateUnits(p, "accelerometer_deflection_integral", &model);
   model.description =
       "Hampton et al. 1992 model 4 (eqs. 9-10): experiment m1 (" + LqUmbilicalText(m1, k1, c1) +
       ") with an accelerometer proof mass m2 = " + ShortNumber(m2) +
       " kg on k2 = " + ShortNumber(k2) + " N/m, c2 = " + ShortNumber(c2) +
       " N s/m; relative states, input i, disturbance the wall acceleration d''; alpha = " +
-      ShortNumber(a) + " N/A." +
-      (p.integral_state == 1
-           ? " Includes the paper's integral state x0 (x0' = x2), an uncontrollable mode at s = 0."
-           : "");
+      ShortNumber(a) + " N/A." + IntegralStateNote(p);
   return model;
 }
 
@@ -239,11 +246,7 @@ HamptonLqModel TwoMassLoadCell(const LqParams& p) {
   model.acceleration_input = 0;
   model.state_names = {"plate_relative_position", "cell_deflection", "plate_relative_velocity",
                        "cell_deflection_rate"};
-  model.state_units = {"m", "m", "m/s", "m/s"};
-  if (p.integral_state == 1) {
-    model.state_names.insert(model.state_names.begin(), "cell_deflection_integral");
-    model.state_units.insert(model.state_units.begin(), "m s");
-  }
+  SetTwoMassStateUnits(p, "cell_deflection_integral", &model);
   model.description =
       "Hampton et al. 1992 model 5 (eq. 11, reconstructed): a plate m1 = " + ShortNumber(m1) +
       " kg on the actuator, tied to the wall by the umbilicals (k = " + ShortNumber(k1) +
@@ -251,10 +254,7 @@ HamptonLqModel TwoMassLoadCell(const LqParams& p) {
       " kg on a load cell k2 = " + ShortNumber(k2) + " N/m, c2 = " + ShortNumber(c2) +
       " N s/m; experiment acceleration -(k2 x2 + c2 x4)/m2; input i, disturbance the wall "
       "acceleration d''; alpha = " +
-      ShortNumber(a) + " N/A." +
-      (p.integral_state == 1
-           ? " Includes the paper's integral state x0 (x0' = x2), an uncontrollable mode at s = 0."
-           : "");
+      ShortNumber(a) + " N/A." + IntegralStateNote(p);
   return model;
 }
 
