@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/report/escape.h"
 
 namespace vibiso {
 namespace {
@@ -68,58 +69,18 @@ std::string MarkdownCell(const std::string& text) {
 }  // namespace
 
 std::string HtmlEscape(const std::string& t) {
-  std::string out;
-  out.reserve(t.size());
-  for (char c : t) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  static constexpr report_internal::CharReplacement kHtml[] = {
+      {'&', "&amp;"}, {'<', "&lt;"}, {'>', "&gt;"}, {'"', "&quot;"}, {'\'', "&#39;"},
+  };
+  return report_internal::ReplaceChars(t, kHtml);
 }
 
 std::string MarkdownEscape(const std::string& t) {
-  std::string out;
-  for (char c : t) {
-    switch (c) {
-      case '\\':
-      case '`':
-      case '*':
-      case '_':
-      case '[':
-      case ']':
-      case '<':
-      case '>':
-      case '|':
-      case '#':
-        out += '\\';
-        out += c;
-        break;
-      case '\n':
-      case '\r':
-        out += ' ';
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  static constexpr report_internal::CharReplacement kMarkdown[] = {
+      {'\\', "\\\\"}, {'`', "\\`"}, {'*', "\\*"}, {'_', "\\_"}, {'[', "\\["}, {']', "\\]"},
+      {'<', "\\<"},   {'>', "\\>"}, {'|', "\\|"}, {'#', "\\#"}, {'\n', " "},  {'\r', " "},
+  };
+  return report_internal::ReplaceChars(t, kMarkdown);
 }
 
 std::string HtmlId(const std::string& text) {

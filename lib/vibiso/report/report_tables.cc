@@ -6,6 +6,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/report/escape.h"
 
 namespace vibiso {
 
@@ -70,57 +71,24 @@ std::string CsvField(const std::string& t) {
 }
 
 std::string TexEscape(const std::string& t) {
-  std::string out;
-  for (char c : t) {
-    switch (c) {
-      case '\\':
-        out += "\\textbackslash{}";
-        break;
-      case '&':
-        out += "\\&";
-        break;
-      case '%':
-        out += "\\%";
-        break;
-      case '$':
-        out += "\\$";
-        break;
-      case '#':
-        out += "\\#";
-        break;
-      case '_':
-        out += "\\_";
-        break;
-      case '{':
-        out += "\\{";
-        break;
-      case '}':
-        out += "\\}";
-        break;
-      case '~':
-        out += "\\textasciitilde{}";
-        break;
-      case '^':
-        out += "\\textasciicircum{}";
-        break;
-      case '<':
-        out += "\\textless{}";
-        break;
-      case '>':
-        out += "\\textgreater{}";
-        break;
-      case '|':
-        out += "\\textbar{}";
-        break;
-      case '\n':
-      case '\r':
-        out += ' ';
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  static constexpr report_internal::CharReplacement kTex[] = {
+      {'\\', "\\textbackslash{}"},
+      {'&', "\\&"},
+      {'%', "\\%"},
+      {'$', "\\$"},
+      {'#', "\\#"},
+      {'_', "\\_"},
+      {'{', "\\{"},
+      {'}', "\\}"},
+      {'~', "\\textasciitilde{}"},
+      {'^', "\\textasciicircum{}"},
+      {'<', "\\textless{}"},
+      {'>', "\\textgreater{}"},
+      {'|', "\\textbar{}"},
+      {'\n', " "},
+      {'\r', " "},
+  };
+  return report_internal::ReplaceChars(t, kTex);
 }
 
 std::string TexNumber(double v, int digits) {
