@@ -63,6 +63,26 @@ std::string AllUnits(const std::vector<std::string>& units, const std::string& m
   return u.size() == 1 ? *u.begin() : mixed;
 }
 
+// The tables of array `path` (disturbance.tones or disturbance.varying_tones): each a source, its
+// frequency key `frequency_key` (read by `read_frequency`), an amplitude in the source's unit and
+// a phase in degrees.
+template <typename Spec, typename ReadFrequency>
+void ReadTones(const std::vector<const toml::table*>& tables, const std::string& path,
+               const char* frequency_key, const std::string& doc, const PlantFacts& p,
+               ReadFrequency read_frequency, std::vector<Spec>* out) {
+  for (size_t i = 0; i < tables.size(); ++i) {
+    TableReader t(tables[i], path + "." + std::to_string(i), doc);
+    for (const char* k : {frequency_key, "amplitude", "phase_deg", "source"}) t.Allow(k);
+    Spec s;
+    s.source = ReadSource(t, p);
+    read_frequency(t, &s);
+    s.amplitude = t.RequiredNumber("amplitude", AtLeast(0, SourceUnit(p, s.source)));
+    s.phase_deg = t.Number("phase_deg", 0.0, AnyFinite("deg"));
+    t.Finish();
+    out->push_back(s);
+  }
+}
+
 void ParseDisturbance(const toml::table* table, const std::string& doc, const PlantFacts& p,
                       DisturbanceSpec* out) {
   TableReader r(table, "disturbance", doc);
@@ -80,28 +100,16 @@ void ParseDisturbance(const toml::table* table, const std::string& doc, const Pl
                 "[sensor_disturbance] to add a disturbance at the sensors");
   }
   const Range nyq = BelowNyquist(p.nyquist, "below fs/2");
-  for (size_t i = 0; i < tones.size(); ++i) {
-    TableReader t(tones[i], "disturbance.tones." + std::to_string(i), doc);
-    for (const char* k : {"frequency_hz", "amplitude", "phase_deg", "source"}) t.Allow(k);
-    ToneSpec s;
-    s.source = ReadSource(t, p);
-    s.frequency_hz = t.RequiredNumber("frequency_hz", nyq);
-    s.amplitude = t.RequiredNumber("amplitude", AtLeast(0, SourceUnit(p, s.source)));
-    s.phase_deg = t.Number("phase_deg", 0.0, AnyFinite("deg"));
-    t.Finish();
-    out->tones.push_back(s);
-  }
-  for (size_t i = 0; i < varying.size(); ++i) {
-    TableReader t(varying[i], "disturbance.varying_tones." + std::to_string(i), doc);
-    for (const char* k : {"profile", "amplitude", "phase_deg", "source"}) t.Allow(k);
-    VaryingToneSpec s;
-    s.source = ReadSource(t, p);
-    s.profile = t.Profile("profile", nyq);
-    s.amplitude = t.RequiredNumber("amplitude", AtLeast(0, SourceUnit(p, s.source)));
-    s.phase_deg = t.Number("phase_deg", 0.0, AnyFinite("deg"));
-    t.Finish();
-    out->varying_tones.push_back(s);
-  }
+  ReadTones<ToneSpec>(
+      tones, "disturbance.tones", "frequency_hz", doc, p,
+      [&nyq](TableReader& t, ToneSpec* s) {
+        s->frequency_hz = t.RequiredNumber("frequency_hz", nyq);
+      },
+      &out->tones);
+  ReadTones<VaryingToneSpec>(
+      varying, "disturbance.varying_tones", "profile", doc, p,
+      [&nyq](TableReader& t, VaryingToneSpec* s) { s->profile = t.Profile("profile", nyq); },
+      &out->varying_tones);
   for (size_t i = 0; i < harmonics.size(); ++i) {
     TableReader t(harmonics[i], "disturbance.harmonics." + std::to_string(i), doc);
     for (const char* k : {"fundamental_hz", "profile", "amplitudes", "phases_deg", "source"}) {

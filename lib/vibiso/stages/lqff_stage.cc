@@ -160,6 +160,18 @@ void WithFlagHint(const std::string& hint, F&& f) {
   }
 }
 
+// What the summary and the design record both keep of the LQR + preview design: the gains, the
+// closed-loop poles and the Riccati solution's accuracy.
+template <typename Out>
+void CopyLqPreviewResults(const LqPreviewDesign& design, Out* out) {
+  out->K = design.lqr.K;
+  out->feedforward = design.feedforward;
+  out->poles = design.lqr.closed_loop_poles;
+  out->relative_residual = design.lqr.relative_residual;
+  out->schur_relative_residual = design.lqr.schur_relative_residual;
+  out->newton_steps = design.lqr.newton_steps;
+}
+
 }  // namespace
 
 LqffSummary RunLqff(const LqffRequest& q) {
@@ -201,12 +213,7 @@ LqffSummary RunLqff(const LqffRequest& q) {
   const LqPreviewDesign design = q.discrete
                                      ? DesignDiscreteLqPreview(Ad, Bd, W1 * dt, W3 * dt, dt, po)
                                      : DesignLqPreview(model.A, model.B, W1, W3, po);
-  s.K = design.lqr.K;
-  s.feedforward = design.feedforward;
-  s.poles = design.lqr.closed_loop_poles;
-  s.relative_residual = design.lqr.relative_residual;
-  s.schur_relative_residual = design.lqr.schur_relative_residual;
-  s.newton_steps = design.lqr.newton_steps;
+  CopyLqPreviewResults(design, &s);
   s.eigenvector_difference = design.eigenvector_relative_difference;
 
   // Feedforward on w: f = E w continuous, f_k = Ed w(k) for the discrete design.
@@ -286,12 +293,7 @@ LqffSummary RunLqff(const LqffRequest& q) {
   r.W3 = W3;
   r.discrete_design = q.discrete;
   r.P = design.lqr.X;
-  r.K = design.lqr.K;
-  r.feedforward = design.feedforward;
-  r.poles = design.lqr.closed_loop_poles;
-  r.relative_residual = design.lqr.relative_residual;
-  r.schur_relative_residual = design.lqr.schur_relative_residual;
-  r.newton_steps = design.lqr.newton_steps;
+  CopyLqPreviewResults(design, &r);
   r.dc_gain_reduction = s.dc_gain_reduction;
   r.bode_frequency_hz = bode.frequency_hz;
   r.bode_open_loop = bode.open_loop;
