@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <sstream>
+#include <utility>
 
 #include "vibiso/core/error.h"
 
@@ -47,17 +48,21 @@ bool AdaptiveBasisOptions::IsValid(std::string* why) const {
 
 ClearBoxAdaptiveBasis::ClearBoxAdaptiveBasis(const ArxModel& model, double fs,
                                              const AdaptiveBasisOptions& options)
-    : options_(options),
+    : ClearBoxAdaptiveBasis(model, fs, options, ResolveDelays(model, fs, options)) {}
+
+ClearBoxAdaptiveBasis::ClearBoxAdaptiveBasis(const ArxModel& model, double fs,
+                                             const AdaptiveBasisOptions& options,
+                                             std::vector<int> delays)
+    : ClearBoxController(model, static_cast<Eigen::Index>(delays.size()) * model.outputs(),
+                         options.rls, "basis.", "adaptive-basis"),
+      options_(options),
       fs_(fs),
-      delays_(ResolveDelays(model, fs, options)),
-      generated_(options.delays.empty()),
-      regression_(model, static_cast<Eigen::Index>(delays_.size()) * model.outputs(), options.rls,
-                  "basis.") {
+      delays_(std::move(delays)),
+      generated_(options.delays.empty()) {
   q_ = model.outputs();
   max_delay_ = *std::max_element(delays_.begin(), delays_.end());
   eta_hist_ = Eigen::MatrixXd::Zero(q_, 2 * max_delay_);
   basis_ = Eigen::VectorXd::Zero(regression_.basis_size());
-  last_u_ = Eigen::VectorXd::Zero(regression_.inputs());
   zero_eta_ = Eigen::VectorXd::Zero(q_);
 }
 
@@ -87,14 +92,6 @@ void ClearBoxAdaptiveBasis::Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
   eta_hist_.col(head_ + max_delay_) = eta;
 }
 
-void ClearBoxAdaptiveBasis::Coefficients(Eigen::Ref<Eigen::VectorXd> out) const {
-  out = regression_.rls().theta();
-}
-
-bool ClearBoxAdaptiveBasis::Healthy(std::string* why) const {
-  return ClearBoxHealthy(regression_, last_u_, "adaptive-basis", why);
-}
-
 std::string ClearBoxAdaptiveBasis::Describe() const {
   std::ostringstream s;
   s << "clear-box adaptive basis (Agrawal & Chen 2004, eqs. 16, 17, 19): q = " << sensors()
@@ -110,15 +107,7 @@ std::string ClearBoxAdaptiveBasis::Describe() const {
   }
   const BasisDelayCheck check = CheckBasisDelays(delays_);
   s << "); eq. (20): " << (check.ok() ? "all guidelines hold" : check.message) << "\n";
-  s << "  RLS: forgetting lambda_f = " << options_.rls.forgetting << " (memory ~"
-    << 1.0 / std::max(1e-12, 1.0 - options_.rls.forgetting) << " samples), initial covariance ";
-  if (options_.rls.initial_covariance > 0.0) {
-    s << options_.rls.initial_covariance;
-  } else {
-    s << "automatic";
-    if (regression_.rls().initialized()) s << " (" << regression_.rls().initial_covariance() << ")";
-  }
-  s << ", ridge " << options_.rls.regularization;
+  DescribeRls(s, options_.rls);
   return s.str();
 }
 

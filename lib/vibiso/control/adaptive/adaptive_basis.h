@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "vibiso/control/adaptive/basis_delays.h"
+#include "vibiso/control/adaptive/clear_box_controller.h"
 #include "vibiso/control/adaptive/disturbance_effect_filter.h"
 #include "vibiso/control/adaptive/rls.h"
 #include "vibiso/control/controller.h"
@@ -75,7 +76,7 @@ struct AdaptiveBasisOptions {
   }
 };
 
-class ClearBoxAdaptiveBasis : public FeedforwardController {
+class ClearBoxAdaptiveBasis : public ClearBoxController {
  public:
   // The disturbance-free ARX (q outputs, m >= 1 inputs, order p), fs (Hz; must agree with the
   // model's dt when set) and the options. Throws UsageError for bad options, naming the eq. (20)
@@ -84,37 +85,30 @@ class ClearBoxAdaptiveBasis : public FeedforwardController {
                         const AdaptiveBasisOptions& options);
 
   std::string method() const override { return "basis"; }
-  Eigen::Index actuators() const override { return regression_.inputs(); }
-  Eigen::Index sensors() const override { return regression_.outputs(); }
-  Eigen::Index references() const override { return 0; }
 
   void Command(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> u) override;
   void Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
                const Eigen::Ref<const Eigen::VectorXd>& u_applied) override;
-  void Freeze(bool frozen) override { frozen_ = frozen; }
-
-  Eigen::Index CoefficientCount() const override { return regression_.rls().parameters(); }
-  void Coefficients(Eigen::Ref<Eigen::VectorXd> out) const override;
-  bool Healthy(std::string* why) const override;
   std::string Describe() const override;
 
   const std::vector<int>& delays() const { return delays_; }
-  const ClearBoxRegression& regression() const { return regression_; }
 
  private:
+  // The checked (or generated) delays first: the regression's size depends on them.
+  ClearBoxAdaptiveBasis(const ArxModel& disturbance_free, double fs,
+                        const AdaptiveBasisOptions& options, std::vector<int> delays);
+
   AdaptiveBasisOptions options_;
   double fs_ = 0.0;
   std::vector<int> delays_;
   bool generated_ = false;
-  bool frozen_ = false;
   Eigen::Index q_ = 0, max_delay_ = 0;
   // Doubled ring buffer (q x 2 D, D = max delay): columns head .. head + D - 1 hold
   // eta(k), eta(k-1), ... after the Observe of sample k.
   Eigen::MatrixXd eta_hist_;
   Eigen::Index head_ = 0;
   long valid_etas_ = 0;  // exact etas stored so far
-  Eigen::VectorXd basis_, last_u_, zero_eta_;
-  ClearBoxRegression regression_;
+  Eigen::VectorXd basis_, zero_eta_;
 };
 
 }  // namespace vibiso

@@ -52,14 +52,17 @@ bool SineCosineOptions::IsValid(double fs, std::string* why) const {
 
 ClearBoxSineCosine::ClearBoxSineCosine(const ArxModel& model, double fs,
                                        const SineCosineOptions& options)
-    : options_(options),
+    : ClearBoxSineCosine(model, fs, options, ToneCount(model, fs, options)) {}
+
+ClearBoxSineCosine::ClearBoxSineCosine(const ArxModel& model, double fs,
+                                       const SineCosineOptions& options, int tones)
+    : ClearBoxController(model, 2 * tones, options.rls, "sincos.", "sine/cosine"),
+      options_(options),
       fs_(fs),
-      tones_(ToneCount(model, fs, options)),
-      regression_(model, 2 * tones_, options.rls, "sincos.") {
+      tones_(tones) {
   omega_ = Eigen::VectorXd::Zero(tones_);
   phase_ = Eigen::VectorXd::Zero(tones_);
   basis_ = Eigen::VectorXd::Zero(2 * tones_);
-  last_u_ = Eigen::VectorXd::Zero(regression_.inputs());
   frequencies_hz_.assign(tones_, 0.0);
   if (!options.frequencies_hz.empty()) SetFrequencies(options.frequencies_hz);
   if (options.track) {
@@ -118,10 +121,6 @@ void ClearBoxSineCosine::Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
   }
 }
 
-void ClearBoxSineCosine::Coefficients(Eigen::Ref<Eigen::VectorXd> out) const {
-  out = regression_.rls().theta();
-}
-
 std::vector<std::string> ClearBoxSineCosine::TrackedNames() const {
   std::vector<std::string> names;
   for (int i = 0; i < tones_; ++i) names.push_back("f" + std::to_string(i + 1) + "_hz");
@@ -130,10 +129,6 @@ std::vector<std::string> ClearBoxSineCosine::TrackedNames() const {
 
 void ClearBoxSineCosine::Tracked(Eigen::Ref<Eigen::VectorXd> out) const {
   for (int i = 0; i < tones_; ++i) out(i) = frequencies_hz_[i];
-}
-
-bool ClearBoxSineCosine::Healthy(std::string* why) const {
-  return ClearBoxHealthy(regression_, last_u_, "sine/cosine", why);
 }
 
 std::string ClearBoxSineCosine::Describe() const {
@@ -147,15 +142,9 @@ std::string ClearBoxSineCosine::Describe() const {
   } else {
     for (double f : frequencies_hz_) s << " " << f;
   }
-  s << "\n  RLS: forgetting lambda_f = " << options_.rls.forgetting << " (memory ~"
-    << 1.0 / std::max(1e-12, 1.0 - options_.rls.forgetting) << " samples), initial covariance ";
-  if (options_.rls.initial_covariance > 0.0) {
-    s << options_.rls.initial_covariance;
-  } else {
-    s << "automatic";
-    if (regression_.rls().initialized()) s << " (" << regression_.rls().initial_covariance() << ")";
-  }
-  s << ", ridge " << options_.rls.regularization << "\n";
+  s << "\n";
+  DescribeRls(s, options_.rls);
+  s << "\n";
   if (tracker_) {
     s << "  tracking: every " << options_.tracker.update_interval_s << " s from the last "
       << options_.tracker.window_s << " s of eta (periodogram x" << options_.tracker.zero_padding

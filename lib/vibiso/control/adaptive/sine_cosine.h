@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/control/adaptive/clear_box_controller.h"
 #include "vibiso/control/adaptive/disturbance_effect_filter.h"
 #include "vibiso/control/adaptive/frequency_tracker.h"
 #include "vibiso/control/adaptive/rls.h"
@@ -78,7 +79,7 @@ struct SineCosineOptions {
   }
 };
 
-class ClearBoxSineCosine : public FeedforwardController {
+class ClearBoxSineCosine : public ClearBoxController {
  public:
   // The disturbance-free ARX (q outputs, m >= 1 inputs, order p), the sample rate fs (Hz; must
   // agree with the model's dt when that is set) and the options. Throws UsageError for bad
@@ -86,41 +87,32 @@ class ClearBoxSineCosine : public FeedforwardController {
   ClearBoxSineCosine(const ArxModel& disturbance_free, double fs, const SineCosineOptions& options);
 
   std::string method() const override { return "sincos"; }
-  Eigen::Index actuators() const override { return regression_.inputs(); }
-  Eigen::Index sensors() const override { return regression_.outputs(); }
-  Eigen::Index references() const override { return 0; }
 
   void Command(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> u) override;
   void Observe(const Eigen::Ref<const Eigen::VectorXd>& y,
                const Eigen::Ref<const Eigen::VectorXd>& u_applied) override;
-  void Freeze(bool frozen) override { frozen_ = frozen; }
-
-  Eigen::Index CoefficientCount() const override { return regression_.rls().parameters(); }
-  void Coefficients(Eigen::Ref<Eigen::VectorXd> out) const override;
   std::vector<std::string> TrackedNames() const override;
   void Tracked(Eigen::Ref<Eigen::VectorXd> out) const override;
-  bool Healthy(std::string* why) const override;
   std::string Describe() const override;
 
   const std::vector<double>& frequencies_hz() const { return frequencies_hz_; }
   const Eigen::VectorXd& phases_rad() const { return phase_; }  // phi_i of the next Command
-  const ClearBoxRegression& regression() const { return regression_; }
   const FrequencyTracker* tracker() const { return tracker_.get(); }
 
  private:
+  // The checked tone count L first: the regression's size depends on it.
+  ClearBoxSineCosine(const ArxModel& disturbance_free, double fs, const SineCosineOptions& options,
+                     int tones);
   void SetFrequencies(const std::vector<double>& hz);
 
   SineCosineOptions options_;
   double fs_ = 0.0;
   int tones_ = 0;
   bool have_frequencies_ = false;
-  bool frozen_ = false;
   int resets_ = 0;
   std::vector<double> frequencies_hz_;
   Eigen::VectorXd omega_, phase_;  // rad/sample, rad
   Eigen::VectorXd basis_;          // b(k) of the last Command
-  Eigen::VectorXd last_u_;
-  ClearBoxRegression regression_;
   std::unique_ptr<FrequencyTracker> tracker_;
 };
 
