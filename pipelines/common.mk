@@ -56,8 +56,8 @@ SIM_FLAGS = $(if $(DURATION),--duration $(DURATION))
 # Shorthands for recipes: one vibiso call, with the launcher and the global flags.
 VB = $(RUN) $(VIBISO) $(VIBISO_FLAGS)
 VB_REPORT = $(RUN) $(VIBISO_REPORT) $(VIBISO_FLAGS)
-# The two first stages every study shares, as recipes; each study keeps its own rule line, so
-# its prerequisites stay explicit:
+# The two first stages every study shares, as recipes, for the rules a study writes itself (the
+# usual rules are below, as LOG_RULE and MODEL_RULE):
 #   LOG: SCENARIO.toml $(VIBISO) | $(WORK)         -> $(SIMULATE)
 #   MODEL: LOG IDENTIFY.toml $(VIBISO)              -> $(IDENTIFY)  (options from the toml)
 SIMULATE = $(VB) simulate --scenario $< $(SIM_FLAGS) -o $@
@@ -77,7 +77,33 @@ LOG := $(WORK)/log.h5
 MODEL := $(WORK)/model.h5
 REPORT := $(OUT)/index.html
 
+# The rules most studies share, as written text: a study that has one writes
+#   $(eval $(value LOG_RULE))
+# where the rule would stand, after setting the variables it names (make then reads it as if
+# written there, prerequisites expanded at that point). Others write their own rule.
+#   LOG_RULE     LOG simulated from the study file
+#   MODEL_RULE   MODEL identified from LOG with the study file's [identify] options
+#   REPLAY_RULE  each of REPLAYS (WORK/replay-<x>.h5) from WORK/ff-<x>.h5, MODEL and LOG
+#   REPORT_RULE  REPORT from MODEL and REPLAYS
+define LOG_RULE
+$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
+	$(SIMULATE)
+endef
+define MODEL_RULE
+$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
+	$(IDENTIFY)
+endef
+define REPLAY_RULE
+$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
+	$(REPLAY)
+endef
+define REPORT_RULE
+$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
+	$(WRITE_REPORT)
+endef
+
 .DEFAULT_GOAL := all
+.PHONY: all
 .DELETE_ON_ERROR:
 .SUFFIXES:
 

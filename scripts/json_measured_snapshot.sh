@@ -21,16 +21,7 @@ cp "$1" "$scratch/bin/vibiso"
 vibiso="$scratch/bin/vibiso"
 PY=/usr/bin/python3
 V() { "$vibiso" --json "$@" 2>/dev/null; }  # failures are summaries too (their exit is in the log)
-collect() {  # the JSON objects on stdin, one per line
-  $PY -c 'import json,sys
-text=sys.stdin.read(); dec=json.JSONDecoder(); i=0
-while True:
-    j=text.find("{", i)
-    if j < 0: break
-    try: o,i=dec.raw_decode(text, j)
-    except ValueError: i=j+1; continue
-    print(json.dumps(o, sort_keys=True))'
-}
+collect() { $PY "$root/scripts/json_objects.py"; }  # the JSON objects on stdin, one per line
 {
   V ingest "$data/daisy-dryer/dryer.dat" --fs 1 --inputs 1 --outputs 2 -o "$scratch/dryer.h5"
   V info "$scratch/dryer.h5"

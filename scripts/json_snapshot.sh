@@ -24,13 +24,6 @@ for s in "${studies[@]}"; do
   # not JSON; only the JSON objects in the output are kept.
   make -s -C "$root/pipelines/$s" -j1 all VIBISO="$vibiso" VIBISO_FLAGS=--json \
     OUT="$scratch/$s" WORK="$scratch/$s-work" REPORT_FLAGS=--no-pdf \
-    | python3 -c 'import json,sys
-text=sys.stdin.read(); dec=json.JSONDecoder(); i=0
-while True:
-    j=text.find("{", i)
-    if j < 0: break
-    try: o,i=dec.raw_decode(text, j)
-    except ValueError: i=j+1; continue
-    print(json.dumps(o, sort_keys=True))' > "$out/$s.jsonl"
+    | python3 "$root/scripts/json_objects.py" > "$out/$s.jsonl"
   echo "$s: $(wc -l < "$out/$s.jsonl") JSON summaries" >&2
 done

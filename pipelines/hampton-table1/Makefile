@@ -38,7 +38,6 @@ SDOF := $(WORK)/sdof.h5
 DESIGN_FILES := $(DESIGNS:%=$(WORK)/design-%.h5)
 REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 
-.PHONY: all
 all: $(TABLE1) $(REPORT)
 
 $(TABLE1): $(VIBISO) | $(WORK)
@@ -47,8 +46,7 @@ $(TABLE1): $(VIBISO) | $(WORK)
 $(SDOF): $(VIBISO) | $(WORK)
 	$(VB) lqff --model sdof $(TABLE1_WEIGHTS) -o $@
 
-$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(SIMULATE)
+$(eval $(value LOG_RULE))
 
 # The implementation runs at the log's rate.
 $(DESIGN_FILES): $(WORK)/design-%.h5: $(LOG) $(VIBISO)

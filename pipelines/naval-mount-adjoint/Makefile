@@ -35,14 +35,11 @@ FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 PREDICTION := $(filter $(WORK)/ff-adjoint-paper.h5,$(FFS))
 
-.PHONY: all
 all: $(REPORT)
 
-$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(SIMULATE)
+$(eval $(value LOG_RULE))
 
-$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(IDENTIFY)
+$(eval $(value MODEL_RULE))
 
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) $(SYN_$*) -o $@

@@ -45,7 +45,6 @@ LOGS := $(foreach n,$(NOISES),$(call log,$(n)))
 MODELS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(call model,$(n),$(z))))
 REPLAYS := $(foreach n,$(NOISES),$(foreach z,$(THRESHOLDS),$(foreach c,$(CONTROLLERS),$(call replay,$(n),$(z),$(c)))))
 
-.PHONY: all
 all: $(REPORT)
 
 $(LOGS): $(WORK)/log-n%.h5: $(STUDY_FILE) $(VIBISO) | $(WORK)

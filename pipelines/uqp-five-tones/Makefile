@@ -41,14 +41,11 @@ DESIGNS := $(sort $(foreach c,$(CASES),$(FF_$(c))))
 FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(CASES:%=$(WORK)/replay-%.h5)
 
-.PHONY: all
 all: $(REPORT)
 
-$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(SIMULATE)
+$(eval $(value LOG_RULE))
 
-$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(IDENTIFY)
+$(eval $(value MODEL_RULE))
 
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method fdcb --allocation $(ALLOC_$*) $(SYN_FLAGS) -o $@
@@ -58,5 +55,4 @@ $(foreach c,$(CASES),$(eval $(WORK)/replay-$(c).h5: $(WORK)/ff-$(FF_$(c)).h5))
 $(REPLAYS): $(WORK)/replay-%.h5: $(MODEL) $(LOG) $(VIBISO)
 	$(VB) replay --model $(MODEL) --ff $(WORK)/ff-$(FF_$*).h5 --log $(LOG) $(SAT_$*) -o $@
 
-$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(WRITE_REPORT)
+$(eval $(value REPORT_RULE))

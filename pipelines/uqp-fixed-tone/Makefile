@@ -28,22 +28,17 @@ TITLE ?= uqp-fixed-tone: multiple-error LMS and the time-domain clear box on a 1
 FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 
-.PHONY: all
 all: $(REPORT)
 
-$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(SIMULATE)
+$(eval $(value LOG_RULE))
 
-$(MODEL): $(LOG) $(STUDY_FILE) $(VIBISO)
-	$(IDENTIFY)
+$(eval $(value MODEL_RULE))
 
 # melms reads the log's reference for its step-size bound (eq. 7).
 $(WORK)/ff-melms.h5: $(LOG)
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
-$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
-	$(REPLAY)
+$(eval $(value REPLAY_RULE))
 
-$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(WRITE_REPORT)
+$(eval $(value REPORT_RULE))

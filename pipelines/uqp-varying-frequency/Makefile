@@ -32,14 +32,12 @@ ID_LOG := $(WORK)/id-log.h5
 FFS := $(METHODS:%=$(WORK)/ff-%.h5)
 REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 
-.PHONY: all
 all: $(REPORT)
 
 $(ID_LOG): $(ID_FILE) $(VIBISO) | $(WORK)
 	$(SIMULATE)
 
-$(LOG): $(STUDY_FILE) $(VIBISO) | $(WORK)
-	$(SIMULATE)
+$(eval $(value LOG_RULE))
 
 $(MODEL): $(ID_LOG) $(ID_FILE) $(VIBISO)
 	$(IDENTIFY)
@@ -48,8 +46,6 @@ $(WORK)/ff-melms.h5: $(LOG)
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
-$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
-	$(REPLAY)
+$(eval $(value REPLAY_RULE))
 
-$(REPORT): $(MODEL) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
-	$(WRITE_REPORT)
+$(eval $(value REPORT_RULE))
