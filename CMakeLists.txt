@@ -42,3 +42,21 @@ endif()
 if(VIBISO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Every executable links the Eigen instances' objects itself, ahead of every archive
+# (lib/vibiso/core/CMakeLists.txt says why). Walks every folder, so a new executable needs
+# nothing.
+function(vibiso_link_eigen_instances dir)
+  get_property(targets DIRECTORY "${dir}" PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      target_sources(${t} PRIVATE $<TARGET_OBJECTS:vibiso_eigen_instances>)
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY "${dir}" PROPERTY SUBDIRECTORIES)
+  foreach(d IN LISTS subdirs)
+    vibiso_link_eigen_instances("${d}")
+  endforeach()
+endfunction()
+vibiso_link_eigen_instances("${PROJECT_SOURCE_DIR}")

@@ -23,60 +23,48 @@
 #include <Eigen/Dense>
 #include <complex>
 
+// X(declaration) for a decomposition class on a matrix type and, for the COMPUTED form, X(...)
+// again for the compute() its constructors call, which is a member template there (a class's
+// instantiation leaves its member templates out). `...` is what follows the matrix in compute()'s
+// parameter list, its comma included: hence the empty argument in `(X, EigenSolver, MatrixXd, ,
+// bool)`, and none at all for LLT and LDLT, whose compute() takes the matrix alone.
+#define VIBISO_EIGEN_DECOMPOSITION(X, Decomposition, Matrix) \
+  X(class Eigen::Decomposition<Eigen::Matrix>)
+#define VIBISO_EIGEN_REAL_AND_COMPLEX(X, Decomposition)  \
+  VIBISO_EIGEN_DECOMPOSITION(X, Decomposition, MatrixXd) \
+  VIBISO_EIGEN_DECOMPOSITION(X, Decomposition, MatrixXcd)
+#define VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, Decomposition, Matrix, ...)             \
+  X(class Eigen::Decomposition<Eigen::Matrix>)                                         \
+  X(Eigen::Decomposition<Eigen::Matrix>& Eigen::Decomposition<Eigen::Matrix>::compute( \
+      const Eigen::EigenBase<Eigen::Matrix>& __VA_ARGS__))
+
 // Eigenvalue problems: general, Hermitian and generalised symmetric, and the Schur and Hessenberg
 // forms they are built on (eigen_instances_eigenvalues.cc).
-#define VIBISO_EIGEN_EIGENVALUE_INSTANCES(X)                                               \
-  X(class Eigen::EigenSolver<Eigen::MatrixXd>)                                             \
-  X(Eigen::EigenSolver<Eigen::MatrixXd>& Eigen::EigenSolver<Eigen::MatrixXd>::compute(     \
-      const Eigen::EigenBase<Eigen::MatrixXd>&, bool))                                     \
-  X(class Eigen::ComplexEigenSolver<Eigen::MatrixXcd>)                                     \
-  X(Eigen::ComplexEigenSolver<Eigen::MatrixXcd>&                                           \
-        Eigen::ComplexEigenSolver<Eigen::MatrixXcd>::compute(                              \
-            const Eigen::EigenBase<Eigen::MatrixXcd>&, bool))                              \
-  X(class Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>)                                  \
-  X(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>&                                        \
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>::compute(                           \
-            const Eigen::EigenBase<Eigen::MatrixXd>&, int))                                \
-  X(class Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>)                                 \
-  X(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>&                                       \
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>::compute(                          \
-            const Eigen::EigenBase<Eigen::MatrixXcd>&, int))                               \
-  X(class Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>)                       \
-  X(class Eigen::RealSchur<Eigen::MatrixXd>)                                               \
-  X(Eigen::RealSchur<Eigen::MatrixXd>& Eigen::RealSchur<Eigen::MatrixXd>::compute(         \
-      const Eigen::EigenBase<Eigen::MatrixXd>&, bool))                                     \
-  X(class Eigen::ComplexSchur<Eigen::MatrixXcd>)                                           \
-  X(Eigen::ComplexSchur<Eigen::MatrixXcd>& Eigen::ComplexSchur<Eigen::MatrixXcd>::compute( \
-      const Eigen::EigenBase<Eigen::MatrixXcd>&, bool))                                    \
-  X(class Eigen::HessenbergDecomposition<Eigen::MatrixXd>)                                 \
-  X(class Eigen::HessenbergDecomposition<Eigen::MatrixXcd>)
+#define VIBISO_EIGEN_EIGENVALUE_INSTANCES(X)                                       \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, EigenSolver, MatrixXd, , bool)            \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, ComplexEigenSolver, MatrixXcd, , bool)    \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, SelfAdjointEigenSolver, MatrixXd, , int)  \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, SelfAdjointEigenSolver, MatrixXcd, , int) \
+  VIBISO_EIGEN_DECOMPOSITION(X, GeneralizedSelfAdjointEigenSolver, MatrixXd)       \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, RealSchur, MatrixXd, , bool)              \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, ComplexSchur, MatrixXcd, , bool)          \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, HessenbergDecomposition)
 
 // Singular values and orthogonal factorisations (eigen_instances_orthogonal.cc).
-#define VIBISO_EIGEN_ORTHOGONAL_INSTANCES(X)                       \
-  X(class Eigen::JacobiSVD<Eigen::MatrixXd>)                       \
-  X(class Eigen::JacobiSVD<Eigen::MatrixXcd>)                      \
-  X(class Eigen::BDCSVD<Eigen::MatrixXd>)                          \
-  X(class Eigen::HouseholderQR<Eigen::MatrixXd>)                   \
-  X(class Eigen::HouseholderQR<Eigen::MatrixXcd>)                  \
-  X(class Eigen::ColPivHouseholderQR<Eigen::MatrixXd>)             \
-  X(class Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>) \
-  X(class Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXcd>)
+#define VIBISO_EIGEN_ORTHOGONAL_INSTANCES(X)                   \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, JacobiSVD)                  \
+  VIBISO_EIGEN_DECOMPOSITION(X, BDCSVD, MatrixXd)              \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, HouseholderQR)              \
+  VIBISO_EIGEN_DECOMPOSITION(X, ColPivHouseholderQR, MatrixXd) \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, CompleteOrthogonalDecomposition)
 
 // LU and Cholesky factorisations; inverse() uses PartialPivLU (eigen_instances_lu.cc).
-#define VIBISO_EIGEN_LU_INSTANCES(X)                                     \
-  X(class Eigen::FullPivLU<Eigen::MatrixXd>)                             \
-  X(class Eigen::FullPivLU<Eigen::MatrixXcd>)                            \
-  X(class Eigen::PartialPivLU<Eigen::MatrixXd>)                          \
-  X(class Eigen::PartialPivLU<Eigen::MatrixXcd>)                         \
-  X(class Eigen::LLT<Eigen::MatrixXd>)                                   \
-  X(Eigen::LLT<Eigen::MatrixXd>& Eigen::LLT<Eigen::MatrixXd>::compute(   \
-      const Eigen::EigenBase<Eigen::MatrixXd>&))                         \
-  X(class Eigen::LLT<Eigen::MatrixXcd>)                                  \
-  X(Eigen::LLT<Eigen::MatrixXcd>& Eigen::LLT<Eigen::MatrixXcd>::compute( \
-      const Eigen::EigenBase<Eigen::MatrixXcd>&))                        \
-  X(class Eigen::LDLT<Eigen::MatrixXd>)                                  \
-  X(Eigen::LDLT<Eigen::MatrixXd>& Eigen::LDLT<Eigen::MatrixXd>::compute( \
-      const Eigen::EigenBase<Eigen::MatrixXd>&))
+#define VIBISO_EIGEN_LU_INSTANCES(X)                       \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, FullPivLU)              \
+  VIBISO_EIGEN_REAL_AND_COMPLEX(X, PartialPivLU)           \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, LLT, MatrixXd, )  \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, LLT, MatrixXcd, ) \
+  VIBISO_EIGEN_COMPUTED_DECOMPOSITION(X, LDLT, MatrixXd, )
 
 namespace vibiso::eigen_instances {
 // The template arguments Eigen's matrix products give their kernels; block sizes and packet types
