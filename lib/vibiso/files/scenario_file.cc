@@ -34,12 +34,6 @@ constexpr std::int64_t kMaxMultisinePeriod = std::int64_t{1} << 22;
 constexpr double kMaxMultisineWork = 2e9;  // lines x period samples to tabulate one period
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 
-std::string Join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 struct PlantFacts {
   int m, q, d;
   double fs, nyquist, limit;

@@ -68,7 +68,11 @@ std::map<std::string, double> ParamsToMap(const std::vector<ParamField<P>>& fiel
 template <typename P>
 P ApplyOverrides(const std::string& plant, const std::vector<ParamField<P>>& fields, P p,
                  const ParamMap& overrides) {
-  for (const auto& [name, value] : overrides) {
+  for (const auto& entry : overrides) {
+    // Named copies, not a structured binding: the lambda below captures them, which C++17 (and
+    // clang before 16) does not allow for structured bindings.
+    const std::string& name = entry.first;
+    const double value = entry.second;
     const ParamField<P>* field = nullptr;
     for (const auto& f : fields) {
       if (name == f.name) field = &f;

@@ -48,15 +48,14 @@ bool AdaptiveBasisOptions::IsValid(std::string* why) const {
 
 ClearBoxAdaptiveBasis::ClearBoxAdaptiveBasis(const ArxModel& model, double fs,
                                              const AdaptiveBasisOptions& options)
-    : ClearBoxAdaptiveBasis(model, fs, options, ResolveDelays(model, fs, options)) {}
+    : ClearBoxAdaptiveBasis(model, options, ResolveDelays(model, fs, options)) {}
 
-ClearBoxAdaptiveBasis::ClearBoxAdaptiveBasis(const ArxModel& model, double fs,
+ClearBoxAdaptiveBasis::ClearBoxAdaptiveBasis(const ArxModel& model,
                                              const AdaptiveBasisOptions& options,
                                              std::vector<int> delays)
     : ClearBoxController(model, static_cast<Eigen::Index>(delays.size()) * model.outputs(),
                          options.rls, "basis.", "adaptive-basis"),
       options_(options),
-      fs_(fs),
       delays_(std::move(delays)),
       generated_(options.delays.empty()) {
   q_ = model.outputs();

@@ -95,11 +95,10 @@ class ClearBoxAdaptiveBasis : public ClearBoxController {
 
  private:
   // The checked (or generated) delays first: the regression's size depends on them.
-  ClearBoxAdaptiveBasis(const ArxModel& disturbance_free, double fs,
-                        const AdaptiveBasisOptions& options, std::vector<int> delays);
+  ClearBoxAdaptiveBasis(const ArxModel& disturbance_free, const AdaptiveBasisOptions& options,
+                        std::vector<int> delays);
 
   AdaptiveBasisOptions options_;
-  double fs_ = 0.0;
   std::vector<int> delays_;
   bool generated_ = false;
   Eigen::Index q_ = 0, max_delay_ = 0;
