@@ -104,9 +104,11 @@ inline void WriteMat(const std::string& path, mat_ft version, const std::vector<
     std::vector<float> f(d.begin(), d.end());
     std::vector<int16_t> i16(d.size());
     std::vector<int32_t> i32(d.size());
+    // Only the class written is converted: a value out of another type's range (a float test's
+    // 3.4e38) must not be cast to it (undefined behaviour).
     for (size_t i = 0; i < d.size(); ++i) {
-      i16[i] = static_cast<int16_t>(d[i]);
-      i32[i] = static_cast<int32_t>(d[i]);
+      if (v.cls == MAT_C_INT16) i16[i] = static_cast<int16_t>(d[i]);
+      if (v.cls == MAT_C_INT32) i32[i] = static_cast<int32_t>(d[i]);
     }
     matvar_t* mv = nullptr;
     switch (v.cls) {

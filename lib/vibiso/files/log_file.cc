@@ -13,6 +13,14 @@
 namespace vibiso {
 namespace {
 
+// Rows [k, k + len) of m. A matrix without columns (no actuators in an output-only log) has a
+// null data pointer, and a block of it at row k > 0 offsets that pointer, which is undefined
+// behaviour (clang's UBSan stops there); its rows from 0 are the same empty block.
+Eigen::Ref<const Eigen::MatrixXd> RowSpan(const Eigen::MatrixXd& m, Eigen::Index k,
+                                          Eigen::Index len) {
+  return m.middleRows(m.cols() == 0 ? 0 : k, len);
+}
+
 // Shortest text that reads back as the same double ("250", "0.002").
 std::string LogNumber(double v) { return fmt::format("{}", v); }
 
@@ -127,7 +135,7 @@ struct LogWriter::Impl {
       // Geometric growth: few reallocations however small the blocks.
       to->conservativeResize(std::min(cap, std::max(need, 2 * to->rows())), rows.cols());
     }
-    to->middleRows(at, rows.rows()) = rows;
+    if (rows.cols() > 0) to->middleRows(at, rows.rows()) = rows;  // see RowSpan
   }
 };
 
@@ -301,11 +309,10 @@ void WriteLog(const Log& log, const std::string& path, const LogWriteOptions& op
   for (Eigen::Index k = 0; k < n; k += step) {
     const Eigen::Index len = std::min(step, n - k);
     if (log.x) {
-      w.Append(log.u.data.middleRows(k, len), log.y.data.middleRows(k, len),
-               log.x->data.middleRows(k, len));
+      w.Append(RowSpan(log.u.data, k, len), RowSpan(log.y.data, k, len),
+               RowSpan(log.x->data, k, len));
     } else {
-      w.Append(log.u.data.middleRows(k, len), log.y.data.middleRows(k, len),
-               Eigen::MatrixXd(len, 0));
+      w.Append(RowSpan(log.u.data, k, len), RowSpan(log.y.data, k, len), Eigen::MatrixXd(len, 0));
     }
   }
   if (log.truth) w.SetTruth(*log.truth);

@@ -29,7 +29,9 @@ StateSpace ArxCanonical(const ArxModel& model) {
   ss.B.resize(n, m);
   for (int i = 0; i < p; ++i) {
     ss.A.block(i * q, 0, q, q) = model.alpha[i];
-    ss.B.middleRows(i * q, q) = model.beta[i];
+    // Output-only (m = 0): B has no data, and a block of it at row i q > 0 would offset a null
+    // pointer (undefined behaviour).
+    if (m > 0) ss.B.middleRows(i * q, q) = model.beta[i];
   }
   ss.A.topRightCorner(n - q, n - q).setIdentity();
   ss.C = Eigen::MatrixXd::Zero(q, n);

@@ -262,10 +262,14 @@ ClosedLoopResult RunClosedLoop(const ReplayPlant& plant,
     // Snapshots stop at a divergence: the coefficients then are what tripped it.
     if (k % snap_every == 0 && !diverged) {
       out.snapshot_time_s(snap) = k / fs;
+      // A row of a matrix without columns offsets its null data pointer (undefined behaviour):
+      // only matrices with columns take a row.
       controller.Coefficients(coef_buf);
-      if (tracked > 0) controller.Tracked(tracked_buf);
-      out.coefficients.row(snap) = coef_buf.transpose();
-      out.tracked.row(snap) = tracked_buf.transpose();
+      if (coef > 0) out.coefficients.row(snap) = coef_buf.transpose();
+      if (tracked > 0) {
+        controller.Tracked(tracked_buf);
+        out.tracked.row(snap) = tracked_buf.transpose();
+      }
       ++snap;
     }
     if ((k & 1023) == 0) progress.Update(k);
