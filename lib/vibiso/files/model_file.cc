@@ -224,6 +224,33 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
   out.Commit();
 }
 
+namespace {
+
+// /clearbox/modes: one entry per eigenvalue of A_p in every per-mode list.
+std::vector<Mode> ReadModes(const h5::Group& g) {
+  const Eigen::VectorXd fr = g.ReadVector("frequency_hz"), zeta = g.ReadVector("damping_ratio"),
+                        mag = g.ReadVector("magnitude"), dist = g.ReadVector("disturbance"),
+                        zr = g.ReadVector("z_real"), zi = g.ReadVector("z_imag");
+  const Eigen::Index n = fr.size();
+  if (zeta.size() != n || mag.size() != n || dist.size() != n || zr.size() != n || zi.size() != n) {
+    throw InputError(g.Where() +
+                     ": frequency_hz, damping_ratio, magnitude, disturbance, z_real "
+                     "and z_imag must have the same length (one entry per mode)");
+  }
+  std::vector<Mode> modes(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Mode& m = modes[static_cast<size_t>(i)];
+    m.z = {zr(i), zi(i)};
+    m.frequency_hz = fr(i);
+    m.damping_ratio = zeta(i);
+    m.magnitude = mag(i);
+    m.disturbance = dist(i) != 0.0;
+  }
+  return modes;
+}
+
+}  // namespace
+
 ModelFile ReadModelFile(const std::string& path) {
   h5::File f(path, h5::File::Mode::kRead);
   h5::CheckSchema(f, kModelSchemaName, kModelSchemaVersion);
@@ -254,9 +281,17 @@ ModelFile ReadModelFile(const std::string& path) {
     s.Validate(eta.Where());
     mf.eta_first_sample = eta.GetInt("first_sample");
     mf.eta = std::move(s);
+    mf.damping_threshold = g.GetDouble("damping_threshold");
+    mf.suggested_threshold = g.GetDouble("suggested_threshold");
+    mf.modes = ReadModes(g.OpenGroup("modes"));
     if (g.HasGroup("tones")) {
       h5::Group tg = g.OpenGroup("tones");
       const Eigen::VectorXd fr = tg.ReadVector("frequency_hz");
+      mf.tone_frequency_se_hz = tg.ReadVector("frequency_se_hz");
+      if (mf.tone_frequency_se_hz.size() != fr.size()) {
+        throw InputError(tg.Where() + ": frequency_se_hz must have " + std::to_string(fr.size()) +
+                         " entries, one per tone");
+      }
       const Eigen::MatrixXd amp = tg.ReadMatrix("sensor_amplitude");
       const Eigen::MatrixXd ph = tg.ReadMatrix("sensor_phase_rad");
       if (amp.rows() != fr.size() || ph.rows() != fr.size() || amp.cols() != q || ph.cols() != q) {

@@ -8,6 +8,7 @@
 // output-major (column i m + j is output i from input j) and named "<output><-<input>".
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "vibiso/files/schemas.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/identify.h"
+#include "vibiso/ident/modes.h"
 
 namespace vibiso {
 
@@ -38,12 +40,19 @@ struct ModelFile {
   std::vector<std::string> input_names, input_units, output_names, output_units;
   // clearbox
   std::optional<ArxModel> corrupted, disturbance_free;
-  std::optional<StateSpace> reduced;  // disturbance-free model in real modal form
-  std::optional<Signals> eta;         // disturbance effect, eq. (16)
-  Eigen::Index eta_first_sample = 0;  // eta row j is log sample eta_first_sample + j
-  std::vector<SensorTone> tones;      // fitted tones at the sensors
+  std::optional<StateSpace> reduced;     // disturbance-free model in real modal form
+  std::optional<Signals> eta;            // disturbance effect, eq. (16)
+  Eigen::Index eta_first_sample = 0;     // eta row j is log sample eta_first_sample + j
+  std::vector<SensorTone> tones;         // fitted tones at the sensors
+  Eigen::VectorXd tone_frequency_se_hz;  // standard error of each tone's frequency, Hz
+  // Every mode of the corrupted A_p as written (both members of a complex pair), sorted by
+  // frequency, with the disturbance flag applied; the damping threshold applied and the gap
+  // rule's suggestion (NaN when there is no gap).
+  std::vector<Mode> modes;
+  double damping_threshold = std::nan("");
+  double suggested_threshold = std::nan("");
   // okid
-  std::optional<StateSpace> state_space;
+  std::optional<StateSpace> state_space;  // its order n is state_space->A.rows()
   Eigen::MatrixXd observer_gain;
   // frf
   std::optional<FirModel> fir;

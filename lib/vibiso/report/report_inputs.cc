@@ -11,6 +11,7 @@
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/model_file.h"
 #include "vibiso/files/schemas.h"
 
 namespace vibiso {
@@ -201,46 +202,39 @@ ReplayInput ReadReplayInput(const std::string& path, bool series) {
   return r;
 }
 
+// The model is read by the same reader as synthesize and replay use (files/model_file.h), which
+// checks every group it reads; the report keeps what it shows.
 ModelInput ReadModelInput(const std::string& path) {
-  h5::File f(path, h5::File::Mode::kRead);
   ModelInput r;
-  r.file = ReadHeader(f, path, kModelSchema.name, kModelSchema.version);
-  r.fs = f.GetDouble("sample_rate_hz");
-  r.output_names = StringsOr(f, "output_names");
-  r.input_names = StringsOr(f, "input_names");
-  if (f.HasGroup("clearbox")) {
-    h5::Group g = f.OpenGroup("clearbox");
-    r.order = g.HasAttribute("order") ? g.GetInt("order") : 0;
-    r.damping_threshold = g.GetDouble("damping_threshold");
-    r.suggested_threshold = g.GetDouble("suggested_threshold");
-    if (g.HasGroup("modes")) {
-      h5::Group m = g.OpenGroup("modes");
-      const Eigen::VectorXd fr = m.ReadVector("frequency_hz"), z = m.ReadVector("damping_ratio"),
-                            mag = m.ReadVector("magnitude"), dist = m.ReadVector("disturbance"),
-                            zi = m.ReadVector("z_imag");
-      const Eigen::Index n = fr.size();
-      if (z.size() != n || mag.size() != n || dist.size() != n || zi.size() != n)
-        throw InputError(path + ":/clearbox/modes: the per-mode lists differ in length");
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (zi(i) < 0) continue;  // the conjugate member of a pair
-        r.modes.push_back({fr(i), z(i), mag(i), dist(i) != 0.0});
-      }
-      std::stable_sort(r.modes.begin(), r.modes.end(), [](const ModeRow& a, const ModeRow& b) {
-        return a.frequency_hz < b.frequency_hz;
-      });
+  {
+    h5::File f(path, h5::File::Mode::kRead);
+    r.file = ReadHeader(f, path, kModelSchema.name, kModelSchema.version);
+  }
+  const ModelFile mf = ReadModelFile(path);
+  r.fs = mf.fs;
+  r.output_names = mf.output_names;
+  r.input_names = mf.input_names;
+  if (mf.corrupted) {
+    r.order = mf.corrupted->order();
+    r.damping_threshold = mf.damping_threshold;
+    r.suggested_threshold = mf.suggested_threshold;
+    for (const Mode& m : mf.modes) {
+      if (m.z.imag() < 0) continue;  // the conjugate member of a pair
+      r.modes.push_back({m.frequency_hz, m.damping_ratio, m.magnitude, m.disturbance});
     }
-    if (g.HasGroup("tones")) {
-      h5::Group t = g.OpenGroup("tones");
-      r.tone_hz = ToStd(t.ReadVector("frequency_hz"));
-      r.tone_se_hz = ToStd(VectorOr(t, "frequency_se_hz"));
+    std::stable_sort(r.modes.begin(), r.modes.end(), [](const ModeRow& a, const ModeRow& b) {
+      return a.frequency_hz < b.frequency_hz;
+    });
+    if (!mf.tones.empty()) {
+      for (const SensorTone& t : mf.tones) r.tone_hz.push_back(t.frequency_hz);
+      r.tone_se_hz = ToStd(mf.tone_frequency_se_hz);
     } else {
       for (const ModeRow& m : r.modes)
         if (m.disturbance) r.tone_hz.push_back(m.frequency_hz);
     }
-  } else if (f.HasGroup("okid")) {
-    h5::Group g = f.OpenGroup("okid");
-    r.order = g.HasAttribute("order") ? g.GetInt("order") : 0;
-    if (g.HasDataset("model/A")) r.modes = ModesOfDiscreteA(g.ReadMatrix("model/A"), r.fs);
+  } else if (mf.state_space) {
+    r.order = mf.state_space->states();
+    r.modes = ModesOfDiscreteA(mf.state_space->A, r.fs);
   }
   return r;
 }
@@ -295,7 +289,8 @@ PredictionInput PredictionInputOf(const std::vector<ConvergencePrediction>& pred
   if (plant_eigenvalues) {
     p.plant_eigenvalues.resize(n, q);
     for (Eigen::Index k = 0; k < n; ++k) {
-      p.plant_eigenvalues.row(k) = predictions[static_cast<size_t>(k)].plant_eigenvalues.transpose();
+      p.plant_eigenvalues.row(k) =
+          predictions[static_cast<size_t>(k)].plant_eigenvalues.transpose();
     }
   }
   return p;
@@ -322,8 +317,8 @@ FeedforwardInput ReadFeedforwardInput(const std::string& path) {
   if (const auto* fdcb = std::get_if<FrequencyDomainClearBoxDesign>(&d.method_design)) {
     // lambda_i(G G^H) of the design's plant response at each controlled frequency, descending.
     const std::vector<double>& hz = fdcb->options.frequencies_hz;
-    r.fdcb_frequencies_hz = Eigen::Map<const Eigen::VectorXd>(
-        hz.data(), static_cast<Eigen::Index>(hz.size()));
+    r.fdcb_frequencies_hz =
+        Eigen::Map<const Eigen::VectorXd>(hz.data(), static_cast<Eigen::Index>(hz.size()));
     const auto q = static_cast<Eigen::Index>(d.sensor_names.size());
     r.fdcb_plant_eigenvalues.resize(static_cast<Eigen::Index>(fdcb->plant_response.size()), q);
     for (size_t i = 0; i < fdcb->plant_response.size(); ++i) {
