@@ -14,6 +14,7 @@
 #include "vibiso/control/feedforward_design.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/log.h"
+#include "vibiso/files/field_hdf5.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/log_file.h"
 #include "vibiso/files/replay_file.h"
@@ -113,7 +114,8 @@ void WriteFakeReplay(const std::string& path, double attenuation_db) {
   in.actuator_units = design.actuator_units;
   in.saturated_fraction = loop.saturated_fraction;
   in.tone_hz = {50.0};
-  summary.metrics = ComputeAttenuation(y0, y, loop.u, in, AttenuationOptions{});
+  summary.metrics = ComputeAttenuation(y0, y, loop.u, in, summary.metrics_options);
+  summary.loop_options.divergence_db = 17.5;  // not the default: the file must say what ran
   ReplayRecord record;
   record.log = &log;
   record.design = &design;
@@ -187,6 +189,26 @@ TEST(ReportInputs, ReadsReplayMetricsAndSeries) {
   ASSERT_EQ(r.rate_limit.size(), 1);
   EXPECT_EQ(r.rate_limit(0), 0.0);  // none
   EXPECT_FALSE(ReadReplayInput(dir.File("r.h5"), false).series.has_value());
+}
+
+TEST(ReplayFile, StoresTheLoopAndMetricsOptionsItRanWith) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), 20.0);
+  h5::File f(dir.File("r.h5"), h5::File::Mode::kRead);
+  // Start from values unlike the file's, so each field read back shows the attribute exists.
+  ClosedLoopOptions loop;
+  loop.divergence_db = loop.snapshot_interval_s = loop.adapt_start_s = -7.0;
+  h5::ReadFields(f.OpenGroup("loop"), &loop);
+  EXPECT_EQ(loop.divergence_db, 17.5);
+  EXPECT_EQ(loop.snapshot_interval_s, ClosedLoopOptions{}.snapshot_interval_s);
+  EXPECT_EQ(loop.adapt_start_s, 0.0);
+  AttenuationOptions metrics;
+  metrics.psd_bin_hz = metrics.final_fraction = -7.0;
+  metrics.floor_search_bins = -7;
+  h5::ReadFields(f.OpenGroup("metrics"), &metrics);
+  EXPECT_EQ(metrics.psd_bin_hz, AttenuationOptions{}.psd_bin_hz);
+  EXPECT_EQ(metrics.final_fraction, AttenuationOptions{}.final_fraction);
+  EXPECT_EQ(metrics.floor_search_bins, AttenuationOptions{}.floor_search_bins);
 }
 
 TEST(RunReport, NeedsInputs) {

@@ -1,6 +1,7 @@
 #include "vibiso/files/replay_file.h"
 
 #include "vibiso/files/atomic_output.h"
+#include "vibiso/files/field_hdf5.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/schemas.h"
 
@@ -114,6 +115,12 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
     }
 
     {
+      h5::Group l = f.CreateGroup("loop");
+      l.SetString("description",
+                  "options of the closed loop (attributes; units in docs/hdf5-schema.md)");
+      h5::WriteFields(l, s.loop_options);
+    }
+    {
       h5::Group c = f.CreateGroup("controller");
       c.SetString("method", s.method);
       c.SetString(
@@ -128,6 +135,7 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
     {
       h5::Group m = f.CreateGroup("metrics");
       m.SetString("json", s.metrics.ToJson().dump());
+      h5::WriteFields(m, s.metrics_options);
       m.SetString("description",
                   "attenuation metrics (docs/algorithms.md, 'Attenuation metrics'); json holds the "
                   "whole report with the keys of `vibiso replay --json`");

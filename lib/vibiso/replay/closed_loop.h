@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "vibiso/control/controller.h"
+#include "vibiso/core/fields.h"
 #include "vibiso/core/state_space.h"
 #include "vibiso/dsp/fir.h"
 
@@ -58,6 +59,20 @@ struct ClosedLoopOptions {
   // adapt (Freeze(true)).
   double adapt_start_s = 0.0;
   bool progress = false;  // progress line on stderr (only when it is a terminal)
+
+  // The field list (core/fields.h): the replay file's /loop attributes, the provenance and the
+  // JSON summary. The limits are per actuator and stored as datasets; progress is not a result.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("snapshot_interval_s", &snapshot_interval_s,
+             {"s", "time between controller snapshots", Above(0)});
+    a->Visit("divergence_block_s", &divergence_block_s,
+             {"s", "block length of the divergence test", Above(0)});
+    a->Visit("divergence_db", &divergence_db,
+             {"dB", "divergence: a block this far above the uncontrolled level", Above(0)});
+    a->Visit("adapt_start_s", &adapt_start_s,
+             {"s", "adaptation starts at this time (commands before it)", AtLeast(0)});
+  }
 };
 
 struct ClosedLoopResult {

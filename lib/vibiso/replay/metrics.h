@@ -52,6 +52,7 @@
 #include <utility>
 #include <vector>
 
+#include "vibiso/core/fields.h"
 #include "vibiso/dsp/welch.h"
 #include "vibiso/dsp/window.h"
 
@@ -92,6 +93,27 @@ struct AttenuationOptions {
   int floor_search_bins = 20;
   // Further windows reported besides the steady one (e.g. {"ramp", 4, 6}).
   std::vector<MetricsWindow> windows;
+
+  // The field list (core/fields.h): the replay file's /metrics attributes, the provenance and
+  // the JSON summary. The windows are in the metrics themselves.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("steady_start_s", &steady_start_s, {"s", "steady window start; < 0 = automatic"});
+    a->Visit("steady_end_s", &steady_end_s, {"s", "steady window end; < 0 = the record's end"});
+    a->Visit("convergence_margin_db", &convergence_margin_db,
+             {"dB", "band around the final level that counts as converged", Above(0)});
+    a->Visit("envelope_block_s", &envelope_block_s, {"s", "envelope block length", Above(0)});
+    a->Visit("final_fraction", &final_fraction,
+             {"", "end fraction of the record whose mean square is the final level", Fraction()});
+    a->Visit(
+        "min_steady_start_fraction", &min_steady_start_fraction,
+        {"", "the automatic steady window starts no earlier than this fraction", Between(0, 1)});
+    a->Visit("psd_segment_length", &welch.segment_length,
+             {"samples", "tone PSD segment length; 0 = automatic", AtLeast(0)});
+    a->Visit("psd_bin_hz", &psd_bin_hz, {"Hz", "target tone PSD bin width", Above(0)});
+    a->Visit("floor_search_bins", &floor_search_bins,
+             {"bins", "half-width of the noise-floor neighbourhood", AtLeast(1)});
+  }
 };
 
 // What the data are (everything but the sample blocks).

@@ -77,6 +77,7 @@ nlohmann::json ReplaySummary::ToJson() const {
   j["diverged_at_s"] =
       status == "diverged" ? nlohmann::json(diverged_at_s) : nlohmann::json(nullptr);
   j["notes"] = notes;
+  j["options"] = {{"loop", FieldsToJson(loop_options)}, {"metrics", FieldsToJson(metrics_options)}};
   if (repetitions) {
     j["repetitions"] = repetitions->ToJson();
     nlohmann::json d = nlohmann::json::array();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vibiso/replay/closed_loop.h"
 #include "vibiso/replay/metrics.h"
 #include "vibiso/replay/repetition_metrics.h"
 
@@ -26,6 +27,9 @@ struct ReplaySummary {
   Eigen::VectorXd saturation;      // m, |u| limit as applied, actuator unit (0 = none)
   Eigen::VectorXd rate_limit;      // m, |du/dt| limit as applied, actuator unit / s (0 = none)
   AttenuationReport metrics;
+  // The options the loop ran and the metrics were computed with (their field lists).
+  ClosedLoopOptions loop_options;
+  AttenuationOptions metrics_options;
   // Batch methods (fdcb, adjoint): per-repetition figures and, per predicted frequency, the
   // measured decay along the predicted directions beside the prediction.
   std::optional<RepetitionMetrics> repetitions;

@@ -10,6 +10,7 @@
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
+#include "vibiso/files/field_toml.h"
 #include "vibiso/files/log_file.h"
 #include "vibiso/files/model_file.h"
 #include "vibiso/files/replay_file.h"
@@ -262,6 +263,8 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   for (const auto& w : q.eval_windows) {
     ao.windows.push_back(ParseEvalWindow(w, static_cast<double>(log.samples()) / fs));
   }
+  s.loop_options = lo;
+  s.metrics_options = ao;
   try {
     s.metrics = ComputeAttenuation(y0, loop.y, loop.u, in, ao, noise);
   } catch (const Error& e) {
@@ -284,6 +287,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
 
   Provenance prov;
   prov.command_line = q.command_line;
+  prov.options = FieldsToToml(lo, "replay_loop") + "\n" + FieldsToToml(ao, "replay_metrics");
   for (const auto& path : inputs) prov.inputs.push_back({path, Sha256File(path)});
   ReplayRecord record{&log, &design, &loop, &y0, &s};
   WriteReplayFile(record, q.output, prov, inputs);
