@@ -28,11 +28,25 @@ deps:
 
 # A new build tree uses Ninja when it is installed (scripts/install-deps.sh installs it): Ninja
 # compiles a target's sources without waiting for the libraries it links to be built, which
-# keeps both cores busy through the unity build's long units (docs/build.md). A tree configured
-# before keeps its generator.
+# keeps both cores busy through the unity build's long units (docs/build.md).
+# It compiles with clang++ when that is installed (scripts/install-deps.sh installs it) and no
+# compiler was named: clang++ 14 compiles vibiso in about 60 % of g++ 12's time, and the code it
+# makes runs within 5 % of g++'s either way (docs/build.md). `make CXX=g++` (or CXX in the
+# environment) names a compiler; both are supported. The choice is made in the recipe, after
+# `deps` has installed the packages. A tree configured before keeps its generator and compiler.
+ifneq ($(filter environment command line,$(origin CXX)),)
+VIBISO_CXX := $(CXX)
+endif
+
 configure: deps
-	@if [ ! -f $(BUILD_DIR)/CMakeCache.txt ] && command -v ninja >/dev/null; then \
-	  cmake -S . -B $(BUILD_DIR) -G Ninja $(CMAKE_FLAGS) >/dev/null; \
+	@if [ ! -f $(BUILD_DIR)/CMakeCache.txt ]; then \
+	  gen=; command -v ninja >/dev/null && gen="-G Ninja"; \
+	  cxx="$(VIBISO_CXX)"; cc=; \
+	  if [ -z "$$cxx" ] && command -v clang++ >/dev/null && command -v clang >/dev/null; then \
+	    cxx=clang++; cc=clang; \
+	  fi; \
+	  cmake -S . -B $(BUILD_DIR) $$gen $${cxx:+-DCMAKE_CXX_COMPILER=$$cxx} \
+	    $${cc:+-DCMAKE_C_COMPILER=$$cc} $(CMAKE_FLAGS) >/dev/null; \
 	else \
 	  cmake -S . -B $(BUILD_DIR) $(CMAKE_FLAGS) >/dev/null; \
 	fi

@@ -32,7 +32,21 @@ if(VIBISO_CCACHE AND VIBISO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(VIBISO_USING_CCACHE ON)
 endif()
 
-option(VIBISO_PCH "Precompile the common standard, Eigen and GoogleTest headers" ON)
+# __FILE__ (in assert messages) relative to the source tree, "lib/vibiso/dsp/real_fft.cc": with
+# the absolute path every unit that asserts differs from clone to clone, and a fresh clone in
+# another folder misses the cache for it (and the binary would carry the build folder's path).
+add_compile_options("-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=")
+
+# A clang precompiled header records the absolute paths of the tree it was built in, and ccache
+# hashes it whole, so no other folder's build could reuse an object made with it. With clang and
+# ccache the units therefore parse their headers (about 1.3 s more a unit, docs/build.md) and a
+# fresh clone elsewhere hits the cache; -DVIBISO_PCH=ON overrides.
+set(_vibiso_pch_default ON)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND VIBISO_USING_CCACHE)
+  set(_vibiso_pch_default OFF)
+endif()
+option(VIBISO_PCH "Precompile the common standard, Eigen and GoogleTest headers"
+       ${_vibiso_pch_default})
 
 # VIBISO_UNITY (default ON): each library and test executable compiles its sources in batches of
 # VIBISO_UNITY_BATCH, one translation unit a batch (CMake's unity build). The Eigen
@@ -78,9 +92,14 @@ endif()
 
 if(VIBISO_PCH)
   # With ccache, GCC must keep the precompiled header's #pragma in the preprocessed text, or
-  # ccache refuses every unit that uses it ("could not use precompiled header").
+  # ccache refuses every unit that uses it ("could not use precompiled header"); clang must
+  # leave the build time out of the precompiled header, or no later build can reuse an object.
   if(VIBISO_USING_CCACHE OR CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
-    add_compile_options(-fpch-preprocess)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      add_compile_options(-fpch-preprocess)
+    elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      add_compile_options("SHELL:-Xclang -fno-pch-timestamp")
+    endif()
   endif()
   # Two object libraries that own the precompiled headers; their one source is empty.
   set(_vibiso_pch_stub "${CMAKE_BINARY_DIR}/generated/pch_stub.cc")

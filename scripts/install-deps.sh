@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libfftw3-dev libhdf5-dev libceres-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev
   libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
-  python3 python3-numpy python3-h5py time gnuplot-nox ccache
+  python3 python3-numpy python3-h5py time gnuplot-nox ccache clang libclang-rt-14-dev
 )
 if [[ "${1:-}" == "--peers" ]]; then
   packages+=(python3-scipy octave octave-control)
