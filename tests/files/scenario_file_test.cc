@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 #include "test_util.h"
@@ -192,38 +193,70 @@ TEST(ResolveScenario, UnknownPlantParameterIsRejected) {
   EXPECT_THAT(e, HasSubstr("plant.parameters.stats"));
 }
 
-TEST(ResolveScenario, ToneAtOrAboveNyquistIsRejected) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.frequency_hz=500"}); });
-  EXPECT_THAT(e.what(), HasSubstr("disturbance.tones.0.frequency_hz: value 500.0 is out of range; "
-                                  "expected [0.0, 500.0) Hz"));
-}
-
-TEST(ResolveScenario, HarmonicsAboveNyquistAreRejected) {
-  const std::string text = std::string(kBase) +
-                           "[[disturbance.harmonics]]\nfundamental_hz = 200.0\n"
-                           "amplitudes = [1.0, 0.5, 0.2]\n";
-  const Error e = CaughtFrom([&] { Resolve(text); });
-  EXPECT_THAT(e.what(), HasSubstr("harmonic 3 reaches 600.0 Hz"));
-}
-
 TEST(ResolveScenario, RequiredKeyIsReported) {
   const std::string e = OverrideUsageError({"excitation.type=white"});
   EXPECT_THAT(e, HasSubstr("excitation: missing required key 'rms'"));
 }
 
-TEST(ResolveScenario, UnknownEnumValueListsTheValidOnes) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"excitation.type=pbrs"}); });
-  EXPECT_THAT(e.what(), HasSubstr("expected one of \"none\", \"white\", \"prbs\""));
+// A scenario Resolve rejects: kBase with `appended` text and `sets` overrides, and the message
+// its error must contain.
+struct ScenarioRejection {
+  const char* behaviour;  // the test's name
+  const char* appended;
+  std::vector<std::string> sets;
+  const char* message;
+};
+
+const ScenarioRejection kScenarioRejections[] = {
+    {"ToneAtOrAboveNyquistIsRejected",
+     "",
+     {"disturbance.tones.0.frequency_hz=500"},
+     "disturbance.tones.0.frequency_hz: value 500.0 is out of range; expected [0.0, 500.0) Hz"},
+    {"HarmonicsAboveNyquistAreRejected",
+     "[[disturbance.harmonics]]\nfundamental_hz = 200.0\namplitudes = [1.0, 0.5, 0.2]\n",
+     {},
+     "harmonic 3 reaches 600.0 Hz"},
+    {"UnknownEnumValueListsTheValidOnes",
+     "",
+     {"excitation.type=pbrs"},
+     "expected one of \"none\", \"white\", \"prbs\""},
+    // order belongs to prbs; with white it would be silently ignored, so it is an error.
+    {"KeysOfAnotherExcitationTypeAreRejected",
+     "",
+     {"excitation.type=white", "excitation.rms=0.1", "excitation.order=9"},
+     "unknown key 'excitation.order'; valid keys in [excitation] for type = \"white\": type, "
+     "actuators, rms"},
+    {"SourceBeyondThePlantsDisturbanceInputsIsRejected",
+     "",
+     {"disturbance.tones.0.source=2"},
+     "disturbance.tones.0.source: value 2 is out of range"},
+    {"ProfileTimesMustNotDecrease",
+     "[[disturbance.varying_tones]]\nprofile = [[0, 10], [2, 20], [1, 30]]\namplitude = 1.0\n",
+     {},
+     "element 2: time 1.0 s is before the previous breakpoint's 2.0 s"},
+    {"TooLongARecordIsRefused", "", {"duration_s=1e6"}, "limit 2 GB"},
+    {"TooLongASettleIsRefused",
+     "",
+     {"settle_s=2e5"},
+     "settle_s: 2e+05 s at 1000.0 Hz is more than 1e8 samples"},
+};
+
+// Shown by gtest for GetParam(), in place of the struct's bytes.
+void PrintTo(const ScenarioRejection& c, std::ostream* os) { *os << c.behaviour; }
+
+class ResolveScenarioRejects : public ::testing::TestWithParam<ScenarioRejection> {};
+
+TEST_P(ResolveScenarioRejects, WithAMessageNamingTheProblem) {
+  const ScenarioRejection& c = GetParam();
+  const Error e = CaughtFrom([&] { Resolve(std::string(kBase) + c.appended, c.sets); });
+  EXPECT_THAT(e.what(), HasSubstr(c.message));
 }
 
-TEST(ResolveScenario, KeysOfAnotherExcitationTypeAreRejected) {
-  // order belongs to prbs; with white it would be silently ignored, so it is an error.
-  const Error e = CaughtFrom([] {
-    Resolve(kBase, {"excitation.type=white", "excitation.rms=0.1", "excitation.order=9"});
-  });
-  EXPECT_THAT(e.what(), HasSubstr("unknown key 'excitation.order'; valid keys in [excitation] for "
-                                  "type = \"white\": type, actuators, rms"));
-}
+INSTANTIATE_TEST_SUITE_P(ResolveScenario, ResolveScenarioRejects,
+                         ::testing::ValuesIn(kScenarioRejections),
+                         [](const ::testing::TestParamInfo<ScenarioRejection>& info) {
+                           return info.param.behaviour;
+                         });
 
 TEST(ResolveScenario, SwitchingTheExcitationOffKeepsTheOtherKeys) {
   const Scenario s = ResolveBuiltinScenario("uqp-120hz", {{"excitation.type=none", "--set"}});
@@ -252,20 +285,6 @@ TEST(ResolveScenario, ExcitationBeyondTheActuatorLimitNamesTheKey) {
   EXPECT_THAT(w.what(), HasSubstr("excitation.rms: peak 12.0 V (4 x rms) exceeds"));
 }
 
-TEST(ResolveScenario, SourceBeyondThePlantsDisturbanceInputsIsRejected) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"disturbance.tones.0.source=2"}); });
-  EXPECT_THAT(e.what(), HasSubstr("disturbance.tones.0.source: value 2 is out of range"));
-}
-
-TEST(ResolveScenario, ProfileTimesMustNotDecrease) {
-  const std::string text = std::string(kBase) +
-                           "[[disturbance.varying_tones]]\nprofile = [[0, 10], [2, 20], [1, 30]]\n"
-                           "amplitude = 1.0\n";
-  const Error e = CaughtFrom([&] { Resolve(text); });
-  EXPECT_THAT(e.what(),
-              HasSubstr("element 2: time 1.0 s is before the previous breakpoint's 2.0 s"));
-}
-
 TEST(ResolveScenario, SensorArraysBroadcastAScalarAndCheckTheirLength) {
   const Scenario s = Resolve(kBase, {"sensor_disturbance.tones.0.frequency_hz=30",
                                      "sensor_disturbance.tones.0.amplitude=0.5"});
@@ -285,16 +304,6 @@ TEST(ResolveScenario, TachometerFollowsTheDisturbanceFundamentalByDefault) {
   EXPECT_EQ(s.reference.duty, 0.1);
   const Scenario v = Resolve(kBase, {"reference.type=tachometer"});
   EXPECT_EQ(v.reference.frequency_hz, 50.0);  // the first tone
-}
-
-TEST(ResolveScenario, TooLongARecordIsRefused) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"duration_s=1e6"}); });
-  EXPECT_THAT(e.what(), HasSubstr("limit 2 GB"));
-}
-
-TEST(ResolveScenario, TooLongASettleIsRefused) {
-  const Error e = CaughtFrom([] { Resolve(kBase, {"settle_s=2e5"}); });
-  EXPECT_THAT(e.what(), HasSubstr("settle_s: 2e+05 s at 1000.0 Hz is more than 1e8 samples"));
 }
 
 TEST(BuiltinScenarios, EveryOneResolves) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -235,17 +236,50 @@ TEST(TableReader, LineBeyondTheLengthLimitIsRejectedNotBuffered) {
 
 // ---- rejections: one line naming file, line, column and the offending text -----------------
 
-TEST(TableReader, ShortRowNamesLineAndFieldCounts) {
+// A text ReadTable rejects, with the message it must contain.
+struct TableRejection {
+  const char* behaviour;  // the test's name
+  const char* file;
+  const char* text;
+  const char* message;
+  HeaderMode header = HeaderMode::kAuto;
+};
+
+const TableRejection kTableRejections[] = {
+    {"ShortRowNamesLineAndFieldCounts", "r.csv", "a,b,c\n1,2,3\n4,5\n",
+     "r.csv: line 3 has 2 fields, expected 3 (as in the header)"},
+    {"LongRowNamesLineAndFieldCounts", "r.dat", "1 2\n3 4\n5 6 7\n",
+     "r.dat: line 3 has 3 fields, expected 2 (as in the first row)"},
+    {"NanIsRejectedWithLineAndColumn", "n.csv", "1,2\n3,NaN\n",
+     "n.csv: line 2, column 2: NaN is not allowed: 'NaN'"},
+    {"InfIsRejectedWithLineAndColumn", "i.csv", "1,2\n-inf,4\n",
+     "i.csv: line 2, column 1: Inf is not allowed: '-inf'"},
+    {"EmptyFieldIsRejected", "e.csv", "1,2,3\n4,,6\n",
+     "line 2, column 2: empty field, expected a number"},
+    {"DecimalCommaGetsAHint", "d.csv", "u;y\n1,5;2,25\n",
+     "column 1 ('u'): not a number: '1,5' (decimal commas are not supported"},
+    {"OverflowIsRejected", "o.csv", "1e308\n1e309\n", "line 2, column 1: out of the double range"},
+    {"DoubleSignIsNotANumber", "s.csv", "+-1\n", "not a number: '+-1'", HeaderMode::kNo},
+    {"HexIsNotANumber", "h.csv", "1\n0x10\n", "not a number: '0x10'"},
+};
+
+// Shown by gtest for GetParam(), in place of the struct's bytes.
+void PrintTo(const TableRejection& c, std::ostream* os) { *os << c.file; }
+
+class TableReaderRejects : public ::testing::TestWithParam<TableRejection> {};
+
+TEST_P(TableReaderRejects, WithALineNamingWhereAndWhat) {
+  const TableRejection& c = GetParam();
   ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "r.csv", "a,b,c\n1,2,3\n4,5\n"),
-              HasSubstr("r.csv: line 3 has 2 fields, expected 3 (as in the header)"));
+  TableReadOptions options;
+  options.header = c.header;
+  EXPECT_THAT(TableErrorOf(dir, c.file, c.text, options), HasSubstr(c.message));
 }
 
-TEST(TableReader, LongRowNamesLineAndFieldCounts) {
-  ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "r.dat", "1 2\n3 4\n5 6 7\n"),
-              HasSubstr("r.dat: line 3 has 3 fields, expected 2 (as in the first row)"));
-}
+INSTANTIATE_TEST_SUITE_P(TableReader, TableReaderRejects, ::testing::ValuesIn(kTableRejections),
+                         [](const ::testing::TestParamInfo<TableRejection>& info) {
+                           return info.param.behaviour;
+                         });
 
 TEST(TableReader, NonNumericFieldNamesLineColumnAndText) {
   ScratchDir dir;
@@ -255,42 +289,12 @@ TEST(TableReader, NonNumericFieldNamesLineColumnAndText) {
   EXPECT_EQ(kind, ErrorKind::kInput);
 }
 
-TEST(TableReader, NanAndInfAreRejectedWithLineAndColumn) {
+TEST(TableReader, UnderflowRoundsLikePython) {
   ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "n.csv", "1,2\n3,NaN\n"),
-              HasSubstr("n.csv: line 2, column 2: NaN is not allowed: 'NaN'"));
-  EXPECT_THAT(TableErrorOf(dir, "i.csv", "1,2\n-inf,4\n"),
-              HasSubstr("i.csv: line 2, column 1: Inf is not allowed: '-inf'"));
-}
-
-TEST(TableReader, EmptyFieldIsRejected) {
-  ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "e.csv", "1,2,3\n4,,6\n"),
-              HasSubstr("line 2, column 2: empty field, expected a number"));
-}
-
-TEST(TableReader, DecimalCommaGetsAHint) {
-  ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "d.csv", "u;y\n1,5;2,25\n"),
-              HasSubstr("column 1 ('u'): not a number: '1,5' (decimal commas are not supported"));
-}
-
-TEST(TableReader, OverflowIsRejectedButUnderflowRoundsLikePython) {
-  ScratchDir dir;
-  EXPECT_THAT(TableErrorOf(dir, "o.csv", "1e308\n1e309\n"),
-              HasSubstr("line 2, column 1: out of the double range"));
   WriteText(dir.File("u.csv"), "1e-400\n-3e-324\n");
   const Eigen::MatrixXd m = ReadTable(dir.File("u.csv"));
   EXPECT_EQ(m(0, 0), 0.0);
   EXPECT_EQ(m(1, 0), -0x0.0000000000001p-1022);  // nearest subnormal, as float('-3e-324')
-}
-
-TEST(TableReader, DoubleSignAndHexAreNotNumbers) {
-  ScratchDir dir;
-  TableReadOptions no_header;
-  no_header.header = HeaderMode::kNo;
-  EXPECT_THAT(TableErrorOf(dir, "s.csv", "+-1\n", no_header), HasSubstr("not a number: '+-1'"));
-  EXPECT_THAT(TableErrorOf(dir, "h.csv", "1\n0x10\n"), HasSubstr("not a number: '0x10'"));
 }
 
 TEST(TableReader, MissingEmptyBlankAndDirectoryInputsAreNamed) {
