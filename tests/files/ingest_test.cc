@@ -63,6 +63,18 @@ IngestOptions Options(const std::string& in, const std::string& out, const std::
   return o;
 }
 
+// Writes `text` to `name` and expects ingesting it with these options to be an input error
+// naming `message`.
+void ExpectTextInputRefused(const std::string& name, const std::string& text, const std::string& fs,
+                            const std::string& inputs, const std::string& outputs,
+                            const std::string& message) {
+  ScratchDir dir;
+  WriteText(dir.File(name), text);
+  testing::ExpectErrorNaming(
+      [&] { Ingest(Options(dir.File(name), dir.File("out.h5"), fs, inputs, outputs)); },
+      ErrorKind::kInput, message);
+}
+
 // Files in `dir` other than `keep` (catches outputs and temporaries left behind).
 std::vector<std::string> Leftovers(const ScratchDir& dir, const std::vector<std::string>& keep) {
   std::vector<std::string> out;
@@ -293,11 +305,8 @@ TEST(Ingest, UnitCountThatFitsNoGroupIsAUsageError) {
 }
 
 TEST(Ingest, SameHeaderNameOnTwoSelectedColumnsIsRejected) {
-  ScratchDir dir;
-  WriteText(dir.File("d.csv"), "a,y,y\n1,2,3\n");
-  testing::ExpectErrorNaming(
-      [&] { Ingest(Options(dir.File("d.csv"), dir.File("o.h5"), "1", "1", "2,3")); },
-      ErrorKind::kInput, "column 2 ('y') and column 3 ('y') have the same name");
+  ExpectTextInputRefused("d.csv", "a,y,y\n1,2,3\n", "1", "1", "2,3",
+                         "column 2 ('y') and column 3 ('y') have the same name");
 }
 
 // ---- sample rate ----------------------------------------------------------------------------
@@ -431,11 +440,7 @@ TEST(Ingest, MatVariablesOfDifferentLengthsAreRejected) {
 }
 
 TEST(Ingest, MatExtensionOnATextFileIsNamed) {
-  ScratchDir dir;
-  WriteText(dir.File("t.mat"), "1 2\n");
-  testing::ExpectErrorNaming(
-      [&] { Ingest(Options(dir.File("t.mat"), dir.File("t.h5"), "10", "1", "2")); },
-      ErrorKind::kInput, "t.mat: not a MATLAB v5/v7.3 MAT-file");
+  ExpectTextInputRefused("t.mat", "1 2\n", "10", "1", "2", "t.mat: not a MATLAB v5/v7.3 MAT-file");
 }
 
 // ---- WAV ------------------------------------------------------------------------------------

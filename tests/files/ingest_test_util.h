@@ -2,6 +2,8 @@
 // scratch directory, and parse text independently of vibiso (glibc strtod).
 #pragma once
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <matio.h>
 #include <sndfile.h>
 
@@ -14,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "test_util.h"
 
 namespace vibiso::testing {
 
@@ -166,6 +170,21 @@ inline void WriteWav(const std::string& path, int fs, const Eigen::MatrixXd& fra
   }
   sf_writef_double(sf, inter.data(), frames.rows());
   sf_close(sf);
+}
+
+// A reader of one recorded-data format refuses what is not in that format: a text file `text`
+// written as `name` is not taken for the format by `looks_like`, and opening it is an error whose
+// message contains `refusal`; opening the absent file `missing` is "<missing>: cannot open".
+template <typename Reader>
+void ExpectTextAndMissingFilesRefused(bool (*looks_like)(const std::string&),
+                                      const std::string& name, const std::string& text,
+                                      const std::string& refusal, const std::string& missing) {
+  ScratchDir dir;
+  WriteText(dir.File(name), text);
+  EXPECT_FALSE(looks_like(dir.File(name)));
+  EXPECT_THAT(ErrorOf([&] { Reader r(dir.File(name)); }), ::testing::HasSubstr(refusal));
+  EXPECT_THAT(ErrorOf([&] { Reader r(dir.File(missing)); }),
+              ::testing::HasSubstr(missing + ": cannot open"));
 }
 
 }  // namespace vibiso::testing

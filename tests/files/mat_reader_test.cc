@@ -146,13 +146,9 @@ TEST(MatReader, NanIsRejectedWithItsMatlabIndex) {
 }
 
 TEST(MatReader, TextFileIsNotAMatFile) {
-  ScratchDir dir;
-  testing::WriteText(dir.File("fake.mat"), "1,2\n3,4\n");
-  EXPECT_FALSE(LooksLikeMatFile(dir.File("fake.mat")));
-  EXPECT_THAT(ErrorOf([&] { MatReader r(dir.File("fake.mat")); }),
-              HasSubstr("fake.mat: not a MATLAB v5/v7.3 MAT-file"));
-  EXPECT_THAT(ErrorOf([&] { MatReader r(dir.File("missing.mat")); }),
-              HasSubstr("missing.mat: cannot open"));
+  testing::ExpectTextAndMissingFilesRefused<MatReader>(LooksLikeMatFile, "fake.mat", "1,2\n3,4\n",
+                                                       "fake.mat: not a MATLAB v5/v7.3 MAT-file",
+                                                       "missing.mat");
 }
 
 }  // namespace

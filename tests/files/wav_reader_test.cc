@@ -107,13 +107,9 @@ TEST(WavReader, NanInAFloatWavIsRejectedWithFrameAndChannel) {
 }
 
 TEST(WavReader, NonSoundFileIsRejectedWithLibsndfilesReason) {
-  ScratchDir dir;
-  testing::WriteText(dir.File("fake.wav"), "not a wav\n");
-  EXPECT_FALSE(LooksLikeSoundFile(dir.File("fake.wav")));
-  EXPECT_THAT(ErrorOf([&] { WavReader r(dir.File("fake.wav")); }),
-              HasSubstr("fake.wav: libsndfile cannot read it"));
-  EXPECT_THAT(ErrorOf([&] { WavReader r(dir.File("none.wav")); }),
-              HasSubstr("none.wav: cannot open"));
+  testing::ExpectTextAndMissingFilesRefused<WavReader>(
+      LooksLikeSoundFile, "fake.wav", "not a wav\n", "fake.wav: libsndfile cannot read it",
+      "none.wav");
 }
 
 }  // namespace
