@@ -128,6 +128,16 @@ std::vector<std::string> Listing(const ScratchDir& dir) {
   return out;
 }
 
+// A test's scratch folder and the log file it writes there.
+class ScratchLogTest : public ::testing::Test {
+ protected:
+  ScratchDir dir;
+  const std::string path = dir.File("log.h5");
+};
+using LogRoundTripTest = ScratchLogTest;
+using LogWriterTest = ScratchLogTest;
+using WriteLogTest = ScratchLogTest;
+
 // A writer at `path` for the u and y channels of `log` (no x), with its provenance.
 LogWriter WriterFor(const std::string& path, const Log& log, const LogWriteOptions& options = {}) {
   return LogWriter(path, kLogFs, {log.u.names, log.u.units}, {log.y.names, log.y.units},
@@ -170,9 +180,7 @@ void ExpectSpoiledLogRejected(const std::function<void(h5::File&)>& spoil, const
 // ---------------------------------------------------------------------------------------------
 // Round trips
 
-TEST(LogRoundTrip, WriteThenReadIsBitExactForEveryPart) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, WriteThenReadIsBitExactForEveryPart) {
   const Log log = MakeLog(1000, true, true);
   WriteLog(log, path);
   const Log back = ReadLog(path);
@@ -207,9 +215,7 @@ TEST(LogRoundTrip, WriteThenReadIsBitExactForEveryPart) {
   EXPECT_EQ(back.provenance.inputs[1].sha256, std::string(64, 'b'));
 }
 
-TEST(LogRoundTrip, PlantMatricesAreRowMajorOnDiskSoFileIndexIJIsMathIJ) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, PlantMatricesAreRowMajorOnDiskSoFileIndexIJIsMathIJ) {
   const Log log = MakeLog(10, false, true);
   WriteLog(log, path);
   h5::File f(path, h5::File::Mode::kRead);
@@ -222,9 +228,7 @@ TEST(LogRoundTrip, PlantMatricesAreRowMajorOnDiskSoFileIndexIJIsMathIJ) {
   EXPECT_EQ(raw[2 * 4 + 0], log.truth->plant->C(2, 0));
 }
 
-TEST(LogRoundTrip, TimeSeriesAreSamplesByChannelsOnDisk) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, TimeSeriesAreSamplesByChannelsOnDisk) {
   const Log log = MakeLog(17, false, false);
   WriteLog(log, path);
   h5::File f(path, h5::File::Mode::kRead);
@@ -237,9 +241,7 @@ TEST(LogRoundTrip, TimeSeriesAreSamplesByChannelsOnDisk) {
   EXPECT_GT(y.ChunkRows(), 0);
 }
 
-TEST(LogRoundTrip, RootAttributesHaveTheDocumentedTypesAndValues) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, RootAttributesHaveTheDocumentedTypesAndValues) {
   WriteLog(MakeLog(33, false, false), path);
   h5::File f(path, h5::File::Mode::kRead);
   EXPECT_EQ(f.GetString("schema"), "vibiso.log");
@@ -255,9 +257,7 @@ TEST(LogRoundTrip, RootAttributesHaveTheDocumentedTypesAndValues) {
   EXPECT_EQ(f.OpenDataset("y").GetString("description"), "sensor outputs");
 }
 
-TEST(LogRoundTrip, GivenProvenanceVersionAndTimeAreKept) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, GivenProvenanceVersionAndTimeAreKept) {
   Log log = MakeLog(5, false, false);
   log.provenance.vibiso_version = "9.9.9";
   log.provenance.created_utc = "2020-01-02T03:04:05Z";
@@ -267,18 +267,14 @@ TEST(LogRoundTrip, GivenProvenanceVersionAndTimeAreKept) {
   EXPECT_EQ(back.provenance.created_utc, "2020-01-02T03:04:05Z");
 }
 
-TEST(LogRoundTrip, EmptyInputListRoundTrips) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, EmptyInputListRoundTrips) {
   Log log = MakeLog(5, false, false);
   log.provenance.inputs.clear();
   WriteLog(log, path);
   EXPECT_TRUE(ReadLog(path).provenance.inputs.empty());
 }
 
-TEST(LogRoundTrip, OutputOnlyLogWithZeroActuatorColumnsRoundTrips) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogRoundTripTest, OutputOnlyLogWithZeroActuatorColumnsRoundTrips) {
   Log log = MakeLog(123, false, false);
   log.u.data.resize(123, 0);
   log.u.names.clear();
@@ -293,8 +289,7 @@ TEST(LogRoundTrip, OutputOnlyLogWithZeroActuatorColumnsRoundTrips) {
   EXPECT_EQ(f.OpenDataset("u").dims(), (std::vector<hsize_t>{123, 0}));
 }
 
-TEST(LogRoundTrip, CompressedLogRoundTripsBitExactAndIsDeflated) {
-  ScratchDir dir;
+TEST_F(LogRoundTripTest, CompressedLogRoundTripsBitExactAndIsDeflated) {
   const std::string plain = dir.File("plain.h5");
   const std::string packed = dir.File("packed.h5");
   Log log = MakeLog(5000, true, true);
@@ -317,8 +312,7 @@ TEST(LogRoundTrip, CompressedLogRoundTripsBitExactAndIsDeflated) {
 // ---------------------------------------------------------------------------------------------
 // Streaming
 
-TEST(LogWriter, StreamingInUnevenBlocksEqualsOneBlock) {
-  ScratchDir dir;
+TEST_F(LogWriterTest, StreamingInUnevenBlocksEqualsOneBlock) {
   const Log log = MakeLog(1001, true, false);
   const ChannelSet u{log.u.names, log.u.units}, y{log.y.names, log.y.units},
       x{log.x->names, log.x->units};
@@ -350,9 +344,7 @@ TEST(LogWriter, StreamingInUnevenBlocksEqualsOneBlock) {
   ExpectSignalsEqual(one.y, log.y);
 }
 
-TEST(LogWriter, LogShorterThanAChunkIsStoredInOneChunkOfItsLength) {
-  ScratchDir dir;
-  const std::string path = dir.File("short.h5");
+TEST_F(LogWriterTest, LogShorterThanAChunkIsStoredInOneChunkOfItsLength) {
   WriteLog(MakeLog(100, true, false), path);  // default chunk_rows 8192
   h5::File f(path, h5::File::Mode::kRead);
   EXPECT_EQ(f.OpenDataset("y").ChunkRows(), 100);
@@ -361,9 +353,7 @@ TEST(LogWriter, LogShorterThanAChunkIsStoredInOneChunkOfItsLength) {
   EXPECT_LT(std::filesystem::file_size(path), 40000u);
 }
 
-TEST(LogWriter, ManySmallBlocksPastTheFirstChunkRoundTrip) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, ManySmallBlocksPastTheFirstChunkRoundTrip) {
   const Log log = MakeLog(100, false, false);
   LogWriteOptions o;
   o.chunk_rows = 16;
@@ -379,9 +369,7 @@ TEST(LogWriter, ManySmallBlocksPastTheFirstChunkRoundTrip) {
   EXPECT_EQ(h5::File(path, h5::File::Mode::kRead).OpenDataset("y").ChunkRows(), 16);
 }
 
-TEST(LogWriter, NonFiniteValueNamesDatasetChannelAndAbsoluteSample) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, NonFiniteValueNamesDatasetChannelAndAbsoluteSample) {
   const Log log = MakeLog(30, false, false);
   LogWriter w = WriterFor(path, log);
   w.Append(log.u.data.topRows(10), log.y.data.topRows(10), Eigen::MatrixXd(10, 0));
@@ -395,9 +383,7 @@ TEST(LogWriter, NonFiniteValueNamesDatasetChannelAndAbsoluteSample) {
               ErrorKind::kInput, path + ":/y", {"'acc_1'", "sample 19", "NaN"});
 }
 
-TEST(LogWriter, ExceptionMidStreamLeavesNoFileAndNoTemporary) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, ExceptionMidStreamLeavesNoFileAndNoTemporary) {
   const Log log = MakeLog(30, false, false);
   try {
     LogWriter w = WriterFor(path, log);
@@ -412,9 +398,7 @@ TEST(LogWriter, ExceptionMidStreamLeavesNoFileAndNoTemporary) {
   EXPECT_TRUE(Listing(dir).empty()) << ::testing::PrintToString(Listing(dir));
 }
 
-TEST(LogWriter, FailedWriteLeavesAnExistingTargetUntouched) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, FailedWriteLeavesAnExistingTargetUntouched) {
   const Log old = WriteGood(path);
   Log bad = MakeLog(30, false, false);
   bad.y.data(4, 1) = std::nan("");
@@ -423,19 +407,16 @@ TEST(LogWriter, FailedWriteLeavesAnExistingTargetUntouched) {
   EXPECT_EQ(Listing(dir).size(), 1u);
 }
 
-TEST(LogWriter, DestroyedWithoutCloseRemovesTheTemporary) {
-  ScratchDir dir;
+TEST_F(LogWriterTest, DestroyedWithoutCloseRemovesTheTemporary) {
   const Log log = MakeLog(30, false, false);
   {
-    LogWriter w = WriterFor(dir.File("log.h5"), log);
+    LogWriter w = WriterFor(path, log);
     w.Append(log.u.data, log.y.data, Eigen::MatrixXd(30, 0));
   }
   EXPECT_TRUE(Listing(dir).empty());
 }
 
-TEST(LogWriter, CloseWithoutSamplesFailsAndLeavesNothing) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, CloseWithoutSamplesFailsAndLeavesNothing) {
   const Log log = MakeLog(1, false, false);
   {
     LogWriter w = WriterFor(path, log);
@@ -444,9 +425,7 @@ TEST(LogWriter, CloseWithoutSamplesFailsAndLeavesNothing) {
   EXPECT_TRUE(Listing(dir).empty());
 }
 
-TEST(LogWriter, BlockWithWrongColumnCountIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, BlockWithWrongColumnCountIsRejected) {
   const Log log = MakeLog(10, false, false);
   LogWriter w = WriterFor(path, log);
   ExpectError([&] { w.Append(log.u.data, log.y.data.leftCols(2), Eigen::MatrixXd(10, 0)); },
@@ -457,9 +436,7 @@ TEST(LogWriter, BlockWithWrongColumnCountIsRejected) {
               path + ":/x", {"without a reference"});
 }
 
-TEST(LogWriter, DuplicateChannelNamesAreRejectedBeforeAnyFileIsMade) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, DuplicateChannelNamesAreRejectedBeforeAnyFileIsMade) {
   ExpectError(
       [&] {
         LogWriter w(path, kLogFs, {{"a"}, {"V"}}, {{"s", "s"}, {"m", "m"}}, std::nullopt, {});
@@ -468,9 +445,7 @@ TEST(LogWriter, DuplicateChannelNamesAreRejectedBeforeAnyFileIsMade) {
   EXPECT_TRUE(Listing(dir).empty());
 }
 
-TEST(LogWriter, NonPositiveSampleRateIsRejected) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, NonPositiveSampleRateIsRejected) {
   ExpectError(
       [&] {
         LogWriter w(path, 0.0, {{}, {}}, {{"s"}, {"m"}}, std::nullopt, {});
@@ -478,8 +453,7 @@ TEST(LogWriter, NonPositiveSampleRateIsRejected) {
       ErrorKind::kInput, path, {"sample rate"});
 }
 
-TEST(LogWriter, InvalidOptionsAreAUsageError) {
-  ScratchDir dir;
+TEST_F(LogWriterTest, InvalidOptionsAreAUsageError) {
   LogWriteOptions o;
   o.compression = 11;
   ExpectError(
@@ -489,18 +463,14 @@ TEST(LogWriter, InvalidOptionsAreAUsageError) {
       ErrorKind::kUsage, dir.File("l.h5"), {"compression"});
 }
 
-TEST(LogWriter, RefusesToOverwriteAProtectedInput) {
-  ScratchDir dir;
-  const std::string path = dir.File("in.h5");
+TEST_F(LogWriterTest, RefusesToOverwriteAProtectedInput) {
   WriteGood(path);
   ExpectError([&] { WriteLog(MakeLog(5, false, false), path, {}, {path}); }, ErrorKind::kOutput,
               path, {"same file as input"});
   EXPECT_EQ(ReadLog(path).samples(), 40);
 }
 
-TEST(LogWriter, TruthLengthMustMatchTheLog) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, TruthLengthMustMatchTheLog) {
   const Log log = MakeLog(20, false, true);
   LogWriter w = WriterFor(path, log);
   w.Append(log.u.data.topRows(19), log.y.data.topRows(19), Eigen::MatrixXd(19, 0));
@@ -509,9 +479,7 @@ TEST(LogWriter, TruthLengthMustMatchTheLog) {
               {"20 samples, expected 19"});
 }
 
-TEST(LogWriter, TruthPlantMustMatchTheChannels) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(LogWriterTest, TruthPlantMustMatchTheChannels) {
   Log log = MakeLog(20, false, true);
   log.truth->plant->D.resize(3, 1);
   log.truth->plant->B.resize(4, 1);
@@ -524,9 +492,7 @@ TEST(LogWriter, TruthPlantMustMatchTheChannels) {
               {"2 inputs and 3 outputs"});
 }
 
-TEST(WriteLog, ValidatesTheLogBeforeCreatingAFile) {
-  ScratchDir dir;
-  const std::string path = dir.File("log.h5");
+TEST_F(WriteLogTest, ValidatesTheLogBeforeCreatingAFile) {
   Log log = MakeLog(20, true, false);
   log.x->data.resize(19, 1);
   log.x->data.setZero();
