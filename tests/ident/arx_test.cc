@@ -51,6 +51,14 @@ Data SmoothlyDriven(const ArxModel& model, Eigen::Index n, std::mt19937_64& rng)
   return d;
 }
 
+// Options for a fit of the given order with the given solver, the rest at their defaults.
+ArxOptions ArxOptionsOfOrder(int order, ArxSolver solver = ArxSolver::kAuto) {
+  ArxOptions opt;
+  opt.order = order;
+  opt.solver = solver;
+  return opt;
+}
+
 double MaxRelError(const ArxModel& a, const ArxModel& b) {
   double worst = 0.0;
   for (int i = 0; i < b.order(); ++i) {
@@ -64,9 +72,7 @@ TEST(ArxFit, RecoversNoiseFreeMimoCoefficients) {
   std::mt19937_64 rng(11);
   const ArxModel truth = RandomStableArx(4, 3, 2, 0.9, rng);
   const Data d = NoiseFree(truth, 3000, rng);
-  ArxOptions opt;
-  opt.order = 4;
-  opt.solver = ArxSolver::kCholesky;
+  ArxOptions opt = ArxOptionsOfOrder(4, ArxSolver::kCholesky);
   opt.block_rows = 97;  // not a divisor of N - p: exercises the partial last block
   const ArxFit fit = FitArx(d.y, d.u, 1e-3, opt);
   ASSERT_LT(fit.condition, 300.0);
@@ -81,9 +87,7 @@ TEST(ArxFit, QrSolverRecoversNoiseFreeMimoCoefficients) {
   std::mt19937_64 rng(12);
   const ArxModel truth = RandomStableArx(3, 2, 3, 0.85, rng);
   const Data d = NoiseFree(truth, 2000, rng);
-  ArxOptions opt;
-  opt.order = 3;
-  opt.solver = ArxSolver::kQr;
+  ArxOptions opt = ArxOptionsOfOrder(3, ArxSolver::kQr);
   const ArxFit fit = FitArx(d.y, d.u, 0.0, opt);
   EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
 }
@@ -94,9 +98,7 @@ TEST(ArxFit, QrIsMoreAccurateThanCholeskyOnPoorlyConditionedData) {
   std::mt19937_64 rng(13);
   const ArxModel truth = RandomStableArx(3, 2, 2, 0.9, rng);
   const Data d = SmoothlyDriven(truth, 4000, rng);
-  ArxOptions opt;
-  opt.order = 3;
-  opt.solver = ArxSolver::kCholesky;
+  ArxOptions opt = ArxOptionsOfOrder(3, ArxSolver::kCholesky);
   opt.min_rcond = 0.0;
   const ArxFit chol = FitArx(d.y, d.u, 0.0, opt);
   opt.solver = ArxSolver::kQr;
@@ -111,8 +113,7 @@ TEST(ArxFit, AutoSolverFallsBackToQrWhenGramIsPoorlyConditioned) {
   std::mt19937_64 rng(19);
   const ArxModel truth = RandomStableArx(2, 2, 2, 0.9, rng);
   const Data d = SmoothlyDriven(truth, 3000, rng);
-  ArxOptions opt;
-  opt.order = 2;
+  ArxOptions opt = ArxOptionsOfOrder(2);
   opt.min_rcond = 1e-4;  // artificially strict: this data's Gram has rcond ~1e-6
   opt.solver = ArxSolver::kCholesky;
   EXPECT_THROW(FitArx(d.y, d.u, 0.0, opt), Error);
@@ -127,8 +128,7 @@ TEST(ArxFit, LeastSquaresResidualIsOrthogonalToRegressor) {
   const ArxModel truth = RandomStableArx(2, 2, 2, 0.8, rng);
   Data d = NoiseFree(truth, 1500, rng);
   d.y += 0.3 * RandomNormal(d.y.rows(), d.y.cols(), rng);
-  ArxOptions opt;
-  opt.order = 2;
+  ArxOptions opt = ArxOptionsOfOrder(2);
   const ArxFit fit = FitArx(d.y, d.u, 0.0, opt);
   const Eigen::MatrixXd e = ArxResidual(fit.model, d.y, d.u);
   // Regressor built here row by row, independently of the library's blocked fill.
@@ -158,8 +158,7 @@ TEST(ArxFit, FirstOrderSisoMatchesClosedForm) {
   }
   const double det = syy * suu - syu * syu;
   const double a = (sty * suu - syu * stu) / det, b = (syy * stu - syu * sty) / det;
-  ArxOptions opt;
-  opt.order = 1;
+  ArxOptions opt = ArxOptionsOfOrder(1);
   const ArxFit fit = FitArx(y, u, 0.0, opt);
   EXPECT_NEAR(fit.model.alpha[0](0, 0), a, kCramerTol);
   EXPECT_NEAR(fit.model.beta[0](0, 0), b, kCramerTol);
@@ -170,8 +169,7 @@ TEST(ArxFit, DeadInputIsReportedByName) {
   const ArxModel truth = RandomStableArx(2, 2, 3, 0.8, rng);
   Data d = NoiseFree(truth, 500, rng);
   d.u.col(2).setZero();
-  ArxOptions opt;
-  opt.order = 2;
+  ArxOptions opt = ArxOptionsOfOrder(2);
   for (ArxSolver s : {ArxSolver::kCholesky, ArxSolver::kQr}) {
     opt.solver = s;
     ExpectErrorNaming([&] { FitArx(d.y, d.u, 0.0, opt); }, ErrorKind::kNumerical,
@@ -184,22 +182,19 @@ TEST(ArxFit, OverParameterisedNoiseFreeFitIsRefusedAsSingular) {
   std::mt19937_64 rng(17);
   const ArxModel truth = RandomStableArx(1, 1, 1, 0.5, rng);
   const Data d = NoiseFree(truth, 500, rng);
-  ArxOptions opt;
-  opt.order = 3;
+  ArxOptions opt = ArxOptionsOfOrder(3);
   ExpectErrorNaming([&] { FitArx(d.y, d.u, 0.0, opt); }, ErrorKind::kNumerical,
                     "singular regressor");
 }
 
 TEST(ArxFit, TooFewSamplesForOrderIsAnInputErrorWithTheNumbers) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(20, 2), u = Eigen::MatrixXd::Ones(20, 2);
-  ArxOptions opt;
-  opt.order = 5;  // r = 20 regressors, N - p = 15 equations
+  ArxOptions opt = ArxOptionsOfOrder(5);  // r = 20 regressors, N - p = 15 equations
   ExpectErrorNaming([&] { FitArx(y, u, 0.0, opt); }, ErrorKind::kInput, "N >= 25, got N = 20");
 }
 
 TEST(ArxFit, MismatchedLengthsAndNonFiniteValuesAreInputErrors) {
-  ArxOptions opt;
-  opt.order = 1;
+  ArxOptions opt = ArxOptionsOfOrder(1);
   Eigen::MatrixXd y = Eigen::MatrixXd::Ones(50, 1), u = Eigen::MatrixXd::Ones(49, 1);
   EXPECT_THROW(FitArx(y, u, 0.0, opt), Error);
   u = Eigen::MatrixXd::Ones(50, 1);
@@ -218,8 +213,7 @@ TEST(ArFit, RecoversAnnihilatorOfTwoTonesWithoutInputs) {
   // (1 - c1 z^-1 + z^-2)(1 - c2 z^-1 + z^-2) = 1 - (c1 + c2) z^-1 + (2 + c1 c2) z^-2
   //                                           - (c1 + c2) z^-3 + z^-4; alpha_i = -coefficient.
   const double expected[4] = {c1 + c2, -(2.0 + c1 * c2), c1 + c2, -1.0};
-  ArxOptions opt;
-  opt.order = 4;
+  ArxOptions opt = ArxOptionsOfOrder(4);
   const ArxFit fit = FitArx(y, Eigen::MatrixXd(), 0.0, opt);  // 0 x 0: no inputs
   ASSERT_LT(fit.condition, 100.0);
   ASSERT_EQ(fit.model.order(), 4);
@@ -248,8 +242,7 @@ TEST(ArFit, RecoversMimoArFromFreeResponse) {
   Eigen::Matrix4d obs;
   obs << c * a, c;
   const Eigen::MatrixXd expected = c * a * a * obs.inverse();  // 2 x 4 = [alpha_1 alpha_2]
-  ArxOptions opt;
-  opt.order = 2;
+  ArxOptions opt = ArxOptionsOfOrder(2);
   const ArxFit fit = FitArx(y, Eigen::MatrixXd(n, 0), 0.0, opt);
   ASSERT_LT(fit.condition, 100.0);
   EXPECT_TRUE(MatrixNear(fit.model.alpha[0], expected.leftCols(2), kArExactTol));
@@ -277,8 +270,7 @@ TEST(ArFit, ResidualAndSimulationAcceptModelsWithoutInputs) {
 
 TEST(ArFit, TooFewSamplesMessageCountsOutputsOnly) {
   const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(12, 2);
-  ArxOptions opt;
-  opt.order = 5;  // r = p q = 10 regressors need N - p >= 10, i.e. N >= 15
+  ArxOptions opt = ArxOptionsOfOrder(5);  // r = p q = 10 regressors need N - p >= 10, i.e. N >= 15
   ExpectErrorNaming([&] { FitArx(y, Eigen::MatrixXd(), 0.0, opt); }, ErrorKind::kInput, "AR model",
                     "N >= 15, got N = 12");
 }
