@@ -45,8 +45,7 @@ TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
   ClearBoxAdaptiveBasis controller(plant, kBasisFs, AdaptiveBasisOptions{});
   const Eigen::MatrixXd y =
       testing::RunArxLoop(plant, testing::ToneFromPhase(phase, D), controller);
-  Eigen::VectorXd c(controller.CoefficientCount());
-  controller.Coefficients(c);
+  const Eigen::VectorXd c = testing::CoefficientsOf(controller);
   const Eigen::VectorXcd E = testing::ArxA(plant, w) * D;
   Eigen::VectorXcd U = Eigen::VectorXcd::Zero(2);
   for (std::size_t i = 0; i < controller.delays().size(); ++i) {
@@ -55,8 +54,7 @@ TEST(ClearBoxAdaptiveBasis, SynthesisesTheExactCancellingPhasor) {
     U += psi.cast<std::complex<double>>() * E * std::polar(1.0, -w * controller.delays()[i]);
   }
   const Eigen::VectorXcd expected = testing::CancellingPhasor(plant, w, D);
-  EXPECT_LE((U - expected).norm(), kBasisPhasorTol * expected.norm()) << U.transpose();
-  EXPECT_LE(testing::RmsRows(y, 3500, 500), kBasisPhasorTol);
+  testing::ExpectCancelledTone(U, expected, y, kBasisPhasorTol);
 }
 
 TEST(ClearBoxAdaptiveBasis, FollowsARampThatDefeatsSineCosine) {
@@ -121,8 +119,7 @@ TEST(ClearBoxAdaptiveBasis, FrozenKeepsItsCoefficients) {
   controller.Freeze(true);
   Eigen::MatrixXd u;
   testing::RunArxLoop(plant, testing::ToneFromPhase(phase, D), controller, &u);
-  Eigen::VectorXd c(controller.CoefficientCount());
-  controller.Coefficients(c);
+  const Eigen::VectorXd c = testing::CoefficientsOf(controller);
   EXPECT_EQ(c.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(u.cwiseAbs().maxCoeff(), 0.0);
 }

@@ -2,6 +2,8 @@
 // and a closed loop run sample by sample in the order of control/controller.h.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <complex>
@@ -105,6 +107,22 @@ inline Eigen::MatrixXd ToneFromPhase(const Eigen::VectorXd& phase,
 inline double RmsRows(const Eigen::MatrixXd& y, Eigen::Index first, Eigen::Index count) {
   return std::sqrt(y.middleRows(first, count).squaredNorm() /
                    static_cast<double>(count * y.cols()));
+}
+
+// The controller's coefficients (FeedforwardController::Coefficients) as a vector.
+inline Eigen::VectorXd CoefficientsOf(const FeedforwardController& c) {
+  Eigen::VectorXd w(c.CoefficientCount());
+  c.Coefficients(w);
+  return w;
+}
+
+// A converged tone canceller: the command phasor `got` it synthesises is the cancelling one,
+// `expected`, within `tol` relative, and the error `y` of its 4000-sample run is below `tol` RMS
+// over the last 500 samples.
+inline void ExpectCancelledTone(const Eigen::VectorXcd& got, const Eigen::VectorXcd& expected,
+                                const Eigen::MatrixXd& y, double tol) {
+  EXPECT_LE((got - expected).norm(), tol * expected.norm()) << got.transpose();
+  EXPECT_LE(RmsRows(y, 3500, 500), tol);
 }
 
 }  // namespace vibiso::testing

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "clear_box_test_util.h"
 #include "ident/arx_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
@@ -16,6 +17,7 @@
 namespace vibiso {
 namespace {
 
+using testing::CoefficientsOf;
 using testing::ExpectErrorNaming;
 using ::testing::HasSubstr;
 using testing::MatrixNear;
@@ -86,12 +88,6 @@ Eigen::MatrixXd Tone(Eigen::Index n, double w, double amplitude, double phase) {
   Eigen::MatrixXd x(n, 1);
   for (Eigen::Index k = 0; k < n; ++k) x(k, 0) = amplitude * std::cos(w * k + phase);
   return x;
-}
-
-Eigen::VectorXd CoefficientsOf(const FeedforwardController& c) {
-  Eigen::VectorXd w(c.CoefficientCount());
-  c.Coefficients(w);
-  return w;
 }
 
 // The 2-tap solution of g q^-D (w0 + w1 q^-1) cos(w k) = -A cos(w k + phi).

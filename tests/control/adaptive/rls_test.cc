@@ -21,9 +21,10 @@ constexpr double kRlsBatchTol = 1e-9;
 constexpr double kSymmetryTol = 0.0;
 
 // Minimiser of sum lambda^(K-1-i) |z_i - H_i theta|^2 + lambda^K theta^T theta / delta (the
-// cost of rls.h after K updates), by the normal equations.
+// cost of rls.h after K updates; lambda and delta from `options`), by the normal equations.
 Eigen::VectorXd BatchWeighted(const std::vector<Eigen::MatrixXd>& hs,
-                              const std::vector<Eigen::VectorXd>& zs, double lambda, double delta) {
+                              const std::vector<Eigen::VectorXd>& zs, const RlsOptions& options) {
+  const double lambda = options.forgetting, delta = options.initial_covariance;
   const Eigen::Index n = hs[0].cols();
   const int count = static_cast<int>(hs.size());
   Eigen::MatrixXd info = Eigen::MatrixXd::Identity(n, n) * (std::pow(lambda, count) / delta);
@@ -39,9 +40,7 @@ Eigen::VectorXd BatchWeighted(const std::vector<Eigen::MatrixXd>& hs,
 TEST(Rls, MatchesBatchWeightedLeastSquares) {
   std::mt19937_64 rng(7);
   const Eigen::Index n = 6, q = 3;
-  RlsOptions options;
-  options.forgetting = 0.93;
-  options.initial_covariance = 10.0;
+  const RlsOptions options{0.93, 10.0, 0.0};  // forgetting, initial covariance, regularization
   Rls rls(n, q, options);
   const Eigen::VectorXd truth = RandomNormal(n, 1, rng);
   std::vector<Eigen::MatrixXd> hs;
@@ -51,15 +50,13 @@ TEST(Rls, MatchesBatchWeightedLeastSquares) {
     zs.push_back(hs.back() * truth + 0.1 * RandomNormal(q, 1, rng));
     rls.Update(hs.back(), zs.back());
   }
-  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.93, 10.0), kRlsBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, options), kRlsBatchTol));
 }
 
 TEST(Rls, MatchesBatchAfterFewerRowsThanParameters) {
   // Underdetermined (2 updates x 2 rows < 6 parameters): the prior decides the rest.
   std::mt19937_64 rng(8);
-  RlsOptions options;
-  options.forgetting = 0.9;
-  options.initial_covariance = 0.5;
+  const RlsOptions options{0.9, 0.5, 0.0};
   Rls rls(6, 2, options);
   std::vector<Eigen::MatrixXd> hs;
   std::vector<Eigen::VectorXd> zs;
@@ -68,16 +65,13 @@ TEST(Rls, MatchesBatchAfterFewerRowsThanParameters) {
     zs.push_back(RandomNormal(2, 1, rng));
     rls.Update(hs.back(), zs.back());
   }
-  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, 0.9, 0.5), kRlsBatchTol));
+  EXPECT_TRUE(testing::MatrixNear(rls.theta(), BatchWeighted(hs, zs, options), kRlsBatchTol));
 }
 
 TEST(Rls, RidgeMatchesBatchWithItsPseudoMeasurements) {
   std::mt19937_64 rng(9);
   const Eigen::Index n = 4, q = 2;
-  RlsOptions options;
-  options.forgetting = 0.95;
-  options.initial_covariance = 2.0;
-  options.regularization = 3.0;
+  const RlsOptions options{0.95, 2.0, 3.0};
   Rls rls(n, q, options);
   const double w = 3.0 * n * (1.0 - 0.95) / 2.0;
   // The batch form of one sample: its rows, then the ridge row sqrt(w) e_j^T theta = 0, both

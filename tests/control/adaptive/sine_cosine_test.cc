@@ -40,14 +40,12 @@ TEST(ClearBoxSineCosine, ConvergesToTheExactCancellingAmplitudeAndPhase) {
   ClearBoxSineCosine controller(plant, kSineCosineFs, options);
   const Eigen::MatrixXd y =
       testing::RunArxLoop(plant, testing::ToneFromPhase(LinearPhase(hz, 4000), D), controller);
-  Eigen::VectorXd c(controller.CoefficientCount());
-  controller.Coefficients(c);
+  const Eigen::VectorXd c = testing::CoefficientsOf(controller);
   const Eigen::VectorXcd expected = testing::CancellingPhasor(plant, w, D);
   const Eigen::VectorXcd got =
       c.head(2).cast<std::complex<double>>() -
       std::complex<double>(0.0, 1.0) * c.tail(2).cast<std::complex<double>>();
-  EXPECT_LE((got - expected).norm(), kSineCosinePhasorTol * expected.norm()) << got.transpose();
-  EXPECT_LE(testing::RmsRows(y, 3500, 500), kSineCosinePhasorTol);
+  testing::ExpectCancelledTone(got, expected, y, kSineCosinePhasorTol);
 }
 
 TEST(ClearBoxSineCosine, FrequencyUpdateKeepsThePhaseContinuous) {
