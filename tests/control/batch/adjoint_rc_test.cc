@@ -181,6 +181,31 @@ AdjointRcOptions AdjointOptions(int N, double b, AdjointForm form) {
   return o;
 }
 
+// A random plant for one of kCases, a disturbance at kHarmonics on it, and the gain `fraction` of
+// Proposition 1's bound 1 / lambda_max.
+struct AdjointLoop {
+  FirModel fir;
+  Disturbance d;
+  double b;
+
+  // The controller of `form` for period N at this gain.
+  AdjointRepetitiveController Controller(int N, AdjointForm form) const {
+    return AdjointRepetitiveController(fir, 1000.0, AdjointOptions(N, b, form));
+  }
+  // One period of the iteration at a bin where the plant's response is g: E -> (I - b G G^H) E.
+  IterationAnalysis Iteration(const Eigen::MatrixXcd& g) const {
+    return AnalyseIteration(g, b * g.adjoint());
+  }
+};
+
+AdjointLoop RandomAdjointLoop(const Case& cs, double fraction, std::mt19937_64& rng) {
+  AdjointLoop loop;
+  loop.fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
+  loop.d = RandomDisturbance(cs.q, kHarmonics, rng);
+  loop.b = fraction * CheckProposition1(loop.fir, 1.0).gain_bound;
+  return loop;
+}
+
 // The commands (T x m) the controller gives when it observes the record y (T x q), with the
 // commands fed back as applied: the law alone, no plant.
 Eigen::MatrixXd DriveOpenLoop(FeedforwardController& c, const Eigen::MatrixXd& y) {
@@ -198,17 +223,15 @@ TEST(AdjointRc, BatchFormContractsEachDirectionByExactlyOneMinusBLambda) {
   std::mt19937_64 rng(101);
   double worst = 0.0;
   for (const Case& cs : kCases) {
-    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
-    const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
-    const double b = 0.9 * CheckProposition1(fir, 1.0).gain_bound;
-    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kBatch));
+    const AdjointLoop loop = RandomAdjointLoop(cs, 0.9, rng);
+    AdjointRepetitiveController c = loop.Controller(cs.N, AdjointForm::kBatch);
     const int periods = 6;
-    const Eigen::MatrixXd y = RunPeriodicSteadyState(c, fir, d, periods);
+    const Eigen::MatrixXd y = RunPeriodicSteadyState(c, loop.fir, loop.d, periods);
     for (int n : kHarmonics) {
-      const Eigen::MatrixXcd g = BinResponse(fir, n, cs.N);
-      const IterationAnalysis a = AnalyseIteration(g, b * g.adjoint());
+      const Eigen::MatrixXcd g = BinResponse(loop.fir, n, cs.N);
+      const IterationAnalysis a = loop.Iteration(g);
       // The prediction is |1 - b lambda_i(G G^H)| (eq. 9), checked independently.
-      Eigen::VectorXd expected = (1.0 - b * GGHEigenvalues(g).array()).abs();
+      Eigen::VectorXd expected = (1.0 - loop.b * GGHEigenvalues(g).array()).abs();
       std::sort(expected.data(), expected.data() + expected.size(), std::greater<double>());
       ASSERT_TRUE(testing::MatrixNear(a.contraction, expected, kBatchExactTol));
       const double scale = Phasor(y, cs.N, 0, n).norm();
@@ -234,15 +257,13 @@ TEST(AdjointRc, CausalFormContractsEachDirectionApproximatelyByOneMinusBLambda) 
   std::mt19937_64 rng(102);
   double worst = 0.0;
   for (const Case& cs : kCases) {
-    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
-    const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
-    const double b = 0.3 * CheckProposition1(fir, 1.0).gain_bound;
-    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
+    const AdjointLoop loop = RandomAdjointLoop(cs, 0.3, rng);
+    AdjointRepetitiveController c = loop.Controller(cs.N, AdjointForm::kCausal);
     const int periods = 6;
-    const Record r = RunPerSample(c, fir, d, periods);
+    const Record r = RunPerSample(c, loop.fir, loop.d, periods);
     for (int n : kHarmonics) {
-      const Eigen::MatrixXcd g = BinResponse(fir, n, cs.N);
-      const IterationAnalysis a = AnalyseIteration(g, b * g.adjoint());
+      const Eigen::MatrixXcd g = BinResponse(loop.fir, n, cs.N);
+      const IterationAnalysis a = loop.Iteration(g);
       for (int p = 1; p + 1 < periods; ++p) {
         const Eigen::VectorXcd c0 = a.coordinates * Phasor(r.y, cs.N, p, n);
         const Eigen::VectorXcd c1 = a.coordinates * Phasor(r.y, cs.N, p + 1, n);
@@ -310,16 +331,14 @@ TEST(AdjointRc, BatchCommandIsTheCircularAdjointLawOnThePreviousPeriod) {
 TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
   std::mt19937_64 rng(105);
   for (const Case& cs : kCases) {
-    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
-    const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
-    const double b = 0.99 * CheckProposition1(fir, 1.0).gain_bound;
-    const Proposition1Check check = CheckProposition1(fir, b);
+    const AdjointLoop loop = RandomAdjointLoop(cs, 0.99, rng);
+    const Proposition1Check check = CheckProposition1(loop.fir, loop.b);
     ASSERT_TRUE(check.satisfied) << "q = " << cs.q << ": sup norm " << check.sup_norm;
     // Enough periods for the slowest frequency (contraction <= sup_norm) to fall 1e-10.
     const int periods = static_cast<int>(std::ceil(std::log(1e-10) / std::log(check.sup_norm))) + 5;
     ASSERT_LT(periods, 3000) << "q = " << cs.q;
-    AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
-    const Record r = RunPerSample(c, fir, d, periods);
+    AdjointRepetitiveController c = loop.Controller(cs.N, AdjointForm::kCausal);
+    const Record r = RunPerSample(c, loop.fir, loop.d, periods);
     EXPECT_LT(PeriodRms(r.y, cs.N, periods - 1), kConvergedFraction * PeriodRms(r.y, cs.N, 0))
         << "q = " << cs.q << " after " << periods << " periods";
     EXPECT_TRUE(c.Healthy(nullptr));
@@ -329,20 +348,18 @@ TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
 TEST(AdjointRc, CausalAndBatchFormsReachTheSameCancellingCommand) {
   std::mt19937_64 rng(106);
   for (const Case& cs : kCases) {
-    const FirModel fir = AdjointRandomFir(cs.q, cs.J, 1e-3, rng);
-    const Disturbance d = RandomDisturbance(cs.q, kHarmonics, rng);
-    const double b = 0.5 * CheckProposition1(fir, 1.0).gain_bound;
+    const AdjointLoop loop = RandomAdjointLoop(cs, 0.5, rng);
     const int periods = 150;
-    AdjointRepetitiveController causal(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kCausal));
-    AdjointRepetitiveController batch(fir, 1000.0, AdjointOptions(cs.N, b, AdjointForm::kBatch));
-    const Record rc = RunPerSample(causal, fir, d, periods);
-    const Record rb = RunPerSample(batch, fir, d, periods);
+    AdjointRepetitiveController causal = loop.Controller(cs.N, AdjointForm::kCausal);
+    AdjointRepetitiveController batch = loop.Controller(cs.N, AdjointForm::kBatch);
+    const Record rc = RunPerSample(causal, loop.fir, loop.d, periods);
+    const Record rb = RunPerSample(batch, loop.fir, loop.d, periods);
     // u* = sum_h Re(U_h e^{i w_h t}), U_h = -G(w_h)^-1 a_h: the command that cancels d.
     const Eigen::Index last = static_cast<Eigen::Index>(periods - 1) * cs.N;
     Eigen::MatrixXd u_star = Eigen::MatrixXd::Zero(cs.N, cs.q);
     for (std::size_t h = 0; h < kHarmonics.size(); ++h) {
       const Eigen::VectorXcd U =
-          -BinResponse(fir, kHarmonics[h], cs.N).partialPivLu().solve(d.amplitudes[h]);
+          -BinResponse(loop.fir, kHarmonics[h], cs.N).partialPivLu().solve(loop.d.amplitudes[h]);
       for (int tau = 0; tau < cs.N; ++tau) {
         const double w = 2.0 * M_PI * kHarmonics[h] * tau / cs.N;
         u_star.row(tau) += (U * Complex(std::cos(w), std::sin(w))).real().transpose();
