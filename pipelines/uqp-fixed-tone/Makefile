@@ -7,37 +7,25 @@
 #
 # Study parameters beyond the scenario (the scenario and the identification options are in
 # study.toml):
-#   METHODS      the controllers compared
-#   SYN_<m>      extra `vibiso synthesize` options of controller m. The LMS adapts on the error
-#                band-passed to 80-180 Hz, which keeps the UQP's suspension modes out of its
-#                loop and allows a ten times larger step (docs/algorithms.md, "Multiple-error
-#                LMS"); the clear-box methods use their defaults.
+#   METHODS      the controllers compared (see ../time_domain.mk)
+#   SYN_<m>      extra `vibiso synthesize` options of controller m (see ../time_domain.mk: the
+#                LMS adapts on the error band-passed to 80-180 Hz; the clear-box methods use
+#                their defaults)
 #   REPLAY_FLAGS extra `vibiso replay` options of every replay
 #   TITLE        the report's title
 # Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk.
 STUDY := uqp-fixed-tone
 include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+include $(PIPELINES)/time_domain.mk
 
-METHODS ?= melms sincos basis
-SYN_melms ?= --log $(WORK)/log.h5 --error-band 80:180 --mu-fraction 0.01
-SYN_sincos ?=
-SYN_basis ?=
 REPLAY_FLAGS ?=
 TITLE ?= uqp-fixed-tone: multiple-error LMS and the time-domain clear box on a 120 Hz tone
-
-FFS := $(METHODS:%=$(WORK)/ff-%.h5)
-REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 
 all: $(REPORT)
 
 $(eval $(value LOG_RULE))
 
 $(eval $(value MODEL_RULE))
-
-# melms reads the log's reference for its step-size bound (eq. 7).
-$(WORK)/ff-melms.h5: $(LOG)
-$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
-	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
 $(eval $(value REPLAY_RULE))
 

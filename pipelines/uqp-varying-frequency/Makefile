@@ -9,9 +9,10 @@
 #   study.toml -> log.h5 ---------------------------+-> ff-<m>.h5 -> replay-<m>.h5 -> OUT/index.html
 #
 # Study parameters beyond the scenarios:
-#   METHODS      the controllers compared
-#   SYN_<m>      extra `vibiso synthesize` options of controller m (LMS: step from the varying
-#                log's reference, error band 80-180 Hz as in uqp-fixed-tone)
+#   METHODS      the controllers compared (see ../time_domain.mk)
+#   SYN_<m>      extra `vibiso synthesize` options of controller m (see ../time_domain.mk; LMS:
+#                step from the varying log's reference, error band 80-180 Hz as in
+#                uqp-fixed-tone)
 #   REPLAY_FLAGS extra `vibiso replay` options: the line metrics at the two held frequencies, and
 #                the evaluation windows of the hold (2-4 s), the ramp (4-6 s) and the end (8-12 s)
 #   TITLE        the report's title
@@ -19,18 +20,13 @@
 # both runs; keep it >= 12 s or drop the windows it cuts (REPLAY_FLAGS).
 STUDY := uqp-varying-frequency
 include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
+include $(PIPELINES)/time_domain.mk
 
-METHODS ?= melms sincos basis
-SYN_melms ?= --log $(WORK)/log.h5 --error-band 80:180 --mu-fraction 0.01
-SYN_sincos ?=
-SYN_basis ?=
 REPLAY_FLAGS ?= --tones 100,140 --eval-window hold=2:4 --eval-window ramp=4:6 --eval-window late=8:12
 TITLE ?= uqp-varying-frequency: a 40 Hz/s frequency ramp (Agrawal & Chen 2004, Figs. 6-9)
 
 ID_FILE := $(STUDY_DIR)/identification.toml
 ID_LOG := $(WORK)/id-log.h5
-FFS := $(METHODS:%=$(WORK)/ff-%.h5)
-REPLAYS := $(METHODS:%=$(WORK)/replay-%.h5)
 
 all: $(REPORT)
 
@@ -41,10 +37,6 @@ $(eval $(value LOG_RULE))
 
 $(MODEL): $(ID_LOG) $(ID_FILE) $(VIBISO)
 	$(IDENTIFY)
-
-$(WORK)/ff-melms.h5: $(LOG)
-$(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
-	$(VB) synthesize $(MODEL) --method $* $(SYN_$*) -o $@
 
 $(eval $(value REPLAY_RULE))
 
