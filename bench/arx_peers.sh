@@ -13,9 +13,9 @@ set -euo pipefail
 BUILD="${1:?usage: bench/arx_peers.sh BUILD_DIR}"
 HERE="$(cd "$(dirname "$0")" && pwd)"
 source "$HERE/peers_common.sh"
-N="${N:-100000}"; P="${P:-20}"; REPEAT="${REPEAT:-3}"
-FIT="$BUILD/bench/arx_fit"
-peers_setup arx_peers.sh "$FIT" arx_numpy.py
+N="${N:-100000}"; P="${P:-20}"
+peers_setup arx_fit arx_numpy.py
+FIT="$bench"
 secs() { sed -E 's/.*: ([0-9.]+) s.*/\1/'; }
 echo "# ARX order $P, 6 x 6, N = $N; $(machine)"
 for ((i = 0; i < REPEAT; i++)); do
@@ -33,5 +33,5 @@ if [[ $have_octave == 1 ]]; then
   oc=$(median <"$tmp/oc")
   echo "median fit time: vibiso (plant)  $vp s, Octave arx  $oc s -> Octave / vibiso = $(ratio "$oc" "$vp")"
 else
-  echo "octave-cli not installed: Octave column skipped (scripts/install-deps.sh --peers)"
+  octave_skipped
 fi

@@ -16,10 +16,10 @@ set -euo pipefail
 BUILD="${1:?usage: bench/care_peers.sh BUILD_DIR}"
 HERE="$(cd "$(dirname "$0")" && pwd)"
 source "$HERE/peers_common.sh"
-SIZES="${SIZES:-50 100 200}"; M="${M:-6}"; REPEAT="${REPEAT:-3}"
-BENCH="$BUILD/bench/riccati_bench"
+SIZES="${SIZES:-50 100 200}"; M="${M:-6}"
 PY=/usr/bin/python3
-peers_setup care_peers.sh "$BENCH" care_scipy.py
+peers_setup riccati_bench care_scipy.py
+BENCH="$bench"
 ms() { sed -E 's/.*: ([0-9.]+) ms.*/\1/'; }
 resid() { sed -E 's/^[^:]*: [0-9.]+ ms, relative residual ([0-9a-zA-Z.+-]+).*/\1/'; }
 export VIBISO_CARE_CASE_DIR="$tmp"
@@ -48,4 +48,4 @@ for n in $SIZES; do
     echo "n=$n m=$M median: vibiso $v ms, Octave $o ms ($(cat "$tmp/or$n"), its own random instance) -> Octave / vibiso = $(ratio "$o" "$v")"
   fi
 done
-[[ $have_octave == 1 ]] || echo "octave-cli not installed: Octave column skipped (scripts/install-deps.sh --peers)"
+[[ $have_octave == 1 ]] || octave_skipped
