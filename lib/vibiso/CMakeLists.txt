@@ -10,6 +10,15 @@
 #   ident             identification
 #   scenario          disturbances, excitations, simulation to a Log
 #   plant dsp core
+
+# vibiso_module(<name> <source>...): the module's library vibiso_<name>, its alias
+# vibiso::<name> and the shared library PCH. Each module's CMakeLists.txt then states its links.
+function(vibiso_module name)
+  add_library(vibiso_${name} ${ARGN})
+  add_library(vibiso::${name} ALIAS vibiso_${name})
+  vibiso_use_pch(vibiso_${name} LIB)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(dsp)
 add_subdirectory(plant)

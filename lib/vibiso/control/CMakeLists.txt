@@ -5,7 +5,7 @@
 #   batch/     batch repetitive: learning laws, partial-cancellation QP, frequency-domain clear
 #              box (sec. 3.3), adjoint MIMO repetitive control (Hätönen et al. 2007)
 #   lq/        Riccati equations, LQR + optimal preview (Hampton et al. 1992), Table I
-add_library(vibiso_control
+vibiso_module(control
   plant_fir.cc
   adaptive/band_filter.cc
   adaptive/me_lms.cc
@@ -27,8 +27,6 @@ add_library(vibiso_control
   lq/lqff_predictor.cc
   feedforward_design.cc
 )
-add_library(vibiso::control ALIAS vibiso_control)
-vibiso_use_pch(vibiso_control LIB)
 target_link_libraries(vibiso_control
   PUBLIC vibiso::core vibiso::dsp vibiso::ident
   PRIVATE PkgConfig::NLOPT ${LAPACK_LIBRARIES})

@@ -1,4 +1,4 @@
-add_library(vibiso_core
+vibiso_module(core
   error.cc
   checks.cc
   log.cc
@@ -12,8 +12,6 @@ add_library(vibiso_core
   fields.cc
   $<TARGET_OBJECTS:vibiso_eigen_instances>
 )
-add_library(vibiso::core ALIAS vibiso_core)
-vibiso_use_pch(vibiso_core LIB)
 target_include_directories(vibiso_core PUBLIC
   ${PROJECT_SOURCE_DIR}/lib
   ${CMAKE_BINARY_DIR}/generated)

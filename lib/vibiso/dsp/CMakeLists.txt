@@ -1,5 +1,5 @@
 # dsp: the only module that links FFTW (windows, Welch spectra, FRF, FIR).
-add_library(vibiso_dsp
+vibiso_module(dsp
   fftw_handle.cc
   window.cc
   welch.cc
@@ -8,6 +8,4 @@ add_library(vibiso_dsp
   tone_phasor.cc
   real_fft.cc
 )
-add_library(vibiso::dsp ALIAS vibiso_dsp)
-vibiso_use_pch(vibiso_dsp LIB)
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

@@ -5,7 +5,7 @@
 #   ingest/: recorded CSV/.dat, .mat and WAV into a log
 #   study files: toml_tree (checked TOML reading), scenario_file
 #   atomic_output (temporary beside the target, renamed when complete), checksum (SHA-256)
-add_library(vibiso_files
+vibiso_module(files
   atomic_output.cc
   checksum.cc
   hdf5_util.cc
@@ -23,8 +23,6 @@ add_library(vibiso_files
   ingest/wav_reader.cc
   ingest/ingest.cc
 )
-add_library(vibiso::files ALIAS vibiso_files)
-vibiso_use_pch(vibiso_files LIB)
 target_link_libraries(vibiso_files
   PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario vibiso::replay
          nlohmann_json::nlohmann_json

@@ -1,7 +1,7 @@
 # ident: clear-box identification (ARX least squares, canonical and modal forms, disturbance
 # modes, disturbance-free model), OKID/ERA, tone refinement (Ceres) and validation. In-memory
 # types only: the model file is files/model_file.h, the identify stage stages/identify_stage.h.
-add_library(vibiso_ident
+vibiso_module(ident
   arx.cc
   canonical.cc
   modes.cc
@@ -11,8 +11,6 @@ add_library(vibiso_ident
   validation.cc
   identify.cc
 )
-add_library(vibiso::ident ALIAS vibiso_ident)
-vibiso_use_pch(vibiso_ident LIB)
 target_link_libraries(vibiso_ident
   PUBLIC vibiso::core vibiso::dsp nlohmann_json::nlohmann_json
   PRIVATE Ceres::ceres)

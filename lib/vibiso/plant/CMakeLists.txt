@@ -1,5 +1,5 @@
 # plant: continuous/discrete state space maths and the built-in plants.
-add_library(vibiso_plant
+vibiso_module(plant
   c2d.cc
   simulate.cc
   frequency_response.cc
@@ -10,6 +10,4 @@ add_library(vibiso_plant
   random_mimo.cc
   builtin.cc
 )
-add_library(vibiso::plant ALIAS vibiso_plant)
-vibiso_use_pch(vibiso_plant LIB)
 target_link_libraries(vibiso_plant PUBLIC vibiso::core PRIVATE fmt::fmt)

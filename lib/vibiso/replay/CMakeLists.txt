@@ -1,6 +1,6 @@
 # replay: the closed loop (plant + disturbance + controller, sample by sample) and the attenuation
 # and repetition metrics. The replay file is files/replay_file.h, the stage stages/replay_stage.h.
-add_library(vibiso_replay
+vibiso_module(replay
   closed_loop.cc
   metrics.cc
   repetition_metrics.cc
@@ -8,8 +8,6 @@ add_library(vibiso_replay
   uncontrolled_record.cc
   batch_metrics.cc
 )
-add_library(vibiso::replay ALIAS vibiso_replay)
-vibiso_use_pch(vibiso_replay LIB)
 target_link_libraries(vibiso_replay
   PUBLIC vibiso::core vibiso::dsp vibiso::control nlohmann_json::nlohmann_json)
 # uncontrolled_record: the plant response (plant/simulate.h).

@@ -1,7 +1,7 @@
 # report: `vibiso report`'s content: figure specifications rendered by gnuplot, CSV/booktabs
 # tables, the self-contained HTML and Markdown documents (docs/report.md). The stage is
 # stages/report_stage.h.
-add_library(vibiso_report
+vibiso_module(report
   figure.cc
   gnuplot.cc
   report_inputs.cc
@@ -11,8 +11,6 @@ add_library(vibiso_report
   design_sections.cc
   report_sections.cc
 )
-add_library(vibiso::report ALIAS vibiso_report)
-vibiso_use_pch(vibiso_report LIB)
 target_link_libraries(vibiso_report
   PUBLIC vibiso::core nlohmann_json::nlohmann_json
   PRIVATE vibiso::files vibiso_hdf5 vibiso::dsp vibiso::control)

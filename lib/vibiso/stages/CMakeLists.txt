@@ -1,6 +1,6 @@
 # stages: one entry point per subcommand (simulate, identify, synthesize, lqff, replay, report):
 # read the input files, call the algorithm modules, write exactly one output file.
-add_library(vibiso_stages
+vibiso_module(stages
   simulate_stage.cc
   identify_stage.cc
   model_plant.cc
@@ -10,8 +10,6 @@ add_library(vibiso_stages
   replay_stage.cc
   report_stage.cc
 )
-add_library(vibiso::stages ALIAS vibiso_stages)
-vibiso_use_pch(vibiso_stages LIB)
 target_link_libraries(vibiso_stages
   PUBLIC vibiso::core vibiso::files vibiso::report nlohmann_json::nlohmann_json
   PRIVATE vibiso_hdf5 vibiso::replay vibiso::control vibiso::ident vibiso::scenario vibiso::plant
