@@ -3,6 +3,7 @@
 // The callers still word their own "unknown ..." messages (users and tests match on them).
 #pragma once
 
+#include <cassert>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -14,6 +15,15 @@ template <typename Enum, std::size_t N>
 const char* NameAt(const char* const (&names)[N], Enum value, const char* fallback) {
   const auto i = static_cast<std::size_t>(value);
   return i < N ? names[i] : fallback;
+}
+
+// The name of `value`, which every caller's table lists (asserted); "?" should a value past the
+// end reach a build without assertions.
+template <typename Enum, std::size_t N>
+const char* CheckedNameAt(const char* const (&names)[N], Enum value) {
+  const char* name = NameAt(names, value, nullptr);
+  assert(name != nullptr);
+  return name != nullptr ? name : "?";
 }
 
 // The value whose name is `name` (exact, case-sensitive match), or nullopt.

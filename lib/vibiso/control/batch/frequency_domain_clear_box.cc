@@ -52,9 +52,7 @@ static_assert(std::size(kAllocationRuleNames) == EnumCount<CancellationAllocatio
 }  // namespace
 
 std::string ToString(CancellationAllocationRule rule) {
-  const char* name = NameAt(kAllocationRuleNames, rule, nullptr);
-  assert(name != nullptr);
-  return name != nullptr ? name : "?";
+  return CheckedNameAt(kAllocationRuleNames, rule);
 }
 
 CancellationAllocationRule CancellationAllocationRuleFromString(const std::string& name,

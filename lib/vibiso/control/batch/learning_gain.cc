@@ -97,11 +97,7 @@ static_assert(std::size(kLearningLawNames) == EnumCount<LearningLaw>::value);
 
 }  // namespace
 
-std::string ToString(LearningLaw law) {
-  const char* name = NameAt(kLearningLawNames, law, nullptr);
-  assert(name != nullptr);
-  return name != nullptr ? name : "?";
-}
+std::string ToString(LearningLaw law) { return CheckedNameAt(kLearningLawNames, law); }
 
 LearningLaw LearningLawFromString(const std::string& name, const std::string& what) {
   if (const auto law = ValueNamed<LearningLaw>(kLearningLawNames, name)) return *law;
