@@ -318,7 +318,9 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
 // One attribute or dataset of a group, by the member's type: strings and numbers as attributes
 // (bool as int 0/1), string lists as string-array attributes, Eigen vectors and matrices as
 // float64 datasets (a row vector as a vector).
-void Put(const h5::Group& g, const std::string& name, const std::string& v) { g.SetString(name, v); }
+void Put(const h5::Group& g, const std::string& name, const std::string& v) {
+  g.SetString(name, v);
+}
 void Put(const h5::Group& g, const std::string& name, const std::vector<std::string>& v) {
   g.SetStrings(name, v);
 }
@@ -529,10 +531,7 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   } catch (const Error& e) {
     throw InputError(e.what());
   }
-  d.fs = f.GetDouble("sample_rate_hz");
-  if (!(d.fs > 0) || !std::isfinite(d.fs)) {
-    throw InputError(f.WhereAttr("sample_rate_hz") + " must be a positive number of Hz");
-  }
+  d.fs = h5::ReadSampleRate(f);
   d.actuator_names = f.GetStrings("actuator_names");
   d.actuator_units = f.GetStrings("actuator_units");
   d.sensor_names = f.GetStrings("sensor_names");

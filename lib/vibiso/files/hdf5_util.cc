@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "vibiso/core/checks.h"
 #include "vibiso/core/version.h"
@@ -99,6 +100,55 @@ Handle StringType(ErrorKind kind, const std::string& where) {
   return t;
 }
 
+namespace {
+
+// H5Aget_name_by_idx or H5Lget_name_by_idx: the name of an object's attribute or a group's link
+// by its index.
+using NameByIndexFunction = ssize_t (*)(hid_t, const char*, H5_index_t, H5_iter_order_t, hsize_t,
+                                        char*, size_t, hid_t);
+
+// The names of the `count` attributes or links of `o` in name order, read with `name_by_index`;
+// o.Fail(failure) when HDF5 cannot give one of them.
+std::vector<std::string> NamesByIndex(const Object& o, hsize_t count,
+                                      NameByIndexFunction name_by_index,
+                                      const std::string& failure) {
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < count; ++i) {
+    const ssize_t len =
+        name_by_index(o.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) o.Fail(failure);
+    std::string n(static_cast<size_t>(len) + 1, '\0');
+    name_by_index(o.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, n.data(), n.size(), H5P_DEFAULT);
+    n.resize(static_cast<size_t>(len));
+    names.push_back(n);
+  }
+  return names;
+}
+
+// A block of rows of a 2-D dataset: the dataset's file dataspace with the block selected and the
+// memory dataspace of the block.
+struct RowBlockSpaces {
+  Handle file;
+  Handle memory;
+};
+
+// The spaces of rows [first, first + rows) of all `cols` columns of `dataset`; nullopt when HDF5
+// cannot select them (the memory space is made only after, throwing `kind` at `where`).
+std::optional<RowBlockSpaces> SelectRows(hid_t dataset, int64_t first, int64_t rows, int64_t cols,
+                                         ErrorKind kind, const std::string& where) {
+  Handle file(H5Dget_space(dataset), H5Sclose);
+  const hsize_t start[2] = {static_cast<hsize_t>(first), 0};
+  const hsize_t cnt[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
+  if (!file.valid() ||
+      H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr) < 0) {
+    return std::nullopt;
+  }
+  Handle memory = Dataspace({cnt[0], cnt[1]}, {}, kind, where);
+  return RowBlockSpaces{std::move(file), std::move(memory)};
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // Object
 
@@ -151,17 +201,7 @@ AttrKind Object::AttributeKind(const std::string& name) const {
 std::vector<std::string> Object::AttributeNames() const {
   H5O_info_t info;
   if (H5Oget_info(id(), &info) < 0) Fail("cannot list attributes");
-  std::vector<std::string> names;
-  for (hsize_t i = 0; i < info.num_attrs; ++i) {
-    const ssize_t len =
-        H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (len < 0) Fail("cannot list attributes");
-    std::string n(static_cast<size_t>(len) + 1, '\0');
-    H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, n.data(), n.size(), H5P_DEFAULT);
-    n.resize(static_cast<size_t>(len));
-    names.push_back(n);
-  }
-  return names;
+  return NamesByIndex(*this, info.num_attrs, &H5Aget_name_by_idx, "cannot list attributes");
 }
 
 namespace {
@@ -460,16 +500,10 @@ void Dataset::ReadRows(int64_t first, int64_t count, Eigen::MatrixXd* out,
   if (out->rows() != count || out->cols() != nc) out->resize(count, nc);
   if (count * nc == 0) return;
   buffer->resize(static_cast<size_t>(count * nc));
-  Handle fspace(H5Dget_space(id()), H5Sclose);
-  const hsize_t start[2] = {static_cast<hsize_t>(first), 0};
-  const hsize_t cnt[2] = {static_cast<hsize_t>(count), static_cast<hsize_t>(nc)};
-  if (!fspace.valid() ||
-      H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr) < 0) {
-    Fail("cannot select rows");
-  }
-  Handle mspace = Dataspace({cnt[0], cnt[1]}, {}, kind_, Where());
-  if (H5Dread(id(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buffer->data()) <
-      0) {
+  const std::optional<RowBlockSpaces> spaces = SelectRows(id(), first, count, nc, kind_, Where());
+  if (!spaces) Fail("cannot select rows");
+  if (H5Dread(id(), H5T_NATIVE_DOUBLE, spaces->memory.get(), spaces->file.get(), H5P_DEFAULT,
+              buffer->data()) < 0) {
     Fail("cannot read rows " + std::to_string(first) + ".." + std::to_string(first + count));
   }
   *out = Eigen::Map<const RowMajor>(buffer->data(), count, nc);
@@ -482,16 +516,10 @@ void Dataset::WriteRows(int64_t first, const Eigen::Ref<const Eigen::MatrixXd>& 
   if (n * nc == 0) return;
   buffer->resize(static_cast<size_t>(n * nc));
   Eigen::Map<RowMajor>(buffer->data(), n, nc) = block;
-  Handle fspace(H5Dget_space(id()), H5Sclose);
-  const hsize_t start[2] = {static_cast<hsize_t>(first), 0};
-  const hsize_t cnt[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(nc)};
-  if (!fspace.valid() ||
-      H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr) < 0) {
-    Fail("cannot select rows for writing");
-  }
-  Handle mspace = Dataspace({cnt[0], cnt[1]}, {}, kind_, Where());
-  if (H5Dwrite(id(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buffer->data()) <
-      0) {
+  const std::optional<RowBlockSpaces> spaces = SelectRows(id(), first, n, nc, kind_, Where());
+  if (!spaces) Fail("cannot select rows for writing");
+  if (H5Dwrite(id(), H5T_NATIVE_DOUBLE, spaces->memory.get(), spaces->file.get(), H5P_DEFAULT,
+               buffer->data()) < 0) {
     Fail("cannot write rows " + std::to_string(first) + ".." + std::to_string(first + n));
   }
 }
@@ -589,17 +617,7 @@ bool Location::HasDataset(const std::string& name) const {
 std::vector<std::string> Location::Children() const {
   H5G_info_t info;
   if (H5Gget_info(id(), &info) < 0) Fail("cannot list the group");
-  std::vector<std::string> names;
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t len =
-        H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (len < 0) Fail("cannot list the group");
-    std::string n(static_cast<size_t>(len) + 1, '\0');
-    H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, n.data(), n.size(), H5P_DEFAULT);
-    n.resize(static_cast<size_t>(len));
-    names.push_back(n);
-  }
-  return names;
+  return NamesByIndex(*this, info.nlinks, &H5Lget_name_by_idx, "cannot list the group");
 }
 
 void Location::Remove(const std::string& name) const {
@@ -612,22 +630,33 @@ Group Location::CreateGroup(const std::string& name) const {
   return Group(std::move(g), file_, Child(name), kind_);
 }
 
-Group Location::OpenGroup(const std::string& name) const {
-  if (!HasGroup(name)) {
-    throw Error(kind_, file_ + ": missing group " + Child(name));
+namespace {
+
+// H5Gopen2 or H5Dopen2: opens a group or a dataset by name.
+using OpenFunction = hid_t (*)(hid_t, const char*, hid_t);
+
+// The existing group or dataset `name` of `at` as a Child (Group or Dataset): `what` ("group",
+// "dataset") names it in the messages, `exists` says whether it is there, `open` and `close`
+// are HDF5's opener and closer of that kind of object.
+template <typename Child>
+Child OpenChild(const Location& at, const std::string& name, bool exists, const char* what,
+                OpenFunction open, Handle::Closer close) {
+  if (!exists) {
+    throw Error(at.kind(), at.file() + ": missing " + what + " " + at.Child(name));
   }
-  Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose);
-  if (!g.valid()) Fail("cannot open group '" + name + "'");
-  return Group(std::move(g), file_, Child(name), kind_);
+  Handle h(open(at.id(), name.c_str(), H5P_DEFAULT), close);
+  if (!h.valid()) at.Fail("cannot open " + std::string(what) + " '" + name + "'");
+  return Child(std::move(h), at.file(), at.Child(name), at.kind());
+}
+
+}  // namespace
+
+Group Location::OpenGroup(const std::string& name) const {
+  return OpenChild<Group>(*this, name, HasGroup(name), "group", &H5Gopen2, H5Gclose);
 }
 
 Dataset Location::OpenDataset(const std::string& name) const {
-  if (!HasDataset(name)) {
-    throw Error(kind_, file_ + ": missing dataset " + Child(name));
-  }
-  Handle d(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!d.valid()) Fail("cannot open dataset '" + name + "'");
-  return Dataset(std::move(d), file_, Child(name), kind_);
+  return OpenChild<Dataset>(*this, name, HasDataset(name), "dataset", &H5Dopen2, H5Dclose);
 }
 
 Dataset Location::CreateMatrix(const std::string& name, int64_t rows, int64_t cols,
@@ -838,6 +867,14 @@ void WriteHeader(const File& f, const std::string& schema, int version, const Pr
   H5get_libversion(&maj, &min, &rel);
   g.SetString("hdf5_version",
               std::to_string(maj) + "." + std::to_string(min) + "." + std::to_string(rel));
+}
+
+double ReadSampleRate(const File& f) {
+  const double fs = f.GetDouble("sample_rate_hz");
+  if (!(fs > 0) || !std::isfinite(fs)) {
+    throw InputError(f.WhereAttr("sample_rate_hz") + " must be a positive number of Hz");
+  }
+  return fs;
 }
 
 int CheckSchema(const File& f, const std::string& expected, int supported) {

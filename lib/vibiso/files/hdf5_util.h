@@ -277,6 +277,11 @@ void WriteHeader(const File& f, const std::string& schema, int version, const Pr
 // vibiso ...".
 int CheckSchema(const File& f, const std::string& expected, int supported);
 
+// The root `sample_rate_hz` attribute of a model or feedforward file, which must be a positive,
+// finite number of Hz: InputError "<file>: root attribute 'sample_rate_hz' must be a positive
+// number of Hz" otherwise (or GetDouble's when it is missing).
+double ReadSampleRate(const File& f);
+
 // A state-space model as a group `name` under `where`: datasets A, B, C, D (2-D, contiguous),
 // attributes dt (s, 0 = continuous), input_names/units, output_names/units, state_names and
 // description (docs/hdf5-schema.md, "State-space groups").

@@ -230,10 +230,7 @@ ModelFile ReadModelFile(const std::string& path) {
   ModelFile mf;
   mf.path = path;
   mf.method = f.GetString("method");
-  mf.fs = f.GetDouble("sample_rate_hz");
-  if (!(mf.fs > 0) || !std::isfinite(mf.fs)) {
-    throw InputError(f.WhereAttr("sample_rate_hz") + " must be a positive number of Hz");
-  }
+  mf.fs = h5::ReadSampleRate(f);
   mf.input_names = f.GetStrings("input_names");
   mf.input_units = f.GetStrings("input_units");
   mf.output_names = f.GetStrings("output_names");
