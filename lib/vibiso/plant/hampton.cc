@@ -1,6 +1,7 @@
 #include "vibiso/plant/hampton.h"
 
 #include <cmath>
+#include <string>
 
 #include "vibiso/core/error.h"
 #include "vibiso/plant/hampton_fields.h"
@@ -40,6 +41,19 @@ std::string UmbilicalText(double m, double k, double c) {
          " Hz, zeta = " + ShortNumber(c / (2 * std::sqrt(k * m))) + ")";
 }
 
+// The channels both Hampton plants share: the actuator current in, the wall acceleration as the
+// disturbance, and two outputs, an acceleration reading named `acceleration_output` (m/s^2) and
+// the relative position (m).
+void SetHamptonChannels(const std::string& acceleration_output, PlantModel* model) {
+  StateSpace& ss = model->plant;
+  ss.input_names = {"actuator_current"};
+  ss.input_units = {"A"};
+  ss.output_names = {acceleration_output, "relative_position"};
+  ss.output_units = {"m/s^2", "m"};
+  model->disturbance_names = {"wall_acceleration"};
+  model->disturbance_units = {"m/s^2"};
+}
+
 }  // namespace
 
 HamptonSdofParams HamptonSdofParamsWithOverrides(const ParamMap& overrides) {
@@ -67,12 +81,7 @@ PlantModel MakeHamptonSdof(const S& p) {
   model.Bw << 0, -1;
   model.Dw = Eigen::MatrixXd::Zero(2, 1);
   ss.state_names = {"relative_position", "relative_velocity"};
-  ss.input_names = {"actuator_current"};
-  ss.input_units = {"A"};
-  ss.output_names = {"experiment_acceleration", "relative_position"};
-  ss.output_units = {"m/s^2", "m"};
-  model.disturbance_names = {"wall_acceleration"};
-  model.disturbance_units = {"m/s^2"};
+  SetHamptonChannels("experiment_acceleration", &model);
   model.name = "sdof";
   model.description =
       "Hampton et al. 1992 single-mass microgravity isolator (relative-state model, wall "
@@ -115,12 +124,7 @@ PlantModel MakeHamptonTwoMass(const T& p) {
   model.Dw = Eigen::MatrixXd::Zero(2, 1);
   ss.state_names = {"relative_position", "accelerometer_deflection", "relative_velocity",
                     "accelerometer_deflection_rate"};
-  ss.input_names = {"actuator_current"};
-  ss.input_units = {"A"};
-  ss.output_names = {"accelerometer", "relative_position"};
-  ss.output_units = {"m/s^2", "m"};
-  model.disturbance_names = {"wall_acceleration"};
-  model.disturbance_units = {"m/s^2"};
+  SetHamptonChannels("accelerometer", &model);
   model.name = "two-mass";
   model.description =
       "Hampton et al. 1992 two-mass model: experiment (" + UmbilicalText(m1, k1, c1) +

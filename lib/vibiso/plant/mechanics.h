@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <cassert>
 
+#include "vibiso/plant/plant_model.h"
+
 namespace vibiso::plant_internal {
 
 // Row r with r . [t; theta] = displacement along unit vector e of the body point p (relative to
@@ -40,6 +42,26 @@ inline FirstOrder ToFirstOrder(const Eigen::MatrixXd& M, const Eigen::MatrixXd& 
   f.Bw = Eigen::MatrixXd::Zero(2 * n, Fw.cols());
   f.Bw.bottomRows(n) = llt.solve(Fw);
   return f;
+}
+
+// A plant of the mechanical system `mech` followed by `sensor_states` sensor states, with
+// `outputs` outputs: A, B and Bw hold `mech` in their top rows and are zero below; C, D and Dw are
+// zero, for the caller to fill in with the sensors' dynamics.
+inline PlantModel WithSensorStates(const FirstOrder& mech, Eigen::Index sensor_states,
+                                   Eigen::Index outputs) {
+  const Eigen::Index n_mech = mech.A.rows(), n = n_mech + sensor_states;
+  PlantModel model;
+  StateSpace& ss = model.plant;
+  ss.A = Eigen::MatrixXd::Zero(n, n);
+  ss.A.topLeftCorner(n_mech, n_mech) = mech.A;
+  ss.B = Eigen::MatrixXd::Zero(n, mech.B.cols());
+  ss.B.topRows(n_mech) = mech.B;
+  model.Bw = Eigen::MatrixXd::Zero(n, mech.Bw.cols());
+  model.Bw.topRows(n_mech) = mech.Bw;
+  ss.C = Eigen::MatrixXd::Zero(outputs, n);
+  ss.D = Eigen::MatrixXd::Zero(outputs, mech.B.cols());
+  model.Dw = Eigen::MatrixXd::Zero(outputs, mech.Bw.cols());
+  return model;
 }
 
 }  // namespace vibiso::plant_internal

@@ -127,15 +127,8 @@ PlantModel MakeNavalMount(const P& p) {
   const double wc = 2 * M_PI * p.antialias_frequency;
   constexpr int kMech = 12, kStates = 24;
 
-  PlantModel model;
+  PlantModel model = plant_internal::WithSensorStates(mech, kStates - kMech, 6);
   StateSpace& ss = model.plant;
-  ss.A = Eigen::MatrixXd::Zero(kStates, kStates);
-  ss.A.topLeftCorner(kMech, kMech) = mech.A;
-  ss.B = Eigen::MatrixXd::Zero(kStates, 6);
-  ss.B.topRows(kMech) = mech.B;
-  model.Bw = Eigen::MatrixXd::Zero(kStates, 3);
-  model.Bw.topRows(kMech) = mech.Bw;
-  ss.C = Eigen::MatrixXd::Zero(6, kStates);
   for (int i = 0; i < 6; ++i) {
     const int r = kMech + 2 * i;
     const double sigma = std::max(1.0, raw_A.row(i).cwiseAbs().maxCoeff());
@@ -147,8 +140,6 @@ PlantModel MakeNavalMount(const P& p) {
     model.Bw.row(r + 1) = (wc / sigma) * raw_W.row(i);
     ss.C(i, r) = sigma;
   }
-  ss.D = Eigen::MatrixXd::Zero(6, 6);
-  model.Dw = Eigen::MatrixXd::Zero(6, 3);
 
   const char* dof[] = {"x", "y", "z", "rx", "ry", "rz"};
   for (const char* d : dof) ss.state_names.push_back(std::string("raft_") + d);

@@ -144,15 +144,8 @@ PlantModel MakeUqp(const UqpParams& p) {
   const Eigen::MatrixXd acc_B = s.J * mech.B.middleRows(kQ, 6);
   const Eigen::MatrixXd acc_W = s.J * mech.Bw.middleRows(kQ, 6);
 
-  PlantModel model;
+  PlantModel model = plant_internal::WithSensorStates(mech, kStates - kMech, 6);
   StateSpace& ss = model.plant;
-  ss.A = Eigen::MatrixXd::Zero(kStates, kStates);
-  ss.A.topLeftCorner(kMech, kMech) = mech.A;
-  ss.B = Eigen::MatrixXd::Zero(kStates, 6);
-  ss.B.topRows(kMech) = mech.B;
-  model.Bw = Eigen::MatrixXd::Zero(kStates, 1);
-  model.Bw.topRows(kMech) = mech.Bw;
-  ss.C = Eigen::MatrixXd::Zero(6, kStates);
   for (int i = 0; i < 6; ++i) {
     const int r = kMech + 2 * i;
     ss.A(r, r + 1) = 1.0;
@@ -163,8 +156,6 @@ PlantModel MakeUqp(const UqpParams& p) {
     model.Bw.row(r + 1) = -acc_W.row(i);
     ss.C(i, r + 1) = -p.geophone_sensitivity;
   }
-  ss.D = Eigen::MatrixXd::Zero(6, 6);
-  model.Dw = Eigen::MatrixXd::Zero(6, 1);
 
   const char* dof[] = {"x", "y", "z", "rx", "ry", "rz"};
   for (const char* body : {"payload", "bus"}) {
