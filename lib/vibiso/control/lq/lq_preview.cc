@@ -138,6 +138,13 @@ void CheckStable(const LqPreviewDesign& d) {
   }
 }
 
+// No eigenvector cross-check (a discrete design, or the eigenvector method failed): an empty
+// eigenvector_P and a NaN difference, as LqPreviewDesign documents.
+void SetNoEigenvectorCheck(LqPreviewDesign* d) {
+  d->eigenvector_P.resize(0, 0);
+  d->eigenvector_relative_difference = std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace
 
 bool LqPreviewOptions::IsValid(std::string* why) const {
@@ -190,8 +197,7 @@ LqPreviewDesign DesignLqPreview(const Eigen::Ref<const Eigen::MatrixXd>& A,
         (d.eigenvector_P - P).norm() / std::max(P.norm(), std::numeric_limits<double>::min());
   } catch (const Error&) {
     // The paper's method needs distinct eigenvalues; the design does not depend on it.
-    d.eigenvector_P.resize(0, 0);
-    d.eigenvector_relative_difference = std::numeric_limits<double>::quiet_NaN();
+    SetNoEigenvectorCheck(&d);
   }
   return d;
 }
@@ -228,8 +234,7 @@ LqPreviewDesign DesignDiscreteLqPreview(const Eigen::Ref<const Eigen::MatrixXd>&
   const Eigen::MatrixXd gram = R + Bd.transpose() * P * Bd;
   d.feedforward.push_back(-SolveSpd(what, "R + B'PB", gram, Bd.transpose() * g));
 
-  d.eigenvector_P.resize(0, 0);
-  d.eigenvector_relative_difference = std::numeric_limits<double>::quiet_NaN();
+  SetNoEigenvectorCheck(&d);
   return d;
 }
 
