@@ -1,6 +1,8 @@
 #include "vibiso/stages/synthesize_stage.h"
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <sstream>
 #include <variant>
 
@@ -121,12 +123,24 @@ ArxModel ClearBoxModel(const SynthesizeRequest& q, const ModelFile& mf,
   return arx;
 }
 
+// The design of a clear-box method (Design: SineCosineDesign or AdaptiveBasisDesign) set up in
+// *d on the model's disturbance-free ARX (ClearBoxModel, which fills *model_tones), with the
+// --forgetting and --initial-covariance of the RLS both methods run.
+template <typename Design>
+Design& EmplaceClearBoxDesign(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
+                              std::vector<std::string>* notes, std::vector<double>* model_tones) {
+  Design& m = d->method_design.emplace<Design>();
+  m.disturbance_free = ClearBoxModel(q, mf, notes, model_tones);
+  if (q.forgetting) m.options.rls.forgetting = *q.forgetting;
+  if (q.initial_covariance) m.options.rls.initial_covariance = *q.initial_covariance;
+  return m;
+}
+
 void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                       std::vector<std::string>* notes) {
-  SineCosineDesign& m = d->method_design.emplace<SineCosineDesign>();
   std::vector<double> model_tones;
-  m.disturbance_free = ClearBoxModel(q, mf, notes, &model_tones);
-  SineCosineOptions& o = m.options;
+  SineCosineOptions& o =
+      EmplaceClearBoxDesign<SineCosineDesign>(q, mf, d, notes, &model_tones).options;
   o.frequencies_hz = q.frequencies_hz.empty() ? model_tones : q.frequencies_hz;
   if (o.frequencies_hz.empty()) {
     throw InputError(q.model +
@@ -134,8 +148,6 @@ void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, Feedforwa
                      "tones; give --frequencies");
   }
   o.tones = static_cast<int>(o.frequencies_hz.size());
-  if (q.forgetting) o.rls.forgetting = *q.forgetting;
-  if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
   if (q.update_interval_s) {
     o.tracker.update_interval_s = *q.update_interval_s;
     o.tracker.window_s = *q.update_interval_s;
@@ -147,14 +159,11 @@ void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, Feedforwa
 
 void DesignAdaptiveBasis(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                          std::vector<std::string>* notes) {
-  AdaptiveBasisDesign& m = d->method_design.emplace<AdaptiveBasisDesign>();
   std::vector<double> model_tones;
-  m.disturbance_free = ClearBoxModel(q, mf, notes, &model_tones);
-  AdaptiveBasisOptions& o = m.options;
+  AdaptiveBasisOptions& o =
+      EmplaceClearBoxDesign<AdaptiveBasisDesign>(q, mf, d, notes, &model_tones).options;
   o.frequencies = std::max<int>(1, static_cast<int>(model_tones.size()));
   if (q.basis_count) o.count = *q.basis_count;
-  if (q.forgetting) o.rls.forgetting = *q.forgetting;
-  if (q.initial_covariance) o.rls.initial_covariance = *q.initial_covariance;
   if (!q.delays.empty()) {
     o.delays = q.delays;
     const BasisDelayCheck c = CheckBasisDelays(o.delays);
@@ -211,6 +220,17 @@ nlohmann::json AdaptiveBasisJson(const AdaptiveBasisDesign& m) {
           {"arx_order", m.disturbance_free.order()}};
 }
 
+// How synthesize sets each method up from a model file, indexed by FeedforwardMethod; lqff has
+// none (its design comes from a model of the paper: vibiso lqff).
+using MethodDesigner = void (*)(const SynthesizeRequest&, const ModelFile&, FeedforwardDesign*,
+                                std::vector<std::string>*);
+constexpr MethodDesigner kMethodDesigners[] = {&DesignLms,           &DesignSineCosine,
+                                               &DesignAdaptiveBasis, &DesignFrequencyDomainClearBox,
+                                               &DesignAdjointRc,     nullptr};
+static_assert(std::size(kMethodDesigners) == std::variant_size_v<FeedforwardMethodDesign>);
+static_assert(static_cast<std::size_t>(FeedforwardMethod::kLqff) ==
+              std::size(kMethodDesigners) - 1);
+
 }  // namespace
 
 FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std::string>* notes) {
@@ -227,27 +247,12 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
                      ": the model has no inputs (an output-only AR model): there is "
                      "no actuator to synthesise a signal for");
   }
-  switch (q.method) {
-    case FeedforwardMethod::kMeLms:
-      DesignLms(q, mf, &d, notes);
-      break;
-    case FeedforwardMethod::kSineCosine:
-      DesignSineCosine(q, mf, &d, notes);
-      break;
-    case FeedforwardMethod::kAdaptiveBasis:
-      DesignAdaptiveBasis(q, mf, &d, notes);
-      break;
-    case FeedforwardMethod::kFrequencyDomainClearBox:
-      DesignFrequencyDomainClearBox(q, mf, &d, notes);
-      break;
-    case FeedforwardMethod::kAdjoint:
-      DesignAdjointRc(q, mf, &d, notes);
-      break;
-    case FeedforwardMethod::kLqff:
-      throw UsageError(
-          "--method lqff: the LQR + preview design comes from a model of the "
-          "paper, not from a model file; use vibiso lqff");
+  if (q.method == FeedforwardMethod::kLqff) {
+    throw UsageError(
+        "--method lqff: the LQR + preview design comes from a model of the "
+        "paper, not from a model file; use vibiso lqff");
   }
+  kMethodDesigners[static_cast<std::size_t>(q.method)](q, mf, &d, notes);
   return d;
 }
 
