@@ -1,6 +1,10 @@
 #include "vibiso/files/feedforward_file.h"
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <optional>
+#include <string>
 #include <type_traits>
 #include <variant>
 
@@ -38,6 +42,26 @@ void WritePlantModel(const h5::Group& g, const FeedforwardDesign& d, const Desig
                 PlantPairUnits(d), description);
 }
 
+// A subgroup `name` of `g` holding a struct's field list (h5::WriteFields) and its description.
+template <typename Fields>
+h5::Group WriteFieldsGroup(const h5::Group& g, const std::string& name,
+                           const std::string& description, const Fields& fields) {
+  h5::Group c = g.CreateGroup(name);
+  c.SetString("description", description);
+  h5::WriteFields(c, fields);
+  return c;
+}
+
+// The field list of the subgroup `name` of `g` (as WriteFieldsGroup writes it), or nullopt when
+// `g` has no such group.
+template <typename Fields>
+std::optional<Fields> ReadOptionalFieldsGroup(const h5::Group& g, const std::string& name) {
+  if (!g.HasGroup(name)) return std::nullopt;
+  Fields fields;
+  h5::ReadFields(g.OpenGroup(name), &fields);
+  return fields;
+}
+
 template <typename Design>
 void ReadPlantModel(const h5::Group& g, const FeedforwardDesign& d, Design* m) {
   m->plant_fir_source = g.GetString("plant_fir_source");
@@ -59,11 +83,11 @@ void WriteLms(const h5::File& f, const FeedforwardDesign& d, const MeLmsDesign& 
   g.SetStrings("reference_units", m.reference_units);
   WritePlantModel(g, d, m, "the controller's plant model C, after any deliberate model error");
   if (m.bound) {
-    h5::Group b = g.CreateGroup("step_bound");
-    b.SetString("description",
-                "eq. (7): lambda_max and trace of the filtered-reference correlation matrix R on "
-                "the design log's reference; 0 < mu < 1/lambda_max");
-    h5::WriteFields(b, *m.bound);
+    const h5::Group b = WriteFieldsGroup(
+        g, "step_bound",
+        "eq. (7): lambda_max and trace of the filtered-reference correlation matrix R on the "
+        "design log's reference; 0 < mu < 1/lambda_max",
+        *m.bound);
     b.SetString("log", m.bound_log);
   }
 }
@@ -78,20 +102,13 @@ MeLmsDesign ReadLms(const h5::File& f, const FeedforwardDesign& d) {
   m.reference_names = g.GetStrings("reference_names");
   m.reference_units = g.GetStrings("reference_units");
   ReadPlantModel(g, d, &m);
-  if (g.HasGroup("step_bound")) {
-    h5::Group b = g.OpenGroup("step_bound");
-    LmsStepBound sb;
-    h5::ReadFields(b, &sb);
-    m.bound = sb;
-    m.bound_log = b.GetString("log");
-  }
+  m.bound = ReadOptionalFieldsGroup<LmsStepBound>(g, "step_bound");
+  if (m.bound) m.bound_log = g.OpenGroup("step_bound").GetString("log");
   return m;
 }
 
 void WriteBasisOptions(const h5::Group& g, const AdaptiveBasisOptions& o) {
-  h5::Group b = g.CreateGroup("basis");
-  b.SetString("description", "adaptive basis of delayed eta, eq. (19); delays in samples");
-  h5::WriteFields(b, o);
+  WriteFieldsGroup(g, "basis", "adaptive basis of delayed eta, eq. (19); delays in samples", o);
 }
 
 AdaptiveBasisOptions ReadBasisOptions(const h5::Group& g) {
@@ -117,10 +134,8 @@ h5::Group WriteClearBox(const h5::File& f, const ArxModel& disturbance_free) {
 
 void WriteSineCosine(const h5::File& f, const SineCosineDesign& m) {
   const h5::Group g = WriteClearBox(f, m.disturbance_free);
-  const SineCosineOptions& o = m.options;
-  h5::Group s = g.CreateGroup("sincos");
-  s.SetString("description", "sine/cosine basis at the tracked frequencies, eq. (18)");
-  h5::WriteFields(s, o);
+  WriteFieldsGroup(g, "sincos", "sine/cosine basis at the tracked frequencies, eq. (18)",
+                   m.options);
 }
 
 void WriteAdaptiveBasis(const h5::File& f, const AdaptiveBasisDesign& m) {
@@ -199,11 +214,10 @@ void WriteAdjoint(const h5::File& f, const FeedforwardDesign& d, const AdjointRc
   h5::WriteFields(g, o);
   WritePlantModel(g, d, m, "the controller's plant model G, after any deliberate model error");
   if (m.proposition1) {
-    h5::Group c = g.CreateGroup("proposition1");
-    c.SetString("description",
-                "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
-                "b < 1 / sup_w sigma_max(G)^2 (gain_bound)");
-    h5::WriteFields(c, *m.proposition1);
+    WriteFieldsGroup(g, "proposition1",
+                     "eq. (8): sup_w sigma_max(I - b G G^H) < 1 guarantees e -> 0; it holds for "
+                     "b < 1 / sup_w sigma_max(G)^2 (gain_bound)",
+                     *m.proposition1);
   }
 }
 
@@ -215,12 +229,7 @@ AdjointRcDesign ReadAdjoint(const h5::File& f, const FeedforwardDesign& d) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError(g.Where() + ": " + why);
   ReadPlantModel(g, d, &m);
-  if (g.HasGroup("proposition1")) {
-    h5::Group c = g.OpenGroup("proposition1");
-    Proposition1Check p;
-    h5::ReadFields(c, &p);
-    m.proposition1 = p;
-  }
+  m.proposition1 = ReadOptionalFieldsGroup<Proposition1Check>(g, "proposition1");
   return m;
 }
 
@@ -480,6 +489,26 @@ LqffDesign ReadLqff(const h5::File& f, const FeedforwardDesign& d) {
   return r;
 }
 
+// Reads the design of `method` with `read` (one of the Read* above) as the design variant; the
+// variant's alternative at the method's index must be what `read` returns.
+template <FeedforwardMethod method, auto read>
+FeedforwardMethodDesign ReadMethodDesign(const h5::File& f, const FeedforwardDesign& d) {
+  return FeedforwardMethodDesign(std::in_place_index<static_cast<std::size_t>(method)>, read(f, d));
+}
+
+using MethodDesignReader = FeedforwardMethodDesign (*)(const h5::File&, const FeedforwardDesign&);
+
+// Indexed by FeedforwardMethod.
+constexpr MethodDesignReader kMethodDesignReaders[] = {
+    &ReadMethodDesign<FeedforwardMethod::kMeLms, &ReadLms>,
+    &ReadMethodDesign<FeedforwardMethod::kSineCosine, &ReadSineCosine>,
+    &ReadMethodDesign<FeedforwardMethod::kAdaptiveBasis, &ReadAdaptiveBasis>,
+    &ReadMethodDesign<FeedforwardMethod::kFrequencyDomainClearBox, &ReadFdcb>,
+    &ReadMethodDesign<FeedforwardMethod::kAdjoint, &ReadAdjoint>,
+    &ReadMethodDesign<FeedforwardMethod::kLqff, &ReadLqff>,
+};
+static_assert(std::size(kMethodDesignReaders) == std::variant_size_v<FeedforwardMethodDesign>);
+
 }  // namespace
 
 void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
@@ -537,26 +566,7 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   d.sensor_names = f.GetStrings("sensor_names");
   d.sensor_units = f.GetStrings("sensor_units");
   d.model_method = f.GetString("model_method");
-  switch (method) {
-    case FeedforwardMethod::kMeLms:
-      d.method_design = ReadLms(f, d);
-      break;
-    case FeedforwardMethod::kSineCosine:
-      d.method_design = ReadSineCosine(f, d);
-      break;
-    case FeedforwardMethod::kAdaptiveBasis:
-      d.method_design = ReadAdaptiveBasis(f, d);
-      break;
-    case FeedforwardMethod::kFrequencyDomainClearBox:
-      d.method_design = ReadFdcb(f, d);
-      break;
-    case FeedforwardMethod::kAdjoint:
-      d.method_design = ReadAdjoint(f, d);
-      break;
-    case FeedforwardMethod::kLqff:
-      d.method_design = ReadLqff(f, d);
-      break;
-  }
+  d.method_design = kMethodDesignReaders[static_cast<std::size_t>(method)](f, d);
   ReadPredictions(f, &d);
   d.provenance = h5::ReadProvenance(f);
   return d;
