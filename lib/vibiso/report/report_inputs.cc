@@ -20,16 +20,21 @@ namespace {
 constexpr const char* kAccepted =
     "vibiso report reads vibiso.replay, vibiso.model and vibiso.ff files";
 
-InputProvenance ReadHeader(const h5::File& f, const std::string& path, const char* schema,
-                           int version) {
+InputProvenance ReadHeader(const h5::File& f, const std::string& path, const SchemaId& schema) {
   InputProvenance p;
   p.path = path;
-  p.schema = schema;
-  p.schema_version = h5::CheckSchema(f, schema, version);
+  p.schema = schema.name;
+  p.schema_version = h5::CheckSchema(f, schema.name, schema.version);
   p.method = f.GetString("method", "");
   p.provenance = h5::ReadProvenance(f);
   p.sha256 = Sha256File(path);
   return p;
+}
+
+// The header alone, for files whose contents a typed reader of files/ reads.
+InputProvenance ReadHeader(const std::string& path, const SchemaId& schema) {
+  const h5::File f(path, h5::File::Mode::kRead);
+  return ReadHeader(f, path, schema);
 }
 
 std::vector<std::string> NamesOf(const h5::File& f, const std::string& dataset) {
@@ -102,7 +107,7 @@ ReportInputKind ClassifyReportInput(const std::string& path) {
 ReplayInput ReadReplayInput(const std::string& path, bool series) {
   h5::File f(path, h5::File::Mode::kRead);
   ReplayInput r;
-  r.file = ReadHeader(f, path, kReplaySchema.name, kReplaySchema.version);
+  r.file = ReadHeader(f, path, kReplaySchema);
   r.plant = f.GetString("plant", "");
   r.status = f.GetString("status", "");
   r.controller = f.GetString("controller", "");
@@ -206,10 +211,7 @@ ReplayInput ReadReplayInput(const std::string& path, bool series) {
 // checks every group it reads; the report keeps what it shows.
 ModelInput ReadModelInput(const std::string& path) {
   ModelInput r;
-  {
-    h5::File f(path, h5::File::Mode::kRead);
-    r.file = ReadHeader(f, path, kModelSchema.name, kModelSchema.version);
-  }
+  r.file = ReadHeader(path, kModelSchema);
   const ModelFile mf = ReadModelFile(path);
   r.fs = mf.fs;
   r.output_names = mf.output_names;
@@ -302,10 +304,7 @@ PredictionInput PredictionInputOf(const std::vector<ConvergencePrediction>& pred
 // which checks every group of the schema; the report keeps what it shows.
 FeedforwardInput ReadFeedforwardInput(const std::string& path) {
   FeedforwardInput r;
-  {
-    h5::File f(path, h5::File::Mode::kRead);
-    r.file = ReadHeader(f, path, kFeedforwardSchema.name, kFeedforwardSchema.version);
-  }
+  r.file = ReadHeader(path, kFeedforwardSchema);
   const FeedforwardDesign d = ReadFeedforwardFile(path);
   r.fs = d.fs;
   r.actuator_names = d.actuator_names;
