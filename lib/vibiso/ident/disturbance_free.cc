@@ -63,7 +63,7 @@ DisturbanceFreeModel RemoveDisturbanceModes(const ArxModel& corrupted, double da
   r.C.resize(q, nr);
   for (Eigen::Index a = 0; a < nr; ++a) {
     for (Eigen::Index b = 0; b < nr; ++b) r.A(a, b) = d(keep[a], keep[b]);
-    r.B.row(a) = vinv_b.row(keep[a]);
+    if (full.inputs() > 0) r.B.row(a) = vinv_b.row(keep[a]);  // a row of n x 0 would be UB too
     r.C.col(a) = c_v.col(keep[a]);
   }
   r.D = Eigen::MatrixXd::Zero(q, full.inputs());

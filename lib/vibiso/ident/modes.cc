@@ -103,7 +103,9 @@ ModalDecomposition DecomposeModes(const StateSpace& model, const ModesOptions& o
   std::vector<double> damping(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     modes[i] = ModeFromEigenvalue(lambda(i), fs);
-    modes[i].magnitude = omega.col(i).norm() * gamma.row(i).norm();
+    // (A row of the empty Gamma would offset its null data pointer: its norm is 0.)
+    const double gamma_norm = gamma.cols() > 0 ? gamma.row(i).norm() : 0.0;
+    modes[i].magnitude = omega.col(i).norm() * gamma_norm;
     damping[i] = modes[i].damping_ratio;
   }
   // Conjugate partners: EigenSolver lists them adjacent (positive imaginary part first).
