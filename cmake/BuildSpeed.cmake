@@ -24,7 +24,7 @@
 option(VIBISO_CCACHE "Compile through ccache when it is installed" ON)
 find_program(VIBISO_CCACHE_PROGRAM ccache)
 if(VIBISO_CCACHE AND VIBISO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(_vibiso_ccache ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}"
+  set(_vibiso_ccache ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}" CCACHE_NOHASHDIR=1
       "CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime"
       ${VIBISO_CCACHE_PROGRAM})
   set(CMAKE_C_COMPILER_LAUNCHER ${_vibiso_ccache})
@@ -32,10 +32,12 @@ if(VIBISO_CCACHE AND VIBISO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(VIBISO_USING_CCACHE ON)
 endif()
 
-# __FILE__ (in assert messages) relative to the source tree, "lib/vibiso/dsp/real_fft.cc": with
-# the absolute path every unit that asserts differs from clone to clone, and a fresh clone in
-# another folder misses the cache for it (and the binary would carry the build folder's path).
-add_compile_options("-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=")
+# Paths relative to the source tree in __FILE__ (assert messages: "lib/vibiso/dsp/real_fft.cc")
+# and in the debug information (gdb: run it from the source tree, or `directory` it there): with
+# absolute paths every unit that asserts, and every unit of the sanitizer build (-g1), differs
+# from clone to clone, and a fresh clone in another folder misses the cache for it. ccache then
+# need not hash the working directory either (CCACHE_NOHASHDIR above).
+add_compile_options("-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=")
 
 # A clang precompiled header records the absolute paths of the tree it was built in, and ccache
 # hashes it whole, so no other folder's build could reuse an object made with it. With clang and
