@@ -1,7 +1,8 @@
 // vibiso identify: clear-box, OKID/ERA or FRF/FIR identification of a log into a model file.
-//   vibiso identify LOG.h5 --method clearbox|okid|frf [--order P] [--plant-order N] [--tones F]
-//                   [--damping-threshold Z|auto] [--fir-taps J] [--config study.toml]
-//                   [--validate other.h5] -o MODEL.h5
+//   vibiso identify LOG.h5 --method clearbox|okid|frf [--detrend none|mean|linear]
+//                   [--estimate T0:T1] [--validate-on T0:T1] [--order P] [--plant-order N]
+//                   [--tones F] [--damping-threshold Z|auto] [--fir-taps J]
+//                   [--config study.toml] [--validate other.h5] [--allow-unstable] -o MODEL.h5
 // Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
 #include <cstdio>
 #include <iostream>
@@ -19,9 +20,9 @@ namespace {
 struct IdentifyFlags {
   IdentifyRequest request;
   // CLI11 binds plain values; presence is read from the option objects.
-  std::string method, solver, window;
-  bool no_refine = false;
-  CLI::Option *o_method, *o_solver, *o_window;
+  std::string method, solver, window, detrend;
+  bool no_refine = false, allow_unstable = false;
+  CLI::Option *o_method, *o_solver, *o_window, *o_detrend;
 };
 
 void Run(IdentifyFlags& f, const GlobalFlags& g) {
@@ -30,6 +31,8 @@ void Run(IdentifyFlags& f, const GlobalFlags& g) {
   if (f.o_solver->count() > 0) q.solver = ArxSolverFromString(f.solver, "--solver");
   if (f.o_window->count() > 0) q.window = WindowKindFromString(f.window, "--window");
   if (f.no_refine) q.refine_tones = false;
+  if (f.o_detrend->count() > 0) q.detrend = DetrendKindFromString(f.detrend, "--detrend");
+  if (f.allow_unstable) q.allow_unstable = true;
   SetProvenance(q, g);
   PrintSummary(RunIdentify(q), g, q.output, /*json_output=*/true);
 }
@@ -44,9 +47,22 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   f->o_method = sub->add_option("--method", f->method,
                                 "clearbox (ARX + disturbance modes, default), okid (OKID/ERA "
                                 "state space) or frf (Welch H1 FRF + FIR model)");
+  f->o_detrend = sub->add_option("--detrend", f->detrend,
+                                 "none, mean (default) or linear: the trend fitted on the "
+                                 "estimation part and removed from u and y first");
+  AddOptional(sub, "--estimate", f->request.estimate,
+              "Estimation part T0:T1 in s (a side may be empty); default: the whole record");
+  AddOptional(sub, "--validate-on", f->request.validate_on,
+              "Validation part T0:T1 in s; default: the estimation part (in-sample fits)");
+  sub->add_flag("--allow-unstable", f->allow_unstable,
+                "Write a model whose plant part is unstable instead of failing (exit 4)");
   AddOptional(sub, "--order", f->request.order,
-              "ARX order p (clearbox) or observer order (okid); default: the "
-              "smallest p of eq. (10) from --plant-order and --tones");
+              "ARX order p (clearbox) or observer order (okid), or 'auto': choose the model "
+              "order by validation (clearbox p, okid ERA n); default: the smallest p of eq. (10) "
+              "from --plant-order and --tones");
+  AddOptional(sub, "--max-order", f->request.max_order,
+              "--order auto: the largest order tried (default: clearbox 2 x eq. (10) or 20, "
+              "okid --plant-order or 10)");
   AddOptional(sub, "--plant-order", f->request.plant_order,
               "Upper bound n on the plant's state dimension");
   AddOptional(sub, "--tones", f->request.tones,

@@ -51,6 +51,7 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
         {"duration_s", r.duration_s},
         {"channels", {{"u", ChannelsJson(r.u)}, {"y", ChannelsJson(r.y)}}},
         {"bytes_read", r.bytes_read},
+        {"notes", r.notes},
         {"seconds", seconds},
         {"mb_per_s", seconds > 0 ? r.bytes_read / 1e6 / seconds : 0.0},
     };

@@ -62,7 +62,15 @@ for c, r in zip(ys["channels"], rms):
 assert j["provenance"]["inputs"] == [{"path": "inputs/run1.csv", "sha256": "a" * 64}]
 assert j["provenance"]["command_line"].startswith("write_sample_log")
 assert "/truth/plant" in [g["path"] for g in j["groups"]]
-assert j["notes"] == [], j["notes"]
+for c, col in zip(ys["channels"], y.T):  # the channel statistics against numpy's
+    assert abs(c["mean"] - col.mean()) <= 1e-12 * max(1.0, abs(col.mean())), (c["mean"], col.mean())
+    assert abs(c["std"] - col.std()) <= 1e-9 * col.std(), (c["std"], col.std())
+    assert c["min"] == col.min() and c["max"] == col.max()
+    assert c["clipped"] == 0
+# The sample's accelerations ramp (a drift each) and one sits on an offset; the tacho too: the
+# notes are those data-quality notes and nothing else.
+assert all(("offset" in n) or ("drifts" in n) for n in j["notes"]), j["notes"]
+assert any("/y acc_1: drifts" in n for n in j["notes"]), j["notes"]
 PYEOF
   then pass; else fail "$2: JSON does not hold the expected facts"; fi
 }

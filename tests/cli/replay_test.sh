@@ -10,7 +10,12 @@ PY=/usr/bin/python3
 
 expect_exit 0 "simulate uqp-120hz" -- "$VIBISO" -q simulate --scenario uqp-120hz --duration 6 -o "$WORK/log.h5"
 expect_exit 0 "identify clearbox" -- "$VIBISO" -q identify "$WORK/log.h5" --order 20 -o "$WORK/model.h5"
-expect_exit 0 "identify okid" -- "$VIBISO" -q identify "$WORK/log.h5" --method okid --order 20 --plant-order 38 -o "$WORK/okid.h5"
+# OKID has no disturbance modes: the 120 Hz tone is a plant mode of its model, just outside the
+# unit circle, so the model is refused unless --allow-unstable (the LMS only uses its impulse
+# response up to the filter length).
+expect_exit 4 "identify okid on a tone-corrupted log" -- "$VIBISO" -q identify "$WORK/log.h5" --method okid --order 20 --plant-order 38 -o "$WORK/okid.h5"
+expect_err_line "unstable.*--method clearbox" "unstable okid model explained"
+expect_exit 0 "identify okid" -- "$VIBISO" -q identify "$WORK/log.h5" --method okid --order 20 --plant-order 38 --allow-unstable -o "$WORK/okid.h5"
 expect_exit 0 "simulate a log without reference" -- \
   "$VIBISO" -q simulate --scenario uqp-120hz --duration 1 --set reference.type=none -o "$WORK/noref.h5"
 before=$(sha256sum "$WORK/log.h5" "$WORK/model.h5")

@@ -96,7 +96,9 @@ TEST(DescribeFile, ReportsSchemaSampleRateCountAndDuration) {
   EXPECT_EQ(info.n_samples, kN);
   EXPECT_DOUBLE_EQ(info.duration_s, 2.0);
   EXPECT_GT(info.file_bytes, 0);
-  EXPECT_TRUE(info.notes.empty()) << ::testing::PrintToString(info.notes);
+  // The one note: the sample log's deliberately constant channel.
+  ASSERT_EQ(info.notes.size(), 1u) << ::testing::PrintToString(info.notes);
+  EXPECT_THAT(info.notes[0], HasSubstr("/y acc_top: constant at -0.25 m/s^2"));
 }
 
 TEST(DescribeFile, ListsTheLogSeriesFirstWithNamesAndUnits) {
@@ -227,7 +229,8 @@ TEST(DescribeFile, OutputOnlyLogShowsAnEmptyActuatorSeries) {
   ASSERT_NE(u, nullptr);
   EXPECT_EQ(u->samples, kN);
   EXPECT_EQ(u->columns, 0);
-  EXPECT_TRUE(info.notes.empty()) << ::testing::PrintToString(info.notes);
+  ASSERT_EQ(info.notes.size(), 1u) << ::testing::PrintToString(info.notes);
+  EXPECT_THAT(info.notes[0], HasSubstr("acc_top: constant"));
 }
 
 TEST(DescribeFile, NewerSchemaVersionIsDescribedWithANote) {

@@ -212,10 +212,11 @@ TEST(IdentifyStage, RejectsAnOrderTooLargeForTheRecord) {
 }
 
 TEST(IdentifyStage, RejectsAnUnexcitedInput) {
+  // A constant input carries nothing to identify through: refused before any fit, naming it.
   Log log = Uqp120();
   log.u.data.col(2).setZero();
   IdentifyOptions o = ClearBox(38, 1);
-  ExpectErrorNaming([&] { Identify(log, o); }, ErrorKind::kNumerical, "u3");
+  ExpectErrorNaming([&] { Identify(log, o); }, ErrorKind::kInput, log.u.names[2], "constant");
 }
 
 TEST(IdentifyOptions, NeedAnOrderOrAPlantOrderBound) {

@@ -10,6 +10,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/canonical.h"
+#include "vibiso/ident/disturbance_free.h"
 
 namespace vibiso {
 namespace {
@@ -221,6 +222,70 @@ TEST(DecomposeModes, IdentifiedModelFindsTonesInDisturbedData) {
     }
   }
   EXPECT_EQ(tones, 2);
+}
+
+// A discrete model whose eigenvalues are the pairs r e^{+-i theta} (2x2 rotation-scaling blocks).
+StateSpace PairsAtRadii(const std::vector<double>& radii, double theta) {
+  const Eigen::Index n = 2 * static_cast<Eigen::Index>(radii.size());
+  StateSpace ss;
+  ss.A = Eigen::MatrixXd::Zero(n, n);
+  for (size_t i = 0; i < radii.size(); ++i) {
+    const Eigen::Index j = 2 * static_cast<Eigen::Index>(i);
+    const double r = radii[i];
+    ss.A.block<2, 2>(j, j) << r * std::cos(theta), -r * std::sin(theta), r * std::sin(theta),
+        r * std::cos(theta);
+  }
+  ss.B = Eigen::MatrixXd::Ones(n, 1);
+  ss.C = Eigen::MatrixXd::Ones(1, n);
+  ss.D = Eigen::MatrixXd::Zero(1, 1);
+  ss.dt = 1.0 / kFs;
+  return ss;
+}
+
+TEST(IsDisturbanceMode, OnlyModesOnOrJustInsideTheCircle) {
+  // At a quarter of the sample rate, |z| = 0.99 has damping 0.0064 (a lightly damped tone
+  // candidate), 1.0 is undamped, 1.0005 is within the radius tolerance, and 1.01 has damping
+  // -0.0064: below any threshold, but a growing mode, never a disturbance.
+  const double theta = testing::kPi / 2;
+  const ModalDecomposition md =
+      DecomposeModes(PairsAtRadii({0.99, 1.0, 1.0005, 1.01}, theta), ModesOptions{});
+  ASSERT_EQ(md.modes.size(), 8u);
+  for (const Mode& m : md.modes) {
+    const double r = std::abs(m.z);
+    EXPECT_LT(m.damping_ratio, 0.01) << r;
+    EXPECT_EQ(m.disturbance, r < 1.005) << r;
+    EXPECT_EQ(IsDisturbanceMode(m, 0.01), m.disturbance) << r;
+  }
+  // The plant part is the 1.01 pair alone.
+  EXPECT_NEAR(PlantSpectralRadius(md), 1.01, kResidueTol);
+  // A stricter threshold leaves 0.99 (damping 0.0064) to the plant.
+  ModesOptions strict;
+  strict.damping_threshold = 0.005;
+  const ModalDecomposition s = DecomposeModes(PairsAtRadii({0.99, 1.0}, theta), strict);
+  for (const Mode& m : s.modes) EXPECT_EQ(m.disturbance, std::abs(m.z) > 0.995) << m.z;
+  EXPECT_NEAR(PlantSpectralRadius(s), 0.99, kResidueTol);
+}
+
+TEST(IsDisturbanceMode, RemovalFollowsTheSameRule) {
+  // The disturbance-free model removes exactly the modes the table flags: the 1.01 pair stays.
+  const double theta = testing::kPi / 2;
+  ArxModel arx;
+  arx.dt = 1.0 / kFs;
+  std::vector<cd> poles;
+  for (double r : {0.9, 1.0, 1.01}) {
+    poles.push_back(std::polar(r, theta));
+    poles.push_back(std::polar(r, -theta));
+  }
+  for (double a : AlphaFromPoles(poles)) {
+    arx.alpha.push_back(Eigen::MatrixXd::Constant(1, 1, a));
+    arx.beta.push_back(Eigen::MatrixXd::Constant(1, 1, 1.0));
+  }
+  const ModalDecomposition md = DecomposeModes(ArxCanonical(arx), ModesOptions{});
+  int flagged = 0;
+  for (const Mode& m : md.modes) flagged += m.disturbance ? 1 : 0;
+  EXPECT_EQ(flagged, 2);
+  const DisturbanceFreeModel free = RemoveDisturbanceModes(arx, 0.01);
+  EXPECT_EQ(free.removed_modes, 2);
 }
 
 }  // namespace

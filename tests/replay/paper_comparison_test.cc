@@ -47,7 +47,7 @@ class PaperComparison : public ::testing::Test {
     }
     IdentifyRequest id;
     id.log = d + "/uqp-120hz.h5";
-    id.order = 20;
+    id.order = "20";
     id.output = d + "/model.h5";
     id.progress = false;
     RunIdentify(id);

@@ -59,10 +59,14 @@ template <typename E>
 struct EnumCount;
 
 // A field that is a number or the word "auto": *automatic says which; *value keeps the number.
-struct NumberOrAuto {
-  double* value;
+// T is double (NumberOrAuto) or int (IntegerOrAuto).
+template <typename T>
+struct OrAuto {
+  T* value;
   bool* automatic;
 };
+using NumberOrAuto = OrAuto<double>;
+using IntegerOrAuto = OrAuto<int>;
 
 // The names of an enum field's values, in order.
 template <typename E>
@@ -99,8 +103,9 @@ class FieldRangeChecker {
       for (const auto& v : *value) Check(name, static_cast<double>(v), info);
     }
   }
-  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info) {
-    if (!*value.automatic) Check(name, *value.value, info);
+  template <typename T>
+  void Visit(std::string_view name, OrAuto<T> value, const FieldInfo& info) {
+    if (!*value.automatic) Check(name, static_cast<double>(*value.value), info);
   }
   bool ok() const { return why_.empty(); }
   const std::string& why() const { return why_; }
@@ -134,8 +139,12 @@ class JsonFieldWriter {
       (*out_)[std::string(name)] = *value;
     }
   }
-  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo&) {
-    (*out_)[std::string(name)] = *value.automatic ? nlohmann::json("auto") : Number(*value.value);
+  template <typename T>
+  void Visit(std::string_view name, OrAuto<T> value, const FieldInfo&) {
+    (*out_)[std::string(name)] =
+        *value.automatic ? nlohmann::json("auto")
+                         : (std::is_integral_v<T> ? nlohmann::json(*value.value)
+                                                  : Number(static_cast<double>(*value.value)));
   }
 
  private:
@@ -158,7 +167,10 @@ class FieldNameLister {
   void Visit(std::string_view name, T*, const FieldInfo&) {
     names.emplace_back(name);
   }
-  void Visit(std::string_view name, NumberOrAuto, const FieldInfo&) { names.emplace_back(name); }
+  template <typename T>
+  void Visit(std::string_view name, OrAuto<T>, const FieldInfo&) {
+    names.emplace_back(name);
+  }
   std::vector<std::string> names;
 };
 

@@ -1,4 +1,5 @@
-# dsp: the only module that links FFTW (windows, Welch spectra, FRF, FIR).
+# dsp: the only module that links FFTW (windows, Welch spectra, FRF, FIR); also detrending and
+# the per-channel statistics that warn of offsets, drift and clipping.
 vibiso_module(dsp
   fftw_handle.cc
   window.cc
@@ -7,5 +8,7 @@ vibiso_module(dsp
   fir.cc
   tone_phasor.cc
   real_fft.cc
+  detrend.cc
+  channel_stats.cc
 )
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

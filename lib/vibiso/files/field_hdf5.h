@@ -59,9 +59,14 @@ class AttributeFieldWriter {
       if (!info.unit.empty()) d.SetString("units", std::string(info.unit));
     }
   }
-  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo&) {
+  template <typename T>
+  void Visit(std::string_view name, OrAuto<T> value, const FieldInfo&) {
     const std::string n = AttributeFor(name, names_);
-    g_->SetDouble(n, *value.value);
+    if constexpr (std::is_integral_v<T>) {
+      g_->SetInt(n, *value.value);
+    } else {
+      g_->SetDouble(n, *value.value);
+    }
     g_->SetInt(n + "_auto", *value.automatic ? 1 : 0);
   }
 
@@ -110,11 +115,16 @@ class AttributeFieldReader {
       }
     }
   }
-  void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info) {
+  template <typename T>
+  void Visit(std::string_view name, OrAuto<T> value, const FieldInfo& info) {
     const std::string n = AttributeFor(name, names_);
     *value.automatic = g_->GetInt(n + "_auto") != 0;
-    *value.value = g_->GetDouble(n);
-    if (!*value.automatic) Check(n, *value.value, info);
+    if constexpr (std::is_integral_v<T>) {
+      Visit(name, value.value, info);  // the integer reader, with its checks
+    } else {
+      *value.value = g_->GetDouble(n);
+      if (!*value.automatic) Check(n, *value.value, info);
+    }
   }
 
  private:

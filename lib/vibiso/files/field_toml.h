@@ -26,6 +26,7 @@ class TomlFieldReader {
   template <typename T>
   void Visit(std::string_view name, T* value, const FieldInfo& info);
   void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info);
+  void Visit(std::string_view name, IntegerOrAuto value, const FieldInfo& info);
 
  private:
   scenario_internal::Range RangeOf(const FieldInfo& info) const;
@@ -39,6 +40,7 @@ class TomlFieldWriter {
   template <typename T>
   void Visit(std::string_view name, T* value, const FieldInfo&);
   void Visit(std::string_view name, NumberOrAuto value, const FieldInfo&);
+  void Visit(std::string_view name, IntegerOrAuto value, const FieldInfo&);
 
  private:
   toml::table* out_;

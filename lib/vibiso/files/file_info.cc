@@ -48,9 +48,11 @@ void Accumulate(const h5::Dataset& d, int64_t block, std::vector<ChannelInfo>* c
   std::vector<int64_t> finite(cols, 0);
   Eigen::MatrixXd m;
   std::vector<double> buffer;
+  ChannelStatsAccumulator stats(static_cast<Eigen::Index>(cols));
   for (int64_t first = 0; first < rows && cols > 0; first += block) {
     const int64_t n = std::min(block, rows - first);
     d.ReadRows(first, n, &m, &buffer);
+    stats.Add(m);
     for (size_t c = 0; c < cols; ++c) {
       ChannelInfo& ch = (*channels)[c];
       const auto col = m.col(static_cast<Eigen::Index>(c));
@@ -68,8 +70,10 @@ void Accumulate(const h5::Dataset& d, int64_t block, std::vector<ChannelInfo>* c
     *done += n;
     progress->Update(*done);
   }
+  const std::vector<ChannelStats> s = stats.Finish();
   for (size_t c = 0; c < cols; ++c) {
     (*channels)[c].rms = finite[c] > 0 ? std::sqrt(sumsq[c] / static_cast<double>(finite[c])) : 0.0;
+    (*channels)[c].stats = s[c];
   }
 }
 
@@ -154,6 +158,20 @@ void ComputeStatistics(const h5::File& f, const FileInfoOptions& options, FileIn
       if (ch.non_finite > 0) {
         info->notes.push_back(d.Where() + ": channel '" + ch.name + "' has " +
                               std::to_string(ch.non_finite) + " non-finite samples");
+      }
+    }
+    if (s.path == "/u" || s.path == "/y" || s.path == "/x") {
+      std::vector<std::string> names, units;
+      std::vector<ChannelStats> stats;
+      for (const auto& ch : s.channels) {
+        names.push_back(ch.name);
+        units.push_back(ch.unit);
+        stats.push_back(ch.stats);
+      }
+      for (const std::string& n :
+           DataQualityNotes(names, units, stats, "; identify --detrend removes it",
+                            "; identify --detrend linear removes it")) {
+        info->notes.push_back(d.Where() + " " + n);
       }
     }
   }
@@ -336,12 +354,14 @@ std::string FileInfo::ToText() const {
     for (const auto& c : s.channels) w = std::max(w, c.name.size());
     size_t wu = 4;
     for (const auto& c : s.channels) wu = std::max(wu, c.unit.size());
-    o << fmt::format("      {:<{}}  {:<{}}  {:>12}  {:>12}\n", "channel", w, "unit", wu, "rms",
-                     "peak");
+    o << fmt::format("      {:<{}}  {:<{}}  {:>12}  {:>12}  {:>12}  {:>12}  {:>12}  {:>7}\n",
+                     "channel", w, "unit", wu, "rms", "peak", "mean", "min", "max", "clipped");
     for (const auto& c : s.channels) {
       o << fmt::format(
-          "      {:<{}}  {:<{}}  {:>12}  {:>12}{}\n", c.name, w, c.unit.empty() ? "-" : c.unit, wu,
-          ShortNumber(c.rms), ShortNumber(c.peak),
+          "      {:<{}}  {:<{}}  {:>12}  {:>12}  {:>12}  {:>12}  {:>12}  {:>7}{}\n", c.name, w,
+          c.unit.empty() ? "-" : c.unit, wu, ShortNumber(c.rms), ShortNumber(c.peak),
+          ShortNumber(c.stats.mean), ShortNumber(c.stats.min), ShortNumber(c.stats.max),
+          c.stats.clipped,
           c.non_finite > 0 ? "  (" + std::to_string(c.non_finite) + " non-finite)" : "");
     }
   }
@@ -390,6 +410,12 @@ nlohmann::json FileInfo::ToJson() const {
                     {"unit", c.unit},
                     {"rms", c.rms},
                     {"peak", c.peak},
+                    {"mean", c.stats.mean},
+                    {"min", c.stats.min},
+                    {"max", c.stats.max},
+                    {"std", c.stats.std},
+                    {"drift", c.stats.drift},
+                    {"clipped", c.stats.clipped},
                     {"non_finite", c.non_finite}});
     }
     series_j.push_back({{"path", s.path},

@@ -10,6 +10,8 @@
 //
 //   rms_c  = sqrt( (1/N_c) sum_k y(k, c)^2 )   over the N_c finite samples of channel c
 //   peak_c = max_k |y(k, c)|                   over the finite samples
+// and mean, min, max, standard deviation, drift and clipped samples as dsp/channel_stats.h
+// defines them; the recorded series (/u, /y, /x) get its offset, drift and clipping notes.
 //
 // Non-finite samples are counted, not included, so a damaged file is still described.
 #pragma once
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "vibiso/core/log.h"
+#include "vibiso/dsp/channel_stats.h"
 
 namespace vibiso {
 
@@ -38,6 +41,7 @@ struct ChannelInfo {
   double rms = 0.0;        // of the finite samples, in `unit`
   double peak = 0.0;       // largest |value| of the finite samples, in `unit`
   int64_t non_finite = 0;  // NaN / Inf samples (a valid vibiso file has none)
+  ChannelStats stats;      // mean, min, max, std, drift, clipped (dsp/channel_stats.h)
 };
 
 struct SeriesInfo {

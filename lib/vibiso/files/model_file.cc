@@ -19,12 +19,15 @@ void WriteValidation(const h5::Location& where, const std::string& name, const V
   g.SetString("one_step", v.one_step_note);
   g.SetString("free_run", v.free_run_note);
   g.SetInt("first_sample", v.first_sample);
+  g.SetInt("free_run_diverged_at", v.free_run_diverged_at);
+  g.SetInt("one_step_diverged_at", v.one_step_diverged_at);
   g.SetInt("whiteness_lags", v.whiteness.lags);
   g.SetDouble("whiteness_band", v.whiteness.band);
   g.SetString("description",
               "fit % = 100 (1 - |y - yhat| / |y - mean y|) per output over samples first_sample.."
               "N-1; whiteness: lags of the one-step residual autocorrelation outside "
-              "+-whiteness_band");
+              "+-whiteness_band; free_run_diverged_at / one_step_diverged_at: the sample where "
+              "that prediction diverged (-1: it did not; its fits are then NaN)");
 }
 
 Eigen::MatrixXd RowsOf(const std::vector<ToneEstimate>& tones, Eigen::VectorXd ToneEstimate::*field,
@@ -92,7 +95,7 @@ void WriteClearBox(const h5::File& f, const IdentifyResult& r) {
   h5::SetSeriesAttributes(
       eta, cb.eta.names, cb.eta.units, cb.eta.fs,
       "disturbance effect eta(k), eq. (16); row j is log sample first_sample + j");
-  eta.SetInt("first_sample", cb.corrupted.model.order());
+  eta.SetInt("first_sample", cb.eta_first_sample);
 
   if (cb.tones) {
     const ToneFitResult& t = *cb.tones;
@@ -196,6 +199,44 @@ void WriteFrf(const h5::File& f, const IdentifyResult& r) {
   WriteValidation(fg, "validation", r.frf->validation);
 }
 
+// /preprocessing: the trend removed before identification, per channel, so a later stage can
+// remove the same from the raw log.
+void WritePreprocessing(const h5::File& f, const IdentifyResult& r) {
+  const IdentifyPreprocessing& pre = r.preprocessing;
+  h5::Group g = f.CreateGroup("preprocessing");
+  g.SetString("description",
+              "removed from the whole record before identification: x - offset - slope_per_s t "
+              "(t = sample / sample_rate_hz, s), fitted on the estimation part");
+  g.SetString("detrend", ToString(pre.detrend));
+  g.SetInt("estimate_first_sample", pre.estimate_first);
+  g.SetInt("estimate_samples", pre.estimate_count);
+  g.SetInt("validate_first_sample", pre.validate_first);
+  g.SetInt("validate_samples", pre.validate_count);
+  auto write = [&g](const std::string& name, const Eigen::VectorXd& v,
+                    const std::vector<std::string>& units, const std::string& suffix) {
+    std::vector<std::string> u = units;
+    for (auto& x : u) x += suffix;
+    g.WriteVector(name, v).SetStrings("units", u);
+  };
+  write("u_offset", pre.u_trend.offset, r.input_units, "");
+  write("u_slope_per_s", pre.u_trend.slope_per_s, r.input_units, "/s");
+  write("y_offset", pre.y_trend.offset, r.output_units, "");
+  write("y_slope_per_s", pre.y_trend.slope_per_s, r.output_units, "/s");
+}
+
+Trend ReadTrend(const h5::Group& g, const std::string& which, DetrendKind kind, Eigen::Index c) {
+  Trend t;
+  t.kind = kind;
+  t.offset = g.ReadVector(which + "_offset");
+  t.slope_per_s = g.ReadVector(which + "_slope_per_s");
+  if (t.offset.size() != c || t.slope_per_s.size() != c || !t.offset.allFinite() ||
+      !t.slope_per_s.allFinite()) {
+    throw InputError(g.Where() + ": " + which + "_offset and " + which + "_slope_per_s must hold " +
+                     std::to_string(c) + " finite values");
+  }
+  return t;
+}
+
 }  // namespace
 
 void WriteModelFile(const IdentifyResult& r, const std::string& path, const Provenance& provenance,
@@ -212,6 +253,8 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
     f.SetStrings("output_names", r.output_names);
     f.SetStrings("output_units", r.output_units);
     f.SetStrings("notes", r.notes);
+    f.SetDouble("plant_spectral_radius", r.plant_spectral_radius);
+    WritePreprocessing(f, r);
     if (r.clearbox) WriteClearBox(f, r);
     if (r.okid) WriteOkid(f, r);
     if (r.frf) WriteFrf(f, r);
@@ -310,6 +353,17 @@ ModelFile ReadModelFile(const std::string& path) {
     mf.observer_gain = g.ReadMatrix("observer_gain");
   }
   if (f.HasGroup("fir")) mf.fir = ReadFirGroup(f, "fir", q, m);
+  if (f.HasGroup("preprocessing")) {
+    h5::Group g = f.OpenGroup("preprocessing");
+    const std::string name = g.GetString("detrend");
+    DetrendKind kind = DetrendKind::kNone;
+    if (!EnumFromName(name, &kind)) {
+      throw InputError(g.WhereAttr("detrend") + ": expected none, mean or linear, got '" + name +
+                       "'");
+    }
+    mf.u_trend = ReadTrend(g, "u", kind, m);
+    mf.y_trend = ReadTrend(g, "y", kind, q);
+  }
   mf.provenance = h5::ReadProvenance(f);
   return mf;
 }

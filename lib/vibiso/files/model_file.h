@@ -56,6 +56,9 @@ struct ModelFile {
   Eigen::MatrixXd observer_gain;
   // frf
   std::optional<FirModel> fir;
+  // The trend identify removed from u and y (kNone, no channels, in files without
+  // /preprocessing): a stage that runs the model on the raw log removes it first.
+  Trend u_trend, y_trend;
   Provenance provenance;
 };
 

@@ -46,7 +46,7 @@ DisturbanceFreeModel RemoveDisturbanceModes(const ArxModel& corrupted, double da
   DisturbanceFreeModel out;
   for (Eigen::Index i = 0; i < n; ++i) {
     // Both members of a pair share |s| and Re(s), hence the same decision.
-    if (ModeFromEigenvalue(lambda(i), fs).damping_ratio < damping_threshold) {
+    if (IsDisturbanceMode(ModeFromEigenvalue(lambda(i), fs), damping_threshold)) {
       ++out.removed_modes;
     } else {
       keep.push_back(i);

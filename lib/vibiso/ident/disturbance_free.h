@@ -28,8 +28,9 @@ struct DisturbanceFreeModel {
   double fit_residual = 0;  // |C_r A_r^p - M O_p| / |C_r A_r^p| of the alpha_bar solve
 };
 
-// Removes every eigenvalue of the canonical form of `corrupted` whose damping ratio (as in
-// modes.h, at fs = 1 / dt) is below damping_threshold, and converts back to ARX. Throws
+// Removes every eigenvalue of the canonical form of `corrupted` that is a disturbance mode
+// (IsDisturbanceMode in modes.h, at fs = 1 / dt: damping ratio below damping_threshold and not
+// outside the unit circle), and converts back to ARX. Throws
 // UsageError for a threshold outside (0, 1] or a model without dt, NumericalError when the modal
 // basis is singular or the reduced model cannot be written as an order-p ARX (fit_residual >
 // 1e-8: reduced model not observable within p steps).

@@ -7,11 +7,13 @@
 #include <complex>
 #include <cstdio>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/core/option_values.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/ident/canonical.h"
 
@@ -68,8 +70,161 @@ void CheckLogForMethod(const Log& log, IdentifyMethod method) {
   }
 }
 
+// A part of the record: samples [first, first + count).
+struct Part {
+  Eigen::Index first = 0, count = 0;
+};
+
+// The part "T0:T1" (s) of an n-sample record at fs names, or `fallback` for "".
+Part ResolvePart(const std::string& text, const std::string& option, double fs, Eigen::Index n,
+                 Part fallback) {
+  if (text.empty()) return fallback;
+  const auto [t0, t1] = ParseRange(text, option, "T0:T1 in seconds", /*allow_empty=*/true);
+  const double duration = static_cast<double>(n) / fs;
+  const double start = t0.value_or(0.0), end = t1.value_or(duration);
+  // Half a sample of slack, so a part written with the record's printed duration still fits.
+  if (!(start >= 0.0 && end > start && end <= duration + 0.5 / fs)) {
+    throw UsageError(option + " " + text + ": expected 0 <= T0 < T1 <= " + ShortNumber(duration) +
+                     " s (the record's duration)");
+  }
+  Part p;
+  p.first = std::min<Eigen::Index>(n - 1, std::llround(start * fs));
+  p.count = std::min<Eigen::Index>(n, std::llround(end * fs)) - p.first;
+  if (p.count < 2) {
+    throw UsageError(option + " " + text + ": holds " + std::to_string(p.count) +
+                     " samples; a part needs at least 2");
+  }
+  return p;
+}
+
+Signals Slice(const Signals& s, Part p) {
+  Signals out;
+  out.data = s.data.middleRows(p.first, p.count);
+  out.fs = s.fs;
+  out.names = s.names;
+  out.units = s.units;
+  return out;
+}
+
+// The u and y of a part of the (detrended) record; no reference or truth.
+Log Slice(const Log& log, Part p) {
+  Log out;
+  out.u = Slice(log.u, p);
+  out.y = Slice(log.y, p);
+  return out;
+}
+
+// A validation made on a part starting at record sample `first`, in record samples.
+void ToRecordSamples(Eigen::Index first, Eigen::Index count, Eigen::Index n, Validation* v) {
+  v->first_sample += first;
+  if (v->free_run_diverged_at >= 0) v->free_run_diverged_at += first;
+  if (v->one_step_diverged_at >= 0) v->one_step_diverged_at += first;
+  if (first == 0 && count == n) return;
+  const std::string where =
+      " (k counts from record sample " + std::to_string(first) + ", the validation part's first)";
+  v->one_step_note += where;
+  v->free_run_note += where;
+}
+
+// The preprocessing notes: offsets, drift, clipping, constant channels.
+void CheckRecord(const Log& log, const IdentifyOptions& o, IdentifyResult* r) {
+  IdentifyPreprocessing& pre = r->preprocessing;
+  pre.u_stats = ComputeChannelStats(log.u.data);
+  pre.y_stats = ComputeChannelStats(log.y.data);
+  const std::string offset_hint = o.detrend == DetrendKind::kNone
+                                      ? "; --detrend mean removes it"
+                                      : "; removed (--detrend " + ToString(o.detrend) + ")";
+  const std::string drift_hint = o.detrend == DetrendKind::kLinear
+                                     ? "; removed (--detrend linear)"
+                                     : "; --detrend linear removes it";
+  for (const Signals* s : {&log.u, &log.y}) {
+    const auto& stats = s == &log.u ? pre.u_stats : pre.y_stats;
+    for (const std::string& n :
+         DataQualityNotes(s->names, s->units, stats, offset_hint, drift_hint)) {
+      r->notes.push_back(n);
+    }
+  }
+}
+
+// A numerical failure of a method on a record with a constant channel is that channel's fault:
+// say so (InputError naming it) instead of the solver's symptom. Other failures pass unchanged.
+[[noreturn]] void ExplainFailure(const Error& e, const Log& est) {
+  if (e.kind() == ErrorKind::kNumerical) {
+    for (const Signals* s : {&est.u, &est.y}) {
+      for (Eigen::Index c = 0; c < s->channels(); ++c) {
+        const auto col = s->data.col(c);
+        if (col.size() > 0 && col.maxCoeff() == col.minCoeff()) {
+          throw InputError("identify: channel " + s->names[static_cast<size_t>(c)] +
+                           " is constant over the estimation part: nothing can be identified "
+                           "through it; leave it out at ingest (--inputs / --outputs) or choose "
+                           "--estimate (" +
+                           e.what() + ")");
+        }
+      }
+    }
+  }
+  throw e;
+}
+
+// The mode with the largest |z| among those that are not disturbances, for the unstable note.
+const Mode* LargestPlantMode(const ModalDecomposition& md) {
+  const Mode* largest = nullptr;
+  for (const Mode& m : md.modes) {
+    if (!m.disturbance && (largest == nullptr || std::abs(m.z) > std::abs(largest->z))) {
+      largest = &m;
+    }
+  }
+  return largest;
+}
+
+// An unstable plant model fails (NumericalError) unless allow_unstable, which notes it.
+void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
+  // OKID has no disturbance modes: an undamped tone in the log becomes a plant mode there.
+  const std::string method_hint =
+      r->method == IdentifyMethod::kOkid
+          ? "; on a log with periodic disturbances use --method clearbox, which separates them"
+          : "";
+  if (md == nullptr) return;
+  const Mode* m = LargestPlantMode(*md);
+  r->plant_spectral_radius = m != nullptr ? std::abs(m->z) : 0.0;
+  r->unstable = !(r->plant_spectral_radius < 1.0);
+  if (!r->unstable) return;
+  const std::string what =
+      "the identified plant model is unstable (spectral radius " +
+      ShortNumber(r->plant_spectral_radius) + ", a mode at " + ShortNumber(m->frequency_hz) +
+      " Hz with damping " + ShortNumber(m->damping_ratio) +
+      "): its free run diverges and a controller designed on it would too; try a lower --order, "
+      "--order auto, --detrend linear or a quieter --estimate part" +
+      method_hint;
+  if (!r->options.allow_unstable) {
+    throw NumericalError("identify: " + what + " (--allow-unstable writes it anyway)");
+  }
+  r->notes.push_back(what + " (written because of --allow-unstable)");
+}
+
+void NoteDivergence(const Validation& v, double fs, const std::string& where, IdentifyResult* r) {
+  if (v.one_step_diverged_at >= 0 && v.one_step_diverged_at != v.free_run_diverged_at) {
+    r->notes.push_back(where + "one-step prediction diverged at record sample " +
+                       std::to_string(v.one_step_diverged_at) +
+                       ": the observer is unstable, so it has no one-step fit");
+  }
+  for (Eigen::Index c = 0; c < v.free_run_fit_pct.size(); ++c) {
+    if (v.free_run_fit_pct(c) < 0.0) {
+      r->notes.push_back(where + "free-run fit of " + r->output_names[static_cast<size_t>(c)] +
+                         " is " + ShortNumber(v.free_run_fit_pct(c), 4) +
+                         " %: the model predicts it worse than its mean does; do not design on "
+                         "it (try another --method, --order or --detrend)");
+    }
+  }
+  if (v.free_run_diverged_at < 0) return;
+  r->notes.push_back(where + "free run diverged at record sample " +
+                     std::to_string(v.free_run_diverged_at) +
+                     " (t = " + ShortNumber(static_cast<double>(v.free_run_diverged_at) / fs) +
+                     " s): the model is unstable, so it has no free-run fit");
+}
+
 ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyResult* r,
-                           Progress* progress) {
+                           Progress* progress, Eigen::Index first_sample) {
   ClearBoxResult cb;
   const double dt = 1.0 / log.fs();
   const Eigen::Index q = log.y.channels();
@@ -116,11 +271,13 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
   cb.eta.fs = log.fs();
   cb.eta.names = log.y.names;
   cb.eta.units = log.y.units;
+  cb.eta_first_sample = first_sample + p;
+  cb.plant_spectral_radius = PlantSpectralRadius(cb.modes);
   progress->Update(3);
   const std::vector<double> starts = ToneStarts(cb.modes, log.fs());
   if (o.refine_tones && !starts.empty()) {
     cb.tones = FitTones(cb.eta.data, log.fs(), starts, o.tone_fit);
-    cb.sensor_tones = ToSensors(*cb.tones, cb.disturbance_free.model, log.fs(), p);
+    cb.sensor_tones = ToSensors(*cb.tones, cb.disturbance_free.model, log.fs(), first_sample + p);
     for (const ToneEstimate& t : cb.tones->tones) {
       if (!t.converged) {
         r->notes.push_back("tone fit started at " + ShortNumber(t.start_hz) +
@@ -130,31 +287,29 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
     }
   }
   progress->Update(4);
-  cb.validation = ValidateArx(cb.corrupted.model, log.y.data, log.u.data, o.whiteness_lags);
   return cb;
 }
 
 OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult* r) {
   OkidOptions ok;
   ok.observer_order = o.order;
-  ok.plant_order_bound = o.plant_order_bound;
+  // Without --plant-order the ERA order (when given) bounds the plant order, else what a
+  // p-step deadbeat observer can represent, p q states.
+  ok.plant_order_bound =
+      o.plant_order_bound > 0
+          ? o.plant_order_bound
+          : (o.model_order > 0 ? o.model_order : o.order * static_cast<int>(log.y.channels()));
   ok.order = o.model_order;
   ok.solver = o.solver;
   OkidStageResult s;
   s.okid = IdentifyOkid(log.y.data, log.u.data, 1.0 / log.fs(), ok);
-  s.modes = DecomposeModes(s.okid.model, ModesOptions{});
-  s.validation = ValidateStateSpace(s.okid.model, s.okid.observer_gain, log.y.data, log.u.data,
-                                    o.whiteness_lags);
+  // Every mode of a state-space model is plant: none is flagged a disturbance.
+  ModesOptions mo;
+  mo.damping_threshold = std::numeric_limits<double>::min();
+  s.modes = DecomposeModes(s.okid.model, mo);
+  for (Mode& mode : s.modes.modes) mode.disturbance = false;
   const StateSpace& m = s.okid.model;
   if (m.states() > 0) {
-    const double model_radius = m.A.eigenvalues().cwiseAbs().maxCoeff();
-    if (!(model_radius < 1.0)) {
-      r->notes.push_back("the identified model is unstable (spectral radius " +
-                         ShortNumber(model_radius) +
-                         "), so its free run diverges: an undamped disturbance in the log or "
-                         "noise at the truncation order; fix --model-order from the singular "
-                         "values, or use --method clearbox on disturbance-corrupted logs");
-    }
     const double radius = s.okid.observer_spectral_radius;
     if (!(radius < 1.0)) {
       r->notes.push_back("the identified observer A - K C is unstable (spectral radius " +
@@ -187,8 +342,24 @@ FrfStageResult RunFrf(const Log& log, const IdentifyOptions& o, IdentifyOptions*
   const int taps = o.fir_taps > 0 ? o.fir_taps : static_cast<int>(s.frf.segment_length / 2);
   used->fir_taps = taps;
   s.fir = FirFromFrf(s.frf, taps);
-  s.validation = ValidateFir(s.fir, log.y.data, log.u.data, o.whiteness_lags);
   return s;
+}
+
+// The identified model's validation on `data` (the validation part, or another log).
+Validation ValidateResult(const IdentifyResult& r, const Log& data) {
+  const int lags = r.options.whiteness_lags;
+  if (r.clearbox) return ValidateArx(r.clearbox->corrupted.model, data.y.data, data.u.data, lags);
+  if (r.okid) {
+    return ValidateStateSpace(r.okid->okid.model, r.okid->okid.observer_gain, data.y.data,
+                              data.u.data, lags);
+  }
+  return ValidateFir(r.frf->fir, data.y.data, data.u.data, lags);
+}
+
+Validation* StoredValidation(IdentifyResult* r) {
+  if (r->clearbox) return &r->clearbox->validation;
+  if (r->okid) return &r->okid->validation;
+  return &r->frf->validation;
 }
 
 // Per output, the mean of the multiple coherence over the bins where it is defined (NaN if none).
@@ -234,6 +405,12 @@ nlohmann::json ValidationJson(const Validation& v, const std::vector<std::string
           {"one_step", v.one_step_note},
           {"free_run", v.free_run_note},
           {"first_sample", v.first_sample},
+          {"one_step_diverged_at_sample", v.one_step_diverged_at >= 0
+                                              ? nlohmann::json(v.one_step_diverged_at)
+                                              : nlohmann::json(nullptr)},
+          {"free_run_diverged_at_sample", v.free_run_diverged_at >= 0
+                                              ? nlohmann::json(v.free_run_diverged_at)
+                                              : nlohmann::json(nullptr)},
           {"whiteness_lags", v.whiteness.lags},
           {"whiteness_band", v.whiteness.band}};
 }
@@ -258,14 +435,180 @@ std::string FitTable(const Validation& v, const std::vector<std::string>& output
       }
       return std::string(b);
     };
+    const std::string free_run =
+        v.free_run_diverged_at >= 0 ? std::string("  diverged") : pct(v.free_run_fit_pct(i));
     std::snprintf(line, sizeof line, "  %-*s  %s  %s  %s\n", static_cast<int>(w),
-                  outputs[c].c_str(), pct(v.one_step_fit_pct(i)).c_str(),
-                  pct(v.free_run_fit_pct(i)).c_str(),
-                  has_w ? (v.whiteness.white[c] ? "white" : "not white") : "-");
+                  outputs[c].c_str(),
+                  v.one_step_diverged_at >= 0 ? "  diverged" : pct(v.one_step_fit_pct(i)).c_str(),
+                  free_run.c_str(), has_w ? (v.whiteness.white[c] ? "white" : "not white") : "-");
     s << line;
   }
   s << "  " << v.one_step_note << "\n  " << v.free_run_note << "\n";
   return s.str();
+}
+
+// --order auto for the clear box: ARX orders 1 .. p_max on the estimation part.
+OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOptions& o,
+                              bool progress) {
+  const Eigen::Index q = est.y.channels(), m = est.u.channels();
+  int p_hi = o.max_order;
+  if (p_hi == 0) {
+    ArxOptions ao;
+    ao.plant_order_bound = o.plant_order_bound;
+    ao.disturbance_frequency_bound = o.tone_bound;
+    p_hi = o.plant_order_bound >= 1 ? 2 * DefaultArxOrder(ao, q) : 20;
+  }
+  // Twice as many equations as unknowns per output on the estimation part, and room for the
+  // residual whiteness lags on the validation part.
+  const Eigen::Index by_est = est.samples() / (1 + 2 * (q + m));
+  const Eigen::Index by_val = val.samples() - o.whiteness_lags - 2;
+  p_hi = static_cast<int>(std::min<Eigen::Index>({p_hi, by_est, by_val}));
+  if (p_hi < 1) {
+    throw UsageError("--order auto: the estimation part (" + std::to_string(est.samples()) +
+                     " samples) and validation part (" + std::to_string(val.samples()) +
+                     ") are too short for even ARX order 1 with " + std::to_string(q) +
+                     " outputs and " + std::to_string(m) + " inputs (need about " +
+                     std::to_string(1 + 2 * (q + m)) + " and " +
+                     std::to_string(o.whiteness_lags + 3) + " samples)");
+  }
+  OrderSelection sel;
+  sel.what = "ARX order p";
+  sel.one_step_score = m == 0;
+  sel.criterion = std::string("ARX order p = 1 .. ") + std::to_string(p_hi) +
+                  " fitted on the estimation part, chosen by the mean " +
+                  (sel.one_step_score ? "one-step" : "free-run") +
+                  " fit on the validation part; AIC decides among fits within " +
+                  ShortNumber(kOrderTiePct) + " point of the best";
+  ModesOptions mo;
+  mo.damping_threshold = o.damping_threshold;
+  Progress step("identify --order auto", p_hi, progress);
+  for (int p = 1; p <= p_hi; ++p) {
+    OrderCandidate c;
+    c.order = p;
+    c.parameters = static_cast<int>(p * q * (q + m));
+    try {
+      ArxOptions ao;
+      ao.order = p;
+      ao.solver = o.solver;
+      const ArxFit fit = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao);
+      c.aic = Aic(fit.residual_rms, fit.equations * q, c.parameters);
+      c.spectral_radius = PlantSpectralRadius(DecomposeModes(ArxCanonical(fit.model), mo));
+      const Validation v = ValidateArx(fit.model, val.y.data, val.u.data, o.whiteness_lags);
+      c.free_run_fit_pct = v.free_run_fit_pct;
+      c.one_step_fit_pct = v.one_step_fit_pct;
+      c.diverged = v.free_run_diverged_at >= 0;
+    } catch (const Error& e) {
+      c.failure = e.what();
+    }
+    sel.candidates.push_back(std::move(c));
+    step.Update(p);
+  }
+  step.Finish();
+  ChooseOrder(&sel);
+  return sel;
+}
+
+// --order auto for OKID: ERA orders n = 1 .. n_max, the observer order from n_max.
+OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOptions& o,
+                               bool progress) {
+  const Eigen::Index q = est.y.channels(), m = est.u.channels();
+  int n_hi = o.max_order > 0 ? o.max_order : (o.plant_order_bound > 0 ? o.plant_order_bound : 10);
+  n_hi = static_cast<int>(std::min<Eigen::Index>(n_hi, val.samples() - o.whiteness_lags - 1));
+  if (n_hi < 1) {
+    throw UsageError("--order auto: the validation part (" + std::to_string(val.samples()) +
+                     " samples) is too short: it needs more than " +
+                     std::to_string(o.whiteness_lags + 1));
+  }
+  OrderSelection sel;
+  sel.what = "state-space order n";
+  sel.criterion = "OKID/ERA order n = 1 .. " + std::to_string(n_hi) +
+                  " on the estimation part, chosen by the mean free-run fit on the validation "
+                  "part; AIC decides among fits within " +
+                  ShortNumber(kOrderTiePct) + " point of the best";
+  Progress step("identify --order auto", n_hi, progress);
+  for (int n = 1; n <= n_hi; ++n) {
+    OrderCandidate c;
+    c.order = n;
+    // A, B, C, D and K of an innovation-form model up to a change of basis.
+    c.parameters = static_cast<int>(n * (m + 2 * q) + q * m);
+    try {
+      OkidOptions ok;
+      ok.plant_order_bound = n_hi;
+      ok.order = n;
+      ok.solver = o.solver;
+      const OkidResult r = IdentifyOkid(est.y.data, est.u.data, 1.0 / est.fs(), ok);
+      c.spectral_radius = r.model.A.eigenvalues().cwiseAbs().maxCoeff();
+      const Validation on_est =
+          ValidateStateSpace(r.model, r.observer_gain, est.y.data, est.u.data, o.whiteness_lags);
+      c.aic = Aic(ResidualRmsFromFit(on_est.one_step_fit_pct, est.y.data), est.samples() * q,
+                  c.parameters);
+      const Validation v =
+          ValidateStateSpace(r.model, r.observer_gain, val.y.data, val.u.data, o.whiteness_lags);
+      c.free_run_fit_pct = v.free_run_fit_pct;
+      c.one_step_fit_pct = v.one_step_fit_pct;
+      c.diverged = v.free_run_diverged_at >= 0;
+    } catch (const Error& e) {
+      c.failure = e.what();
+    }
+    sel.candidates.push_back(std::move(c));
+    step.Update(n);
+  }
+  step.Finish();
+  ChooseOrder(&sel);
+  return sel;
+}
+
+std::string OrderTable(const OrderSelection& sel) {
+  std::ostringstream s;
+  char line[256];
+  s << "order selection (--order auto): " << sel.criterion << "\n";
+  std::snprintf(line, sizeof line, "  %5s  %6s  %10s  %10s  %12s  %8s\n", "order", "params",
+                "free-run %", "one-step %", "AIC", "radius");
+  s << line;
+  for (const OrderCandidate& c : sel.candidates) {
+    if (!c.failure.empty()) {
+      std::snprintf(line, sizeof line, "  %5d  %6d  failed: ", c.order, c.parameters);
+      s << line << c.failure << "\n";
+      continue;
+    }
+    auto pct = [](const Eigen::VectorXd& v) {
+      char b[32];
+      const double x = v.size() > 0 ? v.mean() : std::nan("");
+      std::snprintf(b, sizeof b, "%10.2f", x);
+      return std::string(std::isfinite(x) ? b : "       n/a");
+    };
+    std::snprintf(line, sizeof line, "  %5d  %6d  %10s  %10s  %12.5g  %8.4f  %s\n", c.order,
+                  c.parameters, c.diverged ? "  diverged" : pct(c.free_run_fit_pct).c_str(),
+                  pct(c.one_step_fit_pct).c_str(), c.aic, c.spectral_radius,
+                  c.chosen ? "<- chosen" : (c.spectral_radius >= 1.0 ? "unstable" : ""));
+    s << line;
+  }
+  return s.str();
+}
+
+nlohmann::json OrderJson(const OrderSelection& sel) {
+  nlohmann::json candidates = nlohmann::json::array();
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  auto mean = [&num](const Eigen::VectorXd& v) {
+    return v.size() > 0 ? num(v.mean()) : nlohmann::json();
+  };
+  for (const OrderCandidate& c : sel.candidates) {
+    candidates.push_back({{"order", c.order},
+                          {"parameters", c.parameters},
+                          {"free_run_fit_pct", mean(c.free_run_fit_pct)},
+                          {"one_step_fit_pct", mean(c.one_step_fit_pct)},
+                          {"aic", num(c.aic)},
+                          {"spectral_radius", c.spectral_radius},
+                          {"diverged", c.diverged},
+                          {"eligible", c.eligible},
+                          {"chosen", c.chosen},
+                          {"failure", c.failure}});
+  }
+  return {{"what", sel.what},
+          {"criterion", sel.criterion},
+          {"score", sel.one_step_score ? "one-step" : "free-run"},
+          {"chosen", sel.chosen},
+          {"candidates", candidates}};
 }
 
 // Indexed by IdentifyMethod.
@@ -303,10 +646,15 @@ bool IdentifyOptions::IsValid(std::string* why) const {
     return fail("--plant-order must be >= 1, got " + std::to_string(plant_order_bound));
   }
   if (tone_bound < 0) return fail("--tones must be >= 0, got " + std::to_string(tone_bound));
-  if (method != IdentifyMethod::kFrf && order == 0 && plant_order_bound < 1) {
-    return fail("--order or --plant-order is needed: the " + ToString(method) +
-                " order is chosen from an upper bound on the plant order (eq. 10)");
+  if (automatic_order && method == IdentifyMethod::kFrf) {
+    return fail("--order auto: frf has no model order to choose (its FIR length is --fir-taps)");
   }
+  if (method != IdentifyMethod::kFrf && order == 0 && plant_order_bound < 1 && !automatic_order) {
+    return fail("--order or --plant-order is needed: the " + ToString(method) +
+                " order is chosen from an upper bound on the plant order (eq. 10), or give "
+                "--order auto to choose it by validation");
+  }
+  if (max_order < 0) return fail("max_order must be >= 0, got " + std::to_string(max_order));
   if (!(damping_threshold > 0.0 && damping_threshold <= 1.0)) {
     return fail("--damping-threshold must be in (0, 1] (a damping ratio) or 'auto', got " +
                 ShortNumber(damping_threshold));
@@ -336,6 +684,22 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("identify: " + why);
   CheckLogForMethod(log, options.method);
+  const Eigen::Index n = log.samples();
+  // --order auto needs a validation part apart from the estimation part: by default the first
+  // 2/3 estimate and the last 1/3 validate; a given estimation part leaves the rest.
+  const Eigen::Index two_thirds = 2 * n / 3;
+  const Part est = ResolvePart(options.estimate, "--estimate", log.fs(), n,
+                               options.automatic_order ? Part{0, two_thirds} : Part{0, n});
+  Part rest = est;
+  if (options.automatic_order) {
+    const Eigen::Index end = est.first + est.count;
+    rest = end < n ? Part{end, n - end} : Part{0, est.first};
+    if (rest.count < 2 && options.validate_on.empty()) {
+      throw UsageError("--order auto: --estimate " + options.estimate +
+                       " leaves no validation part; give --validate-on T0:T1");
+    }
+  }
+  const Part val = ResolvePart(options.validate_on, "--validate-on", log.fs(), n, rest);
   IdentifyResult r;
   r.method = options.method;
   r.options = options;
@@ -345,21 +709,69 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
   r.input_units = log.u.units;
   r.output_names = log.y.names;
   r.output_units = log.y.units;
-  Progress progress("identify " + ToString(options.method), 4, progress_on);
-  switch (options.method) {
-    case IdentifyMethod::kClearBox:
-      r.clearbox = RunClearBox(log, options, &r, &progress);
-      r.options.order = r.clearbox->corrupted.model.order();
-      break;
-    case IdentifyMethod::kOkid:
-      r.okid = RunOkid(log, options, &r);
-      r.options.order = r.okid->okid.observer_order;
-      break;
-    case IdentifyMethod::kFrf:
-      r.frf = RunFrf(log, options, &r.options);
-      break;
+  CheckRecord(log, options, &r);
+
+  // Detrend the whole record with the trend of the estimation part.
+  IdentifyPreprocessing& pre = r.preprocessing;
+  pre.detrend = options.detrend;
+  pre.estimate_first = est.first;
+  pre.estimate_count = est.count;
+  pre.validate_first = val.first;
+  pre.validate_count = val.count;
+  Log work;
+  work.u = log.u;
+  work.y = log.y;
+  pre.u_trend = FitTrend(log.u.data, options.detrend, log.fs(), est.first, est.count);
+  pre.y_trend = FitTrend(log.y.data, options.detrend, log.fs(), est.first, est.count);
+  RemoveTrend(pre.u_trend, log.fs(), 0, work.u.data);
+  RemoveTrend(pre.y_trend, log.fs(), 0, work.y.data);
+  const Log estimation = Slice(work, est);
+
+  IdentifyOptions chosen = options;
+  try {
+    if (options.automatic_order) {
+      const Log validation = Slice(work, val);
+      if (options.method == IdentifyMethod::kOkid) {
+        r.order_selection = SelectOkidOrder(estimation, validation, options, progress_on);
+        chosen.model_order = r.order_selection->chosen;
+        chosen.plant_order_bound = static_cast<int>(r.order_selection->candidates.size());
+        chosen.order = 0;
+      } else {
+        r.order_selection = SelectArxOrder(estimation, validation, options, progress_on);
+        chosen.order = r.order_selection->chosen;
+      }
+    }
+    // The options as used: the order chosen is recorded as a number (provenance and --json), the
+    // table of candidates in order_selection.
+    r.options.automatic_order = false;
+    Progress progress("identify " + ToString(options.method), 4, progress_on);
+    switch (options.method) {
+      case IdentifyMethod::kClearBox:
+        r.clearbox = RunClearBox(estimation, chosen, &r, &progress, est.first);
+        r.options.order = r.clearbox->corrupted.model.order();
+        GuardStability(&r.clearbox->modes, &r);
+        break;
+      case IdentifyMethod::kOkid:
+        r.okid = RunOkid(estimation, chosen, &r);
+        r.options.order = r.okid->okid.observer_order;
+        if (options.automatic_order) {
+          r.options.model_order = r.okid->okid.order;
+          r.options.plant_order_bound = chosen.plant_order_bound;
+        }
+        GuardStability(&r.okid->modes, &r);
+        break;
+      case IdentifyMethod::kFrf:
+        r.frf = RunFrf(estimation, chosen, &r.options);
+        break;
+    }
+    Validation* v = StoredValidation(&r);
+    *v = ValidateResult(r, Slice(work, val));
+    ToRecordSamples(val.first, val.count, n, v);
+    NoteDivergence(*v, log.fs(), "", &r);
+    progress.Finish();
+  } catch (const Error& e) {
+    ExplainFailure(e, estimation);
   }
-  progress.Finish();
   return r;
 }
 
@@ -375,15 +787,15 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
   }
   CrossValidation cv;
   cv.path = path;
-  const int lags = r->options.whiteness_lags;
-  if (r->clearbox) {
-    cv.validation = ValidateArx(r->clearbox->corrupted.model, other.y.data, other.u.data, lags);
-  } else if (r->okid) {
-    cv.validation = ValidateStateSpace(r->okid->okid.model, r->okid->okid.observer_gain,
-                                       other.y.data, other.u.data, lags);
-  } else if (r->frf) {
-    cv.validation = ValidateFir(r->frf->fir, other.y.data, other.u.data, lags);
-  }
+  // The same trend as the identification log's (its time origin at that record's start): a
+  // second record of the same rig sits on the same sensor offsets.
+  Log detrended;
+  detrended.u = other.u;
+  detrended.y = other.y;
+  RemoveTrend(r->preprocessing.u_trend, other.fs(), 0, detrended.u.data);
+  RemoveTrend(r->preprocessing.y_trend, other.fs(), 0, detrended.y.data);
+  cv.validation = ValidateResult(*r, detrended);
+  NoteDivergence(cv.validation, other.fs(), path + ": ", r);
   r->cross_validation = std::move(cv);
 }
 
@@ -392,6 +804,15 @@ std::string IdentifyResult::BriefReport() const {
   char line[512];
   s << "identify " << ToString(method) << ": " << samples << " samples at " << ShortNumber(fs)
     << " Hz, " << input_names.size() << " inputs, " << output_names.size() << " outputs\n";
+  const IdentifyPreprocessing& pre = preprocessing;
+  s << "detrend " << ToString(pre.detrend) << "; estimation on samples " << pre.estimate_first
+    << " .. " << pre.estimate_first + pre.estimate_count - 1 << ", validation on samples "
+    << pre.validate_first << " .. " << pre.validate_first + pre.validate_count - 1
+    << (pre.validate_first == pre.estimate_first && pre.validate_count == pre.estimate_count
+            ? " (the same: in-sample fits)"
+            : "")
+    << "\n";
+  if (order_selection) s << OrderTable(*order_selection);
   if (clearbox) {
     const ClearBoxResult& cb = *clearbox;
     s << "ARX order " << cb.corrupted.model.order();
@@ -537,10 +958,13 @@ nlohmann::json IdentifyResult::ToJson() const {
                                                           : nlohmann::json(nullptr)},
            {"damping_ratio", m.damping_ratio}}));
     }
-    j["okid"] = {
-        {"observer_order", o.observer_order}, {"order", o.order},
-        {"order_rule", o.order_rule},         {"singular_values", VectorJson(o.singular_values)},
-        {"condition", o.condition},           {"modes", modes}};
+    j["okid"] = {{"observer_order", o.observer_order},
+                 {"order", o.order},
+                 {"observer_spectral_radius", o.observer_spectral_radius},
+                 {"order_rule", o.order_rule},
+                 {"singular_values", VectorJson(o.singular_values)},
+                 {"condition", o.condition},
+                 {"modes", modes}};
     j["validation"] = ValidationJson(okid->validation, output_names);
   }
   if (frf) {
@@ -559,6 +983,33 @@ nlohmann::json IdentifyResult::ToJson() const {
     j["cross_validation"] = ValidationJson(cross_validation->validation, output_names);
     j["cross_validation"]["path"] = cross_validation->path;
   }
+  if (order_selection) j["order_selection"] = OrderJson(*order_selection);
+  j["plant_spectral_radius"] = plant_spectral_radius;
+  j["unstable"] = unstable;
+  const IdentifyPreprocessing& pre = preprocessing;
+  nlohmann::json channels = nlohmann::json::array();
+  auto add = [&channels](const std::vector<std::string>& names,
+                         const std::vector<ChannelStats>& stats, const Trend& trend) {
+    for (size_t c = 0; c < names.size() && c < stats.size(); ++c) {
+      const Eigen::Index i = static_cast<Eigen::Index>(c);
+      channels.push_back(
+          {{"name", names[c]},
+           {"mean", stats[c].mean},
+           {"min", stats[c].min},
+           {"max", stats[c].max},
+           {"std", stats[c].std},
+           {"drift", stats[c].drift},
+           {"clipped", stats[c].clipped},
+           {"offset_removed", i < trend.offset.size() ? trend.offset(i) : 0.0},
+           {"slope_removed_per_s", i < trend.slope_per_s.size() ? trend.slope_per_s(i) : 0.0}});
+    }
+  };
+  add(input_names, pre.u_stats, pre.u_trend);
+  add(output_names, pre.y_stats, pre.y_trend);
+  j["preprocessing"] = {
+      {"detrend", ToString(pre.detrend)},       {"estimate_first_sample", pre.estimate_first},
+      {"estimate_samples", pre.estimate_count}, {"validate_first_sample", pre.validate_first},
+      {"validate_samples", pre.validate_count}, {"channels", channels}};
   j["notes"] = notes;
   return j;
 }

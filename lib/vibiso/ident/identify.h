@@ -24,12 +24,15 @@
 #include "vibiso/core/log.h"
 #include "vibiso/core/signals.h"
 #include "vibiso/core/state_space.h"
+#include "vibiso/dsp/channel_stats.h"
+#include "vibiso/dsp/detrend.h"
 #include "vibiso/dsp/fir.h"
 #include "vibiso/dsp/frf.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/disturbance_free.h"
 #include "vibiso/ident/modes.h"
 #include "vibiso/ident/okid.h"
+#include "vibiso/ident/order_selection.h"
 #include "vibiso/ident/tone_fit.h"
 #include "vibiso/ident/validation.h"
 
@@ -51,6 +54,16 @@ struct EnumCount<ArxSolver> : std::integral_constant<int, 3> {};
 struct IdentifyOptions {
   IdentifyMethod method = IdentifyMethod::kClearBox;
 
+  // Preprocessing (dsp/detrend.h): the trend is fitted on the estimation part of u and y and
+  // removed from the whole record before any method runs; the model file records it.
+  DetrendKind detrend = DetrendKind::kMean;
+  // Estimation and validation parts, "T0:T1" in s from the record's start (a side may be empty:
+  // the record's start / end). estimate "" = the whole record (the first 2/3 with --order auto);
+  // validate_on "" = the estimation part (the rest of the record with --order auto).
+  std::string estimate, validate_on;
+  // Write a model whose plant part is unstable (spectral radius >= 1) instead of failing.
+  bool allow_unstable = false;
+
   // clearbox: ARX order p >= 1; 0 = the smallest p of eq. (10), p >= (n + 2 f + 1) / q, from
   // plant_order_bound (n) and tone_bound (f). eq. (10) is a lower bound: close, low-frequency
   // tones in oversampled, noisy data need a much higher p (the paper: "the accuracy of the
@@ -58,7 +71,15 @@ struct IdentifyOptions {
   // okid: the observer order p (0 = automatic from plant_order_bound).
   int order = 0;
   int plant_order_bound = 0;  // n >= 1, needed when order == 0
-  int tone_bound = 0;         // f >= 0
+  // --order auto (ident/order_selection.h): clearbox chooses the ARX order p, okid the ERA model
+  // order n (its observer order then follows from the largest candidate), each from 1 to
+  // max_order (0 = automatic: clearbox 2 x the eq. (10) order when plant_order_bound is given,
+  // else 20; okid plant_order_bound, else 10), fewer when the estimation part cannot support
+  // them. The estimation part defaults to the first 2/3 of the record, the validation part to
+  // the rest.
+  bool automatic_order = false;
+  int max_order = 0;
+  int tone_bound = 0;  // f >= 0
   // Modes with damping ratio below this are disturbances, (0, 1]. Default 1 %.
   double damping_threshold = 0.01;
   // Use the largest-gap suggestion (modes.h) instead of damping_threshold when there is one.
@@ -85,8 +106,16 @@ struct IdentifyOptions {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("method", &method, {"", "clearbox, okid or frf"});
-    a->Visit("order", &order,
-             {"", "clear box ARX order p / OKID observer order; 0 = automatic", AtLeast(0)});
+    a->Visit("detrend", &detrend, {"", "none, mean or linear, fitted on the estimation part"});
+    a->Visit("estimate", &estimate, {"s", "estimation part T0:T1; empty = whole record"});
+    a->Visit("validate_on", &validate_on, {"s", "validation part T0:T1; empty = estimation part"});
+    a->Visit("allow_unstable", &allow_unstable, {"", "write an unstable plant model anyway"});
+    a->Visit(
+        "order", IntegerOrAuto{&order, &automatic_order},
+        {"", "clear box ARX order p / OKID observer order; 0 = from eq. (10); auto = by validation",
+         AtLeast(0)});
+    a->Visit("max_order", &max_order,
+             {"", "largest order --order auto tries; 0 = automatic", AtLeast(0)});
     a->Visit("plant_order", &plant_order_bound,
              {"", "upper bound n on the plant order, for eq. (10)", AtLeast(0)});
     a->Visit("tones", &tone_bound, {"", "upper bound f on the number of tones", AtLeast(0)});
@@ -120,15 +149,27 @@ struct SensorTone {
   Eigen::VectorXd phase_rad;  // q, at log sample 0
 };
 
+// What was done to the log before identification, and what the raw record looked like.
+struct IdentifyPreprocessing {
+  DetrendKind detrend = DetrendKind::kNone;
+  Trend u_trend, y_trend;  // removed from the whole record (time origin at its sample 0)
+  // Estimation and validation parts, record samples [first, first + count).
+  Eigen::Index estimate_first = 0, estimate_count = 0;
+  Eigen::Index validate_first = 0, validate_count = 0;
+  std::vector<ChannelStats> u_stats, y_stats;  // of the raw record
+};
+
 struct ClearBoxResult {
   ArxFit corrupted;                       // alpha, beta of eq. (9), residual, condition, solver
   int order_from_eq10 = 0;                // the eq. (10) bound (0 when it could not be computed)
   ModalDecomposition modes;               // every mode of A_p, disturbance flag applied
   DisturbanceFreeModel disturbance_free;  // alpha_bar, beta_bar (eq. 15), reduced model
-  Signals eta;                            // eq. (16), (N - p) x q, sample j is log sample p + j
+  Signals eta;                            // eq. (16), (N - p) x q on the estimation part
+  Eigen::Index eta_first_sample = 0;      // eta row j is record sample eta_first_sample + j
   std::optional<ToneFitResult> tones;     // refine_tones and at least one disturbance
   std::vector<SensorTone> sensor_tones;   // the fitted tones referred to the sensors
-  Validation validation;                  // of the corrupted ARX on the log
+  Validation validation;                  // of the corrupted ARX on the validation part
+  double plant_spectral_radius = 0.0;     // largest |z| of the modes kept (PlantSpectralRadius)
 };
 
 struct OkidStageResult {
@@ -161,6 +202,12 @@ struct IdentifyResult {
   std::optional<OkidStageResult> okid;
   std::optional<FrfStageResult> frf;
   std::optional<CrossValidation> cross_validation;
+  IdentifyPreprocessing preprocessing;
+  std::optional<OrderSelection> order_selection;  // --order auto
+  // Spectral radius of the identified plant model (disturbance modes excluded; 0 for an FIR), and
+  // whether it is >= 1. An unstable plant fails Identify unless options.allow_unstable.
+  double plant_spectral_radius = 0.0;
+  bool unstable = false;
   std::vector<std::string> notes;  // warnings for people, one line each
 
   // The console summary: the mode table (like the paper's Fig. 5), tones, fit figures.
@@ -169,10 +216,13 @@ struct IdentifyResult {
   nlohmann::json ToJson() const;
 };
 
-// Runs options.method on the log's u and y. Throws UsageError for invalid options, InputError
-// for data the method cannot use (no inputs for okid/frf, too few samples for the order),
-// NumericalError for a singular regressor or a failed decomposition. `progress`: draw stage
-// progress on stderr (only if it is a terminal).
+// Runs options.method on the log's u and y: detrends (options.detrend, fitted on the estimation
+// part), fits on the estimation part and validates on the validation part. Notes warn of
+// offsets, drift, clipping and constant channels in the raw record. Throws UsageError for invalid
+// options or a part outside the record, InputError for data the method cannot use (no inputs
+// for okid/frf, too few samples for the order), NumericalError for a singular regressor, a
+// failed decomposition, or an unstable plant model without options.allow_unstable. `progress`: draw
+// stage progress on stderr (only if it is a terminal).
 IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool progress = false);
 
 // Validates result's model on another log with the same channels (InputError otherwise) and

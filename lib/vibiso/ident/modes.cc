@@ -19,6 +19,19 @@ constexpr double kDampingFloor = 1e-12;
 
 }  // namespace
 
+bool IsDisturbanceMode(const Mode& mode, double damping_threshold) {
+  return mode.damping_ratio < damping_threshold &&
+         std::abs(mode.z) <= 1.0 + kDisturbanceRadiusTolerance;
+}
+
+double PlantSpectralRadius(const ModalDecomposition& modes) {
+  double radius = 0.0;
+  for (const Mode& m : modes.modes) {
+    if (!m.disturbance) radius = std::max(radius, std::abs(m.z));
+  }
+  return radius;
+}
+
 Mode ModeFromEigenvalue(std::complex<double> z, double fs) {
   Mode mode;
   mode.z = z;
@@ -138,7 +151,7 @@ ModalDecomposition DecomposeModes(const StateSpace& model, const ModesOptions& o
   for (Eigen::Index k = 0; k < n; ++k) {
     Mode mode = modes[order[k]];
     mode.pair = partner[order[k]] >= 0 ? position[partner[order[k]]] : -1;
-    mode.disturbance = mode.damping_ratio < result.threshold_used;
+    mode.disturbance = IsDisturbanceMode(mode, result.threshold_used);
     result.modes.push_back(mode);
   }
   return result;

@@ -19,8 +19,11 @@
 // input unit. It is unreliable when T is ill conditioned (eigenvector_rcond small: near-defective
 // A_p, repeated poles).
 //
-// Disturbance modes are modes with damping_ratio < threshold: periodic disturbances are
-// undamped, so the ARX places them on (or, with noise, just inside) the unit circle.
+// Disturbance modes are modes with damping_ratio < threshold that lie on, inside or within
+// kDisturbanceRadiusTolerance outside the unit circle: periodic disturbances are undamped, so the
+// ARX places them on (or, with noise, just inside) the unit circle. A mode further outside has
+// negative damping, below any threshold, but it is a model that grows, not a tone: it is never a
+// disturbance, and it leaves the model unstable (IdentifyResult's notes say so).
 #pragma once
 
 #include <Eigen/Core>
@@ -36,7 +39,7 @@ struct Mode {
   double frequency_hz = 0.0;   // |s| / (2 pi), Hz
   double damping_ratio = 0.0;  // -Re(s) / |s|
   double magnitude = 0.0;      // |Omega(:, i)| |Gamma(i, :)|, output units per input unit
-  bool disturbance = false;    // damping_ratio < ModalDecomposition::threshold_used
+  bool disturbance = false;    // IsDisturbanceMode(*this, ModalDecomposition::threshold_used)
   int pair = -1;               // index (in modes) of the complex conjugate partner; -1 if real
 };
 
@@ -58,6 +61,18 @@ struct ModalDecomposition {
   double suggested_threshold = 0.0;  // gap-rule suggestion; NaN when there is no gap
   double eigenvector_rcond = 0.0;    // reciprocal condition estimate of T (1 = orthogonal)
 };
+
+// How far outside the unit circle (in |z| - 1) an undamped mode may sit and still be a
+// disturbance: noise moves an identified tone by about its frequency standard error, far less
+// than this; at 1e-3 a mode grows by e (one neper) in 1000 samples, a model error, not a tone.
+inline constexpr double kDisturbanceRadiusTolerance = 1e-3;
+
+// The rule above for one mode.
+bool IsDisturbanceMode(const Mode& mode, double damping_threshold);
+
+// The largest |z| of the modes that are not disturbances (0 when there are none): the spectral
+// radius of the plant part of the model, >= 1 when that part is unstable.
+double PlantSpectralRadius(const ModalDecomposition& modes);
 
 // Continuous equivalent of one discrete eigenvalue at sample rate fs > 0 Hz (see above).
 Mode ModeFromEigenvalue(std::complex<double> z, double fs);

@@ -39,6 +39,25 @@ ArxModel WithInputs(const ArxModel& model, Eigen::Index m) {
   return full;
 }
 
+// The limit above which a free-run sample has diverged (see Validation::free_run_diverged_at).
+double DivergenceLimit(const Eigen::Ref<const Eigen::MatrixXd>& y) {
+  const double scale = y.size() > 0 ? y.cwiseAbs().maxCoeff() : 0.0;
+  return kDivergedFactor * (scale > 0.0 ? scale : 1.0);
+}
+
+bool Diverged(const Eigen::Ref<const Eigen::VectorXd>& sample, double limit) {
+  // Written so that NaN counts as diverged.
+  return !(sample.cwiseAbs().maxCoeff() <= limit);
+}
+
+// The fit over a prediction that stopped at `at` (-1 = ran to the end): NaN for every output
+// when it stopped.
+Eigen::VectorXd FreeRunFit(const Eigen::Ref<const Eigen::MatrixXd>& y,
+                           const Eigen::Ref<const Eigen::MatrixXd>& yhat, Eigen::Index at) {
+  if (at < 0) return FitPercent(y, yhat);
+  return Eigen::VectorXd::Constant(y.cols(), std::numeric_limits<double>::quiet_NaN());
+}
+
 }  // namespace
 
 Eigen::VectorXd FitPercent(const Eigen::Ref<const Eigen::MatrixXd>& y,
@@ -139,14 +158,19 @@ Validation ValidateArx(const ArxModel& model, const Eigen::Ref<const Eigen::Matr
   Eigen::MatrixXd ys(q, n);
   ys.leftCols(p) = y.topRows(p).transpose();
   const Eigen::MatrixXd ut = u.transpose();
+  const double limit = DivergenceLimit(y);
   for (Eigen::Index k = p; k < n; ++k) {
     ys.col(k).setZero();
     for (int i = 0; i < p; ++i) {
       ys.col(k).noalias() += full.alpha[i] * ys.col(k - 1 - i);
       if (m > 0) ys.col(k).noalias() += full.beta[i] * ut.col(k - 1 - i);
     }
+    if (Diverged(ys.col(k), limit)) {
+      v.free_run_diverged_at = k;
+      break;
+    }
   }
-  v.free_run_fit_pct = FitPercent(y_fit, ys.rightCols(n - p).transpose());
+  v.free_run_fit_pct = FreeRunFit(y_fit, ys.rightCols(n - p).transpose(), v.free_run_diverged_at);
   v.free_run_note = std::string("free-run: ") +
                     (m > 0 ? "ARX recursion driven by u alone"
                            : "free response of the AR recursion (no inputs)") +
@@ -207,18 +231,23 @@ Validation ValidateStateSpace(const StateSpace& model, const Eigen::Ref<const Ei
     // Minimum-norm solution: unobservable directions of x(0) do not affect y and are set to 0.
     x0 = obs.completeOrthogonalDecomposition().solve(rhs);
   }
-  Eigen::MatrixXd free_run(q, n);
+  Eigen::MatrixXd free_run = Eigen::MatrixXd::Zero(q, n);
   {
+    const double limit = DivergenceLimit(y);
     Eigen::VectorXd x = x0, next(nx);
     for (Eigen::Index k = 0; k < n; ++k) {
       free_run.col(k).noalias() = model.C * x;
       free_run.col(k).noalias() += model.D * ut.col(k);
+      if (Diverged(free_run.col(k), limit)) {
+        v.free_run_diverged_at = k;
+        break;
+      }
       next.noalias() = model.A * x;
       next.noalias() += model.B * ut.col(k);
       x.swap(next);
     }
   }
-  v.free_run_fit_pct = FitPercent(y, free_run.transpose());
+  v.free_run_fit_pct = FreeRunFit(y, free_run.transpose(), v.free_run_diverged_at);
   v.free_run_note =
       "free-run: simulation driven by u alone from x(0) fitted by least squares to the first M = "
       "min(N, 10 n) = " +
@@ -226,12 +255,17 @@ Validation ValidateStateSpace(const StateSpace& model, const Eigen::Ref<const Ei
       " states; minimum-norm, |x(0)| = " + std::to_string(x0.norm()) + "); fit over k = 0 .. " +
       std::to_string(n - 1);
 
-  Eigen::MatrixXd one_step(q, n);
+  Eigen::MatrixXd one_step = Eigen::MatrixXd::Zero(q, n);
   if (observer) {
+    const double limit = DivergenceLimit(y);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(nx), next(nx), innov(q);
     for (Eigen::Index k = 0; k < n; ++k) {
       one_step.col(k).noalias() = model.C * x;
       one_step.col(k).noalias() += model.D * ut.col(k);
+      if (Diverged(one_step.col(k), limit)) {
+        v.one_step_diverged_at = k;
+        break;
+      }
       innov = yt.col(k) - one_step.col(k);
       next.noalias() = model.A * x;
       next.noalias() += model.B * ut.col(k);
@@ -249,7 +283,8 @@ Validation ValidateStateSpace(const StateSpace& model, const Eigen::Ref<const Ei
         "least squares, see free-run); fit over k = 0 .. " +
         std::to_string(n - 1);
   }
-  v.one_step_fit_pct = FitPercent(y, one_step.transpose());
+  if (!observer) v.one_step_diverged_at = v.free_run_diverged_at;
+  v.one_step_fit_pct = FreeRunFit(y, one_step.transpose(), v.one_step_diverged_at);
   v.whiteness = ResidualWhiteness(y - one_step.transpose(), whiteness_lags);
   return v;
 }

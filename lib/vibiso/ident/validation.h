@@ -55,7 +55,19 @@ struct Validation {
   std::string free_run_note;         // the free-run initial condition, one line
   Eigen::Index first_sample = 0;     // fits cover samples first_sample .. N-1
   Whiteness whiteness;               // of the one-step residual
+  // The sample (of the y given) at which the free run left the data's scale: a value not finite
+  // or above kDivergedFactor times the largest measured |y|. The model is then unstable (or
+  // marginally so with a growing input), the free run stopped there and free_run_fit_pct is NaN.
+  // -1 = the free run stayed bounded.
+  Eigen::Index free_run_diverged_at = -1;
+  // The same for the one-step prediction of a state-space model whose observer A - K C is
+  // unstable (its one-step fits are then NaN); an ARX one-step prediction cannot diverge.
+  Eigen::Index one_step_diverged_at = -1;
 };
+
+// A free-run output this many times the largest measured |y| has diverged: no stable model of the
+// data gets within orders of magnitude of it.
+inline constexpr double kDivergedFactor = 1e6;
 
 // ARX model on y (N x q), u (N x m): one-step from ArxResidual; free-run from the recursion
 // with y(k) = measured y(k) for k < p, then its own outputs. Both over k = p .. N-1

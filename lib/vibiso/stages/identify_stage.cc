@@ -43,7 +43,25 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   IdentifyOptions o;
   if (!q.config.empty()) ApplyIdentifyToml(ReadText(q.config), q.config, &o);
   if (q.method) o.method = *q.method;
-  if (q.order) o.order = *q.order;
+  if (q.order) {
+    if (*q.order == "auto") {
+      o.automatic_order = true;
+    } else {
+      size_t used = 0;
+      long v = -1;
+      try {
+        v = std::stol(*q.order, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != q.order->size() || v < 1 || v > 100000) {
+        throw UsageError("--order: expected a whole number >= 1 or 'auto', got '" + *q.order + "'");
+      }
+      o.order = static_cast<int>(v);
+      o.automatic_order = false;
+    }
+  }
+  if (q.max_order) o.max_order = *q.max_order;
   if (q.plant_order) o.plant_order_bound = *q.plant_order;
   if (q.tones) o.tone_bound = *q.tones;
   if (q.damping_threshold) {
@@ -73,6 +91,10 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   if (q.segment_length) o.welch.segment_length = *q.segment_length;
   if (q.overlap) o.welch.overlap = *q.overlap;
   if (q.refine_tones) o.refine_tones = *q.refine_tones;
+  if (q.detrend) o.detrend = *q.detrend;
+  if (q.estimate) o.estimate = *q.estimate;
+  if (q.validate_on) o.validate_on = *q.validate_on;
+  if (q.allow_unstable) o.allow_unstable = *q.allow_unstable;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError("identify: " + why);
   return o;

@@ -3,9 +3,9 @@
 // log, and write the model file atomically with provenance.
 //
 // Study files: the [identify] table of a scenario/study TOML (docs/scenarios.md) may hold
-//   method, order, plant_order, tones, damping_threshold (number or "auto"), solver,
-//   refine_tones, tone_max_iterations, model_order, segment_length, overlap, window,
-//   remove_mean, fir_taps, whiteness_lags
+//   method, detrend, estimate, validate_on, allow_unstable, order, plant_order, tones,
+//   damping_threshold (number or "auto"), solver, refine_tones, tone_max_iterations,
+//   model_order, segment_length, overlap, window, remove_mean, fir_taps, whiteness_lags
 // with the meanings of IdentifyOptions (ident/identify.h); flags given on the command line win.
 #pragma once
 
@@ -25,9 +25,13 @@ struct IdentifyRequest {
   std::optional<std::string> damping_threshold;  // a damping ratio or "auto"
   std::optional<ArxSolver> solver;
   std::optional<WindowKind> window;
-  std::optional<int> order, plant_order, tones, model_order, fir_taps, segment_length;
+  std::optional<std::string> order;  // a number or "auto"
+  std::optional<int> plant_order, tones, model_order, fir_taps, segment_length, max_order;
   std::optional<double> overlap;
   std::optional<bool> refine_tones;
+  std::optional<DetrendKind> detrend;
+  std::optional<std::string> estimate, validate_on;  // "T0:T1" in s
+  std::optional<bool> allow_unstable;
   std::string validate;      // --validate other.h5 ("" = none)
   std::string output;        // -o MODEL.h5
   std::string command_line;  // for provenance

@@ -7,6 +7,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/option_values.h"
+#include "vibiso/dsp/detrend.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
@@ -200,9 +201,20 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
         identified ? plant
                    : (from_model = PlantFromModel(model_file(
                           "a recorded log's uncontrolled record is y - G u with G identified")));
-    y0 = UncontrolledFromRecording(log.y, log.u, g);
+    // The model describes the record less the trend identify removed: remove the same trend
+    // from the raw u and y first, or the offset and drift would dominate y0 and every metric.
+    const ModelFile& trends = *mf;
+    Signals u = log.u, y = log.y;
+    if (trends.u_trend.offset.size() == u.channels()) RemoveTrend(trends.u_trend, fs, 0, u.data);
+    if (trends.y_trend.offset.size() == y.channels()) RemoveTrend(trends.y_trend, fs, 0, y.data);
+    y0 = UncontrolledFromRecording(y, u, g);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
                       g.source + "); it holds what the model gets wrong");
+    if (trends.y_trend.kind != DetrendKind::kNone) {
+      s.notes.push_back("recorded log: the trend identify removed (--detrend " +
+                        ToString(trends.y_trend.kind) + ", " + q.model +
+                        " /preprocessing) is removed from u and y before y - G u");
+    }
   }
 
   // Actuator limits.

@@ -15,6 +15,7 @@
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/core/toml_text.h"
+#include "vibiso/dsp/channel_stats.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/ingest/mat_reader.h"
@@ -337,6 +338,7 @@ std::string IngestResult::BriefReport() const {
   if (x) s += ", " + std::to_string(x->size()) + " x";
   s += ") at " + RoundTripNumber(fs) + " Hz (" + RoundTripNumber(duration_s) + " s) from " + input +
        " (" + format_detail + ")";
+  for (const auto& n : notes) s += "\nnote: " + n;
   return s;
 }
 
@@ -507,9 +509,11 @@ IngestResult Ingest(const IngestOptions& o) {
   const Eigen::Index block_rows = static_cast<Eigen::Index>(o.write.chunk_rows);
   Eigen::MatrixXd block(block_rows, width);
   LogWriter writer(o.output, fs, r.u, r.y, r.x, prov, o.write, {in});
+  ChannelStatsAccumulator stats(width);
   auto append = [&](Eigen::Index n) {
     auto rows = block.topRows(n);
     writer.Append(rows.leftCols(m), rows.middleCols(m, q), rows.rightCols(nx));
+    stats.Add(rows);
   };
   std::vector<const Channel*> ordered;
   for (const auto* group : {&sel.u, &sel.y, &sel.x}) {
@@ -573,6 +577,20 @@ IngestResult Ingest(const IngestOptions& o) {
 
   r.duration_s = static_cast<double>(r.rows) / fs;
   writer.Close();
+  const std::vector<ChannelStats> all = stats.Finish();
+  size_t first = 0;
+  for (const ChannelSet* set : {&r.u, &r.y, r.x ? &*r.x : nullptr}) {
+    if (set == nullptr) continue;
+    const std::vector<ChannelStats> part(
+        all.begin() + static_cast<std::ptrdiff_t>(first),
+        all.begin() + static_cast<std::ptrdiff_t>(first + set->size()));
+    for (const std::string& n :
+         DataQualityNotes(set->names, set->units, part, "; identify --detrend removes it",
+                          "; identify --detrend linear removes it")) {
+      r.notes.push_back(n);
+    }
+    first += set->size();
+  }
   return r;
 }
 

@@ -67,7 +67,10 @@ struct IngestResult {
   int64_t bytes_read = 0;   // size of the input file
   ChannelSet u, y;
   std::optional<ChannelSet> x;
-  // "log.h5: 2048 rows x (2 u, 2 y) at 1 Hz (2048 s) from CD_player_arm.dat".
+  // Offsets, drift, clipping and constant channels in the record (dsp/channel_stats.h), one line
+  // each, "<channel>: ...".
+  std::vector<std::string> notes;
+  // "log.h5: 2048 rows x (2 u, 2 y) at 1 Hz (2048 s) from CD_player_arm.dat", then the notes.
   std::string BriefReport() const;
 };
 
