@@ -8,6 +8,7 @@ add_executable(vibiso
   cmd_replay.cc
   cmd_lqff.cc
   cmd_report.cc
+  cmd_lines.cc
 )
 vibiso_use_pch(vibiso LIB)
 target_link_libraries(vibiso PRIVATE

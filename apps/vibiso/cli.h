@@ -93,5 +93,6 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags);
 void RegisterReplay(CLI::App& app, GlobalFlags& flags);
 void RegisterLqff(CLI::App& app, GlobalFlags& flags);
 void RegisterReport(CLI::App& app, GlobalFlags& flags);
+void RegisterLines(CLI::App& app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterLqff(app, flags);
   vibiso::cli::RegisterReport(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
+  vibiso::cli::RegisterLines(app, flags);
 
   try {
     app.parse(argc, argv);

@@ -7,5 +7,6 @@ vibiso_module(dsp
   fir.cc
   tone_phasor.cc
   real_fft.cc
+  envelope.cc
 )
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

@@ -8,6 +8,7 @@ vibiso_module(ident
   disturbance_free.cc
   okid.cc
   tone_fit.cc
+  lines.cc
   validation.cc
   identify.cc
 )

@@ -1,5 +1,6 @@
-# stages: one entry point per subcommand (simulate, identify, synthesize, lqff, replay, report):
-# read the input files, call the algorithm modules, write exactly one output file.
+# stages: one entry point per subcommand (simulate, identify, synthesize, lqff, replay, report,
+# lines): read the input files, call the algorithm modules, write exactly one output file (lines
+# writes none: its summary is the result).
 vibiso_module(stages
   simulate_stage.cc
   identify_stage.cc
@@ -9,6 +10,7 @@ vibiso_module(stages
   lqff_stage.cc
   replay_stage.cc
   report_stage.cc
+  lines_stage.cc
 )
 target_link_libraries(vibiso_stages
   PUBLIC vibiso::core vibiso::files vibiso::report nlohmann_json::nlohmann_json
