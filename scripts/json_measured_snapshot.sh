@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The measured records of ../shared/data and a recorded-style log through ingest, info, identify
-# (and, for the recorded-style log, synthesize and replay), with `--json` on every call; each
-# record's summaries, one per line, go to OUTDIR/<record>.jsonl. Compare two binaries with
+# and lines (and, for the recorded-style log, synthesize and replay), with `--json` on every
+# call; each record's summaries, one per line, go to OUTDIR/<record>.jsonl. Compare two binaries
+# with
 #   scripts/json_measured_snapshot.sh OLD_VIBISO before/ && scripts/json_measured_snapshot.sh NEW_VIBISO after/
 #   python3 scripts/json_compare.py before/ after/
 # The recorded-style log is the simulated uqp-120hz log written out as a DAQ would (CSV, no
@@ -40,6 +41,8 @@ collect() { $PY "$root/scripts/json_objects.py"; }  # the JSON objects on stdin,
     --fs 12000 --inputs none --outputs 1,2 -o "$scratch/cwru.h5"
   V info "$scratch/cwru.h5"
   V identify "$scratch/cwru.h5" --method clearbox --order 8 -o "$scratch/cwru-cb.h5"
+  V lines "$scratch/cwru.h5"
+  V lines "$scratch/cwru.h5" --envelope 2400:3800
 } | collect > "$out/cwru.jsonl"
 {
   "$vibiso" -q simulate --scenario uqp-120hz --duration 8 -o "$scratch/sim.h5"
