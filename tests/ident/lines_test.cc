@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "files/ingest_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/dsp/envelope.h"
@@ -32,6 +33,17 @@ constexpr double kDampingRel = 0.25;
 // A resonance's centre (the middle of its half-power band, 2 zeta fn wide) within this fraction
 // of zeta fn: the same scatter moves each edge by a fraction of a bin (0.24 zeta fn here).
 constexpr double kCentreRel = 0.5;
+// Half-power (3 dB) widths of |W(f)|^2 in bins, as tabulated by Harris (1978), "On the use of
+// windows for harmonic analysis with the discrete Fourier transform", Proc. IEEE 66(1), Table
+// I, to the table's two decimals.
+constexpr double kHarrisTableTol = 0.006;
+// The CWRU outer-race fault: BPFO over the shaft frequency from the bearing's geometry
+// (SKF 6205-2RS JEM: 9 balls, d = 0.3126 in, D = 1.537 in, contact angle 0), and how far the
+// measured ratio may sit from it: the kinematic formula assumes rolling without slip
+// (measured here: +0.33 %); 1 % is well inside the 1-2 % slip a bearing can show and far
+// tighter than the ratio of any other bearing frequency (BPFI / f_r = 5.42, BSF / f_r = 2.36).
+constexpr double kBpfoOverShaft = 4.5 * (1.0 - 0.3126 / 1.537);
+constexpr double kBpfoRel = 0.01;
 
 // Independent-phase tones plus white noise of standard deviation sigma.
 struct TestTone {
@@ -205,6 +217,46 @@ TEST(GroupHarmonicFamilies, NeedsAtLeastTwoMembersAndOneLinePerHarmonic) {
   // f0 = (50 / se^2 + 2 x 100.001 / se^2) / (1 + 4) / se^-2; se = the best se_k / k.
   EXPECT_NEAR(fams[0].fundamental_hz, (50.0 + 2.0 * 100.001) / 5.0, 1e-12);
   EXPECT_NEAR(fams[0].fundamental_se_hz, 0.002 / 2.0, 1e-15);
+}
+
+TEST(WindowHalfPowerWidthBins, MatchesHarrisTable) {
+  EXPECT_NEAR(WindowHalfPowerWidthBins(WindowKind::kRectangular, 4096), 0.89, kHarrisTableTol);
+  EXPECT_NEAR(WindowHalfPowerWidthBins(WindowKind::kHann, 4096), 1.44, kHarrisTableTol);
+  EXPECT_NEAR(WindowHalfPowerWidthBins(WindowKind::kHamming, 4096), 1.30, kHarrisTableTol);
+  EXPECT_NEAR(WindowHalfPowerWidthBins(WindowKind::kBlackmanHarris, 4096), 1.90, kHarrisTableTol);
+}
+
+TEST(RunningMedian, IsTheMedianOfTheClippedWindow) {
+  Eigen::VectorXd v(7);
+  v << 5.0, 1.0, 100.0, 2.0, 3.0, -4.0, 0.5;
+  Eigen::VectorXd want(7);
+  // Windows: {5,1}, {5,1,100}, {1,100,2}, {100,2,3}, {2,3,-4}, {3,-4,0.5}, {-4,0.5}.
+  want << 3.0, 5.0, 2.0, 3.0, 2.0, 0.5, -1.75;
+  EXPECT_EQ(RunningMedian(v, 1), want);
+  EXPECT_EQ(RunningMedian(v, 0), v);
+}
+
+TEST(FindLines, FindsTheOuterRaceFaultOfTheCwruRecordInItsEnvelope) {
+  const std::string path = testing::SharedFile(
+      "external/cwru-bearing-or007/cwru_130_OR007at6_0hp_12k_DE_FE_first60000.csv");
+  if (!testing::Exists(path)) GTEST_SKIP() << path << " not present";
+  const Eigen::MatrixXd m = testing::StrtodTable(path, 1);
+  ASSERT_EQ(m.rows(), 60000);
+  const double fs = 12000.0;
+  const Eigen::MatrixXd e = BandEnvelope(m.col(0), fs, 2400.0, 3800.0);  // drive end
+  const Eigen::VectorXd env = (e.col(0).array() - e.col(0).mean()).matrix();
+  const LineSearchResult r = FindLines(env, fs, LineSearchOptions{});
+  // The shaft: a line near the README's 1796 rpm, in no family.
+  const SpectralPeak* shaft = Nearest(r, 1796.0 / 60.0);
+  ASSERT_NE(shaft, nullptr);
+  EXPECT_EQ(shaft->kind, PeakKind::kLine);
+  EXPECT_NEAR(shaft->frequency_hz, 1796.0 / 60.0, 0.1);  // rpm given to 4 digits
+  ASSERT_FALSE(r.families.empty());
+  const LineFamily& fam = r.families[0];
+  EXPECT_NEAR(fam.fundamental_hz / shaft->frequency_hz, kBpfoOverShaft, kBpfoRel * kBpfoOverShaft);
+  ASSERT_GE(fam.harmonics.size(), 3u);
+  EXPECT_EQ(std::vector<int>(fam.harmonics.begin(), fam.harmonics.begin() + 3),
+            (std::vector<int>{1, 2, 3}));
 }
 
 TEST(FindLines, RejectsBadOptionsNamingThem) {
