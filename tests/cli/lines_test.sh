@@ -67,6 +67,8 @@ expect_exit 2 "envelope not a range" -- "$VIBISO" lines "$WORK/rec.h5" --envelop
 expect_err_line "--envelope" "envelope not a range message"
 expect_exit 2 "unknown channel" -- "$VIBISO" lines "$WORK/rec.h5" --channels acc9
 expect_err_line "^vibiso: usage error: --channels: 'acc9' is neither a sensor name \(acc1, acc2\)" "unknown channel message"
+expect_exit 2 "channel number out of range" -- "$VIBISO" lines "$WORK/rec.h5" --channels 99999999999999999999
+expect_err_line "^vibiso: usage error: --channels: '99999999999999999999' is neither" "channel number message"
 expect_exit 2 "max-lines 0" -- "$VIBISO" lines "$WORK/rec.h5" --max-lines 0
 expect_err_line "--max-lines must be >= 1" "max-lines message"
 expect_exit 2 "threshold-db 0" -- "$VIBISO" lines "$WORK/rec.h5" --threshold-db 0

@@ -288,14 +288,15 @@ LineSearchResult FindLines(const Eigen::Ref<const Eigen::VectorXd>& x, double fs
                                : std::max(kMinFloorHalfwidth, bins / 12);
   r.floor = RunningMedian(r.psd, r.floor_halfwidth_bins);
 
-  // Candidates: local maxima above the threshold, away from DC and Nyquist by the main lobe.
+  // Candidates: local maxima above the threshold, away from DC and Nyquist by the main lobe
+  // (none where the floor is exactly zero: no noise to stand above).
   const Eigen::Index edge =
       std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::ceil(2.0 * win_bins)));
   const double gain = std::pow(10.0, options.threshold_db / 10.0);
   std::vector<Eigen::Index> candidates;
   for (Eigen::Index j = edge; j + edge < bins; ++j) {
     const double s = r.psd(j);
-    if (s > r.psd(j - 1) && s >= r.psd(j + 1) && s > gain * r.floor(j) && r.floor(j) >= 0.0) {
+    if (s > r.psd(j - 1) && s >= r.psd(j + 1) && s > gain * r.floor(j) && r.floor(j) > 0.0) {
       candidates.push_back(j);
     }
   }

@@ -29,7 +29,8 @@ std::vector<Eigen::Index> SelectLinesChannels(const std::vector<std::string>& wa
     for (Eigen::Index c = 0; c < y.channels(); ++c) {
       if (y.names[static_cast<size_t>(c)] == w) found = c;
     }
-    if (found < 0 && !w.empty() && w.find_first_not_of("0123456789") == std::string::npos) {
+    if (found < 0 && !w.empty() && w.size() <= 9 &&
+        w.find_first_not_of("0123456789") == std::string::npos) {
       const long k = std::stol(w);
       if (k >= 1 && k <= y.channels()) found = k - 1;
     }
