@@ -86,14 +86,22 @@ LinesSummary RunLines(const LinesRequest& q) {
                      " exceeds the " + std::to_string(s.samples) + " samples of " + q.log);
   }
   const std::vector<Eigen::Index> cols = SelectLinesChannels(q.channels, log.y);
+  // The envelopes of all selected sensors at once: one FFT plan pair for every channel.
+  Eigen::MatrixXd envelopes;
+  if (q.envelope) {
+    Eigen::MatrixXd selected(s.samples, static_cast<Eigen::Index>(cols.size()));
+    for (size_t i = 0; i < cols.size(); ++i) {
+      selected.col(static_cast<Eigen::Index>(i)) = log.y.data.col(cols[i]);
+    }
+    envelopes = BandEnvelope(selected, s.fs_hz, q.envelope->first, q.envelope->second);
+    envelopes.rowwise() -= envelopes.colwise().mean();
+  }
   Progress progress("lines", static_cast<int64_t>(cols.size()), q.progress);
   for (size_t i = 0; i < cols.size(); ++i) {
     const Eigen::Index c = cols[i];
-    Eigen::VectorXd x = log.y.data.col(c);
-    if (q.envelope) {
-      const Eigen::MatrixXd e = BandEnvelope(x, s.fs_hz, q.envelope->first, q.envelope->second);
-      x = (e.col(0).array() - e.col(0).mean()).matrix();
-    }
+    const Eigen::VectorXd x = q.envelope
+                                  ? Eigen::VectorXd(envelopes.col(static_cast<Eigen::Index>(i)))
+                                  : Eigen::VectorXd(log.y.data.col(c));
     LinesSummary::Channel ch;
     ch.name = log.y.names[static_cast<size_t>(c)];
     ch.unit = log.y.units[static_cast<size_t>(c)];
