@@ -1,5 +1,6 @@
-# dsp: the only module that links FFTW (windows, Welch spectra, FRF, FIR); also detrending and
-# the per-channel statistics that warn of offsets, drift and clipping.
+# dsp: the only module that links FFTW (windows, Welch spectra, FRF, FIR, band-pass and Hilbert
+# envelope); also detrending and the per-channel statistics that warn of offsets, drift and
+# clipping.
 vibiso_module(dsp
   fftw_handle.cc
   window.cc
@@ -10,5 +11,6 @@ vibiso_module(dsp
   real_fft.cc
   detrend.cc
   channel_stats.cc
+  envelope.cc
 )
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

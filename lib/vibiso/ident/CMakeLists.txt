@@ -9,6 +9,7 @@ vibiso_module(ident
   okid.cc
   order_selection.cc
   tone_fit.cc
+  lines.cc
   validation.cc
   identify.cc
 )
