@@ -224,6 +224,71 @@ void WritePreprocessing(const h5::File& f, const IdentifyResult& r) {
   write("y_slope_per_s", pre.y_trend.slope_per_s, r.output_units, "/s");
 }
 
+// /order_selection: the fit-vs-order table of --order auto, one entry per candidate order.
+void WriteOrderSelection(const h5::File& f, const OrderSelection& sel) {
+  h5::Group g = f.CreateGroup("order_selection");
+  g.SetString("description", "--order auto: " + sel.criterion);
+  g.SetString("what", sel.what);
+  g.SetString("score", sel.one_step_score ? "one-step" : "free-run");
+  g.SetInt("chosen", sel.chosen);
+  const Eigen::Index n = static_cast<Eigen::Index>(sel.candidates.size());
+  Eigen::VectorXd order(n), params(n), free(n), one(n), aic(n), radius(n), eligible(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const OrderCandidate& c = sel.candidates[static_cast<size_t>(i)];
+    auto mean = [](const Eigen::VectorXd& v) { return v.size() > 0 ? v.mean() : std::nan(""); };
+    order(i) = c.order;
+    params(i) = c.parameters;
+    free(i) = mean(c.free_run_fit_pct);
+    one(i) = mean(c.one_step_fit_pct);
+    aic(i) = c.aic;
+    radius(i) = c.spectral_radius;
+    eligible(i) = c.eligible ? 1.0 : 0.0;
+  }
+  g.WriteVector("order", order);
+  g.WriteVector("parameters", params);
+  g.WriteVector("free_run_fit_pct", free).SetString("units", "%");
+  g.WriteVector("one_step_fit_pct", one).SetString("units", "%");
+  g.WriteVector("aic", aic);
+  g.WriteVector("spectral_radius", radius);
+  g.WriteVector("eligible", eligible);
+}
+
+OrderSelection ReadOrderSelection(const h5::Group& g) {
+  OrderSelection sel;
+  const std::string d = g.GetString("description");
+  sel.criterion = d.rfind("--order auto: ", 0) == 0 ? d.substr(14) : d;
+  sel.what = g.GetString("what");
+  sel.one_step_score = g.GetString("score") == "one-step";
+  sel.chosen = static_cast<int>(g.GetInt("chosen"));
+  const Eigen::VectorXd order = g.ReadVector("order"), params = g.ReadVector("parameters"),
+                        free = g.ReadVector("free_run_fit_pct"),
+                        one = g.ReadVector("one_step_fit_pct"), aic = g.ReadVector("aic"),
+                        radius = g.ReadVector("spectral_radius"),
+                        eligible = g.ReadVector("eligible");
+  const Eigen::Index n = order.size();
+  if (params.size() != n || free.size() != n || one.size() != n || aic.size() != n ||
+      radius.size() != n || eligible.size() != n) {
+    throw InputError(g.Where() + ": every per-order list must have " + std::to_string(n) +
+                     " entries, one per candidate order");
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    OrderCandidate c;
+    c.order = static_cast<int>(order(i));
+    c.parameters = static_cast<int>(params(i));
+    // The file keeps the mean over outputs, the figure the choice was made on.
+    c.free_run_fit_pct = Eigen::VectorXd::Constant(1, free(i));
+    c.one_step_fit_pct = Eigen::VectorXd::Constant(1, one(i));
+    c.score_pct = sel.one_step_score ? one(i) : free(i);
+    c.aic = aic(i);
+    c.spectral_radius = radius(i);
+    c.diverged = std::isnan(free(i)) && !sel.one_step_score;
+    c.eligible = eligible(i) != 0.0;
+    c.chosen = c.order == sel.chosen;
+    sel.candidates.push_back(std::move(c));
+  }
+  return sel;
+}
+
 Trend ReadTrend(const h5::Group& g, const std::string& which, DetrendKind kind, Eigen::Index c) {
   Trend t;
   t.kind = kind;
@@ -255,6 +320,7 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
     f.SetStrings("notes", r.notes);
     f.SetDouble("plant_spectral_radius", r.plant_spectral_radius);
     WritePreprocessing(f, r);
+    if (r.order_selection) WriteOrderSelection(f, *r.order_selection);
     if (r.clearbox) WriteClearBox(f, r);
     if (r.okid) WriteOkid(f, r);
     if (r.frf) WriteFrf(f, r);
@@ -353,6 +419,10 @@ ModelFile ReadModelFile(const std::string& path) {
     mf.observer_gain = g.ReadMatrix("observer_gain");
   }
   if (f.HasGroup("fir")) mf.fir = ReadFirGroup(f, "fir", q, m);
+  if (f.HasGroup("order_selection"))
+    mf.order_selection = ReadOrderSelection(f.OpenGroup("order_selection"));
+  mf.plant_spectral_radius =
+      f.HasAttribute("plant_spectral_radius") ? f.GetDouble("plant_spectral_radius") : std::nan("");
   if (f.HasGroup("preprocessing")) {
     h5::Group g = f.OpenGroup("preprocessing");
     const std::string name = g.GetString("detrend");

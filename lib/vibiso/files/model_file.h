@@ -59,6 +59,10 @@ struct ModelFile {
   // The trend identify removed from u and y (kNone, no channels, in files without
   // /preprocessing): a stage that runs the model on the raw log removes it first.
   Trend u_trend, y_trend;
+  // --order auto's fit-vs-order table (per-candidate fits are the mean over outputs); absent
+  // when the order was given.
+  std::optional<OrderSelection> order_selection;
+  double plant_spectral_radius = std::nan("");  // NaN in files that predate it
   Provenance provenance;
 };
 
