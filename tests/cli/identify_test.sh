@@ -166,6 +166,68 @@ expect_exit 0 "okid on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --metho
 grep -q "ERA order" "$WORK/err" && pass || fail "okid summary on the dryer: $(head -c 300 "$WORK/err")"
 expect_exit 0 "clearbox on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --order 5 -o "$WORK/dryer-cb.h5"
 grep -q "one-step" "$WORK/err" && pass || fail "clearbox summary on the dryer"
+# --- measured records as users have them: offsets, parts, order by validation, unstable models --
+expect_exit 0 "dryer, raw, --order auto" -- "$VIBISO" --json identify "$WORK/dryer.h5" --order auto -o "$WORK/dryer-auto.h5"
+cp "$WORK/out" "$WORK/dryer-auto.json"
+expect_exit 0 "the dryer's order is chosen by validation, its offsets noted" -- $PY - "$WORK/dryer-auto.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+sel = j["order_selection"]
+assert 3 <= sel["chosen"] <= 5, sel["chosen"]
+assert [c["order"] for c in sel["candidates"]][:3] == [1, 2, 3], sel["candidates"]
+assert sum(c["chosen"] for c in sel["candidates"]) == 1
+assert j["clearbox"]["order"] == sel["chosen"]
+assert j["preprocessing"]["detrend"] == "mean"
+assert j["preprocessing"]["validate_first_sample"] == 2 * j["samples"] // 3
+fit = j["validation"]["outputs"][0]["free_run_fit_pct"]
+assert fit > 80, fit  # out of sample, the last third
+assert any("offset" in n and "removed (--detrend mean)" in n for n in j["notes"]), j["notes"]
+assert j["unstable"] is False and 0 < j["plant_spectral_radius"] < 1
+PYEOF
+expect_exit 0 "dryer --order auto with okid" -- "$VIBISO" -q identify "$WORK/dryer.h5" --method okid --order auto -o "$WORK/dryer-okid-auto.h5"
+expect_exit 2 "unknown --detrend" -- "$VIBISO" identify "$WORK/dryer.h5" --order 4 --detrend cubic -o "$WORK/bad.h5"
+expect_err_line "--detrend.*none, mean or linear" "bad detrend named"
+expect_exit 2 "--estimate beyond the record" -- "$VIBISO" identify "$WORK/dryer.h5" --order 4 --estimate 0:5000 -o "$WORK/bad.h5"
+expect_err_line "^vibiso: usage error: --estimate 0:5000: expected 0 <= T0 < T1 <= " "estimate range explained"
+expect_exit 2 "--validate-on reversed" -- "$VIBISO" identify "$WORK/dryer.h5" --order 4 --validate-on 50:10 -o "$WORK/bad.h5"
+expect_err_line "--validate-on 50:10" "validation range explained"
+head -40 "$SRC/data/daisy_dryer.dat" > "$WORK/dryer40.dat"
+expect_exit 0 "ingest 40 samples of the dryer" -- "$VIBISO" -q ingest "$WORK/dryer40.dat" --fs 12.5 --inputs 1 --outputs 2 -o "$WORK/dryer40.h5"
+expect_exit 2 "--order auto on a too-short record" -- "$VIBISO" identify "$WORK/dryer40.h5" --order auto -o "$WORK/bad.h5"
+expect_err_line "--order auto: .*too short" "too-short auto explained"
+expect_exit 2 "--order neither a number nor auto" -- "$VIBISO" identify "$WORK/dryer.h5" --order five -o "$WORK/bad.h5"
+expect_err_line "--order: expected a whole number >= 1 or 'auto'" "bad order named"
+[[ ! -e "$WORK/bad.h5" ]] && pass || fail "a refused identify left bad.h5 behind"
+expect_exit 0 "a constant output column" -- $PY - "$SRC/data/daisy_dryer.dat" "$WORK/const.csv" <<'PYEOF'
+import sys, numpy as np
+d = np.loadtxt(sys.argv[1])
+np.savetxt(sys.argv[2], np.column_stack([d, np.full(len(d), 2.5)]), delimiter=",")
+PYEOF
+expect_exit 0 "ingest it" -- "$VIBISO" -q ingest "$WORK/const.csv" --fs 12.5 --inputs 1 --outputs 2,3 -o "$WORK/const.h5"
+expect_exit 3 "identify through a constant output" -- "$VIBISO" identify "$WORK/const.h5" --order 4 -o "$WORK/bad.h5"
+expect_err_line "channel y2 is constant" "constant channel named"
+expect_exit 0 "info notes the constant channel" -- "$VIBISO" info "$WORK/const.h5"
+grep -q "y2: constant at 2.5" "$WORK/out" && pass || fail "info: no constant note: $(tail -5 "$WORK/out")"
+# An ARX order far above what the dryer supports: a growing mode, refused unless allowed.
+expect_exit 0 "ingest the DaISy CD-player arm" -- "$VIBISO" -q ingest "$SRC/data/daisy_cd_player_arm.dat" \
+  --fs 1 --inputs 1,2 --outputs 3,4 -o "$WORK/cd.h5"
+expect_exit 4 "an unstable clear-box model is refused" -- "$VIBISO" identify "$WORK/cd.h5" --order 8 -o "$WORK/bad.h5"
+expect_err_line "unstable \(spectral radius 1\.[0-9]+.*--allow-unstable" "unstable model explained"
+[[ ! -e "$WORK/bad.h5" ]] && pass || fail "the refused unstable model was written"
+expect_exit 0 "--allow-unstable writes it with a note" -- "$VIBISO" --json identify "$WORK/cd.h5" --order 8 --allow-unstable -o "$WORK/cd-unstable.h5"
+cp "$WORK/out" "$WORK/cd-unstable.json"
+expect_exit 0 "the unstable model's JSON says so" -- $PY - "$WORK/cd-unstable.json" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["unstable"] is True and j["plant_spectral_radius"] > 1, j["plant_spectral_radius"]
+assert not any(m["disturbance"] and (m["z_real"] ** 2 + m["z_imag"] ** 2) ** 0.5 > 1.001
+               for m in j["clearbox"]["modes"]), "a mode outside the circle flagged as a tone"
+v = j["validation"]
+assert v["free_run_diverged_at_sample"] is not None, v
+assert all(o["free_run_fit_pct"] is None for o in v["outputs"]), v["outputs"]
+assert any("unstable" in n for n in j["notes"]), j["notes"]
+PYEOF
+
 expect_exit 0 "ingest the CWRU bearing excerpt (output only)" -- "$VIBISO" -q ingest \
   "$SRC/data/cwru_130_de_fe_first2000.csv" --fs 12000 --inputs none --outputs de_accel,fe_accel -o "$WORK/cwru.h5"
 expect_exit 0 "clearbox on the output-only bearing record" -- \

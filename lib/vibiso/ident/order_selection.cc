@@ -46,15 +46,23 @@ void ChooseOrder(OrderSelection* s) {
     if (lower) chosen = &c;
   }
   if (chosen == nullptr) {
+    // Why each order was refused, consecutive orders with the same reason as one range.
+    auto reason = [](const OrderCandidate& c) {
+      return !c.failure.empty() ? c.failure
+             : c.diverged       ? std::string("free run diverged")
+             : c.spectral_radius >= 1.0
+                 ? "unstable (spectral radius " + ShortNumber(c.spectral_radius, 4) + ")"
+                 : std::string("no finite fit");
+    };
     std::string list;
-    for (const OrderCandidate& c : s->candidates) {
+    const auto& cs = s->candidates;
+    for (size_t i = 0; i < cs.size();) {
+      size_t j = i;
+      while (j + 1 < cs.size() && reason(cs[j + 1]) == reason(cs[i])) ++j;
       if (!list.empty()) list += "; ";
-      list += std::to_string(c.order) + ": " +
-              (!c.failure.empty() ? c.failure
-               : c.diverged       ? std::string("free run diverged")
-               : c.spectral_radius >= 1.0
-                   ? "unstable (spectral radius " + ShortNumber(c.spectral_radius) + ")"
-                   : std::string("no finite fit"));
+      list += std::to_string(cs[i].order) + (j > i ? ".." + std::to_string(cs[j].order) : "") +
+              ": " + reason(cs[i]);
+      i = j + 1;
     }
     throw NumericalError("--order auto: no " + s->what + " gave a stable model that validates (" +
                          list + "); give --order, --detrend linear or another --estimate part");
