@@ -60,6 +60,12 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
               "ARX order p (clearbox) or observer order (okid), or 'auto': choose the model "
               "order by validation (clearbox p, okid ERA n); default: the smallest p of eq. (10) "
               "from --plant-order and --tones");
+  AddOptional(sub, "--input-order", f->request.input_order,
+              "clearbox: ARX input order nb (beta_i estimated for nb lags from the delay on); "
+              "default: the ARX order");
+  AddOptional(sub, "--input-delay", f->request.input_delay,
+              "clearbox: ARX input delay nk >= 1 in samples (y(k) depends on u(k - nk) at the "
+              "earliest), or 'auto' (lowest residual over nk = 1..10); default 1");
   AddOptional(sub, "--max-order", f->request.max_order,
               "--order auto: the largest order tried (default: clearbox 2 x eq. (10) or 20, "
               "okid --plant-order or 10)");

@@ -83,6 +83,25 @@ TEST(ArxFit, RecoversNoiseFreeMimoCoefficients) {
   EXPECT_EQ(fit.model.dt, 1e-3);
 }
 
+TEST(ArxFit, InputDelayAndOrderFixTheOtherBetasAtZero) {
+  // arx(na = 3, nb = 2, nk = 4): beta_4, beta_5 estimated, the rest 0; alpha_4, alpha_5 = 0.
+  std::mt19937_64 rng(19);
+  ArxModel truth = RandomStableArx(5, 2, 2, 0.85, rng);
+  for (int i = 3; i < 5; ++i) truth.alpha[i].setZero();
+  for (int i = 0; i < 3; ++i) truth.beta[i].setZero();
+  const Data d = NoiseFree(truth, 2000, rng);
+  ArxOptions opt = ArxOptionsOfOrder(3);
+  opt.input_order = 2;
+  opt.input_delay = 4;
+  const ArxFit fit = FitArx(d.y, d.u, 1e-3, opt);
+  ASSERT_EQ(fit.model.order(), 5);  // max(na, nk + nb - 1)
+  EXPECT_LT(MaxRelError(fit.model, truth), kNoiseFreeTol);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(fit.model.beta[i].norm(), 0.0) << i;
+  for (int i = 3; i < 5; ++i) EXPECT_EQ(fit.model.alpha[i].norm(), 0.0) << i;
+  opt.input_delay = 0;
+  ExpectErrorNaming([&] { FitArx(d.y, d.u, 1e-3, opt); }, ErrorKind::kUsage, "delay (nk) >= 1");
+}
+
 TEST(ArxFit, QrSolverRecoversNoiseFreeMimoCoefficients) {
   std::mt19937_64 rng(12);
   const ArxModel truth = RandomStableArx(3, 2, 3, 0.85, rng);

@@ -112,6 +112,34 @@ TEST(OrderAuto, TooShortARecordIsAUsageErrorNamingTheOption) {
   EXPECT_NE(why.find("--order auto"), std::string::npos) << why;
 }
 
+TEST(InputDelayAuto, RecoversTheTrueDelay) {
+  // The ARX of ArxLog with its first two betas zeroed: y(k) starts to depend on u(k - 3).
+  std::mt19937_64 rng(10);
+  ArxModel truth = testing::RandomStableArx(4, 2, 2, 0.9, rng);
+  truth.beta[0].setZero();
+  truth.beta[1].setZero();
+  Log log;
+  const Eigen::Index n = 2000;
+  log.u.data = testing::RandomNormal(n, 2, rng);
+  log.y.data = SimulateArx(truth, log.u.data) + 1e-3 * testing::RandomNormal(n, 2, rng);
+  log.u.fs = log.y.fs = 1000.0;
+  log.u.names = {"u1", "u2"};
+  log.y.names = {"y1", "y2"};
+  log.u.units = log.y.units = {"V", "V"};
+  IdentifyOptions o;
+  o.order = 4;
+  o.input_order = 2;
+  o.automatic_delay = true;
+  const IdentifyResult r = Identify(log, o);
+  EXPECT_EQ(r.options.input_delay, 3);
+  EXPECT_EQ(r.ToJson()["clearbox"]["input_delay"], 3);
+  // The delay applies to the clear box only.
+  o.method = IdentifyMethod::kOkid;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("--input-delay"), std::string::npos) << why;
+}
+
 TEST(ChooseOrder, PrefersTheSimplestModelWithinATieAndNeverAnUnstableOne) {
   OrderSelection s;
   s.what = "ARX order p";

@@ -81,21 +81,33 @@ void FillRegressor(const Eigen::Ref<const Eigen::MatrixXd>& y,
   }
 }
 
-std::vector<LagTerm> ArxTerms(int p) {
+// The lags of arx(na, nb, nk): outputs 1 .. na, inputs nk .. nk + nb - 1.
+struct ArxLags {
+  int na = 0, nb = 0, nk = 1;
+  int order() const { return std::max(na, nk + nb - 1); }
+};
+
+std::vector<LagTerm> ArxTerms(const ArxLags& l) {
   std::vector<LagTerm> terms;
-  for (int i = 1; i <= p; ++i) terms.push_back({LagTerm::Source::kOutput, i});
-  for (int i = 1; i <= p; ++i) terms.push_back({LagTerm::Source::kInput, i});
+  for (int i = 1; i <= l.na; ++i) terms.push_back({LagTerm::Source::kOutput, i});
+  for (int i = l.nk; i < l.nk + l.nb; ++i) terms.push_back({LagTerm::Source::kInput, i});
   return terms;
 }
 
-ArxModel Unpack(const Eigen::MatrixXd& theta, int p, Eigen::Index q, Eigen::Index m, double dt) {
+ArxModel Unpack(const Eigen::MatrixXd& theta, const ArxLags& l, Eigen::Index q, Eigen::Index m,
+                double dt) {
   ArxModel model;
   model.dt = dt;
+  const int p = l.order();
   for (int i = 0; i < p; ++i) {
-    model.alpha.push_back(theta.middleRows(i * q, q).transpose());
+    model.alpha.push_back(i < l.na ? Eigen::MatrixXd(theta.middleRows(i * q, q).transpose())
+                                   : Eigen::MatrixXd::Zero(q, q));
   }
-  for (int i = 0; i < p; ++i) {
-    model.beta.push_back(theta.middleRows(p * q + i * m, m).transpose());
+  for (int i = 1; i <= p; ++i) {
+    const bool estimated = i >= l.nk && i < l.nk + l.nb;
+    model.beta.push_back(
+        estimated ? Eigen::MatrixXd(theta.middleRows(l.na * q + (i - l.nk) * m, m).transpose())
+                  : Eigen::MatrixXd::Zero(q, m));
   }
   return model;
 }
@@ -156,25 +168,44 @@ ArxFit FitArx(const Eigen::Ref<const Eigen::MatrixXd>& y,
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
     throw UsageError("FitArx: sample time dt must be >= 0 s and finite, got " + ShortNumber(dt));
   }
-  const int p = options.order > 0 ? options.order : DefaultArxOrder(options, q);
-  const Eigen::Index r = static_cast<Eigen::Index>(p) * (q + m);
+  if (options.input_order < 0 || options.input_delay < 1) {
+    throw UsageError(
+        "FitArx: input order (nb) must be >= 1 or 0 = the ARX order, and the input "
+        "delay (nk) >= 1; got nb = " +
+        std::to_string(options.input_order) + ", nk = " + std::to_string(options.input_delay));
+  }
+  ArxLags lags;
+  lags.na = options.order > 0 ? options.order : DefaultArxOrder(options, q);
+  lags.nb = m == 0 ? 0 : (options.input_order > 0 ? options.input_order : lags.na);
+  lags.nk = m == 0 ? 1 : options.input_delay;
+  const bool plain = lags.nb == (m == 0 ? 0 : lags.na) && lags.nk == 1;
+  const int p = lags.order();
+  const Eigen::Index r =
+      static_cast<Eigen::Index>(lags.na) * q + static_cast<Eigen::Index>(lags.nb) * m;
   const Eigen::Index equations = n_samples - p;
   if (equations < r) {
+    const std::string count = plain ? "p (q + m) = " + std::to_string(p) + " x (" +
+                                          std::to_string(q) + " + " + std::to_string(m) + ")"
+                                    : "na q + nb m = " + std::to_string(lags.na) + " x " +
+                                          std::to_string(q) + " + " + std::to_string(lags.nb) +
+                                          " x " + std::to_string(m);
     throw InputError("FitArx: too few samples for ARX order " + std::to_string(p) +
-                     ": need N - p >= " + std::to_string(r) + " regressors (p (q + m) = " +
-                     std::to_string(p) + " x (" + std::to_string(q) + " + " + std::to_string(m) +
-                     ")" + (m == 0 ? ", AR model" : "") + "), i.e. N >= " + std::to_string(r + p) +
+                     ": need N - p >= " + std::to_string(r) + " regressors (" + count +
+                     (m == 0 ? ", AR model" : "") + "), i.e. N >= " + std::to_string(r + p) +
                      ", got N = " + std::to_string(n_samples));
   }
-  lsq.model = (m == 0 ? "AR order " : "ARX order ") + std::to_string(p);
-  const std::vector<LagTerm> terms = ArxTerms(p);
+  lsq.model =
+      (m == 0 ? "AR order " : "ARX order ") + std::to_string(lags.na) +
+      (plain ? ""
+             : " (nb = " + std::to_string(lags.nb) + ", nk = " + std::to_string(lags.nk) + ")");
+  const std::vector<LagTerm> terms = ArxTerms(lags);
   const LaggedLsqFit solved = SolveLaggedLsq(y, u, terms, lsq);
 
   ArxFit fit;
   fit.equations = solved.equations;
   fit.condition = solved.condition;
   fit.solver_used = solved.solver_used;
-  fit.model = Unpack(solved.theta, p, q, m, dt);
+  fit.model = Unpack(solved.theta, lags, q, m, dt);
   const Eigen::MatrixXd e = ArxResidual(fit.model, y, u);
   fit.residual_rms =
       (e.colwise().squaredNorm() / static_cast<double>(equations)).cwiseSqrt().transpose();

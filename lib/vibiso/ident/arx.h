@@ -55,6 +55,14 @@ struct ArxOptions {
   int plant_order_bound = 0;
   // Upper bound f on the number of distinct periodic disturbance frequencies (order == 0 only).
   int disturbance_frequency_bound = 0;
+  // The input part, as Ljung's arx(na, nb, nk) with na = order: beta_i (i = 1-based lag) is
+  // estimated for i = input_delay .. input_delay + input_order - 1 and fixed at 0 otherwise.
+  // input_delay nk >= 1 (y(k) depends on u(k - nk) at the earliest; vibiso's ARX has no direct
+  // feedthrough, so 1 is the undelayed plant); input_order nb >= 1, 0 = order. The model's order
+  // p (the length of alpha and beta) is then max(order, nk + nb - 1), alpha_i = 0 for i > order.
+  // Ignored for an AR model (m = 0).
+  int input_order = 0;
+  int input_delay = 1;
   ArxSolver solver = ArxSolver::kAuto;
   // Smallest accepted reciprocal condition of the Gram matrix Phi^T Phi (Cholesky path; about
   // 1 / cond(Phi)^2). Below it the fit is refused: the regressor is (nearly) rank deficient.

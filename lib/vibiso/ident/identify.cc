@@ -233,6 +233,8 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
   ao.plant_order_bound = o.plant_order_bound;
   ao.disturbance_frequency_bound = o.tone_bound;
   ao.solver = o.solver;
+  ao.input_order = o.input_order;
+  ao.input_delay = o.input_delay;
   if (o.plant_order_bound >= 1) cb.order_from_eq10 = DefaultArxOrder(ao, q);
   cb.corrupted = FitArx(log.y.data, log.u.data, dt, ao);
   progress->Update(1);
@@ -447,6 +449,36 @@ std::string FitTable(const Validation& v, const std::vector<std::string>& output
   return s.str();
 }
 
+// --input-delay auto: the nk in 1 .. kMaxInputDelay with the lowest one-step residual of
+// arx(na, nb, nk) on the estimation part (na = the order given, or 4 when it is chosen later).
+constexpr int kMaxInputDelay = 10;
+
+int EstimateInputDelay(const Log& est, const IdentifyOptions& o, std::vector<double>* residuals) {
+  int best = 1;
+  double best_ss = std::numeric_limits<double>::infinity();
+  for (int nk = 1; nk <= kMaxInputDelay; ++nk) {
+    ArxOptions ao;
+    ao.order = o.order > 0 ? o.order : 4;
+    ao.plant_order_bound = o.plant_order_bound;
+    ao.disturbance_frequency_bound = o.tone_bound;
+    ao.input_order = o.input_order;
+    ao.input_delay = nk;
+    ao.solver = o.solver;
+    double ss = std::numeric_limits<double>::quiet_NaN();
+    try {
+      ss = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao).residual_rms.squaredNorm();
+    } catch (const Error&) {
+      // An nk the record cannot support (too few samples) is not a candidate.
+    }
+    residuals->push_back(ss);
+    if (ss < best_ss) {
+      best_ss = ss;
+      best = nk;
+    }
+  }
+  return best;
+}
+
 // --order auto for the clear box: ARX orders 1 .. p_max on the estimation part.
 OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOptions& o,
                               bool progress) {
@@ -485,10 +517,13 @@ OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOpti
   for (int p = 1; p <= p_hi; ++p) {
     OrderCandidate c;
     c.order = p;
-    c.parameters = static_cast<int>(p * q * (q + m));
+    const Eigen::Index nb = m == 0 ? 0 : (o.input_order > 0 ? o.input_order : p);
+    c.parameters = static_cast<int>(q * (p * q + nb * m));
     try {
       ArxOptions ao;
       ao.order = p;
+      ao.input_order = o.input_order;
+      ao.input_delay = o.input_delay;
       ao.solver = o.solver;
       const ArxFit fit = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao);
       c.aic = Aic(fit.residual_rms, fit.equations * q, c.parameters);
@@ -655,6 +690,18 @@ bool IdentifyOptions::IsValid(std::string* why) const {
                 "--order auto to choose it by validation");
   }
   if (max_order < 0) return fail("max_order must be >= 0, got " + std::to_string(max_order));
+  if (input_order < 0) {
+    return fail("--input-order must be >= 1 (or 0 = the ARX order), got " +
+                std::to_string(input_order));
+  }
+  if (input_delay < 1 && !automatic_delay) {
+    return fail("--input-delay must be >= 1 sample (or auto), got " + std::to_string(input_delay));
+  }
+  if (method != IdentifyMethod::kClearBox &&
+      (input_order != 0 || input_delay != 1 || automatic_delay)) {
+    return fail("--input-order and --input-delay shape the clear box's ARX; method " +
+                ToString(method) + " has no such part");
+  }
   if (!(damping_threshold > 0.0 && damping_threshold <= 1.0)) {
     return fail("--damping-threshold must be in (0, 1] (a damping ratio) or 'auto', got " +
                 ShortNumber(damping_threshold));
@@ -729,6 +776,22 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
 
   IdentifyOptions chosen = options;
   try {
+    if (options.automatic_delay && options.method == IdentifyMethod::kClearBox &&
+        estimation.u.channels() > 0) {
+      std::vector<double> residuals;
+      chosen.input_delay = EstimateInputDelay(estimation, options, &residuals);
+      chosen.automatic_delay = false;
+      r.options.input_delay = chosen.input_delay;
+      r.options.automatic_delay = false;
+      std::string list;
+      for (size_t i = 0; i < residuals.size(); ++i) {
+        list += (i ? ", " : "") + ShortNumber(residuals[i], 4);
+      }
+      r.notes.push_back("input delay nk = " + std::to_string(chosen.input_delay) +
+                        " samples (--input-delay auto: lowest one-step residual sum of squares "
+                        "over nk = 1.." +
+                        std::to_string(kMaxInputDelay) + ": " + list + ")");
+    }
     if (options.automatic_order) {
       const Log validation = Slice(work, val);
       if (options.method == IdentifyMethod::kOkid) {
@@ -918,6 +981,8 @@ nlohmann::json IdentifyResult::ToJson() const {
            {"z_imag", m.z.imag()}});
     }
     nlohmann::json c = {{"order", cb.corrupted.model.order()},
+                        {"input_order", options.input_order},
+                        {"input_delay", options.input_delay},
                         {"order_eq10", cb.order_from_eq10},
                         {"solver", ToString(cb.corrupted.solver_used)},
                         {"condition", cb.corrupted.condition},

@@ -79,6 +79,12 @@ struct IdentifyOptions {
   // the rest.
   bool automatic_order = false;
   int max_order = 0;
+  // clearbox: the input part of the ARX (ArxOptions::input_order, input_delay; arx.h): nb
+  // (0 = the order) and the input delay nk >= 1; automatic_delay chooses nk in 1 .. 10 by the
+  // lowest one-step residual on the estimation part (every nk has the same parameter count).
+  int input_order = 0;
+  int input_delay = 1;
+  bool automatic_delay = false;
   int tone_bound = 0;  // f >= 0
   // Modes with damping ratio below this are disturbances, (0, 1]. Default 1 %.
   double damping_threshold = 0.01;
@@ -114,6 +120,10 @@ struct IdentifyOptions {
         "order", IntegerOrAuto{&order, &automatic_order},
         {"", "clear box ARX order p / OKID observer order; 0 = from eq. (10); auto = by validation",
          AtLeast(0)});
+    a->Visit("input_order", &input_order,
+             {"", "clearbox: ARX input order nb; 0 = the ARX order", AtLeast(0)});
+    a->Visit("input_delay", IntegerOrAuto{&input_delay, &automatic_delay},
+             {"samples", "clearbox: ARX input delay nk, or auto", AtLeast(1)});
     a->Visit("max_order", &max_order,
              {"", "largest order --order auto tries; 0 = automatic", AtLeast(0)});
     a->Visit("plant_order", &plant_order_bound,

@@ -25,6 +25,26 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
+// A whole number >= 1, or "auto": then *automatic is set and `current` returned unchanged.
+int ParseCount(const std::string& text, const std::string& option, int current, bool* automatic) {
+  if (text == "auto") {
+    *automatic = true;
+    return current;
+  }
+  size_t used = 0;
+  long v = -1;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < 1 || v > 100000) {
+    throw UsageError(option + ": expected a whole number >= 1 or 'auto', got '" + text + "'");
+  }
+  *automatic = false;
+  return static_cast<int>(v);
+}
+
 }  // namespace
 
 void ApplyIdentifyToml(const std::string& toml_text, const std::string& origin,
@@ -43,24 +63,11 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   IdentifyOptions o;
   if (!q.config.empty()) ApplyIdentifyToml(ReadText(q.config), q.config, &o);
   if (q.method) o.method = *q.method;
-  if (q.order) {
-    if (*q.order == "auto") {
-      o.automatic_order = true;
-    } else {
-      size_t used = 0;
-      long v = -1;
-      try {
-        v = std::stol(*q.order, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != q.order->size() || v < 1 || v > 100000) {
-        throw UsageError("--order: expected a whole number >= 1 or 'auto', got '" + *q.order + "'");
-      }
-      o.order = static_cast<int>(v);
-      o.automatic_order = false;
-    }
+  if (q.order) o.order = ParseCount(*q.order, "--order", o.order, &o.automatic_order);
+  if (q.input_delay) {
+    o.input_delay = ParseCount(*q.input_delay, "--input-delay", o.input_delay, &o.automatic_delay);
   }
+  if (q.input_order) o.input_order = *q.input_order;
   if (q.max_order) o.max_order = *q.max_order;
   if (q.plant_order) o.plant_order_bound = *q.plant_order;
   if (q.tones) o.tone_bound = *q.tones;

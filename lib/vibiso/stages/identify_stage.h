@@ -25,8 +25,9 @@ struct IdentifyRequest {
   std::optional<std::string> damping_threshold;  // a damping ratio or "auto"
   std::optional<ArxSolver> solver;
   std::optional<WindowKind> window;
-  std::optional<std::string> order;  // a number or "auto"
-  std::optional<int> plant_order, tones, model_order, fir_taps, segment_length, max_order;
+  std::optional<std::string> order, input_delay;  // a number or "auto"
+  std::optional<int> plant_order, tones, model_order, fir_taps, segment_length, max_order,
+      input_order;
   std::optional<double> overlap;
   std::optional<bool> refine_tones;
   std::optional<DetrendKind> detrend;
