@@ -7,6 +7,7 @@ vibiso_module(ident
   modes.cc
   disturbance_free.cc
   okid.cc
+  subspace.cc
   tone_fit.cc
   validation.cc
   identify.cc
