@@ -1,5 +1,7 @@
-// vibiso identify: clear-box, OKID/ERA or FRF/FIR identification of a log into a model file.
-//   vibiso identify LOG.h5 --method clearbox|okid|frf [--order P] [--plant-order N] [--tones F]
+// vibiso identify: clear-box, OKID/ERA, subspace (n4sid) or FRF/FIR identification of a log into a
+// model file.
+//   vibiso identify LOG.h5 --method clearbox|okid|frf|n4sid [--order P] [--plant-order N]
+//                   [--tones F] [--model-order N] [--block-rows S]
 //                   [--damping-threshold Z|auto] [--fir-taps J] [--config study.toml]
 //                   [--validate other.h5] -o MODEL.h5
 // Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
@@ -43,7 +45,8 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("log", f->request.log, "The log to identify (vibiso.log HDF5)")->required();
   f->o_method = sub->add_option("--method", f->method,
                                 "clearbox (ARX + disturbance modes, default), okid (OKID/ERA "
-                                "state space) or frf (Welch H1 FRF + FIR model)");
+                                "state space), frf (Welch H1 FRF + FIR model) or n4sid "
+                                "(subspace state space with Kalman gain)");
   AddOptional(sub, "--order", f->request.order,
               "ARX order p (clearbox) or observer order (okid); default: the "
               "smallest p of eq. (10) from --plant-order and --tones");
@@ -58,7 +61,9 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
                                 "Least squares: auto (Cholesky, QR when ill-conditioned), "
                                 "cholesky or qr");
   AddOptional(sub, "--model-order", f->request.model_order,
-              "okid: ERA model order (default: from the singular values)");
+              "okid: ERA model order; n4sid: state order (default: from the singular values)");
+  AddOptional(sub, "--block-rows", f->request.block_rows,
+              "n4sid: block rows s, the past and future horizon in samples (default 15)");
   AddOptional(sub, "--fir-taps", f->request.fir_taps,
               "frf: FIR taps J per channel pair (default: segment length / 2)");
   AddOptional(sub, "--segment-length", f->request.segment_length,

@@ -155,6 +155,26 @@ void WriteOkid(const h5::File& f, const IdentifyResult& r) {
   WriteValidation(g, "validation", r.okid->validation);
 }
 
+// The same state-space members as /okid (model, observer_gain, singular_values), so a reader
+// of the okid model reads this one too.
+void WriteSubspace(const h5::File& f, const IdentifyResult& r) {
+  const SubspaceResult& o = r.subspace->subspace;
+  h5::Group g = f.CreateGroup("n4sid");
+  g.SetString("description",
+              "subspace identification (PO-MOESP A, C; output-error B, D): x(k+1) = A x + B u + "
+              "K (y - C x - D u) is the Kalman predictor");
+  g.SetInt("order", o.order);
+  g.SetString("order_rule", o.order_rule);
+  g.SetInt("block_rows", o.block_rows);
+  g.SetDouble("input_condition", o.input_condition);
+  g.SetDouble("regressor_condition", o.regressor_condition);
+  h5::WriteStateSpace(g, "model", o.model, "identified discrete state space (n4sid)");
+  g.WriteMatrix("observer_gain", o.observer_gain);
+  g.WriteMatrix("noise_covariance", o.noise_covariance);
+  g.WriteVector("singular_values", o.singular_values);
+  WriteValidation(g, "validation", r.subspace->validation);
+}
+
 void WriteFrf(const h5::File& f, const IdentifyResult& r) {
   const FrfEstimate& e = r.frf->frf;
   const FirModel& fir = r.frf->fir;
@@ -215,6 +235,7 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
     if (r.clearbox) WriteClearBox(f, r);
     if (r.okid) WriteOkid(f, r);
     if (r.frf) WriteFrf(f, r);
+    if (r.subspace) WriteSubspace(f, r);
     if (r.cross_validation) {
       WriteValidation(f, "cross_validation", r.cross_validation->validation);
       f.OpenGroup("cross_validation").SetString("log", r.cross_validation->path);
@@ -304,8 +325,9 @@ ModelFile ReadModelFile(const std::string& path) {
       }
     }
   }
-  if (f.HasGroup("okid")) {
-    h5::Group g = f.OpenGroup("okid");
+  for (const char* group : {"okid", "n4sid"}) {  // the same state-space members
+    if (!f.HasGroup(group)) continue;
+    h5::Group g = f.OpenGroup(group);
     mf.state_space = h5::ReadStateSpace(g, "model");
     mf.observer_gain = g.ReadMatrix("observer_gain");
   }

@@ -35,7 +35,7 @@ void WriteModelFile(const IdentifyResult& result, const std::string& path,
 // What a later stage needs from a model file.
 struct ModelFile {
   std::string path;
-  std::string method;  // "clearbox", "okid", "frf"
+  std::string method;  // "clearbox", "okid", "frf", "n4sid"
   double fs = 0.0;
   std::vector<std::string> input_names, input_units, output_names, output_units;
   // clearbox
@@ -51,7 +51,7 @@ struct ModelFile {
   std::vector<Mode> modes;
   double damping_threshold = std::nan("");
   double suggested_threshold = std::nan("");
-  // okid
+  // okid or n4sid
   std::optional<StateSpace> state_space;  // its order n is state_space->A.rows()
   Eigen::MatrixXd observer_gain;
   // frf

@@ -166,6 +166,30 @@ OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult
   return s;
 }
 
+SubspaceStageResult RunSubspace(const Log& log, const IdentifyOptions& o, IdentifyResult* r) {
+  SubspaceOptions so;
+  so.block_rows = o.block_rows;
+  so.order = o.model_order;
+  so.plant_order_bound = o.plant_order_bound;
+  SubspaceStageResult s;
+  s.subspace = IdentifySubspace(log.u.data, log.y.data, 1.0 / log.fs(), so);
+  s.modes = DecomposeModes(s.subspace.model, ModesOptions{});
+  s.validation = ValidateStateSpace(s.subspace.model, s.subspace.observer_gain, log.y.data,
+                                    log.u.data, o.whiteness_lags);
+  const double model_radius = s.subspace.model.A.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(model_radius < 1.0)) {
+    r->notes.push_back("the identified model is unstable (spectral radius " +
+                       ShortNumber(model_radius) +
+                       "), so its free run diverges; lower --model-order or raise --block-rows");
+  }
+  if (!(s.subspace.observer_spectral_radius < 1.0)) {
+    r->notes.push_back("the Kalman predictor A - K C is unstable (spectral radius " +
+                       ShortNumber(s.subspace.observer_spectral_radius) +
+                       "), so its one-step prediction diverges; raise --block-rows");
+  }
+  return s;
+}
+
 Validation ValidateFir(const FirModel& fir, const Eigen::Ref<const Eigen::MatrixXd>& y,
                        const Eigen::Ref<const Eigen::MatrixXd>& u, int lags) {
   Validation v;
@@ -269,7 +293,7 @@ std::string FitTable(const Validation& v, const std::vector<std::string>& output
 }
 
 // Indexed by IdentifyMethod.
-constexpr const char* kIdentifyMethodNames[] = {"clearbox", "okid", "frf"};
+constexpr const char* kIdentifyMethodNames[] = {"clearbox", "okid", "frf", "n4sid"};
 static_assert(std::size(kIdentifyMethodNames) == EnumCount<IdentifyMethod>::value);
 
 // Indexed by ArxSolver.
@@ -303,7 +327,16 @@ bool IdentifyOptions::IsValid(std::string* why) const {
     return fail("--plant-order must be >= 1, got " + std::to_string(plant_order_bound));
   }
   if (tone_bound < 0) return fail("--tones must be >= 0, got " + std::to_string(tone_bound));
-  if (method != IdentifyMethod::kFrf && order == 0 && plant_order_bound < 1) {
+  if (method == IdentifyMethod::kN4sid && order != 0) {
+    return fail(
+        "--order is the clear box ARX / OKID observer order; n4sid takes its state order "
+        "from --model-order");
+  }
+  if (method == IdentifyMethod::kN4sid && block_rows < 2) {
+    return fail("--block-rows must be >= 2, got " + std::to_string(block_rows));
+  }
+  if (method != IdentifyMethod::kFrf && method != IdentifyMethod::kN4sid && order == 0 &&
+      plant_order_bound < 1) {
     return fail("--order or --plant-order is needed: the " + ToString(method) +
                 " order is chosen from an upper bound on the plant order (eq. 10)");
   }
@@ -358,6 +391,9 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
     case IdentifyMethod::kFrf:
       r.frf = RunFrf(log, options, &r.options);
       break;
+    case IdentifyMethod::kN4sid:
+      r.subspace = RunSubspace(log, options, &r);
+      break;
   }
   progress.Finish();
   return r;
@@ -381,6 +417,10 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
   } else if (r->okid) {
     cv.validation = ValidateStateSpace(r->okid->okid.model, r->okid->okid.observer_gain,
                                        other.y.data, other.u.data, lags);
+  } else if (r->subspace) {
+    cv.validation =
+        ValidateStateSpace(r->subspace->subspace.model, r->subspace->subspace.observer_gain,
+                           other.y.data, other.u.data, lags);
   } else if (r->frf) {
     cv.validation = ValidateFir(r->frf->fir, other.y.data, other.u.data, lags);
   }
@@ -454,6 +494,28 @@ std::string IdentifyResult::BriefReport() const {
       s << line;
     }
     s << FitTable(okid->validation, output_names);
+  }
+  if (subspace) {
+    const SubspaceResult& o = subspace->subspace;
+    s << "n4sid: " << o.block_rows << " block rows; order " << o.order << " (" << o.order_rule
+      << ")\n  singular values:";
+    for (Eigen::Index i = 0; i < std::min<Eigen::Index>(o.singular_values.size(), 12); ++i) {
+      s << " " << ShortNumber(o.singular_values(i));
+    }
+    if (o.singular_values.size() > 12) s << " ...";
+    s << "\n  input condition " << ShortNumber(o.input_condition) << ", B/D regressor condition "
+      << ShortNumber(o.regressor_condition) << ", predictor spectral radius "
+      << ShortNumber(o.observer_spectral_radius) << "\n";
+    std::snprintf(line, sizeof line, "  %4s  %12s  %12s\n", "mode", "freq (Hz)", "damping");
+    s << line;
+    int index = 0;
+    for (const Mode& m : subspace->modes.modes) {
+      if (!Listed(m)) continue;
+      std::snprintf(line, sizeof line, "  %4d  %12.4f  %12.4e\n", ++index, m.frequency_hz,
+                    m.damping_ratio);
+      s << line;
+    }
+    s << FitTable(subspace->validation, output_names);
   }
   if (frf) {
     const FrfStageResult& f = *frf;
@@ -542,6 +604,26 @@ nlohmann::json IdentifyResult::ToJson() const {
         {"order_rule", o.order_rule},         {"singular_values", VectorJson(o.singular_values)},
         {"condition", o.condition},           {"modes", modes}};
     j["validation"] = ValidationJson(okid->validation, output_names);
+  }
+  if (subspace) {
+    const SubspaceResult& o = subspace->subspace;
+    nlohmann::json modes = nlohmann::json::array();
+    for (const Mode& m : subspace->modes.modes) {
+      if (!Listed(m)) continue;
+      modes.push_back(nlohmann::json::object(
+          {{"frequency_hz", std::isfinite(m.frequency_hz) ? nlohmann::json(m.frequency_hz)
+                                                          : nlohmann::json(nullptr)},
+           {"damping_ratio", m.damping_ratio}}));
+    }
+    j["n4sid"] = {{"block_rows", o.block_rows},
+                  {"order", o.order},
+                  {"order_rule", o.order_rule},
+                  {"singular_values", VectorJson(o.singular_values)},
+                  {"input_condition", o.input_condition},
+                  {"regressor_condition", o.regressor_condition},
+                  {"observer_spectral_radius", o.observer_spectral_radius},
+                  {"modes", modes}};
+    j["validation"] = ValidationJson(subspace->validation, output_names);
   }
   if (frf) {
     const FrfStageResult& f = *frf;

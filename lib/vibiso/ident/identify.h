@@ -8,6 +8,8 @@
 //             ARX. Works output-only (m = 0): the ARX is then an AR model and the disturbances
 //             are its undamped modes.
 //   okid      OKID/ERA state space with observer gain; validation of the observer and free run.
+//   n4sid     subspace identification (PO-MOESP A, C; output-error B, D; Kalman gain K), MIMO;
+//             validation of the Kalman predictor and free run (ident/subspace.h).
 //   frf       Welch H1 FRF with multiple coherence, and a J-tap FIR model from it; validation
 //             of the FIR free run.
 //
@@ -30,21 +32,22 @@
 #include "vibiso/ident/disturbance_free.h"
 #include "vibiso/ident/modes.h"
 #include "vibiso/ident/okid.h"
+#include "vibiso/ident/subspace.h"
 #include "vibiso/ident/tone_fit.h"
 #include "vibiso/ident/validation.h"
 
 namespace vibiso {
 
-enum class IdentifyMethod { kClearBox, kOkid, kFrf };
+enum class IdentifyMethod { kClearBox, kOkid, kFrf, kN4sid };
 
-// "clearbox", "okid", "frf".
+// "clearbox", "okid", "frf", "n4sid".
 std::string ToString(IdentifyMethod method);
 // Inverse of ToString; UsageError naming `option` and the accepted names otherwise.
 IdentifyMethod IdentifyMethodFromString(const std::string& name, const std::string& option);
 std::string ToString(ArxSolver solver);  // "cholesky", "qr", "auto"
 ArxSolver ArxSolverFromString(const std::string& name, const std::string& option);
 template <>
-struct EnumCount<IdentifyMethod> : std::integral_constant<int, 3> {};
+struct EnumCount<IdentifyMethod> : std::integral_constant<int, 4> {};
 template <>
 struct EnumCount<ArxSolver> : std::integral_constant<int, 3> {};
 
@@ -68,8 +71,11 @@ struct IdentifyOptions {
   bool refine_tones = true;
   ToneFitOptions tone_fit;
 
-  // okid: ERA model order n (0 = from the Hankel singular values).
+  // okid: ERA model order n (0 = from the Hankel singular values); n4sid: the state order n
+  // (0 = from the subspace singular values, at most plant_order_bound when that is given).
   int model_order = 0;
+  // n4sid: block rows s >= 2 (past and future horizon, samples).
+  int block_rows = 15;
 
   // frf: Welch options, and the FIR length J (0 = segment_length / 2).
   WelchOptions welch;
@@ -84,7 +90,7 @@ struct IdentifyOptions {
   // written into model files and the options of `vibiso identify --json`.
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("method", &method, {"", "clearbox, okid or frf"});
+    a->Visit("method", &method, {"", "clearbox, okid, frf or n4sid"});
     a->Visit("order", &order,
              {"", "clear box ARX order p / OKID observer order; 0 = automatic", AtLeast(0)});
     a->Visit("plant_order", &plant_order_bound,
@@ -98,7 +104,9 @@ struct IdentifyOptions {
     a->Visit("tone_max_iterations", &tone_fit.max_iterations,
              {"", "tone refinement iterations", AtLeast(1)});
     a->Visit("model_order", &model_order,
-             {"", "OKID: ERA order n; 0 = from the Hankel gap", AtLeast(0)});
+             {"", "OKID / n4sid: state order n; 0 = from the singular-value gap", AtLeast(0)});
+    a->Visit("block_rows", &block_rows,
+             {"samples", "n4sid: block rows s (past and future horizon)", AtLeast(2)});
     a->Visit("segment_length", &welch.segment_length,
              {"samples", "frf: Welch segment; 0 = automatic", AtLeast(0)});
     a->Visit("overlap", &welch.overlap,
@@ -137,6 +145,12 @@ struct OkidStageResult {
   Validation validation;
 };
 
+struct SubspaceStageResult {
+  SubspaceResult subspace;
+  ModalDecomposition modes;  // of the model's A (frequencies and damping for the summary)
+  Validation validation;     // Kalman predictor (one-step) and free run
+};
+
 struct FrfStageResult {
   FrfEstimate frf;
   FirModel fir;
@@ -160,6 +174,7 @@ struct IdentifyResult {
   std::optional<ClearBoxResult> clearbox;
   std::optional<OkidStageResult> okid;
   std::optional<FrfStageResult> frf;
+  std::optional<SubspaceStageResult> subspace;
   std::optional<CrossValidation> cross_validation;
   std::vector<std::string> notes;  // warnings for people, one line each
 

@@ -69,6 +69,7 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   if (q.solver) o.solver = *q.solver;
   if (q.window) o.welch.window = *q.window;
   if (q.model_order) o.model_order = *q.model_order;
+  if (q.block_rows) o.block_rows = *q.block_rows;
   if (q.fir_taps) o.fir_taps = *q.fir_taps;
   if (q.segment_length) o.welch.segment_length = *q.segment_length;
   if (q.overlap) o.welch.overlap = *q.overlap;

@@ -5,7 +5,7 @@
 // Study files: the [identify] table of a scenario/study TOML (docs/scenarios.md) may hold
 //   method, order, plant_order, tones, damping_threshold (number or "auto"), solver,
 //   refine_tones, tone_max_iterations, model_order, segment_length, overlap, window,
-//   remove_mean, fir_taps, whiteness_lags
+//   remove_mean, fir_taps, whiteness_lags, block_rows
 // with the meanings of IdentifyOptions (ident/identify.h); flags given on the command line win.
 #pragma once
 
@@ -26,6 +26,7 @@ struct IdentifyRequest {
   std::optional<ArxSolver> solver;
   std::optional<WindowKind> window;
   std::optional<int> order, plant_order, tones, model_order, fir_taps, segment_length;
+  std::optional<int> block_rows;  // n4sid
   std::optional<double> overlap;
   std::optional<bool> refine_tones;
   std::string validate;      // --validate other.h5 ("" = none)

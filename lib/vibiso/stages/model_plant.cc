@@ -56,11 +56,19 @@ PlantModelChoice PlantModelChoiceFromString(const std::string& name, const std::
   throw UsageError(what + ": expected auto, okid, clearbox or fir, got '" + name + "'");
 }
 
+namespace {
+// "OKID state space (n states)", or "n4sid ..." for a subspace model (same members, model_file.h).
+std::string StateSpaceSource(const ModelFile& mf) {
+  return std::string(mf.method == "n4sid" ? "n4sid" : "OKID") + " state space (" +
+         std::to_string(mf.state_space->states()) + " states)";
+}
+}  // namespace
+
 FirModel PlantFirFromModel(const ModelFile& mf, PlantModelChoice which, int taps,
                            const std::vector<PlantModelChoice>& preference, std::string* source) {
   const PlantModelChoice model = Resolve(mf, which, preference);
   if (model == PlantModelChoice::kOkid) {
-    *source = "OKID state space (" + std::to_string(mf.state_space->states()) + " states)";
+    *source = StateSpaceSource(mf);
     return FirFromStateSpace(*mf.state_space, taps);
   }
   if (model == PlantModelChoice::kClearBox) {
@@ -112,7 +120,7 @@ std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
     }
   }
   if (model == PlantModelChoice::kOkid) {
-    *source = "OKID state space (" + std::to_string(mf.state_space->states()) + " states)";
+    *source = StateSpaceSource(mf);
   } else if (model == PlantModelChoice::kClearBox) {
     *source = "disturbance-free ARX (order " + std::to_string(mf.disturbance_free->order()) + ")";
   } else {
