@@ -312,6 +312,12 @@ TEST(SubspaceReference, CdPlayerArmAgreesWithOctaveMoen4) {
   // fit give different B, D (relative Markov difference ~3), and the output-error model
   // free-runs far better (75.6 / 81.5 % against 59.6 / 60.0 %, asserted in CompareWithMoen4).
   CompareWithMoen4("cd_player", d.leftCols(2), d.rightCols(2), 8);
+  // Automatic order without a bound: a low order with a stable model, not the drop at the end
+  // of the singular values (sigma_28 / sigma_29 of 30, where B and D are not determined).
+  SubspaceOptions opt;
+  const SubspaceResult r = IdentifySubspace(d.leftCols(2), d.rightCols(2), 1.0, opt);
+  EXPECT_LE(r.order, 15) << r.order_rule;
+  EXPECT_LT(r.model.A.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
 }
 
 }  // namespace

@@ -307,9 +307,13 @@ SubspaceResult IdentifySubspace(const Eigen::Ref<const Eigen::MatrixXd>& u,
   }
   int n = o.order;
   if (n == 0) {
-    const int bound = o.plant_order_bound > 0
-                          ? static_cast<int>(std::min<Eigen::Index>(o.plant_order_bound, max_order))
-                          : static_cast<int>(max_order);
+    // Without a bound, only the first half of the s q singular values: the spectrum's tail
+    // drops at the dimension limit (on the centred CD-player arm, s = 15, the largest gap was
+    // sigma_28 / sigma_29 and B, D were then not determined), which is no model order.
+    const Eigen::Index unbounded = std::min<Eigen::Index>(max_order, s * q / 2);
+    const int bound = static_cast<int>(o.plant_order_bound > 0
+                                           ? std::min<Eigen::Index>(o.plant_order_bound, max_order)
+                                           : std::max<Eigen::Index>(1, unbounded));
     n = ChooseOrder(sigma, o.sv_floor, std::min<int>(bound, static_cast<int>(sigma.size())),
                     o.plant_order_bound, &r.order_rule);
   } else {

@@ -44,7 +44,8 @@ struct SubspaceOptions {
   int block_rows = 15;
   // Model order n in [1, (s - 1) q]; 0 = chosen from the singular values: the i maximising
   // log10(sigma_i / sigma_{i+1}) over 1 <= i <= n_max with sigma_i > sv_floor sigma_1, where
-  // n_max = min(plant_order_bound, (s - 1) q) (all when the bound is 0); the same rule as OKID's
+  // n_max = min(plant_order_bound, (s - 1) q), or min((s - 1) q, s q / 2) when the bound is 0
+  // (the tail of the spectrum falls off at the dimension limit); the same rule as OKID's
   // (okid.h, rule 4). `--model-order` on the CLI.
   int order = 0;
   int plant_order_bound = 0;  // >= 0; `--plant-order` on the CLI
