@@ -137,9 +137,11 @@ TEST(Subspace, NoisyDataGiveAccurateModelAndAStablePredictor) {
     EXPECT_GT(v.free_run_fit_pct(c), 85.0);
     // The predictor uses the measured outputs: it must beat the free run.
     EXPECT_GT(v.one_step_fit_pct(c), v.free_run_fit_pct(c));
-    // K comes from states of a finite-s Kalman filter bank (step 5): the residual is not white
-    // at s = 10 on this plant's slow noise dynamics (|z| up to 0.99), and the bias shrinks as s
-    // grows (measured Q 182 / 90 at s = 10, 48 / 23 at s = 30; 99 % point 44): at least halved.
+    // Both gains of step 5 (Riccati on the finite-s Kalman states, and the Hannan-Rissanen gain
+    // from an AR(s) prewhitening) are biased for small s on this plant's slow noise dynamics
+    // (|z| up to 0.99): the residual is not white at s = 10, and the bias shrinks as s grows
+    // (measured Q 154 / 179 at s = 10, prewhitened; 48 / 23 at s = 30, Riccati; 99 % point 44):
+    // at least halved.
     EXPECT_LT(v30.whiteness.ljung_box(c), 0.5 * v.whiteness.ljung_box(c)) << "output " << c;
     // Innovation covariance: within 15 % of noise^2 (the remaining bias at s = 10, measured 9 %).
     EXPECT_NEAR(r.noise_covariance(c, c), noise * noise, 0.15 * noise * noise);
@@ -288,8 +290,12 @@ Moen4Comparison CompareWithMoen4(const std::string& name, const Eigen::MatrixXd&
   const Eigen::MatrixXd no_gain(0, 0);
   c.fit = ValidateStateSpace(r.model, no_gain, y, u).free_run_fit_pct;
   c.moen4_fit = ValidateStateSpace(moen4, no_gain, y, u).free_run_fit_pct;
+  const Validation with_gain = ValidateStateSpace(r.model, r.observer_gain, y, u);
   for (Eigen::Index k = 0; k < y.cols(); ++k) {
     EXPECT_GT(c.fit(k), c.moen4_fit(k) - kMoen4FitSlack) << "output " << k;
+    // The Kalman predictor uses the measured outputs: it must beat the free run (measured
+    // 95.4 % against 89.1 % on the dryer, 85.9 / 87.8 % against 75.6 / 81.5 % on the CD arm).
+    EXPECT_GT(with_gain.one_step_fit_pct(k), c.fit(k)) << "output " << k;
   }
   std::cout << name << ": eigenvalues within " << worst << ", output-error Markov difference "
             << oe_difference << ", Markov difference to moen4 " << c.markov_difference

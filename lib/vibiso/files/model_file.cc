@@ -166,6 +166,7 @@ void WriteSubspace(const h5::File& f, const IdentifyResult& r) {
   g.SetInt("order", o.order);
   g.SetString("order_rule", o.order_rule);
   g.SetInt("block_rows", o.block_rows);
+  g.SetString("gain_method", o.gain_method);
   g.SetDouble("input_condition", o.input_condition);
   g.SetDouble("regressor_condition", o.regressor_condition);
   h5::WriteStateSpace(g, "model", o.model, "identified discrete state space (n4sid)");

@@ -505,7 +505,7 @@ std::string IdentifyResult::BriefReport() const {
     if (o.singular_values.size() > 12) s << " ...";
     s << "\n  input condition " << ShortNumber(o.input_condition) << ", B/D regressor condition "
       << ShortNumber(o.regressor_condition) << ", predictor spectral radius "
-      << ShortNumber(o.observer_spectral_radius) << "\n";
+      << ShortNumber(o.observer_spectral_radius) << " (gain: " << o.gain_method << ")\n";
     std::snprintf(line, sizeof line, "  %4s  %12s  %12s\n", "mode", "freq (Hz)", "damping");
     s << line;
     int index = 0;
@@ -622,6 +622,7 @@ nlohmann::json IdentifyResult::ToJson() const {
                   {"input_condition", o.input_condition},
                   {"regressor_condition", o.regressor_condition},
                   {"observer_spectral_radius", o.observer_spectral_radius},
+                  {"gain_method", o.gain_method},
                   {"modes", modes}};
     j["validation"] = ValidationJson(subspace->validation, output_names);
   }

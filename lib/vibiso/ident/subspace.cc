@@ -6,12 +6,14 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
 #include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/ident/arx.h"
 
 namespace vibiso {
 namespace {
@@ -229,6 +231,21 @@ Eigen::MatrixXd KalmanGain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& c,
   return (c * p * c.transpose() + r).llt().solve(cross.transpose()).transpose();
 }
 
+// Sum of squared one-step errors of the predictor xhat(k+1) = A xhat + B u + K (y - C xhat - D u)
+// from xhat(0) = 0 (infinite when it diverges).
+double PredictorSse(const StateSpace& sys, const Eigen::MatrixXd& k,
+                    const Eigen::Ref<const Eigen::MatrixXd>& u,
+                    const Eigen::Ref<const Eigen::MatrixXd>& y) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(sys.A.rows());
+  double sse = 0.0;
+  for (Eigen::Index t = 0; t < y.rows(); ++t) {
+    const Eigen::VectorXd e = y.row(t).transpose() - sys.C * x - sys.D * u.row(t).transpose();
+    sse += e.squaredNorm();
+    x = (sys.A * x + sys.B * u.row(t).transpose() + k * e).eval();
+  }
+  return std::isfinite(sse) ? sse : std::numeric_limits<double>::infinity();
+}
+
 void CheckChannels(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* what) {
   if (const auto bad = FirstNonFinite(x)) {
     throw InputError(std::string(kSubspaceWho) + ": " + what + " sample " +
@@ -390,8 +407,39 @@ SubspaceResult IdentifySubspace(const Eigen::Ref<const Eigen::MatrixXd>& u,
   r.observer_gain = Eigen::MatrixXd::Zero(n, q);
   // Noise-free data give R ~ 0 (rounding, below 1e-10 of the output variance): no innovation,
   // no gain (the predictor is the free run).
+  r.gain_method = "none (no innovation)";
   if (r_eig(0) > 1e-10 * out_var) {
-    r.observer_gain = KalmanGain(sys.A, sys.C, q_ww, s_wv, r_vv, &r.riccati_iterations);
+    const Eigen::MatrixXd k_riccati =
+        KalmanGain(sys.A, sys.C, q_ww, s_wv, r_vv, &r.riccati_iterations);
+    const double sse_riccati = PredictorSse(sys, k_riccati, u, y);
+    r.observer_gain = k_riccati;
+    r.gain_method = "riccati";
+    // Second candidate (Hannan-Rissanen): innovations e^ from an AR(s) fit of the free-run
+    // residual eps = H(q) e, then eps - e^ = C (qI - A)^-1 K e^ is linear in K for the known A,
+    // C. It has no finite-s state bias; the one with the smaller one-step error is kept.
+    try {
+      Eigen::VectorXd x = oe.x0;
+      Eigen::MatrixXd eps(n_samples, q);
+      for (Eigen::Index k = 0; k < n_samples; ++k) {
+        eps.row(k) = (y.row(k).transpose() - sys.C * x - sys.D * u.row(k).transpose()).transpose();
+        x = (sys.A * x + sys.B * u.row(k).transpose()).eval();
+      }
+      ArxOptions ao;
+      ao.order = s;
+      const Eigen::MatrixXd none(n_samples, 0);
+      const ArxFit ar = FitArx(eps, none, dt, ao);
+      const Eigen::MatrixXd e_hat = ArxResidual(ar.model, eps, none);
+      const Eigen::MatrixXd coloured = eps.bottomRows(e_hat.rows()) - e_hat;
+      const OutputErrorFit kf = FitInputMatrices(sys.A, sys.C, e_hat, coloured, false);
+      const double radius = (sys.A - kf.B * sys.C).eigenvalues().cwiseAbs().maxCoeff();
+      if (radius < 1.0 && PredictorSse(sys, kf.B, u, y) < sse_riccati) {
+        r.observer_gain = kf.B;
+        r.gain_method = "prewhitened";
+      }
+    } catch (const Error& e) {
+      // The AR or gain regression is singular: keep the Riccati gain.
+      if (e.kind() != ErrorKind::kNumerical) throw;
+    }
   }
   r.observer_spectral_radius =
       n > 0 ? (sys.A - r.observer_gain * sys.C).eigenvalues().cwiseAbs().maxCoeff() : 0.0;

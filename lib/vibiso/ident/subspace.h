@@ -72,7 +72,10 @@ struct SubspaceResult {
   double input_condition = 0.0;           // cond(Sigma_{Uf Uf}): input excitation over 2 s lags
   double regressor_condition = 0.0;       // cond of the Gram of [X_s; U_s] in step 4
   double observer_spectral_radius = 0.0;  // max |eig(A - K C)|, < 1: a stable predictor
-  int riccati_iterations = 0;             // steps of the Riccati recursion of step 5 (0: no noise)
+  // "riccati" (step 5), "prewhitened" (the Hannan-Rissanen gain, kept when its one-step error
+  // is smaller: see subspace.cc) or "none (no innovation)" (noise-free data, K = 0).
+  std::string gain_method;
+  int riccati_iterations = 0;  // steps of the Riccati recursion of step 5 (0: no noise)
 };
 
 // Subspace identification on u (N x m, m >= 1) and y (N x q, q >= 1) sampled every dt > 0 s.
