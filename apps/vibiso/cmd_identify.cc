@@ -1,8 +1,10 @@
-// vibiso identify: clear-box, OKID/ERA or FRF/FIR identification of a log into a model file.
-//   vibiso identify LOG.h5 --method clearbox|okid|frf [--detrend none|mean|linear]
-//                   [--estimate T0:T1] [--validate-on T0:T1] [--order P] [--plant-order N]
-//                   [--tones F] [--damping-threshold Z|auto] [--fir-taps J]
-//                   [--config study.toml] [--validate other.h5] [--allow-unstable] -o MODEL.h5
+// vibiso identify: clear-box, OKID/ERA, subspace (n4sid) or FRF/FIR identification of a log into a
+// model file.
+//   vibiso identify LOG.h5 --method clearbox|okid|frf|n4sid [--detrend none|mean|linear]
+//                   [--estimate T0:T1] [--validate-on T0:T1] [--order P|auto] [--plant-order N]
+//                   [--tones F] [--model-order N] [--block-rows S] [--damping-threshold Z|auto]
+//                   [--fir-taps J] [--config study.toml] [--validate other.h5]
+//                   [--allow-unstable] -o MODEL.h5
 // Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
 #include <cstdio>
 #include <iostream>
@@ -46,7 +48,8 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("log", f->request.log, "The log to identify (vibiso.log HDF5)")->required();
   f->o_method = sub->add_option("--method", f->method,
                                 "clearbox (ARX + disturbance modes, default), okid (OKID/ERA "
-                                "state space) or frf (Welch H1 FRF + FIR model)");
+                                "state space), frf (Welch H1 FRF + FIR model) or n4sid "
+                                "(subspace state space with Kalman gain)");
   f->o_detrend = sub->add_option("--detrend", f->detrend,
                                  "none, mean (default) or linear: the trend fitted on the "
                                  "estimation part and removed from u and y first");
@@ -80,7 +83,9 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
                                 "Least squares: auto (Cholesky, QR when ill-conditioned), "
                                 "cholesky or qr");
   AddOptional(sub, "--model-order", f->request.model_order,
-              "okid: ERA model order (default: from the singular values)");
+              "okid: ERA model order; n4sid: state order (default: from the singular values)");
+  AddOptional(sub, "--block-rows", f->request.block_rows,
+              "n4sid: block rows s, the past and future horizon in samples (default 15)");
   AddOptional(sub, "--fir-taps", f->request.fir_taps,
               "frf: FIR taps J per channel pair (default: segment length / 2)");
   AddOptional(sub, "--segment-length", f->request.segment_length,

@@ -8,6 +8,7 @@ vibiso_module(ident
   disturbance_free.cc
   okid.cc
   order_selection.cc
+  subspace.cc
   tone_fit.cc
   lines.cc
   validation.cc

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -181,7 +182,7 @@ const Mode* LargestPlantMode(const ModalDecomposition& md) {
 void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
   // OKID has no disturbance modes: an undamped tone in the log becomes a plant mode there.
   const std::string method_hint =
-      r->method == IdentifyMethod::kOkid
+      r->method == IdentifyMethod::kOkid || r->method == IdentifyMethod::kN4sid
           ? "; on a log with periodic disturbances use --method clearbox, which separates them"
           : "";
   if (md == nullptr) return;
@@ -292,6 +293,16 @@ ClearBoxResult RunClearBox(const Log& log, const IdentifyOptions& o, IdentifyRes
   return cb;
 }
 
+// The modes of a state-space model, every one of them plant: OKID and n4sid have no disturbance
+// modes (an undamped tone in the log is a plant mode of theirs).
+ModalDecomposition PlantModes(const StateSpace& model) {
+  ModesOptions mo;
+  mo.damping_threshold = std::numeric_limits<double>::min();
+  ModalDecomposition md = DecomposeModes(model, mo);
+  for (Mode& mode : md.modes) mode.disturbance = false;
+  return md;
+}
+
 OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult* r) {
   OkidOptions ok;
   ok.observer_order = o.order;
@@ -305,11 +316,7 @@ OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult
   ok.solver = o.solver;
   OkidStageResult s;
   s.okid = IdentifyOkid(log.y.data, log.u.data, 1.0 / log.fs(), ok);
-  // Every mode of a state-space model is plant: none is flagged a disturbance.
-  ModesOptions mo;
-  mo.damping_threshold = std::numeric_limits<double>::min();
-  s.modes = DecomposeModes(s.okid.model, mo);
-  for (Mode& mode : s.modes.modes) mode.disturbance = false;
+  s.modes = PlantModes(s.okid.model);
   const StateSpace& m = s.okid.model;
   if (m.states() > 0) {
     const double radius = s.okid.observer_spectral_radius;
@@ -319,6 +326,22 @@ OkidStageResult RunOkid(const Log& log, const IdentifyOptions& o, IdentifyResult
                          "), so its one-step prediction diverges; a smaller "
                          "observer order (--order) usually fixes it");
     }
+  }
+  return s;
+}
+
+SubspaceStageResult RunSubspace(const Log& log, const IdentifyOptions& o, IdentifyResult* r) {
+  SubspaceOptions so;
+  so.block_rows = o.block_rows;
+  so.order = o.model_order;
+  so.plant_order_bound = o.plant_order_bound;
+  SubspaceStageResult s;
+  s.subspace = IdentifySubspace(log.u.data, log.y.data, 1.0 / log.fs(), so);
+  s.modes = PlantModes(s.subspace.model);
+  if (!(s.subspace.observer_spectral_radius < 1.0)) {
+    r->notes.push_back("the Kalman predictor A - K C is unstable (spectral radius " +
+                       ShortNumber(s.subspace.observer_spectral_radius) +
+                       "), so its one-step prediction diverges; raise --block-rows");
   }
   return s;
 }
@@ -355,12 +378,17 @@ Validation ValidateResult(const IdentifyResult& r, const Log& data) {
     return ValidateStateSpace(r.okid->okid.model, r.okid->okid.observer_gain, data.y.data,
                               data.u.data, lags);
   }
+  if (r.subspace) {
+    return ValidateStateSpace(r.subspace->subspace.model, r.subspace->subspace.observer_gain,
+                              data.y.data, data.u.data, lags);
+  }
   return ValidateFir(r.frf->fir, data.y.data, data.u.data, lags);
 }
 
 Validation* StoredValidation(IdentifyResult* r) {
   if (r->clearbox) return &r->clearbox->validation;
   if (r->okid) return &r->okid->validation;
+  if (r->subspace) return &r->subspace->validation;
   return &r->frf->validation;
 }
 
@@ -543,11 +571,17 @@ OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOpti
   return sel;
 }
 
-// --order auto for OKID: ERA orders n = 1 .. n_max, the observer order from n_max.
-OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOptions& o,
-                               bool progress) {
+// A state-space model and its predictor gain, as a candidate of the order selection.
+struct FittedStateSpace {
+  StateSpace model;
+  Eigen::MatrixXd gain;
+};
+
+// --order auto for the state-space methods: orders n = 1 .. n_hi, each fitted by `fit`.
+OrderSelection SelectStateSpaceOrder(const Log& est, const Log& val, const IdentifyOptions& o,
+                                     bool progress, const std::string& label, int n_hi,
+                                     const std::function<FittedStateSpace(int)>& fit) {
   const Eigen::Index q = est.y.channels(), m = est.u.channels();
-  int n_hi = o.max_order > 0 ? o.max_order : (o.plant_order_bound > 0 ? o.plant_order_bound : 10);
   n_hi = static_cast<int>(std::min<Eigen::Index>(n_hi, val.samples() - o.whiteness_lags - 1));
   if (n_hi < 1) {
     throw UsageError("--order auto: the validation part (" + std::to_string(val.samples()) +
@@ -556,7 +590,7 @@ OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOpt
   }
   OrderSelection sel;
   sel.what = "state-space order n";
-  sel.criterion = "OKID/ERA order n = 1 .. " + std::to_string(n_hi) +
+  sel.criterion = label + " order n = 1 .. " + std::to_string(n_hi) +
                   " on the estimation part, chosen by the mean free-run fit on the validation "
                   "part; AIC decides among fits within " +
                   ShortNumber(kOrderTiePct) + " point of the best";
@@ -567,18 +601,14 @@ OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOpt
     // A, B, C, D and K of an innovation-form model up to a change of basis.
     c.parameters = static_cast<int>(n * (m + 2 * q) + q * m);
     try {
-      OkidOptions ok;
-      ok.plant_order_bound = n_hi;
-      ok.order = n;
-      ok.solver = o.solver;
-      const OkidResult r = IdentifyOkid(est.y.data, est.u.data, 1.0 / est.fs(), ok);
+      const FittedStateSpace r = fit(n);
       c.spectral_radius = r.model.A.eigenvalues().cwiseAbs().maxCoeff();
       const Validation on_est =
-          ValidateStateSpace(r.model, r.observer_gain, est.y.data, est.u.data, o.whiteness_lags);
+          ValidateStateSpace(r.model, r.gain, est.y.data, est.u.data, o.whiteness_lags);
       c.aic = Aic(ResidualRmsFromFit(on_est.one_step_fit_pct, est.y.data), est.samples() * q,
                   c.parameters);
       const Validation v =
-          ValidateStateSpace(r.model, r.observer_gain, val.y.data, val.u.data, o.whiteness_lags);
+          ValidateStateSpace(r.model, r.gain, val.y.data, val.u.data, o.whiteness_lags);
       c.free_run_fit_pct = v.free_run_fit_pct;
       c.one_step_fit_pct = v.one_step_fit_pct;
       c.diverged = v.free_run_diverged_at >= 0;
@@ -591,6 +621,37 @@ OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOpt
   step.Finish();
   ChooseOrder(&sel);
   return sel;
+}
+
+// --order auto for OKID: ERA orders n = 1 .. n_max, the observer order from n_max.
+OrderSelection SelectOkidOrder(const Log& est, const Log& val, const IdentifyOptions& o,
+                               bool progress) {
+  const int n_hi =
+      o.max_order > 0 ? o.max_order : (o.plant_order_bound > 0 ? o.plant_order_bound : 10);
+  return SelectStateSpaceOrder(est, val, o, progress, "OKID/ERA", n_hi, [&](int n) {
+    OkidOptions ok;
+    ok.plant_order_bound = n_hi;
+    ok.order = n;
+    ok.solver = o.solver;
+    const OkidResult r = IdentifyOkid(est.y.data, est.u.data, 1.0 / est.fs(), ok);
+    return FittedStateSpace{r.model, r.observer_gain};
+  });
+}
+
+// --order auto for n4sid: orders n = 1 .. n_max at the given block rows, at most (s - 1) q.
+OrderSelection SelectSubspaceOrder(const Log& est, const Log& val, const IdentifyOptions& o,
+                                   bool progress) {
+  const int by_rows = (o.block_rows - 1) * static_cast<int>(est.y.channels());
+  const int n_hi =
+      std::min(by_rows, o.max_order > 0 ? o.max_order
+                                        : (o.plant_order_bound > 0 ? o.plant_order_bound : 10));
+  return SelectStateSpaceOrder(est, val, o, progress, "n4sid", n_hi, [&](int n) {
+    SubspaceOptions so;
+    so.block_rows = o.block_rows;
+    so.order = n;
+    const SubspaceResult r = IdentifySubspace(est.u.data, est.y.data, 1.0 / est.fs(), so);
+    return FittedStateSpace{r.model, r.observer_gain};
+  });
 }
 
 std::string OrderTable(const OrderSelection& sel) {
@@ -647,7 +708,7 @@ nlohmann::json OrderJson(const OrderSelection& sel) {
 }
 
 // Indexed by IdentifyMethod.
-constexpr const char* kIdentifyMethodNames[] = {"clearbox", "okid", "frf"};
+constexpr const char* kIdentifyMethodNames[] = {"clearbox", "okid", "frf", "n4sid"};
 static_assert(std::size(kIdentifyMethodNames) == EnumCount<IdentifyMethod>::value);
 
 // Indexed by ArxSolver.
@@ -684,7 +745,16 @@ bool IdentifyOptions::IsValid(std::string* why) const {
   if (automatic_order && method == IdentifyMethod::kFrf) {
     return fail("--order auto: frf has no model order to choose (its FIR length is --fir-taps)");
   }
-  if (method != IdentifyMethod::kFrf && order == 0 && plant_order_bound < 1 && !automatic_order) {
+  if (method == IdentifyMethod::kN4sid && order != 0 && !automatic_order) {
+    return fail(
+        "--order is the clear box ARX / OKID observer order; n4sid takes its state order "
+        "from --model-order (or --order auto)");
+  }
+  if (method == IdentifyMethod::kN4sid && block_rows < 2) {
+    return fail("--block-rows must be >= 2, got " + std::to_string(block_rows));
+  }
+  if (method != IdentifyMethod::kFrf && method != IdentifyMethod::kN4sid && order == 0 &&
+      plant_order_bound < 1 && !automatic_order) {
     return fail("--order or --plant-order is needed: the " + ToString(method) +
                 " order is chosen from an upper bound on the plant order (eq. 10), or give "
                 "--order auto to choose it by validation");
@@ -799,6 +869,10 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
         chosen.model_order = r.order_selection->chosen;
         chosen.plant_order_bound = static_cast<int>(r.order_selection->candidates.size());
         chosen.order = 0;
+      } else if (options.method == IdentifyMethod::kN4sid) {
+        r.order_selection = SelectSubspaceOrder(estimation, validation, options, progress_on);
+        chosen.model_order = r.order_selection->chosen;
+        chosen.order = 0;
       } else {
         r.order_selection = SelectArxOrder(estimation, validation, options, progress_on);
         chosen.order = r.order_selection->chosen;
@@ -825,6 +899,14 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
         break;
       case IdentifyMethod::kFrf:
         r.frf = RunFrf(estimation, chosen, &r.options);
+        break;
+      case IdentifyMethod::kN4sid:
+        r.subspace = RunSubspace(estimation, chosen, &r);
+        if (options.automatic_order) {
+          r.options.model_order = r.subspace->subspace.order;
+          r.options.order = 0;
+        }
+        GuardStability(&r.subspace->modes, &r);
         break;
     }
     Validation* v = StoredValidation(&r);
@@ -939,6 +1021,28 @@ std::string IdentifyResult::BriefReport() const {
     }
     s << FitTable(okid->validation, output_names);
   }
+  if (subspace) {
+    const SubspaceResult& o = subspace->subspace;
+    s << "n4sid: " << o.block_rows << " block rows; order " << o.order << " (" << o.order_rule
+      << ")\n  singular values:";
+    for (Eigen::Index i = 0; i < std::min<Eigen::Index>(o.singular_values.size(), 12); ++i) {
+      s << " " << ShortNumber(o.singular_values(i));
+    }
+    if (o.singular_values.size() > 12) s << " ...";
+    s << "\n  input condition " << ShortNumber(o.input_condition) << ", B/D regressor condition "
+      << ShortNumber(o.regressor_condition) << ", predictor spectral radius "
+      << ShortNumber(o.observer_spectral_radius) << " (gain: " << o.gain_method << ")\n";
+    std::snprintf(line, sizeof line, "  %4s  %12s  %12s\n", "mode", "freq (Hz)", "damping");
+    s << line;
+    int index = 0;
+    for (const Mode& m : subspace->modes.modes) {
+      if (!Listed(m)) continue;
+      std::snprintf(line, sizeof line, "  %4d  %12.4f  %12.4e\n", ++index, m.frequency_hz,
+                    m.damping_ratio);
+      s << line;
+    }
+    s << FitTable(subspace->validation, output_names);
+  }
   if (frf) {
     const FrfStageResult& f = *frf;
     s << "FRF: " << f.frf.segments << " segments of " << f.frf.segment_length << " samples ("
@@ -1031,6 +1135,27 @@ nlohmann::json IdentifyResult::ToJson() const {
                  {"condition", o.condition},
                  {"modes", modes}};
     j["validation"] = ValidationJson(okid->validation, output_names);
+  }
+  if (subspace) {
+    const SubspaceResult& o = subspace->subspace;
+    nlohmann::json modes = nlohmann::json::array();
+    for (const Mode& m : subspace->modes.modes) {
+      if (!Listed(m)) continue;
+      modes.push_back(nlohmann::json::object(
+          {{"frequency_hz", std::isfinite(m.frequency_hz) ? nlohmann::json(m.frequency_hz)
+                                                          : nlohmann::json(nullptr)},
+           {"damping_ratio", m.damping_ratio}}));
+    }
+    j["n4sid"] = {{"block_rows", o.block_rows},
+                  {"order", o.order},
+                  {"order_rule", o.order_rule},
+                  {"singular_values", VectorJson(o.singular_values)},
+                  {"input_condition", o.input_condition},
+                  {"regressor_condition", o.regressor_condition},
+                  {"observer_spectral_radius", o.observer_spectral_radius},
+                  {"gain_method", o.gain_method},
+                  {"modes", modes}};
+    j["validation"] = ValidationJson(subspace->validation, output_names);
   }
   if (frf) {
     const FrfStageResult& f = *frf;

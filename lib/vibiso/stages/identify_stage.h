@@ -3,9 +3,10 @@
 // log, and write the model file atomically with provenance.
 //
 // Study files: the [identify] table of a scenario/study TOML (docs/scenarios.md) may hold
-//   method, detrend, estimate, validate_on, allow_unstable, order, plant_order, tones,
-//   damping_threshold (number or "auto"), solver, refine_tones, tone_max_iterations,
-//   model_order, segment_length, overlap, window, remove_mean, fir_taps, whiteness_lags
+//   method, detrend, estimate, validate_on, allow_unstable, order (number or "auto"),
+//   plant_order, tones, damping_threshold (number or "auto"), solver, refine_tones,
+//   tone_max_iterations, model_order, segment_length, overlap, window, remove_mean, fir_taps,
+//   whiteness_lags, block_rows, input_order, input_delay, max_order
 // with the meanings of IdentifyOptions (ident/identify.h); flags given on the command line win.
 #pragma once
 
@@ -28,6 +29,7 @@ struct IdentifyRequest {
   std::optional<std::string> order, input_delay;  // a number or "auto"
   std::optional<int> plant_order, tones, model_order, fir_taps, segment_length, max_order,
       input_order;
+  std::optional<int> block_rows;  // n4sid
   std::optional<double> overlap;
   std::optional<bool> refine_tones;
   std::optional<DetrendKind> detrend;
