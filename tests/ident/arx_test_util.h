@@ -2,7 +2,10 @@
 #pragma once
 
 #include <Eigen/Eigenvalues>
+#include <fstream>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "test_util.h"
 #include "vibiso/ident/arx.h"
@@ -36,6 +39,22 @@ inline ArxModel RandomStableArx(int p, Eigen::Index q, Eigen::Index m, double ra
     model.alpha[i] *= ci;
   }
   return model;
+}
+
+// A whitespace-separated DaISy file of `columns` columns, no header, from data/ (VIBISO_DATA_DIR),
+// as rows x columns; `centred` removes each column's mean. Fails the test on a ragged file.
+inline Eigen::MatrixXd ReadDatColumns(const std::string& file, int columns, bool centred) {
+  std::ifstream in(std::string(VIBISO_DATA_DIR) + "/" + file);
+  std::vector<double> v;
+  double x;
+  while (in >> x) v.push_back(x);
+  EXPECT_EQ(v.size() % columns, 0u) << file;
+  const Eigen::Index rows = static_cast<Eigen::Index>(v.size()) / columns;
+  Eigen::MatrixXd data =
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          v.data(), rows, columns);
+  if (centred) data.rowwise() -= data.colwise().mean();
+  return data;
 }
 
 }  // namespace vibiso::testing

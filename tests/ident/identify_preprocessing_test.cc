@@ -7,6 +7,7 @@
 #include <fstream>
 #include <vector>
 
+#include "arx_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/files/model_file.h"
@@ -100,19 +101,11 @@ TEST(IdentifyDetrend, NotesTheOffsetAndDriftOfTheRawRecord) {
 // it cannot explain spoils the model: measured -108 % free run without detrending, 46 % with the
 // default mean removal (docs/cli.md, "Measured records").
 Log RawDryer() {
-  std::ifstream in(std::string(VIBISO_DATA_DIR) + "/daisy_dryer.dat");
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  EXPECT_EQ(v.size(), 2000u);
+  const Eigen::MatrixXd d = testing::ReadDatColumns("daisy_dryer.dat", 2, /*centred=*/false);
+  EXPECT_EQ(d.rows(), 1000);
   Log log;
-  const Eigen::Index n = static_cast<Eigen::Index>(v.size() / 2);
-  log.u.data.resize(n, 1);
-  log.y.data.resize(n, 1);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    log.u.data(k, 0) = v[2 * k];
-    log.y.data(k, 0) = v[2 * k + 1];
-  }
+  log.u.data = d.leftCols(1);
+  log.y.data = d.rightCols(1);
   log.u.fs = log.y.fs = 1.0;
   log.u.names = {"u1"};
   log.y.names = {"y1"};

@@ -425,21 +425,6 @@ std::map<std::string, std::vector<double>> ReadReference(const std::string& name
   return values;
 }
 
-// Whitespace-separated columns, no header (data/README.md), with each column's mean removed.
-Eigen::MatrixXd ReadCentredDat(const std::string& file, int columns) {
-  std::ifstream in(std::string(VIBISO_DATA_DIR) + "/" + file);
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  EXPECT_EQ(v.size() % columns, 0u);
-  const Eigen::Index rows = static_cast<Eigen::Index>(v.size()) / columns;
-  Eigen::MatrixXd data =
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          v.data(), rows, columns);
-  data.rowwise() -= data.colwise().mean();
-  return data;
-}
-
 void CompareWithReference(const std::string& name, const Eigen::MatrixXd& u,
                           const Eigen::MatrixXd& y) {
   auto ref = ReadReference(name);
@@ -509,13 +494,13 @@ void CompareWithReference(const std::string& name, const Eigen::MatrixXd& u,
 }
 
 TEST(OkidReference, CdPlayerArmMatchesIndependentNumpyImplementation) {
-  const Eigen::MatrixXd d = ReadCentredDat("daisy_cd_player_arm.dat", 4);
+  const Eigen::MatrixXd d = testing::ReadDatColumns("daisy_cd_player_arm.dat", 4, /*centred=*/true);
   ASSERT_EQ(d.rows(), 2048);
   CompareWithReference("cd_player", d.leftCols(2), d.rightCols(2));
 }
 
 TEST(OkidReference, DryerMatchesIndependentNumpyImplementation) {
-  const Eigen::MatrixXd d = ReadCentredDat("daisy_dryer.dat", 2);
+  const Eigen::MatrixXd d = testing::ReadDatColumns("daisy_dryer.dat", 2, /*centred=*/true);
   ASSERT_EQ(d.rows(), 1000);
   CompareWithReference("dryer", d.leftCols(1), d.rightCols(1));
 }

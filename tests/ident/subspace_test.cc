@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "arx_test_util.h"
 #include "test_util.h"
 #include "vibiso/core/error.h"
 #include "vibiso/ident/validation.h"
@@ -175,20 +176,6 @@ TEST(SubspaceErrors, BadInputsNameTheCliOption) {
 
 // ---- Measured data: DaISy dryer and CD-player arm against Octave control's moen4 ----
 
-Eigen::MatrixXd SubspaceCentredDat(const std::string& file, int columns) {
-  std::ifstream in(std::string(VIBISO_DATA_DIR) + "/" + file);
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  EXPECT_EQ(v.size() % columns, 0u);
-  const Eigen::Index rows = static_cast<Eigen::Index>(v.size()) / columns;
-  Eigen::MatrixXd data =
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          v.data(), rows, columns);
-  data.rowwise() -= data.colwise().mean();
-  return data;
-}
-
 // okid_octave.m's format: a comment, "n m q", then A, B, C, D row-major, one per line.
 StateSpace ReadMoen4(const std::string& name) {
   const std::string path =
@@ -305,7 +292,7 @@ Moen4Comparison CompareWithMoen4(const std::string& name, const Eigen::MatrixXd&
 }
 
 TEST(SubspaceReference, DryerAgreesWithOctaveMoen4) {
-  const Eigen::MatrixXd d = SubspaceCentredDat("daisy_dryer.dat", 2);
+  const Eigen::MatrixXd d = testing::ReadDatColumns("daisy_dryer.dat", 2, /*centred=*/true);
   const Moen4Comparison c = CompareWithMoen4("dryer", d.leftCols(1), d.rightCols(1), 4);
   // On the dryer the two B, D estimators agree closely (white-ish input, open loop): measured
   // 6.8e-3 relative; 2e-2 leaves room for neither.
@@ -313,7 +300,7 @@ TEST(SubspaceReference, DryerAgreesWithOctaveMoen4) {
 }
 
 TEST(SubspaceReference, CdPlayerArmAgreesWithOctaveMoen4) {
-  const Eigen::MatrixXd d = SubspaceCentredDat("daisy_cd_player_arm.dat", 4);
+  const Eigen::MatrixXd d = testing::ReadDatColumns("daisy_cd_player_arm.dat", 4, /*centred=*/true);
   // The arm's inputs are coloured (closed loop): the N4SID state relation and the output-error
   // fit give different B, D (relative Markov difference ~3), and the output-error model
   // free-runs far better (75.6 / 81.5 % against 59.6 / 60.0 %, asserted in CompareWithMoen4).

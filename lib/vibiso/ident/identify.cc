@@ -477,6 +477,13 @@ std::string FitTable(const Validation& v, const std::vector<std::string>& output
   return s.str();
 }
 
+// A candidate's figures from its validation on the validation part.
+void Score(const Validation& v, OrderCandidate* c) {
+  c->free_run_fit_pct = v.free_run_fit_pct;
+  c->one_step_fit_pct = v.one_step_fit_pct;
+  c->diverged = v.free_run_diverged_at >= 0;
+}
+
 // --input-delay auto: the nk in 1 .. kMaxInputDelay with the lowest one-step residual of
 // arx(na, nb, nk) on the estimation part (na = the order given, or 4 when it is chosen later).
 constexpr int kMaxInputDelay = 10;
@@ -556,10 +563,7 @@ OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOpti
       const ArxFit fit = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao);
       c.aic = Aic(fit.residual_rms, fit.equations * q, c.parameters);
       c.spectral_radius = PlantSpectralRadius(DecomposeModes(ArxCanonical(fit.model), mo));
-      const Validation v = ValidateArx(fit.model, val.y.data, val.u.data, o.whiteness_lags);
-      c.free_run_fit_pct = v.free_run_fit_pct;
-      c.one_step_fit_pct = v.one_step_fit_pct;
-      c.diverged = v.free_run_diverged_at >= 0;
+      Score(ValidateArx(fit.model, val.y.data, val.u.data, o.whiteness_lags), &c);
     } catch (const Error& e) {
       c.failure = e.what();
     }
@@ -607,11 +611,7 @@ OrderSelection SelectStateSpaceOrder(const Log& est, const Log& val, const Ident
           ValidateStateSpace(r.model, r.gain, est.y.data, est.u.data, o.whiteness_lags);
       c.aic = Aic(ResidualRmsFromFit(on_est.one_step_fit_pct, est.y.data), est.samples() * q,
                   c.parameters);
-      const Validation v =
-          ValidateStateSpace(r.model, r.gain, val.y.data, val.u.data, o.whiteness_lags);
-      c.free_run_fit_pct = v.free_run_fit_pct;
-      c.one_step_fit_pct = v.one_step_fit_pct;
-      c.diverged = v.free_run_diverged_at >= 0;
+      Score(ValidateStateSpace(r.model, r.gain, val.y.data, val.u.data, o.whiteness_lags), &c);
     } catch (const Error& e) {
       c.failure = e.what();
     }

@@ -50,27 +50,7 @@ EraCore EraImpl(const std::vector<Eigen::MatrixXd>& markov, int alpha, int beta,
   if (n == 0) {
     Eigen::Index limit = std::min<Eigen::Index>(signal, std::max<Eigen::Index>(1, n_sigma - 1));
     if (max_order > 0) limit = std::min<Eigen::Index>(limit, max_order);
-    // Gaps to a successor below the floor count as reaching the floor: an exactly rank-deficient
-    // Hankel matrix (noise-free data) gives a finite, dominant gap at its rank.
-    double best_gap = -1.0;
-    bool floored = false;
-    for (Eigen::Index i = 0; i < limit; ++i) {
-      const bool below = !(i + 1 < n_sigma && sigma(i + 1) > floor);
-      const double gap = std::log10(sigma(i) / (below ? floor : sigma(i + 1)));
-      if (gap > best_gap) {
-        best_gap = gap;
-        floored = below;
-        n = static_cast<int>(i + 1);
-      }
-    }
-    std::ostringstream rule;
-    rule.precision(3);
-    rule << "largest gap log10(sigma_" << n << " / sigma_" << n + 1 << ") = " << best_gap
-         << (floored ? " (sigma_" + std::to_string(n + 1) + " at or below the floor: gap to it)"
-                     : std::string())
-         << " among sigma_1..sigma_" << limit << " (above sv_floor " << sv_floor << " x sigma_1"
-         << (max_order > 0 ? ", at most plant_order_bound" : "") << ")";
-    core.result.order_rule = rule.str();
+    n = LargestGapOrder(sigma, floor, limit, max_order > 0, &core.result.order_rule);
   } else {
     if (n > std::min(rows, cols)) {
       throw UsageError(who + ": order " + std::to_string(n) + " exceeds the Hankel matrix size " +
@@ -132,6 +112,34 @@ void CheckMarkov(const std::vector<Eigen::MatrixXd>& markov, int alpha, int beta
 }
 
 }  // namespace
+
+int LargestGapOrder(const Eigen::VectorXd& sigma, double floor, Eigen::Index limit, bool bounded,
+                    std::string* rule_text) {
+  // Gaps to a successor below the floor count as reaching the floor: an exactly rank-deficient
+  // Hankel matrix (noise-free data) gives a finite, dominant gap at its rank.
+  const Eigen::Index n_sigma = sigma.size();
+  double best_gap = -1.0;
+  bool floored = false;
+  int n = 1;
+  for (Eigen::Index i = 0; i < limit; ++i) {
+    const bool below = !(i + 1 < n_sigma && sigma(i + 1) > floor);
+    const double gap = std::log10(sigma(i) / (below ? floor : sigma(i + 1)));
+    if (gap > best_gap) {
+      best_gap = gap;
+      floored = below;
+      n = static_cast<int>(i + 1);
+    }
+  }
+  std::ostringstream rule;
+  rule.precision(3);
+  rule << "largest gap log10(sigma_" << n << " / sigma_" << n + 1 << ") = " << best_gap
+       << (floored ? " (sigma_" + std::to_string(n + 1) + " at or below the floor: gap to it)"
+                   : std::string())
+       << " among sigma_1..sigma_" << limit << " (above sv_floor " << floor / sigma(0)
+       << " x sigma_1" << (bounded ? ", at most --plant-order" : "") << ")";
+  *rule_text = rule.str();
+  return n;
+}
 
 EraResult Era(const std::vector<Eigen::MatrixXd>& markov, int block_rows, int block_cols, int order,
               double sv_floor, double dt) {

@@ -44,6 +44,13 @@
 
 namespace vibiso {
 
+// Rule 4 on descending singular values sigma: the n in 1 .. limit maximising
+// log10(sigma_n / sigma_{n+1}), a successor at or below `floor` counting as the floor. *rule_text
+// says which gap won, among how many, and whether --plant-order bounded the search (`bounded`).
+// Shared with the subspace method (subspace.h).
+int LargestGapOrder(const Eigen::VectorXd& sigma, double floor, Eigen::Index limit, bool bounded,
+                    std::string* rule_text);
+
 struct OkidOptions {
   // Observer order p >= 1 (number of observer Markov parameters); 0 = automatic: the smallest p
   // with p q >= 4 plant_order_bound (the observer must be deadbeat within p steps, with margin for

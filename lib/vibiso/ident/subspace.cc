@@ -14,6 +14,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/ident/arx.h"
+#include "vibiso/ident/okid.h"
 
 namespace vibiso {
 namespace {
@@ -113,27 +114,7 @@ int ChooseOrder(const Eigen::VectorXd& sigma, double sv_floor, int max_order, in
   Eigen::Index signal = 0;
   while (signal < n_sigma && sigma(signal) > floor) ++signal;
   const Eigen::Index limit = std::min<Eigen::Index>(signal, max_order);
-  double best_gap = -1.0;
-  bool floored = false;
-  int n = 1;
-  for (Eigen::Index i = 0; i < limit; ++i) {
-    const bool below = !(i + 1 < n_sigma && sigma(i + 1) > floor);
-    const double gap = std::log10(sigma(i) / (below ? floor : sigma(i + 1)));
-    if (gap > best_gap) {
-      best_gap = gap;
-      floored = below;
-      n = static_cast<int>(i + 1);
-    }
-  }
-  std::ostringstream rule;
-  rule.precision(3);
-  rule << "largest gap log10(sigma_" << n << " / sigma_" << n + 1 << ") = " << best_gap
-       << (floored ? " (sigma_" + std::to_string(n + 1) + " at or below the floor: gap to it)"
-                   : std::string())
-       << " among sigma_1..sigma_" << limit << " (above sv_floor " << sv_floor << " x sigma_1"
-       << (bound > 0 ? ", at most --plant-order" : "") << ")";
-  *rule_text = rule.str();
-  return n;
+  return LargestGapOrder(sigma, floor, limit, bound > 0, rule_text);
 }
 
 // Residual cross-covariance E[(o1 - T1 r1)(o2 - T2 r2)^T] from the Gram s of all rows.
