@@ -1,6 +1,7 @@
 #include "vibiso/files/model_file.h"
 
 #include <cmath>
+#include <complex>
 
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
@@ -289,6 +290,137 @@ OrderSelection ReadOrderSelection(const h5::Group& g) {
   return sel;
 }
 
+// /evidence: what the report shows to judge the model (ident/model_evidence.h).
+void WriteEvidence(const h5::File& f, const IdentifyResult& r) {
+  const ModelEvidence& ev = *r.evidence;
+  const h5::MatrixLayout packed{true, false, 8192, 4};  // deflate: traces compress well
+  h5::Group g = f.CreateGroup("evidence");
+  g.SetString("description",
+              "to judge the model without the log: measured H1 FRF of the estimation part with "
+              "its coherence beside the model's response (frf), measured output and free-run "
+              "prediction on the validation part (free_run), one-step residual autocorrelation "
+              "with its 99 % band (whiteness)");
+  if (ev.frf) {
+    const FrfEvidence& e = *ev.frf;
+    h5::Group fg = g.CreateGroup("frf");
+    fg.SetString("description",
+                 "H1 estimate (Hann, 50 % overlap, automatic segment) of the estimation part, "
+                 "every bin_stride-th Welch bin; magnitude in <output unit>/<input unit>, phase "
+                 "in rad; model_<k>: the identified model's response at the same frequencies");
+    fg.SetInt("bin_stride", e.bin_stride);
+    fg.SetInt("segment_length", e.segment_length);
+    fg.SetInt("segments", e.segments);
+    fg.SetStrings("models", e.model_names);
+    fg.WriteVector("frequency_hz", e.frequency_hz).SetString("units", "Hz");
+    const auto pairs = PairNames(r.output_names, r.input_names);
+    std::vector<std::string> pair_units, rad(pairs.size(), "rad");
+    for (const auto& ou : r.output_units)
+      for (const auto& iu : r.input_units) pair_units.push_back(ou + "/" + iu);
+    auto write_response = [&](const h5::Group& at, const Eigen::MatrixXcd& h,
+                              const std::string& what) {
+      h5::SetSeriesAttributes(at.WriteMatrix("magnitude", h.cwiseAbs(), packed), pairs, pair_units,
+                              0, "|H(f)|, " + what);
+      h5::SetSeriesAttributes(at.WriteMatrix("phase_rad", h.array().arg().matrix(), packed), pairs,
+                              rad, 0, "arg H(f), " + what);
+    };
+    write_response(fg.CreateGroup("measured"), e.measured, "measured H1");
+    h5::SetSeriesAttributes(fg.WriteMatrix("coherence", e.coherence, packed), r.output_names,
+                            std::vector<std::string>(r.output_names.size(), "1"), 0,
+                            "multiple coherence of each output with all inputs, [0, 1]");
+    for (size_t k = 0; k < e.model.size(); ++k) {
+      h5::Group mg = fg.CreateGroup("model_" + std::to_string(k));
+      mg.SetString("name", e.model_names[k]);
+      write_response(mg, e.model[k], e.model_names[k]);
+    }
+  }
+  const FreeRunEvidence& fr = ev.free_run;
+  h5::Group rg = g.CreateGroup("free_run");
+  rg.SetString("description",
+               "validation part: measured y and the model's free-run prediction, record samples "
+               "first_sample + j stride; fit_pct is the free-run fit over every sample");
+  rg.SetInt("first_sample", fr.first_sample);
+  rg.SetInt("stride", fr.stride);
+  rg.SetInt("diverged_at", fr.diverged_at);
+  rg.WriteVector("t_s", fr.t_s).SetString("units", "s");
+  const double fs_kept = r.fs / static_cast<double>(fr.stride);
+  h5::SetSeriesAttributes(rg.WriteMatrix("measured", fr.measured, packed), r.output_names,
+                          r.output_units, fs_kept, "measured y (detrended)");
+  h5::SetSeriesAttributes(rg.WriteMatrix("predicted", fr.predicted, packed), r.output_names,
+                          r.output_units, fs_kept, "free-run prediction; NaN after a divergence");
+  rg.WriteVector("fit_pct", fr.fit_pct).SetString("units", "%");
+  const WhitenessEvidence& w = ev.whiteness;
+  h5::Group wg = g.CreateGroup("whiteness");
+  wg.SetString("description",
+               "normalised autocorrelation r(tau) of the one-step residual on the validation "
+               "part; white noise stays within +-band (99 %)");
+  wg.SetDouble("band", w.band);
+  wg.WriteVector("lag", w.lag).SetString("units", "samples");
+  h5::SetSeriesAttributes(wg.WriteMatrix("autocorrelation", w.autocorrelation), r.output_names,
+                          std::vector<std::string>(r.output_names.size(), "1"), 0,
+                          "r(tau) per output");
+}
+
+ModelEvidence ReadEvidence(const h5::Group& g, Eigen::Index q, Eigen::Index m) {
+  ModelEvidence ev;
+  auto check = [](const h5::Object& at, bool ok, const std::string& what) {
+    if (!ok) throw InputError(at.Where() + ": " + what);
+  };
+  if (g.HasGroup("frf")) {
+    const h5::Group fg = g.OpenGroup("frf");
+    FrfEvidence e;
+    e.frequency_hz = fg.ReadVector("frequency_hz");
+    e.bin_stride = fg.GetInt("bin_stride");
+    e.segment_length = fg.GetInt("segment_length");
+    e.segments = fg.GetInt("segments");
+    const Eigen::Index nf = e.frequency_hz.size();
+    auto read_response = [&](const h5::Group& at) {
+      const Eigen::MatrixXd mag = at.ReadMatrix("magnitude"), ph = at.ReadMatrix("phase_rad");
+      check(at, mag.rows() == nf && ph.rows() == nf && mag.cols() == q * m && ph.cols() == q * m,
+            "magnitude and phase_rad must be " + std::to_string(nf) + " x " +
+                std::to_string(q * m) + " (frequencies x channel pairs)");
+      Eigen::MatrixXcd h(nf, q * m);
+      for (Eigen::Index i = 0; i < h.size(); ++i) h(i) = std::polar(mag(i), ph(i));
+      return h;
+    };
+    e.measured = read_response(fg.OpenGroup("measured"));
+    e.coherence = fg.ReadMatrix("coherence");
+    check(fg, e.coherence.rows() == nf && e.coherence.cols() == q,
+          "coherence must be " + std::to_string(nf) + " x " + std::to_string(q));
+    for (int k = 0; fg.HasGroup("model_" + std::to_string(k)); ++k) {
+      const h5::Group mg = fg.OpenGroup("model_" + std::to_string(k));
+      e.model_names.push_back(mg.GetString("name"));
+      e.model.push_back(read_response(mg));
+    }
+    ev.frf = std::move(e);
+  }
+  const h5::Group rg = g.OpenGroup("free_run");
+  FreeRunEvidence& fr = ev.free_run;
+  fr.first_sample = rg.GetInt("first_sample");
+  fr.stride = rg.GetInt("stride");
+  fr.diverged_at = rg.GetInt("diverged_at");
+  fr.t_s = rg.ReadVector("t_s");
+  fr.measured = rg.ReadMatrix("measured");
+  fr.predicted = rg.ReadMatrix("predicted");
+  fr.fit_pct = rg.ReadVector("fit_pct");
+  const Eigen::Index n = fr.t_s.size();
+  check(rg,
+        fr.measured.rows() == n && fr.predicted.rows() == n && fr.measured.cols() == q &&
+            fr.predicted.cols() == q && fr.fit_pct.size() == q && fr.stride >= 1,
+        "measured and predicted must be " + std::to_string(n) + " x " + std::to_string(q) +
+            " (t_s samples x outputs), fit_pct (" + std::to_string(q) + "), stride >= 1");
+  const h5::Group wg = g.OpenGroup("whiteness");
+  WhitenessEvidence& w = ev.whiteness;
+  w.band = wg.GetDouble("band");
+  w.lag = wg.ReadVector("lag");
+  w.autocorrelation = wg.ReadMatrix("autocorrelation");
+  check(wg,
+        w.autocorrelation.rows() == w.lag.size() &&
+            (w.lag.size() == 0 || w.autocorrelation.cols() == q),
+        "autocorrelation must be " + std::to_string(w.lag.size()) + " x " + std::to_string(q) +
+            " (lags x outputs)");
+  return ev;
+}
+
 Trend ReadTrend(const h5::Group& g, const std::string& which, DetrendKind kind, Eigen::Index c) {
   Trend t;
   t.kind = kind;
@@ -324,6 +456,7 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
     if (r.clearbox) WriteClearBox(f, r);
     if (r.okid) WriteOkid(f, r);
     if (r.frf) WriteFrf(f, r);
+    if (r.evidence) WriteEvidence(f, r);
     if (r.cross_validation) {
       WriteValidation(f, "cross_validation", r.cross_validation->validation);
       f.OpenGroup("cross_validation").SetString("log", r.cross_validation->path);
@@ -421,6 +554,7 @@ ModelFile ReadModelFile(const std::string& path) {
   if (f.HasGroup("fir")) mf.fir = ReadFirGroup(f, "fir", q, m);
   if (f.HasGroup("order_selection"))
     mf.order_selection = ReadOrderSelection(f.OpenGroup("order_selection"));
+  if (f.HasGroup("evidence")) mf.evidence = ReadEvidence(f.OpenGroup("evidence"), q, m);
   mf.plant_spectral_radius =
       f.HasAttribute("plant_spectral_radius") ? f.GetDouble("plant_spectral_radius") : std::nan("");
   if (f.HasGroup("preprocessing")) {

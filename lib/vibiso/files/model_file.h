@@ -63,6 +63,8 @@ struct ModelFile {
   // when the order was given.
   std::optional<OrderSelection> order_selection;
   double plant_spectral_radius = std::nan("");  // NaN in files that predate it
+  // /evidence (ident/model_evidence.h): absent in files that predate it.
+  std::optional<ModelEvidence> evidence;
   Provenance provenance;
 };
 

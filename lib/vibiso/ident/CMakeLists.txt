@@ -11,8 +11,9 @@ vibiso_module(ident
   tone_fit.cc
   lines.cc
   validation.cc
+  model_evidence.cc
   identify.cc
 )
 target_link_libraries(vibiso_ident
   PUBLIC vibiso::core vibiso::dsp nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres)
+  PRIVATE Ceres::ceres vibiso::plant)

@@ -325,6 +325,7 @@ Validation ValidateFir(const FirModel& fir, const Eigen::Ref<const Eigen::Matrix
                        const Eigen::Ref<const Eigen::MatrixXd>& u, int lags) {
   Validation v;
   const Eigen::MatrixXd yhat = SimulateFir(fir, u);
+  v.free_run = yhat;
   v.free_run_fit_pct = FitPercent(y, yhat);
   v.one_step_fit_pct = v.free_run_fit_pct;
   v.first_sample = 0;
@@ -768,6 +769,7 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
     *v = ValidateResult(r, Slice(work, val));
     ToRecordSamples(val.first, val.count, n, v);
     NoteDivergence(*v, log.fs(), "", &r);
+    r.evidence = ComputeModelEvidence(estimation, Slice(work, val), &r);
     progress.Finish();
   } catch (const Error& e) {
     ExplainFailure(e, estimation);

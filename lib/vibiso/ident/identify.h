@@ -30,6 +30,7 @@
 #include "vibiso/dsp/frf.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/disturbance_free.h"
+#include "vibiso/ident/model_evidence.h"
 #include "vibiso/ident/modes.h"
 #include "vibiso/ident/okid.h"
 #include "vibiso/ident/order_selection.h"
@@ -204,6 +205,9 @@ struct IdentifyResult {
   std::optional<CrossValidation> cross_validation;
   IdentifyPreprocessing preprocessing;
   std::optional<OrderSelection> order_selection;  // --order auto
+  // Measured FRF vs the model's, free run vs measurement on the validation part, residual
+  // autocorrelation (ident/model_evidence.h); set by Identify.
+  std::optional<ModelEvidence> evidence;
   // Spectral radius of the identified plant model (disturbance modes excluded; 0 for an FIR), and
   // whether it is >= 1. An unstable plant fails Identify unless options.allow_unstable.
   double plant_spectral_radius = 0.0;

@@ -88,6 +88,7 @@ Whiteness ResidualWhiteness(const Eigen::Ref<const Eigen::MatrixXd>& residual, i
   w.ljung_box = Eigen::VectorXd::Zero(q);
   w.ljung_box_limit = ChiSquared99(lags);
   w.white.assign(static_cast<size_t>(q), true);
+  w.autocorrelation = Eigen::MatrixXd::Zero(lags, q);
   const double nd = static_cast<double>(n);
   const int allowed = static_cast<int>(std::ceil(0.01 * lags)) + 1;
   for (Eigen::Index c = 0; c < q; ++c) {
@@ -97,6 +98,7 @@ Whiteness ResidualWhiteness(const Eigen::Ref<const Eigen::MatrixXd>& residual, i
     if (!(r0 > 0.0)) continue;
     for (int tau = 1; tau <= lags; ++tau) {
       const double r = e.head(n - tau).dot(e.tail(n - tau)) / r0;
+      w.autocorrelation(tau - 1, c) = r;
       w.max_abs(c) = std::max(w.max_abs(c), std::abs(r));
       if (std::abs(r) > w.band) ++w.outside(c);
       w.ljung_box(c) += r * r / (nd - tau);
@@ -170,7 +172,12 @@ Validation ValidateArx(const ArxModel& model, const Eigen::Ref<const Eigen::Matr
       break;
     }
   }
-  v.free_run_fit_pct = FreeRunFit(y_fit, ys.rightCols(n - p).transpose(), v.free_run_diverged_at);
+  if (v.free_run_diverged_at >= 0) {
+    // The recursion stopped there; the samples after it were never computed.
+    ys.rightCols(n - v.free_run_diverged_at).setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  v.free_run = ys.rightCols(n - p).transpose();
+  v.free_run_fit_pct = FreeRunFit(y_fit, v.free_run, v.free_run_diverged_at);
   v.free_run_note = std::string("free-run: ") +
                     (m > 0 ? "ARX recursion driven by u alone"
                            : "free response of the AR recursion (no inputs)") +
@@ -247,7 +254,13 @@ Validation ValidateStateSpace(const StateSpace& model, const Eigen::Ref<const Ei
       x.swap(next);
     }
   }
-  v.free_run_fit_pct = FreeRunFit(y, free_run.transpose(), v.free_run_diverged_at);
+  v.free_run = free_run.transpose();
+  // The simulation stopped there (free_run keeps zeros, which the one-step fallback below uses).
+  if (v.free_run_diverged_at >= 0) {
+    v.free_run.bottomRows(n - v.free_run_diverged_at)
+        .setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  v.free_run_fit_pct = FreeRunFit(y, v.free_run, v.free_run_diverged_at);
   v.free_run_note =
       "free-run: simulation driven by u alone from x(0) fitted by least squares to the first M = "
       "min(N, 10 n) = " +

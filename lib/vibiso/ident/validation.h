@@ -34,13 +34,14 @@ Eigen::VectorXd FitPercent(const Eigen::Ref<const Eigen::MatrixXd>& y,
                            const Eigen::Ref<const Eigen::MatrixXd>& yhat);
 
 struct Whiteness {
-  int lags = 0;                  // tau = 1 .. lags
-  double band = 0.0;             // 2.576 / sqrt(N)
-  Eigen::VectorXd max_abs;       // q: max_tau |r_c(tau)|
-  Eigen::VectorXi outside;       // q: lags with |r_c(tau)| > band
-  Eigen::VectorXd ljung_box;     // q: Q_c
-  double ljung_box_limit = 0.0;  // 99 % point of chi-squared(lags) (Wilson-Hilferty)
-  std::vector<bool> white;       // q: outside <= ceil(0.01 lags) + 1 and Q_c <= limit
+  int lags = 0;                     // tau = 1 .. lags
+  double band = 0.0;                // 2.576 / sqrt(N)
+  Eigen::VectorXd max_abs;          // q: max_tau |r_c(tau)|
+  Eigen::VectorXi outside;          // q: lags with |r_c(tau)| > band
+  Eigen::VectorXd ljung_box;        // q: Q_c
+  double ljung_box_limit = 0.0;     // 99 % point of chi-squared(lags) (Wilson-Hilferty)
+  std::vector<bool> white;          // q: outside <= ceil(0.01 lags) + 1 and Q_c <= limit
+  Eigen::MatrixXd autocorrelation;  // lags x q: row tau - 1 is r_c(tau) (0 for a zero channel)
 };
 
 // lags >= 1 and < N (UsageError otherwise); residual N x q. The residual is not mean-removed (a
@@ -63,6 +64,10 @@ struct Validation {
   // The same for the one-step prediction of a state-space model whose observer A - K C is
   // unstable (its one-step fits are then NaN); an ARX one-step prediction cannot diverge.
   Eigen::Index one_step_diverged_at = -1;
+  // The free-run prediction the fits were computed from: row j is yhat of sample first_sample + j
+  // of the y given (before an identify stage shifts first_sample to record samples), so it has
+  // N - first_sample rows; rows from free_run_diverged_at on are NaN.
+  Eigen::MatrixXd free_run;
 };
 
 // A free-run output this many times the largest measured |y| has diverged: no stable model of the
