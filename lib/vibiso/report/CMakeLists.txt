@@ -12,5 +12,5 @@ vibiso_module(report
   report_sections.cc
 )
 target_link_libraries(vibiso_report
-  PUBLIC vibiso::core nlohmann_json::nlohmann_json
+  PUBLIC vibiso::core vibiso::ident nlohmann_json::nlohmann_json
   PRIVATE vibiso::files vibiso_hdf5 vibiso::dsp vibiso::control)

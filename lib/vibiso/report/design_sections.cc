@@ -9,6 +9,186 @@ namespace vibiso::report_internal {
 // ---------------------------------------------------------------------------------------------
 // Model files.
 
+// Channel pairs and outputs drawn per model: a 6 x 6 plant has 36 pairs, and the report shows
+// the first few (the model file holds them all).
+constexpr std::size_t kMaxFrfPairs = 4;
+constexpr std::size_t kMaxFreeRunOutputs = 4;
+constexpr std::size_t kMaxWhitenessOutputs = 6;
+
+std::string PercentText(double v) { return std::isfinite(v) ? ShortNumber(v, 4) + " %" : "n/a"; }
+
+std::string NameAt(const std::vector<std::string>& names, std::size_t i, const std::string& stem) {
+  return i < names.size() ? names[i] : stem + std::to_string(i + 1);
+}
+
+// Magnitude of one channel pair: measured H1 behind the model's response.
+void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence& e, Builder& b) {
+  const std::size_t q = in.output_names.size(), m = in.input_names.size();
+  const std::vector<double> f = Std(e.frequency_hz);
+  std::size_t shown = 0;
+  for (std::size_t i = 0; i < q && shown < kMaxFrfPairs; ++i) {
+    for (std::size_t j = 0; j < m && shown < kMaxFrfPairs; ++j, ++shown) {
+      const Eigen::Index c = static_cast<Eigen::Index>(i * m + j);
+      const std::string pair =
+          NameAt(in.output_names, i, "y") + "<-" + NameAt(in.input_names, j, "u");
+      const std::string unit = UnitOr1(i < in.output_units.size() ? in.output_units[i] : "") + "/" +
+                               UnitOr1(j < in.input_units.size() ? in.input_units[j] : "");
+      Figure fg;
+      fg.name = name + "-frf-" + Slug(pair);
+      fg.title = name + ": " + pair;
+      fg.x = Axis("Frequency", "Hz", true);
+      fg.y = Axis("|H|", unit, true);
+      const std::vector<double> measured = Std(e.measured.col(c).cwiseAbs());
+      if (!AnyPositive(measured)) continue;
+      fg.series.push_back(Series(f, measured, "measured H1", SeriesStyle::kLine, 5));
+      for (std::size_t k = 0; k < e.model.size(); ++k) {
+        const std::vector<double> model = Std(e.model[k].col(c).cwiseAbs());
+        if (AnyPositive(model))
+          fg.series.push_back(Series(f, model, e.model_names[k],
+                                     k == 0 ? SeriesStyle::kLine : SeriesStyle::kDashedLine,
+                                     static_cast<int>(k == 0 ? 1 : 2)));
+      }
+      fg.caption = "Frequency response " + pair +
+                   ": the measured H1 estimate of the estimation part (evidence/frf, Welch, " +
+                   std::to_string(e.segments) + " segments of " + std::to_string(e.segment_length) +
+                   " samples) behind the identified model's response at the same frequencies; "
+                   "where they part, read the coherence below.";
+      b.Add(std::move(fg));
+    }
+  }
+  Figure cf;
+  cf.name = name + "-coherence";
+  cf.title = name + ": coherence";
+  cf.x = Axis("Frequency", "Hz", true);
+  cf.y = Axis("Multiple coherence", "1");
+  cf.y.min = 0.0;
+  cf.y.max = 1.05;
+  for (std::size_t i = 0; i < q && i < kMaxWhitenessOutputs; ++i) {
+    const std::vector<double> g = Std(e.coherence.col(static_cast<Eigen::Index>(i)));
+    if (std::any_of(g.begin(), g.end(), [](double v) { return std::isfinite(v); }))
+      cf.series.push_back(
+          Series(f, g, NameAt(in.output_names, i, "y"), SeriesStyle::kLine, static_cast<int>(i)));
+  }
+  if (cf.series.empty()) return;
+  cf.legend_position = "bottom left";
+  cf.caption =
+      "Multiple coherence of each output with all inputs (evidence/frf/coherence): near 1 the "
+      "measured H1 above is reliable; low coherence marks noise, nonlinearity or the periodic "
+      "disturbances, where a gap between measurement and model is expected.";
+  b.Add(std::move(cf));
+}
+
+void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRunEvidence& e,
+                    Builder& b) {
+  const std::vector<double> t = Std(e.t_s);
+  for (Eigen::Index c = 0;
+       c < e.measured.cols() && static_cast<std::size_t>(c) < kMaxFreeRunOutputs; ++c) {
+    const std::size_t ci = static_cast<std::size_t>(c);
+    const std::string output = NameAt(in.output_names, ci, "y");
+    Figure fg;
+    fg.name = name + "-free-run-" + Slug(output);
+    fg.title = name + ": free run, " + output;
+    fg.x = Axis("Time", "s");
+    fg.y = Axis(output, UnitOr1(ci < in.output_units.size() ? in.output_units[ci] : ""));
+    fg.series.push_back(Series(t, Std(e.measured.col(c)), "measured", SeriesStyle::kLine, 7));
+    const std::vector<double> predicted = Std(e.predicted.col(c));
+    if (std::any_of(predicted.begin(), predicted.end(), [](double v) { return std::isfinite(v); }))
+      fg.series.push_back(Series(t, predicted, "model, free run", SeriesStyle::kLine, 1));
+    fg.legend_position = "below";
+    const double fit = c < e.fit_pct.size() ? e.fit_pct(c) : kNaN;
+    std::string caption = "Measured " + output +
+                          " on the validation part and the model's free-run prediction "
+                          "from the inputs alone (evidence/free_run): fit " +
+                          PercentText(fit) + " (100 % = exact, 0 % = no better than the mean)";
+    if (e.diverged_at >= 0)
+      caption += "; the free run diverged at record sample " + std::to_string(e.diverged_at) +
+                 " (t = " + ShortNumber(static_cast<double>(e.diverged_at) / in.fs, 6) + " s)";
+    if (e.stride > 1) caption += "; one sample in " + std::to_string(e.stride) + " stored";
+    fg.caption = caption + ".";
+    b.Add(std::move(fg));
+  }
+}
+
+void OrderSelectionItems(const std::string& name, const OrderSelection& sel, Builder& b) {
+  Table t;
+  t.name = name + "-orders";
+  t.caption = "--order auto: " + sel.what +
+              " candidates fitted on the estimation part and "
+              "validated on the validation part (mean over outputs); " +
+              sel.criterion;
+  t.columns = {{"order", "", 0},         {"parameters", "", 0}, {"free-run fit", "%", 4},
+               {"one-step fit", "%", 4}, {"AIC", "1", 6},       {"spectral radius", "1", 5},
+               {"eligible", "", 0},      {"chosen", "", 0}};
+  std::vector<double> order, free, one;
+  for (const OrderCandidate& c : sel.candidates) {
+    auto first = [](const Eigen::VectorXd& v) { return v.size() > 0 ? v.mean() : kNaN; };
+    t.rows.push_back(
+        {TableCell::Text(std::to_string(c.order)), TableCell::Text(std::to_string(c.parameters)),
+         TableCell::Number(first(c.free_run_fit_pct)), TableCell::Number(first(c.one_step_fit_pct)),
+         TableCell::Number(c.aic), TableCell::Number(c.spectral_radius),
+         TableCell::Text(c.eligible ? "yes" : "no"), TableCell::Text(c.chosen ? "yes" : "")});
+    order.push_back(c.order);
+    free.push_back(first(c.free_run_fit_pct));
+    one.push_back(first(c.one_step_fit_pct));
+  }
+  b.Add(std::move(t));
+  const bool any_free =
+      std::any_of(free.begin(), free.end(), [](double v) { return std::isfinite(v); });
+  Figure f;
+  f.name = name + "-order-fit";
+  f.title = name + ": fit vs order";
+  f.x = Axis(sel.what.empty() ? "Order" : sel.what, "1");
+  f.y = Axis("Fit", "%");
+  if (any_free)
+    f.series.push_back(Series(order, free, "free-run fit", SeriesStyle::kLinePoints, 0));
+  f.series.push_back(Series(order, one, "one-step fit", SeriesStyle::kDashedLine, 1));
+  f.markers.push_back(Vertical(sel.chosen, "chosen " + std::to_string(sel.chosen)));
+  f.legend_position = "bottom right";
+  f.caption =
+      "Validation fit of every candidate order (order_selection); the dashed vertical "
+      "line marks the order chosen by the " +
+      std::string(sel.one_step_score ? "one-step" : "free-run") +
+      " fit (diverged candidates have no free-run point).";
+  if (std::any_of(one.begin(), one.end(), [](double v) { return std::isfinite(v); }) || any_free)
+    b.Add(std::move(f));
+}
+
+void WhitenessFigure(const std::string& name, const ModelInput& in, const WhitenessEvidence& w,
+                     Builder& b) {
+  if (w.lag.size() == 0) return;
+  Figure f;
+  f.name = name + "-whiteness";
+  f.title = name + ": residual whiteness";
+  f.x = Axis("Lag", "samples");
+  f.y = Axis("Residual autocorrelation", "1");
+  const std::vector<double> lag = Std(w.lag);
+  for (Eigen::Index c = 0;
+       c < w.autocorrelation.cols() && static_cast<std::size_t>(c) < kMaxWhitenessOutputs; ++c)
+    f.series.push_back(Series(lag, Std(w.autocorrelation.col(c)),
+                              NameAt(in.output_names, static_cast<std::size_t>(c), "y"),
+                              SeriesStyle::kLinePoints, static_cast<int>(c)));
+  f.markers.push_back(Horizontal(w.band, "99 % band"));
+  f.markers.push_back(Horizontal(-w.band, ""));
+  f.legend_position = "below";
+  f.caption =
+      "Normalised autocorrelation r(tau) of the one-step residual on the validation part "
+      "(evidence/whiteness): a white residual stays inside the 99 % band +-" +
+      ShortNumber(w.band, 3) +
+      " (dotted) at all but about one lag in a hundred; points outside show dynamics the "
+      "model left in the residual.";
+  b.Add(std::move(f));
+}
+
+// What a user needs to judge the model: FRF with coherence, free run, order table, whiteness.
+void ModelEvidenceFigures(const std::string& name, const ModelInput& in, Builder& b) {
+  if (in.evidence) {
+    if (in.evidence->frf) FrfFigures(name, in, *in.evidence->frf, b);
+    FreeRunFigures(name, in, in.evidence->free_run, b);
+  }
+  if (in.order_selection) OrderSelectionItems(name, *in.order_selection, b);
+  if (in.evidence) WhitenessFigure(name, in, in.evidence->whiteness, b);
+}
+
 void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
   b.Heading("Identified model " + name);
   std::string text = "File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
@@ -21,6 +201,7 @@ void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
   if (std::isfinite(in.suggested_threshold))
     text += " (largest-gap suggestion " + ShortNumber(in.suggested_threshold, 4) + ")";
   b.Para(text + ".");
+  ModelEvidenceFigures(name, in, b);
   if (in.modes.empty()) {
     b.Para("This model has no mode list (method " + Or(in.file.method, "?") + ").");
     return;
@@ -29,18 +210,25 @@ void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
   Table t;
   t.name = name + "-modes";
   t.caption = classified ? "Modes of the identified ARX model, one per conjugate pair "
-                           "(clearbox/modes): frequency, damping ratio, |z| and the class; "
-                           "modes damped less than the threshold are disturbance modes."
+                           "(clearbox/modes): frequency, damping ratio, pole radius |z|, the "
+                           "mode's residue magnitude and the class; modes damped less than the "
+                           "threshold are disturbance modes."
                          : "Modes of the identified state-space model (eigenvalues of A), one "
-                           "per conjugate pair.";
+                           "per conjugate pair, with the pole radius |z|.";
   t.columns = {{"mode", "", 0}, {"frequency", "Hz", 6}, {"damping ratio", "1", 4}, {"|z|", "1", 6}};
-  if (classified) t.columns.push_back({"class", "", 0});
+  if (classified) {
+    t.columns.push_back({"residue", "1", 4});
+    t.columns.push_back({"class", "", 0});
+  }
   for (std::size_t i = 0; i < in.modes.size(); ++i) {
     const ModeRow& r = in.modes[i];
     std::vector<TableCell> row = {
         TableCell::Text(std::to_string(i + 1)), TableCell::Number(r.frequency_hz),
         TableCell::Number(r.damping_ratio), TableCell::Number(r.magnitude)};
-    if (classified) row.push_back(TableCell::Text(r.disturbance ? "disturbance" : "plant"));
+    if (classified) {
+      row.push_back(TableCell::Number(r.residue));
+      row.push_back(TableCell::Text(r.disturbance ? "disturbance" : "plant"));
+    }
     t.rows.push_back(std::move(row));
   }
   b.Add(std::move(t));

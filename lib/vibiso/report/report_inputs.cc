@@ -216,13 +216,24 @@ ModelInput ReadModelInput(const std::string& path) {
   r.fs = mf.fs;
   r.output_names = mf.output_names;
   r.input_names = mf.input_names;
+  r.output_units = mf.output_units;
+  r.input_units = mf.input_units;
+  r.evidence = mf.evidence;
+  r.order_selection = mf.order_selection;
   if (mf.corrupted) {
     r.order = mf.corrupted->order();
     r.damping_threshold = mf.damping_threshold;
     r.suggested_threshold = mf.suggested_threshold;
     for (const Mode& m : mf.modes) {
       if (m.z.imag() < 0) continue;  // the conjugate member of a pair
-      r.modes.push_back({m.frequency_hz, m.damping_ratio, m.magnitude, m.disturbance});
+      // |z| is the pole radius for every method; the residue magnitude has its own column.
+      ModeRow row;
+      row.frequency_hz = m.frequency_hz;
+      row.damping_ratio = m.damping_ratio;
+      row.magnitude = std::abs(m.z);
+      row.residue = m.magnitude;
+      row.disturbance = m.disturbance;
+      r.modes.push_back(row);
     }
     std::stable_sort(r.modes.begin(), r.modes.end(), [](const ModeRow& a, const ModeRow& b) {
       return a.frequency_hz < b.frequency_hz;

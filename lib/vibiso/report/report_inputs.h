@@ -4,8 +4,9 @@
 // Only what the report shows is read: the metrics JSON, envelopes, repetitions and directions of
 // a replay (small), and its time series (y, uncontrolled, u, u_command) only when asked, because
 // per-run figures are drawn for the first few runs only (report_stage.h); the modes and tones of
-// a model, not its eta(k); the design summary of a feedforward file. Every file's SHA-256 and
-// its own root provenance (command line, vibiso version, inputs) are recorded.
+// a model and its /evidence (a few MB at most), not its eta(k); the design summary of a feedforward
+// file. Every file's SHA-256 and its own root provenance (command line, vibiso version, inputs) are
+// recorded.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,6 +18,8 @@
 #include <vector>
 
 #include "vibiso/core/log.h"
+#include "vibiso/ident/model_evidence.h"
+#include "vibiso/ident/order_selection.h"
 
 namespace vibiso {
 
@@ -35,9 +38,10 @@ struct InputProvenance {
 // One mode of the identified A_p (one entry per conjugate pair: the member with z_imag >= 0).
 struct ModeRow {
   double frequency_hz = 0.0;
-  double damping_ratio = 0.0;  // may be <= 0 for a marginal or unstable disturbance mode
-  double magnitude = 0.0;      // |z|
-  bool disturbance = false;    // classified as a disturbance mode (damping below threshold)
+  double damping_ratio = 0.0;     // may be <= 0 for a marginal or unstable disturbance mode
+  double magnitude = 0.0;         // |z|, the pole radius (every method)
+  double residue = std::nan("");  // clear box: the mode's residue magnitude (Mode::magnitude)
+  bool disturbance = false;       // classified as a disturbance mode (damping below threshold)
 };
 
 struct ModelInput {
@@ -49,6 +53,11 @@ struct ModelInput {
   double suggested_threshold = std::nan("");
   std::vector<ModeRow> modes;  // sorted by frequency; clear box: from /clearbox/modes; okid: eig(A)
   std::vector<double> tone_hz, tone_se_hz;  // /clearbox/tones (refined), else disturbance modes
+  std::vector<std::string> output_units, input_units;
+  // /evidence (measured FRF vs model, free run on the validation part, residual whiteness) and
+  // /order_selection (--order auto); absent when the file has none.
+  std::optional<ModelEvidence> evidence;
+  std::optional<OrderSelection> order_selection;
 };
 
 struct LqffInput {
@@ -134,6 +143,5 @@ ReportInputKind ClassifyReportInput(const std::string& path);
 ReplayInput ReadReplayInput(const std::string& path, bool series);
 ModelInput ReadModelInput(const std::string& path);
 FeedforwardInput ReadFeedforwardInput(const std::string& path);
-
 
 }  // namespace vibiso

@@ -7,7 +7,9 @@
 // figure `attenuation-per-run` for two or more runs); Run <name> for each run read with its time
 // series (sensor, tone, actuator, convergence and eigenvalue tables; PSD, time history, RMS
 // envelope, repetitions, predicted-vs-measured directions and actuator figures); Identified
-// model <name> (mode table, damping vs frequency, Agrawal & Chen 2004 Fig. 5); Feedforward
+// model <name> (measured H1 with coherence behind the model's response, free run on the
+// validation part, fit vs order, residual whiteness; mode table with pole radius and residue,
+// damping vs frequency, Agrawal & Chen 2004 Fig. 5); Feedforward
 // design <name> (lqff Bode, gains, poles; fdcb/adjoint prediction and G G* eigenvalues);
 // Table I (Hampton et al. 1992) with --table1; Provenance.
 #pragma once
