@@ -8,11 +8,13 @@
 #include <complex>
 
 #include "test_util.h"
+#include "vibiso/dsp/fir.h"
 #include "vibiso/dsp/frf.h"
 #include "vibiso/files/model_file.h"
 #include "vibiso/files/scenario_file.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/identify.h"
+#include "vibiso/plant/frequency_response.h"
 #include "vibiso/scenario/simulate_scenario.h"
 
 namespace vibiso {
@@ -22,18 +24,18 @@ namespace {
 constexpr double kPolarRoundTripRelTol = 1e-13;
 
 const Log& EvidenceLog() {
-  static const Log log =
-      SimulateScenario(ResolveBuiltinScenario("uqp-120hz", {{"duration_s=3", "test duration"}}));
+  static const Log log = SimulateScenario(ResolveBuiltinScenario("random-mimo-small", {}));
   return log;
 }
 
-// Order 8 on the first 2 s, validated on the last 1 s (a part short enough to be stored whole).
+// Order 8 on the first 1.5 s of the 2 s record (white excitation on both inputs, so H1 is
+// defined at every bin), validated on the last 0.5 s (short enough to be stored whole).
 const IdentifyResult& EvidenceResult() {
   static const IdentifyResult r = [] {
     IdentifyOptions o;
     o.order = 8;
-    o.estimate = "0:2";
-    o.validate_on = "2:";
+    o.estimate = "0:1.5";
+    o.validate_on = "1.5:";
     return Identify(EvidenceLog(), o);
   }();
   return r;
@@ -65,7 +67,10 @@ TEST(ModelEvidence, FreeRunIsTheValidationsAndGivesItsFit) {
     EXPECT_DOUBLE_EQ(fit(c), v.free_run_fit_pct(c)) << c;
     EXPECT_DOUBLE_EQ(e.fit_pct(c), v.free_run_fit_pct(c)) << c;
   }
-  EXPECT_GT(fit.minCoeff(), 50.0);  // a usable model free-runs well on data it never saw
+  // The 50 Hz tone and the noise are not driven by u, so a free run explains only part of y; it
+  // must still beat the mean on data the model never saw (measured: 47 % and more).
+  EXPECT_EQ(e.diverged_at, -1);
+  EXPECT_GT(fit.minCoeff(), 0.0);
 }
 
 TEST(ModelEvidence, FrfIsTheH1OfTheEstimationPartBesideBothArxModels) {
@@ -79,6 +84,7 @@ TEST(ModelEvidence, FrfIsTheH1OfTheEstimationPartBesideBothArxModels) {
   const Eigen::Index m = h1.inputs();
   ASSERT_LE(e.frequency_hz.size(), kMaxEvidenceBins);
   ASSERT_EQ(e.model_names, (std::vector<std::string>{"corrupted ARX", "disturbance-free ARX"}));
+  int compared = 0;
   for (Eigen::Index row = 0; row < e.frequency_hz.size(); ++row) {
     const Eigen::Index bin = row * e.bin_stride;
     ASSERT_EQ(e.frequency_hz(row), h1.frequency_hz(bin));
@@ -91,9 +97,12 @@ TEST(ModelEvidence, FrfIsTheH1OfTheEstimationPartBesideBothArxModels) {
         if (std::isnan(h.real())) continue;
         EXPECT_EQ(e.measured(row, i * m + j), h);
         EXPECT_EQ(e.model[0](row, i * m + j), g(i, j));
+        ++compared;
       }
     }
   }
+  // Every bin of a white excitation is excited: H1 is defined at all of them.
+  EXPECT_EQ(compared, e.frequency_hz.size() * h1.outputs() * m);
 }
 
 TEST(ModelEvidence, WhitenessKeepsTheAutocorrelationItsCountsCameFrom) {
@@ -126,6 +135,45 @@ TEST(ModelEvidence, LongFreeRunsAreThinnedToEveryStrideThSample) {
     EXPECT_EQ(e.measured.row(j), y.row(2 + 3 * j));
     EXPECT_DOUBLE_EQ(e.t_s(j), (first + 2 + 3.0 * j) / 1000.0);
   }
+}
+
+TEST(ModelEvidence, OkidAndFrfModelsAreDrawnByTheirOwnResponse) {
+  IdentifyOptions o;
+  o.method = IdentifyMethod::kOkid;
+  o.plant_order_bound = 4;
+  o.model_order = 4;
+  const IdentifyResult okid = Identify(EvidenceLog(), o);
+  ASSERT_TRUE(okid.evidence && okid.evidence->frf);
+  const FrfEvidence& e = *okid.evidence->frf;
+  ASSERT_EQ(e.model_names, std::vector<std::string>{"state space"});
+  const Eigen::Index row = e.frequency_hz.size() / 3, m = okid.input_names.size();
+  const Eigen::MatrixXcd g = FrequencyResponse(okid.okid->okid.model, e.frequency_hz(row));
+  EXPECT_EQ(e.model[0](row, 1 * m + 0), g(1, 0));
+
+  o.method = IdentifyMethod::kFrf;
+  const IdentifyResult frf = Identify(EvidenceLog(), o);
+  ASSERT_TRUE(frf.evidence && frf.evidence->frf);
+  const FrfEvidence& f = *frf.evidence->frf;
+  ASSERT_EQ(f.model_names, std::vector<std::string>{"FIR"});
+  EXPECT_EQ(f.model[0](row, 0), FirFrequencyResponse(frf.frf->fir, f.frequency_hz(row))(0, 0));
+  // The FIR's free run starts at the validation part's first sample.
+  EXPECT_EQ(frf.evidence->free_run.first_sample, frf.preprocessing.validate_first);
+}
+
+TEST(ModelEvidence, OutputOnlyLogsHaveNoFrfButAFreeRunAndWhiteness) {
+  Log log;
+  log.y = EvidenceLog().y;
+  log.u = EvidenceLog().u;
+  log.u.data.resize(log.y.samples(), 0);
+  log.u.names.clear();
+  log.u.units.clear();
+  IdentifyOptions o;
+  o.order = 8;
+  const IdentifyResult r = Identify(log, o);
+  ASSERT_TRUE(r.evidence.has_value());
+  EXPECT_FALSE(r.evidence->frf.has_value());
+  EXPECT_EQ(r.evidence->free_run.measured.cols(), log.y.channels());
+  EXPECT_EQ(r.evidence->whiteness.autocorrelation.rows(), o.whiteness_lags);
 }
 
 TEST(ModelEvidence, ModelFileRoundTripsTheEvidence) {

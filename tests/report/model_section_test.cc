@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "report/report_test_util.h"
@@ -26,8 +27,10 @@ using testing::ScratchDir;
 
 // The table keeps |z| and the residue as doubles; they come from the same float64 values.
 constexpr double kSameValueTol = 0.0;
+constexpr double kNaNForTest = std::numeric_limits<double>::quiet_NaN();
 
-// A clear box (order chosen by --order auto) of 3 s of uqp-120hz, written and read back as the
+// A clear box (order chosen by --order auto) of the random-mimo-small log (2 x 2, white
+// excitation, a 50 Hz tone), written and read back as the
 // report reads it.
 struct WrittenModel {
   ScratchDir dir;
@@ -155,6 +158,21 @@ TEST(ModelSection, AFileWithoutEvidenceKeepsTheModesAlone) {
   EXPECT_EQ(FindFigure(c, "uqp-coherence"), nullptr);
   EXPECT_EQ(FindFigure(c, "uqp-whiteness"), nullptr);
   EXPECT_EQ(FindTable(c, "uqp-orders"), nullptr);
+}
+
+TEST(ModelSection, SaysWhyWhenTheMeasuredFrfIsUndefined) {
+  // Inputs that are shifted copies of one PRBS make S_uu singular: H1 is NaN above 0 Hz.
+  ModelInput in = ClearBoxModel().input;
+  FrfEvidence& e = *in.evidence->frf;
+  e.measured.bottomRows(e.measured.rows() - 1).setConstant({kNaNForTest, kNaNForTest});
+  const ReportContent c = ContentOf(in);
+  for (const Figure& f : c.figures) EXPECT_EQ(f.name.find("uqp-frf-"), std::string::npos);
+  EXPECT_EQ(FindFigure(c, "uqp-coherence"), nullptr);
+  bool said = false;
+  for (const ReportBlock& b : c.doc.blocks)
+    said = said || b.text.find("H1 estimate (evidence/frf) is undefined") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_NE(FindFigure(c, "uqp-whiteness"), nullptr);
 }
 
 TEST(ModelSection, GnuplotDrawsEveryModelFigure) {

@@ -21,11 +21,24 @@ std::string NameAt(const std::vector<std::string>& names, std::size_t i, const s
   return i < names.size() ? names[i] : stem + std::to_string(i + 1);
 }
 
+// A point a log-log frequency plot can draw: f > 0 and a finite positive value.
+bool AnyDrawableOnLogLog(const std::vector<double>& f, const std::vector<double>& v) {
+  for (std::size_t k = 0; k < f.size() && k < v.size(); ++k)
+    if (f[k] > 0 && std::isfinite(v[k]) && v[k] > 0) return true;
+  return false;
+}
+
+bool AnyFiniteAbove0Hz(const std::vector<double>& f, const std::vector<double>& v) {
+  for (std::size_t k = 0; k < f.size() && k < v.size(); ++k)
+    if (f[k] > 0 && std::isfinite(v[k])) return true;
+  return false;
+}
+
 // Magnitude of one channel pair: measured H1 behind the model's response.
 void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence& e, Builder& b) {
   const std::size_t q = in.output_names.size(), m = in.input_names.size();
   const std::vector<double> f = Std(e.frequency_hz);
-  std::size_t shown = 0;
+  std::size_t shown = 0, drawn = 0;
   for (std::size_t i = 0; i < q && shown < kMaxFrfPairs; ++i) {
     for (std::size_t j = 0; j < m && shown < kMaxFrfPairs; ++j, ++shown) {
       const Eigen::Index c = static_cast<Eigen::Index>(i * m + j);
@@ -39,11 +52,11 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
       fg.x = Axis("Frequency", "Hz", true);
       fg.y = Axis("|H|", unit, true);
       const std::vector<double> measured = Std(e.measured.col(c).cwiseAbs());
-      if (!AnyPositive(measured)) continue;
+      if (!AnyDrawableOnLogLog(f, measured)) continue;
       fg.series.push_back(Series(f, measured, "measured H1", SeriesStyle::kLine, 5));
       for (std::size_t k = 0; k < e.model.size(); ++k) {
         const std::vector<double> model = Std(e.model[k].col(c).cwiseAbs());
-        if (AnyPositive(model))
+        if (AnyDrawableOnLogLog(f, model))
           fg.series.push_back(Series(f, model, e.model_names[k],
                                      k == 0 ? SeriesStyle::kLine : SeriesStyle::kDashedLine,
                                      static_cast<int>(k == 0 ? 1 : 2)));
@@ -54,7 +67,16 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
                    " samples) behind the identified model's response at the same frequencies; "
                    "where they part, read the coherence below.";
       b.Add(std::move(fg));
+      ++drawn;
     }
+  }
+  if (drawn == 0) {
+    b.Para(
+        "The measured H1 estimate (evidence/frf) is undefined at every frequency above 0 Hz "
+        "for the channel pairs shown: the inputs are unexcited there or fully correlated "
+        "(e.g. shifted copies of one PRBS), so the record cannot tell the inputs' effects "
+        "apart and no frequency-response figure is drawn.");
+    return;
   }
   Figure cf;
   cf.name = name + "-coherence";
@@ -65,7 +87,7 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
   cf.y.max = 1.05;
   for (std::size_t i = 0; i < q && i < kMaxWhitenessOutputs; ++i) {
     const std::vector<double> g = Std(e.coherence.col(static_cast<Eigen::Index>(i)));
-    if (std::any_of(g.begin(), g.end(), [](double v) { return std::isfinite(v); }))
+    if (AnyFiniteAbove0Hz(f, g))
       cf.series.push_back(
           Series(f, g, NameAt(in.output_names, i, "y"), SeriesStyle::kLine, static_cast<int>(i)));
   }
@@ -112,10 +134,10 @@ void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRun
 void OrderSelectionItems(const std::string& name, const OrderSelection& sel, Builder& b) {
   Table t;
   t.name = name + "-orders";
-  t.caption = "--order auto: " + sel.what +
-              " candidates fitted on the estimation part and "
-              "validated on the validation part (mean over outputs); " +
-              sel.criterion;
+  t.caption =
+      "Fit against order (order_selection, --order auto), each fit the mean over outputs "
+      "on the validation part: " +
+      sel.criterion + ".";
   t.columns = {{"order", "", 0},         {"parameters", "", 0}, {"free-run fit", "%", 4},
                {"one-step fit", "%", 4}, {"AIC", "1", 6},       {"spectral radius", "1", 5},
                {"eligible", "", 0},      {"chosen", "", 0}};
