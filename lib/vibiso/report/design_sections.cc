@@ -165,6 +165,10 @@ void OrderSelectionItems(const std::string& name, const OrderSelection& sel, Bui
     f.series.push_back(Series(order, free, "free-run fit", SeriesStyle::kLinePoints, 0));
   f.series.push_back(Series(order, one, "one-step fit", SeriesStyle::kDashedLine, 1));
   f.markers.push_back(Vertical(sel.chosen, "chosen " + std::to_string(sel.chosen)));
+  // Room right of the largest order for the marker's label when the largest is chosen.
+  const double last = order.empty() ? 1.0 : *std::max_element(order.begin(), order.end());
+  f.x.min = 0.0;
+  f.x.max = last + std::max(1.0, 0.2 * last);
   f.legend_position = "bottom right";
   f.caption =
       "Validation fit of every candidate order (order_selection); the dashed vertical "
