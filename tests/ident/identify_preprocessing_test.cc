@@ -13,6 +13,8 @@
 #include "vibiso/files/model_file.h"
 #include "vibiso/files/scenario_file.h"
 #include "vibiso/ident/identify.h"
+#include "vibiso/ident/validation.h"
+#include "vibiso/plant/simulate.h"
 #include "vibiso/scenario/simulate_scenario.h"
 
 namespace vibiso {
@@ -127,6 +129,59 @@ TEST(IdentifyDetrend, MeanRemovalIsWhatMakesTheRawDryerIdentifiable) {
   for (const auto& n : none.notes)
     hinted = hinted || n.find("--detrend mean removes it") != std::string::npos;
   EXPECT_TRUE(hinted) << ::testing::PrintToString(none.notes);
+}
+
+// SLICOT's published IB01 result on the raw dryer (reference/slicot_ib01cd_dryer.txt), and its
+// free-run fit % over samples [first, N) from its own initial state.
+double SlicotDryerFit(const Log& raw, Eigen::Index first) {
+  std::ifstream in(std::string(VIBISO_DATA_DIR) +
+                   "/../tests/ident/reference/slicot_ib01cd_dryer.txt");
+  std::string line;
+  while (in.peek() == '#') std::getline(in, line);
+  int n = 0, m = 0, q = 0;
+  in >> n >> m >> q;
+  auto read = [&](Eigen::Index rows, Eigen::Index cols) {
+    Eigen::MatrixXd x(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) in >> x(i, j);
+    }
+    return x;
+  };
+  StateSpace sys;
+  sys.A = read(n, n);
+  sys.B = read(n, m);
+  sys.C = read(q, n);
+  sys.D = read(q, m);
+  Eigen::VectorXd x0 = read(n, 1);
+  EXPECT_TRUE(in.good());
+  sys.dt = 1.0;
+  const Eigen::MatrixXd yhat = SimulateDiscrete(sys, raw.u.data, &x0);
+  const Eigen::Index k = raw.samples() - first;
+  return FitPercent(raw.y.data.bottomRows(k), yhat.bottomRows(k))(0);
+}
+
+TEST(IdentifyDryer, MatchesSlicotsPublishedModel) {
+  const Log raw = RawDryer();
+  const double slicot = SlicotDryerFit(raw, 0);
+  EXPECT_NEAR(slicot, 89.13, 0.01);  // the figure the reference file states
+  // n4sid at SLICOT's order on the whole raw record: the same free run within half a point
+  // (SLICOT removes no mean, vibiso does and fits x(0) by least squares; the published
+  // matrices carry 4 decimals).
+  IdentifyOptions o;
+  o.method = IdentifyMethod::kN4sid;
+  o.model_order = 4;
+  const IdentifyResult n4 = Identify(raw, o);
+  EXPECT_NEAR(n4.subspace->validation.free_run_fit_pct(0), slicot, 0.5);
+  // --order auto with the defaults (estimate on the first 2/3, validate on the rest): an ARX of
+  // order 3 to 5, whose out-of-sample free run is within 6 points of what the published model,
+  // fitted on the whole record, achieves on the same last third.
+  IdentifyOptions a;
+  a.automatic_order = true;
+  const IdentifyResult cb = Identify(raw, a);
+  EXPECT_GE(cb.order_selection->chosen, 3);
+  EXPECT_LE(cb.order_selection->chosen, 5);
+  const double slicot_last = SlicotDryerFit(raw, cb.preprocessing.validate_first);
+  EXPECT_GT(cb.clearbox->validation.free_run_fit_pct(0), slicot_last - 6.0);
 }
 
 TEST(IdentifyParts, EstimatesOnOnePartAndValidatesOnTheOther) {
