@@ -166,6 +166,10 @@ expect_exit 0 "okid on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --metho
 grep -q "ERA order" "$WORK/err" && pass || fail "okid summary on the dryer: $(head -c 300 "$WORK/err")"
 expect_exit 0 "clearbox on the dryer" -- "$VIBISO" identify "$WORK/dryer.h5" --order 5 -o "$WORK/dryer-cb.h5"
 grep -q "one-step" "$WORK/err" && pass || fail "clearbox summary on the dryer"
+# A state-space method takes the 120 Hz tone as an undamped plant mode: written, with a note.
+expect_exit 0 "n4sid on the tone-corrupted log" -- "$VIBISO" identify "$WORK/log.h5" --method n4sid --plant-order 38 -o "$WORK/n4.h5"
+grep -q "note: the identified plant model has an undamped mode .* at 1[12][0-9]\.[0-9]* Hz" "$WORK/err" && pass || fail "undamped-mode note: $(grep note "$WORK/err" | head -c 300)"
+
 # --- measured records as users have them: offsets, parts, order by validation, unstable models --
 expect_exit 0 "dryer, raw, --order auto" -- "$VIBISO" --json identify "$WORK/dryer.h5" --order auto -o "$WORK/dryer-auto.h5"
 cp "$WORK/out" "$WORK/dryer-auto.json"

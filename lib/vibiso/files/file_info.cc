@@ -186,7 +186,10 @@ void Walk(const h5::Location& loc, FileInfo* info) {
       Walk(g, info);
     } else if (loc.HasDataset(name)) {
       h5::Dataset d = loc.OpenDataset(name);
-      if (d.rank() == 2 && d.IsNumeric() && d.HasAttribute("channel_names")) {
+      // A model file's /evidence (identify's measured-vs-model traces and spectra, many channel
+      // pairs each) is listed by shape with the other datasets, not channel by channel.
+      const bool evidence = d.path().rfind("/evidence/", 0) == 0;
+      if (d.rank() == 2 && d.IsNumeric() && d.HasAttribute("channel_names") && !evidence) {
         info->series.push_back(DescribeSeries(d, &info->notes));
       } else {
         DatasetInfo di;

@@ -178,6 +178,11 @@ const Mode* LargestPlantMode(const ModalDecomposition& md) {
   return largest;
 }
 
+// A plant spectral radius up to 1 + this is an undamped (marginally stable) mode, not growth:
+// rounding and noise put an identified tone that close to the circle (1e-9 .. 1e-7 measured on
+// the built-in studies), while a growing model error sits orders of magnitude further out.
+constexpr double kMarginalRadius = 1e-6;
+
 // An unstable plant model fails (NumericalError) unless allow_unstable, which notes it.
 void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
   // OKID has no disturbance modes: an undamped tone in the log becomes a plant mode there.
@@ -188,6 +193,16 @@ void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
   if (md == nullptr) return;
   const Mode* m = LargestPlantMode(*md);
   r->plant_spectral_radius = m != nullptr ? std::abs(m->z) : 0.0;
+  if (r->plant_spectral_radius >= 1.0 && r->plant_spectral_radius <= 1.0 + kMarginalRadius) {
+    // An undamped mode (a periodic disturbance a state-space method took as plant): its free
+    // run neither decays nor grows. Not an error; the note says what it means.
+    r->notes.push_back("the identified plant model has an undamped mode (|z| = 1 within " +
+                       ShortNumber(kMarginalRadius) + ", at " + ShortNumber(m->frequency_hz) +
+                       " Hz): a periodic disturbance taken as part of the plant; a controller "
+                       "designed on it treats the disturbance as plant dynamics (--method "
+                       "clearbox separates the two)");
+    return;
+  }
   r->unstable = !(r->plant_spectral_radius < 1.0);
   if (!r->unstable) return;
   const std::string what =
