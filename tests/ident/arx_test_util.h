@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "vibiso/core/state_space.h"
 #include "vibiso/ident/arx.h"
 
 namespace vibiso::testing {
@@ -55,6 +56,35 @@ inline Eigen::MatrixXd ReadDatColumns(const std::string& file, int columns, bool
           v.data(), rows, columns);
   if (centred) data.rowwise() -= data.colwise().mean();
   return data;
+}
+
+// A state-space model in the text format of tests/ident/reference/ (okid_octave.m's and the
+// quoted SLICOT result's): '#' comment lines, "n m q", then A, B, C, D row-major, one per line,
+// and with x0 != nullptr the initial state on the next line. dt = 1 (DaISy records are in
+// samples). Fails the test on a short file.
+inline StateSpace ReadStateSpaceText(const std::string& path, Eigen::VectorXd* x0 = nullptr) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << "cannot read " << path;
+  std::string line;
+  while (in.peek() == '#') std::getline(in, line);
+  int n = 0, m = 0, q = 0;
+  in >> n >> m >> q;
+  auto read = [&](Eigen::Index rows, Eigen::Index cols) {
+    Eigen::MatrixXd x(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      for (Eigen::Index j = 0; j < cols; ++j) in >> x(i, j);
+    }
+    return x;
+  };
+  StateSpace sys;
+  sys.A = read(n, n);
+  sys.B = read(n, m);
+  sys.C = read(q, n);
+  sys.D = read(q, m);
+  if (x0 != nullptr) *x0 = read(n, 1);
+  sys.dt = 1.0;
+  EXPECT_TRUE(in.good()) << path;
+  return sys;
 }
 
 }  // namespace vibiso::testing

@@ -134,27 +134,9 @@ TEST(IdentifyDetrend, MeanRemovalIsWhatMakesTheRawDryerIdentifiable) {
 // SLICOT's published IB01 result on the raw dryer (reference/slicot_ib01cd_dryer.txt), and its
 // free-run fit % over samples [first, N) from its own initial state.
 double SlicotDryerFit(const Log& raw, Eigen::Index first) {
-  std::ifstream in(std::string(VIBISO_DATA_DIR) +
-                   "/../tests/ident/reference/slicot_ib01cd_dryer.txt");
-  std::string line;
-  while (in.peek() == '#') std::getline(in, line);
-  int n = 0, m = 0, q = 0;
-  in >> n >> m >> q;
-  auto read = [&](Eigen::Index rows, Eigen::Index cols) {
-    Eigen::MatrixXd x(rows, cols);
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      for (Eigen::Index j = 0; j < cols; ++j) in >> x(i, j);
-    }
-    return x;
-  };
-  StateSpace sys;
-  sys.A = read(n, n);
-  sys.B = read(n, m);
-  sys.C = read(q, n);
-  sys.D = read(q, m);
-  Eigen::VectorXd x0 = read(n, 1);
-  EXPECT_TRUE(in.good());
-  sys.dt = 1.0;
+  Eigen::VectorXd x0;
+  const StateSpace sys = testing::ReadStateSpaceText(
+      std::string(VIBISO_DATA_DIR) + "/../tests/ident/reference/slicot_ib01cd_dryer.txt", &x0);
   const Eigen::MatrixXd yhat = SimulateDiscrete(sys, raw.u.data, &x0);
   const Eigen::Index k = raw.samples() - first;
   return FitPercent(raw.y.data.bottomRows(k), yhat.bottomRows(k))(0);

@@ -176,31 +176,9 @@ TEST(SubspaceErrors, BadInputsNameTheCliOption) {
 
 // ---- Measured data: DaISy dryer and CD-player arm against Octave control's moen4 ----
 
-// okid_octave.m's format: a comment, "n m q", then A, B, C, D row-major, one per line.
 StateSpace ReadMoen4(const std::string& name) {
-  const std::string path =
-      std::string(VIBISO_DATA_DIR) + "/../tests/ident/reference/okid_moen4_" + name + ".txt";
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << "cannot read " << path;
-  std::string line;
-  std::getline(in, line);
-  int n = 0, m = 0, q = 0;
-  in >> n >> m >> q;
-  auto read = [&](Eigen::Index rows, Eigen::Index cols) {
-    Eigen::MatrixXd x(rows, cols);
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      for (Eigen::Index j = 0; j < cols; ++j) in >> x(i, j);
-    }
-    return x;
-  };
-  StateSpace sys;
-  sys.A = read(n, n);
-  sys.B = read(n, m);
-  sys.C = read(q, n);
-  sys.D = read(q, m);
-  sys.dt = 1.0;
-  EXPECT_TRUE(in.good()) << path;
-  return sys;
+  return testing::ReadStateSpaceText(std::string(VIBISO_DATA_DIR) +
+                                     "/../tests/ident/reference/okid_moen4_" + name + ".txt");
 }
 
 // okid_octave.m's output-error fit for moen4's A and C: "n m q", then B, D, x0 row-major.
