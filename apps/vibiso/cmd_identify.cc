@@ -61,8 +61,8 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
                 "Write a model whose plant part is unstable instead of failing (exit 4)");
   AddOptional(sub, "--order", f->request.order,
               "ARX order p (clearbox) or observer order (okid), or 'auto': choose the model "
-              "order by validation (clearbox p, okid ERA n); default: the smallest p of eq. (10) "
-              "from --plant-order and --tones");
+              "order by validation (clearbox p, okid and n4sid state order n); default: the "
+              "smallest p of eq. (10) from --plant-order and --tones");
   AddOptional(sub, "--input-order", f->request.input_order,
               "clearbox: ARX input order nb (beta_i estimated for nb lags from the delay on); "
               "default: the ARX order");
@@ -71,7 +71,7 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
               "earliest), or 'auto' (lowest residual over nk = 1..10); default 1");
   AddOptional(sub, "--max-order", f->request.max_order,
               "--order auto: the largest order tried (default: clearbox 2 x eq. (10) or 20, "
-              "okid --plant-order or 10)");
+              "okid and n4sid --plant-order or 10)");
   AddOptional(sub, "--plant-order", f->request.plant_order,
               "Upper bound n on the plant's state dimension");
   AddOptional(sub, "--tones", f->request.tones,
