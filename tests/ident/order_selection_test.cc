@@ -78,14 +78,19 @@ TEST(OrderAuto, RecoversTheTrueArxOrderAtSeveralSnrs) {
   }
 }
 
-TEST(OrderAuto, ValidatesOnTheLastThirdByDefault) {
-  std::mt19937_64 rng(7);
+// --order auto up to max_order on ArxLog(p0, 40 dB) from `seed`.
+IdentifyResult AutoOrderOnArxLog(unsigned seed, int p0, int max_order) {
+  std::mt19937_64 rng(seed);
   ArxModel truth;
-  const Log log = ArxLog(2, 40.0, rng, &truth);
+  const Log log = ArxLog(p0, 40.0, rng, &truth);
   IdentifyOptions o;
   o.automatic_order = true;
-  o.max_order = 4;
-  const IdentifyResult r = Identify(log, o);
+  o.max_order = max_order;
+  return Identify(log, o);
+}
+
+TEST(OrderAuto, ValidatesOnTheLastThirdByDefault) {
+  const IdentifyResult r = AutoOrderOnArxLog(7, 2, 4);
   EXPECT_EQ(r.preprocessing.estimate_first, 0);
   EXPECT_EQ(r.preprocessing.estimate_count, 2000);
   EXPECT_EQ(r.preprocessing.validate_first, 2000);
@@ -187,13 +192,7 @@ TEST(Aic, MatchesItsDefinition) {
 }
 
 TEST(ModelFile, KeepsTheFitVersusOrderTable) {
-  std::mt19937_64 rng(9);
-  ArxModel truth;
-  const Log log = ArxLog(3, 40.0, rng, &truth);
-  IdentifyOptions o;
-  o.automatic_order = true;
-  o.max_order = 5;
-  const IdentifyResult r = Identify(log, o);
+  const IdentifyResult r = AutoOrderOnArxLog(9, 3, 5);
   testing::ScratchDir dir;
   const std::string path = dir.File("model.h5");
   WriteModelFile(r, path, Provenance{});

@@ -500,6 +500,26 @@ void Score(const Validation& v, OrderCandidate* c) {
   c->diverged = v.free_run_diverged_at >= 0;
 }
 
+// Scores the candidate orders 1 .. count with `score` (which fills in everything but `order`; an
+// Error it throws is the candidate's failure), with progress, and makes the choice.
+void RunCandidates(int count, bool progress, OrderSelection* sel,
+                   const std::function<void(OrderCandidate*)>& score) {
+  Progress step("identify --order auto", count, progress);
+  for (int order = 1; order <= count; ++order) {
+    OrderCandidate c;
+    c.order = order;
+    try {
+      score(&c);
+    } catch (const Error& e) {
+      c.failure = e.what();
+    }
+    sel->candidates.push_back(std::move(c));
+    step.Update(order);
+  }
+  step.Finish();
+  ChooseOrder(sel);
+}
+
 // --input-delay auto: the nk in 1 .. kMaxInputDelay with the lowest one-step residual of
 // arx(na, nb, nk) on the estimation part (na = the order given, or 4 when it is chosen later).
 constexpr int kMaxInputDelay = 10;
@@ -564,30 +584,20 @@ OrderSelection SelectArxOrder(const Log& est, const Log& val, const IdentifyOpti
                   ShortNumber(kOrderTiePct) + " point of the best";
   ModesOptions mo;
   mo.damping_threshold = o.damping_threshold;
-  Progress step("identify --order auto", p_hi, progress);
-  for (int p = 1; p <= p_hi; ++p) {
-    OrderCandidate c;
-    c.order = p;
+  RunCandidates(p_hi, progress, &sel, [&](OrderCandidate* c) {
+    const int p = c->order;
     const Eigen::Index nb = m == 0 ? 0 : (o.input_order > 0 ? o.input_order : p);
-    c.parameters = static_cast<int>(q * (p * q + nb * m));
-    try {
-      ArxOptions ao;
-      ao.order = p;
-      ao.input_order = o.input_order;
-      ao.input_delay = o.input_delay;
-      ao.solver = o.solver;
-      const ArxFit fit = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao);
-      c.aic = Aic(fit.residual_rms, fit.equations * q, c.parameters);
-      c.spectral_radius = PlantSpectralRadius(DecomposeModes(ArxCanonical(fit.model), mo));
-      Score(ValidateArx(fit.model, val.y.data, val.u.data, o.whiteness_lags), &c);
-    } catch (const Error& e) {
-      c.failure = e.what();
-    }
-    sel.candidates.push_back(std::move(c));
-    step.Update(p);
-  }
-  step.Finish();
-  ChooseOrder(&sel);
+    c->parameters = static_cast<int>(q * (p * q + nb * m));
+    ArxOptions ao;
+    ao.order = p;
+    ao.input_order = o.input_order;
+    ao.input_delay = o.input_delay;
+    ao.solver = o.solver;
+    const ArxFit fit = FitArx(est.y.data, est.u.data, 1.0 / est.fs(), ao);
+    c->aic = Aic(fit.residual_rms, fit.equations * q, c->parameters);
+    c->spectral_radius = PlantSpectralRadius(DecomposeModes(ArxCanonical(fit.model), mo));
+    Score(ValidateArx(fit.model, val.y.data, val.u.data, o.whiteness_lags), c);
+  });
   return sel;
 }
 
@@ -614,28 +624,17 @@ OrderSelection SelectStateSpaceOrder(const Log& est, const Log& val, const Ident
                   " on the estimation part, chosen by the mean free-run fit on the validation "
                   "part; AIC decides among fits within " +
                   ShortNumber(kOrderTiePct) + " point of the best";
-  Progress step("identify --order auto", n_hi, progress);
-  for (int n = 1; n <= n_hi; ++n) {
-    OrderCandidate c;
-    c.order = n;
+  RunCandidates(n_hi, progress, &sel, [&](OrderCandidate* c) {
     // A, B, C, D and K of an innovation-form model up to a change of basis.
-    c.parameters = static_cast<int>(n * (m + 2 * q) + q * m);
-    try {
-      const FittedStateSpace r = fit(n);
-      c.spectral_radius = r.model.A.eigenvalues().cwiseAbs().maxCoeff();
-      const Validation on_est =
-          ValidateStateSpace(r.model, r.gain, est.y.data, est.u.data, o.whiteness_lags);
-      c.aic = Aic(ResidualRmsFromFit(on_est.one_step_fit_pct, est.y.data), est.samples() * q,
-                  c.parameters);
-      Score(ValidateStateSpace(r.model, r.gain, val.y.data, val.u.data, o.whiteness_lags), &c);
-    } catch (const Error& e) {
-      c.failure = e.what();
-    }
-    sel.candidates.push_back(std::move(c));
-    step.Update(n);
-  }
-  step.Finish();
-  ChooseOrder(&sel);
+    c->parameters = static_cast<int>(c->order * (m + 2 * q) + q * m);
+    const FittedStateSpace r = fit(c->order);
+    c->spectral_radius = r.model.A.eigenvalues().cwiseAbs().maxCoeff();
+    const Validation on_est =
+        ValidateStateSpace(r.model, r.gain, est.y.data, est.u.data, o.whiteness_lags);
+    c->aic = Aic(ResidualRmsFromFit(on_est.one_step_fit_pct, est.y.data), est.samples() * q,
+                 c->parameters);
+    Score(ValidateStateSpace(r.model, r.gain, val.y.data, val.u.data, o.whiteness_lags), c);
+  });
   return sel;
 }
 
