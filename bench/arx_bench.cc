@@ -13,7 +13,7 @@
 #include <random>
 
 #include "bench_util.h"
-#include "vibiso/core/allocator.h"
+#include "gbench_main.h"
 #include "vibiso/ident/arx.h"
 
 namespace {
@@ -72,10 +72,4 @@ BENCHMARK(BM_Gemm1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  vibiso::TuneAllocatorForLargeBlocks();  // as the vibiso binary does
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return vibiso::bench::RunBenchmarks(argc, argv); }

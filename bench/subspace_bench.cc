@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_util.h"
-#include "vibiso/core/allocator.h"
+#include "gbench_main.h"
 #include "vibiso/ident/subspace.h"
 #include "vibiso/plant/c2d.h"
 #include "vibiso/plant/random_mimo.h"
@@ -51,10 +51,4 @@ BENCHMARK(BM_IdentifySubspace)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  vibiso::TuneAllocatorForLargeBlocks();  // as the vibiso binary does
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return vibiso::bench::RunBenchmarks(argc, argv); }

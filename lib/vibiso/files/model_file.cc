@@ -139,18 +139,27 @@ void WriteClearBox(const h5::File& f, const IdentifyResult& r) {
   WriteValidation(g, "validation", cb.validation);
 }
 
+// The members /okid and /n4sid share (docs/hdf5-schema.md), so one reader serves both: the
+// order and how it was chosen, the model, the predictor gain and the singular values.
+void WriteStateSpaceMembers(const h5::Group& g, int order, const std::string& rule,
+                            const StateSpace& model, const std::string& method,
+                            const Eigen::MatrixXd& gain, const Eigen::VectorXd& singular_values) {
+  g.SetInt("order", order);
+  g.SetString("order_rule", rule);
+  h5::WriteStateSpace(g, "model", model, "identified discrete state space (" + method + ")");
+  g.WriteMatrix("observer_gain", gain);
+  g.WriteVector("singular_values", singular_values);
+}
+
 void WriteOkid(const h5::File& f, const IdentifyResult& r) {
   const OkidResult& o = r.okid->okid;
   h5::Group g = f.CreateGroup("okid");
   g.SetString("description",
               "OKID/ERA: x(k+1) = A x + B u + K (y - C x - D u) is the identified observer");
-  g.SetInt("order", o.order);
-  g.SetString("order_rule", o.order_rule);
+  WriteStateSpaceMembers(g, o.order, o.order_rule, o.model, "ERA", o.observer_gain,
+                         o.singular_values);
   g.SetInt("observer_order", o.observer_order);
   g.SetDouble("condition", o.condition);
-  h5::WriteStateSpace(g, "model", o.model, "identified discrete state space (ERA)");
-  g.WriteMatrix("observer_gain", o.observer_gain);
-  g.WriteVector("singular_values", o.singular_values);
   const Eigen::Index q = o.model.outputs(), m = o.model.inputs();
   g.WriteMatrix("markov", SideBySide(o.markov, q, m));
   g.WriteMatrix("gain_markov", SideBySide(o.gain_markov, q, q));
@@ -167,16 +176,13 @@ void WriteSubspace(const h5::File& f, const IdentifyResult& r) {
   g.SetString("description",
               "subspace identification (PO-MOESP A, C; output-error B, D): x(k+1) = A x + B u + "
               "K (y - C x - D u) is the Kalman predictor");
-  g.SetInt("order", o.order);
-  g.SetString("order_rule", o.order_rule);
+  WriteStateSpaceMembers(g, o.order, o.order_rule, o.model, "n4sid", o.observer_gain,
+                         o.singular_values);
   g.SetInt("block_rows", o.block_rows);
   g.SetString("gain_method", o.gain_method);
   g.SetDouble("input_condition", o.input_condition);
   g.SetDouble("regressor_condition", o.regressor_condition);
-  h5::WriteStateSpace(g, "model", o.model, "identified discrete state space (n4sid)");
-  g.WriteMatrix("observer_gain", o.observer_gain);
   g.WriteMatrix("noise_covariance", o.noise_covariance);
-  g.WriteVector("singular_values", o.singular_values);
   WriteValidation(g, "validation", r.subspace->validation);
 }
 
