@@ -820,6 +820,10 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
   // --order auto needs a validation part apart from the estimation part: by default the first
   // 2/3 estimate and the last 1/3 validate; a given estimation part leaves the rest.
   const Eigen::Index two_thirds = 2 * n / 3;
+  if (options.automatic_order && two_thirds < 2 && options.estimate.empty()) {
+    throw UsageError("--order auto: the record (" + std::to_string(n) +
+                     " samples) is too short to split into estimation and validation parts");
+  }
   const Part est = ResolvePart(options.estimate, "--estimate", log.fs(), n,
                                options.automatic_order ? Part{0, two_thirds} : Part{0, n});
   Part rest = est;
@@ -832,6 +836,10 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
     }
   }
   const Part val = ResolvePart(options.validate_on, "--validate-on", log.fs(), n, rest);
+  if (options.detrend == DetrendKind::kLinear && est.count < 2) {
+    throw UsageError("--detrend linear: the estimation part holds " + std::to_string(est.count) +
+                     " sample(s); a line needs at least 2");
+  }
   IdentifyResult r;
   r.method = options.method;
   r.options = options;
