@@ -53,6 +53,10 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   f->o_detrend = sub->add_option("--detrend", f->detrend,
                                  "none, mean (default) or linear: the trend fitted on the "
                                  "estimation part and removed from u and y first");
+  AddOptional(sub, "--highpass", f->request.highpass,
+              "Zero-phase high-pass cut-off in Hz applied to u and y after detrending (removes "
+              "slow drift and low-frequency disturbances; the plant relation is unchanged); "
+              "default: off");
   AddOptional(sub, "--estimate", f->request.estimate,
               "Estimation part T0:T1 in s (a side may be empty); default: the whole record");
   AddOptional(sub, "--validate-on", f->request.validate_on,

@@ -166,6 +166,23 @@ TEST(IdentifyDryer, MatchesSlicotsPublishedModel) {
   EXPECT_GT(cb.clearbox->validation.free_run_fit_pct(0), slicot_last - 6.0);
 }
 
+TEST(IdentifyDetrend, HighPassKeepsTheToneAndIsRecorded) {
+  // A 5 Hz zero-phase high-pass on u and y leaves the 120 Hz tone (gain 1 - 3e-7 there) and the
+  // plant relation above it; the model file records the cut-off for replay.
+  IdentifyOptions o = Order(8);
+  o.highpass_hz = 5.0;
+  const IdentifyResult r = Identify(OnOffsetAndDrift(Uqp120Short()), o);
+  ASSERT_TRUE(r.clearbox->tones);
+  EXPECT_NEAR(r.clearbox->tones->tones[0].frequency_hz, 120.0, 0.05);
+  EXPECT_EQ(r.preprocessing.highpass_hz, 5.0);
+  EXPECT_EQ(r.ToJson()["preprocessing"]["highpass_hz"], 5.0);
+  testing::ScratchDir dir;
+  WriteModelFile(r, dir.File("m.h5"), Provenance{});
+  EXPECT_EQ(ReadModelFile(dir.File("m.h5")).highpass_hz, 5.0);
+  o.highpass_hz = 5000.0;  // above fs / 2
+  ExpectErrorNaming([&] { Identify(Uqp120Short(), o); }, ErrorKind::kUsage, "--highpass");
+}
+
 TEST(IdentifyParts, EstimatesOnOnePartAndValidatesOnTheOther) {
   IdentifyOptions o = Order(8);
   o.estimate = "0:2";

@@ -11,6 +11,7 @@ vibiso_module(dsp
   real_fft.cc
   detrend.cc
   channel_stats.cc
+  highpass.cc
   envelope.cc
 )
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)

@@ -4,6 +4,7 @@
 #include <complex>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/model_groups.h"
@@ -234,8 +235,11 @@ void WritePreprocessing(const h5::File& f, const IdentifyResult& r) {
   h5::Group g = f.CreateGroup("preprocessing");
   g.SetString("description",
               "removed from the whole record before identification: x - offset - slope_per_s t "
-              "(t = sample / sample_rate_hz, s), fitted on the estimation part");
+              "(t = sample / sample_rate_hz, s), fitted on the estimation part; then, when "
+              "highpass_hz > 0, a zero-phase 2nd-order Butterworth high-pass run forward and "
+              "backward");
   g.SetString("detrend", ToString(pre.detrend));
+  g.SetDouble("highpass_hz", pre.highpass_hz);
   g.SetInt("estimate_first_sample", pre.estimate_first);
   g.SetInt("estimate_samples", pre.estimate_count);
   g.SetInt("validate_first_sample", pre.validate_first);
@@ -593,6 +597,11 @@ ModelFile ReadModelFile(const std::string& path) {
     if (!EnumFromName(name, &kind)) {
       throw InputError(g.WhereAttr("detrend") + ": expected none, mean or linear, got '" + name +
                        "'");
+    }
+    mf.highpass_hz = g.HasAttribute("highpass_hz") ? g.GetDouble("highpass_hz") : 0.0;
+    if (!(mf.highpass_hz >= 0.0 && mf.highpass_hz < 0.5 * mf.fs)) {
+      throw InputError(g.WhereAttr("highpass_hz") + ": expected 0 (none) or a cut-off in (0, " +
+                       ShortNumber(0.5 * mf.fs) + ") Hz");
     }
     mf.u_trend = ReadTrend(g, "u", kind, m);
     mf.y_trend = ReadTrend(g, "y", kind, q);

@@ -59,6 +59,8 @@ struct ModelFile {
   // The trend identify removed from u and y (kNone, no channels, in files without
   // /preprocessing): a stage that runs the model on the raw log removes it first.
   Trend u_trend, y_trend;
+  double highpass_hz =
+      0.0;  // the zero-phase high-pass identify applied after detrending (0 = none)
   // --order auto's fit-vs-order table (per-candidate fits are the mean over outputs); absent
   // when the order was given.
   std::optional<OrderSelection> order_selection;

@@ -16,6 +16,7 @@
 #include "vibiso/core/format.h"
 #include "vibiso/core/option_values.h"
 #include "vibiso/core/progress.h"
+#include "vibiso/dsp/highpass.h"
 #include "vibiso/ident/canonical.h"
 
 namespace vibiso {
@@ -775,6 +776,10 @@ bool IdentifyOptions::IsValid(std::string* why) const {
                 "--order auto to choose it by validation");
   }
   if (max_order < 0) return fail("max_order must be >= 0, got " + std::to_string(max_order));
+  if (!(highpass_hz >= 0.0)) {
+    return fail("--highpass must be a cut-off > 0 Hz (or 0 = off), got " +
+                ShortNumber(highpass_hz));
+  }
   if (input_order < 0) {
     return fail("--input-order must be >= 1 (or 0 = the ARX order), got " +
                 std::to_string(input_order));
@@ -865,6 +870,11 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
   pre.y_trend = FitTrend(log.y.data, options.detrend, log.fs(), est.first, est.count);
   RemoveTrend(pre.u_trend, log.fs(), 0, work.u.data);
   RemoveTrend(pre.y_trend, log.fs(), 0, work.y.data);
+  pre.highpass_hz = options.highpass_hz;
+  if (options.highpass_hz > 0.0) {
+    HighPassZeroPhase(options.highpass_hz, log.fs(), work.u.data);
+    HighPassZeroPhase(options.highpass_hz, log.fs(), work.y.data);
+  }
   const Log estimation = Slice(work, est);
 
   IdentifyOptions chosen = options;
@@ -963,6 +973,10 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
   detrended.y = other.y;
   RemoveTrend(r->preprocessing.u_trend, other.fs(), 0, detrended.u.data);
   RemoveTrend(r->preprocessing.y_trend, other.fs(), 0, detrended.y.data);
+  if (r->preprocessing.highpass_hz > 0.0) {
+    HighPassZeroPhase(r->preprocessing.highpass_hz, other.fs(), detrended.u.data);
+    HighPassZeroPhase(r->preprocessing.highpass_hz, other.fs(), detrended.y.data);
+  }
   cv.validation = ValidateResult(*r, detrended);
   NoteDivergence(cv.validation, other.fs(), path + ": ", r);
   r->cross_validation = std::move(cv);
@@ -974,8 +988,10 @@ std::string IdentifyResult::BriefReport() const {
   s << "identify " << ToString(method) << ": " << samples << " samples at " << ShortNumber(fs)
     << " Hz, " << input_names.size() << " inputs, " << output_names.size() << " outputs\n";
   const IdentifyPreprocessing& pre = preprocessing;
-  s << "detrend " << ToString(pre.detrend) << "; estimation on samples " << pre.estimate_first
-    << " .. " << pre.estimate_first + pre.estimate_count - 1 << ", validation on samples "
+  s << "detrend " << ToString(pre.detrend)
+    << (pre.highpass_hz > 0.0 ? ", high-pass " + ShortNumber(pre.highpass_hz) + " Hz" : "")
+    << "; estimation on samples " << pre.estimate_first << " .. "
+    << pre.estimate_first + pre.estimate_count - 1 << ", validation on samples "
     << pre.validate_first << " .. " << pre.validate_first + pre.validate_count - 1
     << (pre.validate_first == pre.estimate_first && pre.validate_count == pre.estimate_count
             ? " (the same: in-sample fits)"
@@ -1220,10 +1236,13 @@ nlohmann::json IdentifyResult::ToJson() const {
   };
   add(input_names, pre.u_stats, pre.u_trend);
   add(output_names, pre.y_stats, pre.y_trend);
-  j["preprocessing"] = {
-      {"detrend", ToString(pre.detrend)},       {"estimate_first_sample", pre.estimate_first},
-      {"estimate_samples", pre.estimate_count}, {"validate_first_sample", pre.validate_first},
-      {"validate_samples", pre.validate_count}, {"channels", channels}};
+  j["preprocessing"] = {{"detrend", ToString(pre.detrend)},
+                        {"highpass_hz", pre.highpass_hz},
+                        {"estimate_first_sample", pre.estimate_first},
+                        {"estimate_samples", pre.estimate_count},
+                        {"validate_first_sample", pre.validate_first},
+                        {"validate_samples", pre.validate_count},
+                        {"channels", channels}};
   j["notes"] = notes;
   return j;
 }

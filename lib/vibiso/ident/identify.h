@@ -65,6 +65,9 @@ struct IdentifyOptions {
   // the record's start / end). estimate "" = the whole record (the first 2/3 with --order auto);
   // validate_on "" = the estimation part (the rest of the record with --order auto).
   std::string estimate, validate_on;
+  // Zero-phase high-pass cut-off applied to every u and y channel after detrending
+  // (dsp/highpass.h), Hz, in (0, fs/2); 0 = off.
+  double highpass_hz = 0.0;
   // Write a model whose plant part is unstable (spectral radius >= 1) instead of failing.
   bool allow_unstable = false;
 
@@ -122,6 +125,8 @@ struct IdentifyOptions {
     a->Visit("detrend", &detrend, {"", "none, mean or linear, fitted on the estimation part"});
     a->Visit("estimate", &estimate, {"s", "estimation part T0:T1; empty = whole record"});
     a->Visit("validate_on", &validate_on, {"s", "validation part T0:T1; empty = estimation part"});
+    a->Visit("highpass_hz", &highpass_hz,
+             {"Hz", "zero-phase high-pass cut-off after detrending; 0 = off", AtLeast(0)});
     a->Visit("allow_unstable", &allow_unstable, {"", "write an unstable plant model anyway"});
     a->Visit(
         "order", IntegerOrAuto{&order, &automatic_order},
@@ -171,7 +176,8 @@ struct SensorTone {
 // What was done to the log before identification, and what the raw record looked like.
 struct IdentifyPreprocessing {
   DetrendKind detrend = DetrendKind::kNone;
-  Trend u_trend, y_trend;  // removed from the whole record (time origin at its sample 0)
+  Trend u_trend, y_trend;    // removed from the whole record (time origin at its sample 0)
+  double highpass_hz = 0.0;  // the zero-phase high-pass applied after it (0 = none)
   // Estimation and validation parts, record samples [first, first + count).
   Eigen::Index estimate_first = 0, estimate_count = 0;
   Eigen::Index validate_first = 0, validate_count = 0;

@@ -100,6 +100,7 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   if (q.overlap) o.welch.overlap = *q.overlap;
   if (q.refine_tones) o.refine_tones = *q.refine_tones;
   if (q.detrend) o.detrend = *q.detrend;
+  if (q.highpass) o.highpass_hz = *q.highpass;
   if (q.estimate) o.estimate = *q.estimate;
   if (q.validate_on) o.validate_on = *q.validate_on;
   if (q.allow_unstable) o.allow_unstable = *q.allow_unstable;

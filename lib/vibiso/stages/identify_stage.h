@@ -3,7 +3,7 @@
 // log, and write the model file atomically with provenance.
 //
 // Study files: the [identify] table of a scenario/study TOML (docs/scenarios.md) may hold
-//   method, detrend, estimate, validate_on, allow_unstable, order (number or "auto"),
+//   method, detrend, estimate, validate_on, highpass_hz, allow_unstable, order (number or "auto"),
 //   plant_order, tones, damping_threshold (number or "auto"), solver, refine_tones,
 //   tone_max_iterations, model_order, segment_length, overlap, window, remove_mean, fir_taps,
 //   whiteness_lags, block_rows, input_order, input_delay, max_order
@@ -33,6 +33,7 @@ struct IdentifyRequest {
   std::optional<double> overlap;
   std::optional<bool> refine_tones;
   std::optional<DetrendKind> detrend;
+  std::optional<double> highpass;                    // --highpass HZ
   std::optional<std::string> estimate, validate_on;  // "T0:T1" in s
   std::optional<bool> allow_unstable;
   std::string validate;      // --validate other.h5 ("" = none)

@@ -8,6 +8,7 @@
 #include "vibiso/core/format.h"
 #include "vibiso/core/option_values.h"
 #include "vibiso/dsp/detrend.h"
+#include "vibiso/dsp/highpass.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
@@ -207,6 +208,10 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     Signals u = log.u, y = log.y;
     if (trends.u_trend.offset.size() == u.channels()) RemoveTrend(trends.u_trend, fs, 0, u.data);
     if (trends.y_trend.offset.size() == y.channels()) RemoveTrend(trends.y_trend, fs, 0, y.data);
+    if (trends.highpass_hz > 0.0) {
+      HighPassZeroPhase(trends.highpass_hz, fs, u.data);
+      HighPassZeroPhase(trends.highpass_hz, fs, y.data);
+    }
     y0 = UncontrolledFromRecording(y, u, g);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
                       g.source + "); it holds what the model gets wrong");
