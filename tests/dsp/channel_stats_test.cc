@@ -30,13 +30,10 @@ bool AnyContains(const std::vector<std::string>& notes, const std::string& what)
 
 TEST(ChannelStats, MomentsAndDriftMatchTheirDefinitions) {
   std::mt19937_64 rng(3);
-  std::normal_distribution<double> g;
   const Eigen::Index n = 3000;
-  Eigen::MatrixXd x(n, 2);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    x(k, 0) = 50.0 + g(rng);                           // a large offset
-    x(k, 1) = 0.01 * static_cast<double>(k) + g(rng);  // drift of about 30 over the record
-  }
+  Eigen::MatrixXd x = testing::RandomNormal(n, 2, rng);
+  x.col(0).array() += 50.0;                                        // a large offset
+  x.col(1) += 0.01 * Eigen::VectorXd::LinSpaced(n, 0.0, n - 1.0);  // drift of about 30
   const std::vector<ChannelStats> s = ComputeChannelStats(x);
   ASSERT_EQ(s.size(), 2u);
   for (int c = 0; c < 2; ++c) {
@@ -106,16 +103,12 @@ TEST(ChannelStats, LevelSignalIsNotClipping) {
 
 TEST(DataQualityNotes, NameTheChannelAndTheFigure) {
   std::mt19937_64 rng(4);
-  std::normal_distribution<double> g;
   const Eigen::Index n = 2000;
-  Eigen::MatrixXd x(n, 4);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    x(k, 0) = 0.5 + 0.1 * g(rng);                                     // offset 5 std
-    x(k, 1) = 0.1 * g(rng) + 0.001 * static_cast<double>(k - n / 2);  // drift 2, mean 0
-    x(k, 2) = 0.1 * g(rng);                                           // clean
-    x(k, 3) = 1.0;                                                    // constant
-  }
-  x.col(2).segment(500, 20).setConstant(x.col(2).maxCoeff());  // a clipped run
+  Eigen::MatrixXd x = 0.1 * testing::RandomNormal(n, 4, rng);
+  x.col(0).array() += 0.5;                                                     // offset 5 std
+  x.col(1) += 0.001 * Eigen::VectorXd::LinSpaced(n, -n / 2.0, n / 2.0 - 1.0);  // drift 2, mean 0
+  x.col(3).setConstant(1.0);                                                   // constant
+  x.col(2).segment(500, 20).setConstant(x.col(2).maxCoeff());                  // a clipped run
   const std::vector<std::string> notes =
       DataQualityNotes({"y1", "y2", "y3", "y4"}, {"V", "V", "V", "V"}, ComputeChannelStats(x),
                        "; OFFSET-HINT", "; DRIFT-HINT");

@@ -23,14 +23,10 @@ constexpr double kOffsetNoiseTol = 0.16;
 
 constexpr double kFs = 100.0;
 
+// Unit normal noise, n x c, from `seed`.
 Eigen::MatrixXd Noise(Eigen::Index n, Eigen::Index c, unsigned seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  Eigen::MatrixXd x(n, c);
-  for (Eigen::Index j = 0; j < c; ++j) {
-    for (Eigen::Index k = 0; k < n; ++k) x(k, j) = g(rng);
-  }
-  return x;
+  return testing::RandomNormal(n, c, rng);
 }
 
 // x + a + b t per channel.

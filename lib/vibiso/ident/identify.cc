@@ -876,6 +876,7 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
     HighPassZeroPhase(options.highpass_hz, log.fs(), work.y.data);
   }
   const Log estimation = Slice(work, est);
+  const Log validation = Slice(work, val);
 
   IdentifyOptions chosen = options;
   try {
@@ -896,7 +897,6 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
                         std::to_string(kMaxInputDelay) + ": " + list + ")");
     }
     if (options.automatic_order) {
-      const Log validation = Slice(work, val);
       if (options.method == IdentifyMethod::kOkid) {
         r.order_selection = SelectOkidOrder(estimation, validation, options, progress_on);
         chosen.model_order = r.order_selection->chosen;
@@ -943,10 +943,10 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
         break;
     }
     Validation* v = StoredValidation(&r);
-    *v = ValidateResult(r, Slice(work, val));
+    *v = ValidateResult(r, validation);
     ToRecordSamples(val.first, val.count, n, v);
     NoteDivergence(*v, log.fs(), "", &r);
-    r.evidence = ComputeModelEvidence(estimation, Slice(work, val), &r);
+    r.evidence = ComputeModelEvidence(estimation, validation, &r);
     progress.Finish();
   } catch (const Error& e) {
     ExplainFailure(e, estimation);
