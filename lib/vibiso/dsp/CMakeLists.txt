@@ -13,5 +13,6 @@ vibiso_module(dsp
   channel_stats.cc
   highpass.cc
   envelope.cc
+  band_limit.cc
 )
 target_link_libraries(vibiso_dsp PUBLIC vibiso::core PRIVATE PkgConfig::FFTW3)
