@@ -63,6 +63,18 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
                   "Tone frequencies in Hz for the line reductions, comma-separated (default: the "
                   "model's tones)")
       ->delimiter(',');
+  AddOptional(sub, "--band", f->request.band,
+              "Band LO:HI in Hz of the broadband figures (RMS, attenuation, convergence); "
+              "either side may be empty (default: from fs/1000, raised on a recorded log to "
+              "where the model's error on the excitation no longer dominates)");
+  sub->add_flag("--keep-clipped", f->request.keep_clipped,
+                "Recorded logs: keep clipped sensor samples as recorded (default: the "
+                "uncontrolled record is filled across them from a local fit of the tones)");
+  sub->add_flag("--allow-unit-mismatch", f->request.allow_unit_mismatch,
+                "Accept channel units that differ between the log, the model and the design");
+  sub->add_option("--unit-scale", f->request.unit_scale,
+                  "Multiply the log's groups first, e.g. y=1e-3 for a log in mV against a design "
+                  "in V (comma-separated GROUP=FACTOR, groups y, u, x)");
   sub->add_option("--snapshot-interval", f->request.snapshot_interval_s,
                   "Seconds between controller snapshots (default 0.05)");
   sub->add_option("--divergence-db", f->request.divergence_db,

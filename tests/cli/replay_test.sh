@@ -223,7 +223,10 @@ import json
 j = json.load(open('$WORK/rep_recorded.json'))
 assert j['plant'].startswith('identified'), j['plant']
 assert any('y - G u' in n for n in j['notes']), j['notes']
-assert j['noise_rms'] is None and j['residual_over_noise_db'] is None, j['noise_rms']
+# No noise record: the floor is estimated from the record itself.
+assert j['noise_source'].startswith('estimated'), j['noise_source']
+assert j['noise_rms'] > 0 and j['residual_over_noise_db'] is not None, j['noise_rms']
+assert j['band']['lo_hz'] >= 2000 / 1000, j['band']
 assert j['attenuation_db'] > 20, j['attenuation_db']
 "
 expect_exit 2 "--plant truth on a recorded log" -- "$VIBISO" replay --model "$WORK/model.h5" \

@@ -272,7 +272,7 @@ TEST(EvaluationWindows, AreReportedByNameWithTheirOwnAttenuation) {
               kExactRatioDb);
 }
 
-TEST(Actuators, RmsPeakAndSaturatedFractionPerActuatorAndOverall) {
+TEST(Actuators, RmsPeakAndSaturatedFractionPerActuatorAndTheLargest) {
   const double fs = 1000.0;
   const MatrixXd y = Tone(4000, fs, 50.0, 1.0);
   MatrixXd u(4000, 2);
@@ -284,8 +284,12 @@ TEST(Actuators, RmsPeakAndSaturatedFractionPerActuatorAndOverall) {
   EXPECT_NEAR(r.actuators[0].rms, std::sqrt(2.0), kSumTol);
   EXPECT_NEAR(r.actuators[0].peak, 2.0, kSumTol);
   EXPECT_NEAR(r.actuators[1].peak, 3.0, kSumTol);
-  EXPECT_NEAR(r.actuator_overall.rms, std::sqrt(2.0 + 9.0), kSumTol);
+  // The overall figures are the largest actuator's, each a per-actuator figure: RMS <= peak.
+  EXPECT_EQ(r.actuator_overall.name, "largest");
+  EXPECT_NEAR(r.actuator_overall.rms, 3.0, kSumTol);
+  EXPECT_NEAR(r.actuator_overall.steady_rms, 3.0, kSumTol);
   EXPECT_NEAR(r.actuator_overall.peak, 3.0, kSumTol);
+  EXPECT_LE(r.actuator_overall.rms, r.actuator_overall.peak);
   EXPECT_NEAR(r.actuator_overall.saturated_fraction, 0.2, kSumTol);
 }
 

@@ -7,6 +7,8 @@ vibiso_module(replay
   replay_summary.cc
   uncontrolled_record.cc
   batch_metrics.cc
+  model_error.cc
+  clip_repair.cc
 )
 target_link_libraries(vibiso_replay
   PUBLIC vibiso::core vibiso::dsp vibiso::control nlohmann_json::nlohmann_json)

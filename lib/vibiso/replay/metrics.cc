@@ -16,6 +16,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/signals.h"
+#include "vibiso/dsp/band_limit.h"
 
 namespace vibiso {
 namespace {
@@ -29,6 +30,8 @@ constexpr double kLevelFloorRelative = 1e-12;
 // The automatic PSD segment keeps at least this many Welch averages in the window.
 constexpr Index kMinAverages = 8;
 constexpr Index kMinSegment = 16;
+// Order of the band's Butterworth edges (dsp/band_limit.h): -0.5 dB at 1.2 LO, -96 dB at LO/2.
+constexpr int kBandOrder = 8;
 // Fewer neighbourhood bins than this make the median floor meaningless.
 constexpr Index kMinFloorBins = 4;
 
@@ -186,10 +189,15 @@ void FillLine(LineLevels* l, double before, double after, double floor) {
 }
 
 struct Data {
+  // In the band: the broadband figures.
   const Eigen::Ref<const Eigen::MatrixXd>& before;
   const Eigen::Ref<const Eigen::MatrixXd>& after;
   const Eigen::Ref<const Eigen::MatrixXd>& noise;  // empty = no record
-  const AttenuationInputs& inputs;                 // names resolved
+  // The whole record: the tone figures.
+  const Eigen::Ref<const Eigen::MatrixXd>& tone_before;
+  const Eigen::Ref<const Eigen::MatrixXd>& tone_after;
+  const Eigen::Ref<const Eigen::MatrixXd>& tone_noise;
+  const AttenuationInputs& inputs;  // names resolved
 };
 
 WindowMetrics Window(const Data& d, const AttenuationOptions& o, const std::string& name,
@@ -228,14 +236,16 @@ WindowMetrics Window(const Data& d, const AttenuationOptions& o, const std::stri
 
   WelchOptions welch = o.welch;
   welch.segment_length = PsdSegment(o, fs, n, name);
-  const CrossSpectra sb = WelchCrossSpectra(d.before.middleRows(begin, n), fs, welch);
-  const CrossSpectra sa = WelchCrossSpectra(d.after.middleRows(begin, n), fs, welch);
+  const CrossSpectra sb = WelchCrossSpectra(d.tone_before.middleRows(begin, n), fs, welch);
+  const CrossSpectra sa = WelchCrossSpectra(d.tone_after.middleRows(begin, n), fs, welch);
   const Index bins = sb.frequency_hz.size();
   const double df = fs / static_cast<double>(sb.segment_length);
   const Eigen::MatrixXd pb = AutoSpectra(sb);
   const Eigen::MatrixXd pa = AutoSpectra(sa);
   Eigen::MatrixXd pn;
-  if (has_noise) pn = AutoSpectra(WelchCrossSpectra(d.noise.middleRows(begin, n), fs, welch));
+  if (has_noise) {
+    pn = AutoSpectra(WelchCrossSpectra(d.tone_noise.middleRows(begin, n), fs, welch));
+  }
 
   w.psd_segment_length = sb.segment_length;
   w.psd_segments = sb.segments;
@@ -490,6 +500,35 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
   AttenuationReport r;
   r.fs = fs;
   r.samples = n;
+  // The band: limited copies of before, after and noise for the broadband figures.
+  r.band_lo_hz = options.band_lo_hz;
+  r.band_hi_hz =
+      options.band_hi_hz <= 0.0 || options.band_hi_hz >= fs / 2 ? fs / 2 : options.band_hi_hz;
+  if (!(r.band_lo_hz < r.band_hi_hz)) {
+    throw UsageError("band: expected band_lo_hz < band_hi_hz (<= fs/2 = " + Num(fs / 2) +
+                     " Hz), got " + Num(r.band_lo_hz) + ":" + Num(r.band_hi_hz));
+  }
+  r.band_source = inputs.band_source;
+  const bool limited = r.band_lo_hz > 0.0 || r.band_hi_hz < fs / 2;
+  Eigen::MatrixXd band_before, band_after, band_noise;
+  if (limited) {
+    band_before = before;
+    band_after = after;
+    band_noise = noise;
+    for (Eigen::MatrixXd* x : {&band_before, &band_after, &band_noise}) {
+      if (x->size() != 0) {
+        ButterworthZeroPhase(r.band_lo_hz, r.band_hi_hz, fs, kBandOrder, *x, "band");
+      }
+    }
+  }
+  using ConstRef = Eigen::Ref<const Eigen::MatrixXd>;
+  const ConstRef b_before = limited ? ConstRef(band_before) : before;
+  const ConstRef b_after = limited ? ConstRef(band_after) : after;
+  const ConstRef b_noise = limited ? ConstRef(band_noise) : noise;
+  r.noise_source = noise.size() != 0 ? "noise record"
+                   : inputs.noise_rms.size() == q
+                       ? (inputs.noise_source.empty() ? "given" : inputs.noise_source)
+                       : "";
   r.duration_s = static_cast<double>(n) / fs;
   r.convergence_margin_db = options.convergence_margin_db;
   r.psd_window = ToString(options.welch.window);
@@ -507,16 +546,17 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
   const Index final_blocks = std::clamp<Index>(
       std::llround(options.final_fraction * static_cast<double>(blocks)), 1, blocks);
   r.final_span_start_s = static_cast<double>((blocks - final_blocks) * block) / fs;
-  const double floor = kLevelFloorRelative * std::max(before.squaredNorm() / static_cast<double>(n),
-                                                      std::numeric_limits<double>::min());
-  const Eigen::VectorXd env = PowerEnvelope(after, block);
+  const double floor =
+      kLevelFloorRelative *
+      std::max(b_before.squaredNorm() / static_cast<double>(n), std::numeric_limits<double>::min());
+  const Eigen::VectorXd env = PowerEnvelope(b_after, block);
   const double final_level = std::max(env.tail(final_blocks).mean(), floor);
   r.final_level_rms = std::sqrt(final_level);
   r.convergence_time_s =
       ConvergenceTime(env, block_s, final_level, options.convergence_margin_db, floor);
   r.sensor_convergence_time_s.resize(q);
   for (Index s = 0; s < q; ++s) {
-    const Eigen::VectorXd es = PowerEnvelope(after.col(s), block);
+    const Eigen::VectorXd es = PowerEnvelope(b_after.col(s), block);
     r.sensor_convergence_time_s(s) =
         ConvergenceTime(es, block_s, std::max(es.tail(final_blocks).mean(), floor),
                         options.convergence_margin_db, floor);
@@ -544,7 +584,7 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
                      Num(t0) + " s");
   }
   const auto [k0, k1] = WindowSamples(t0, t1, fs, n, "steady_start_s", "steady_end_s");
-  const Data data{before, after, noise, inputs};
+  const Data data{b_before, b_after, b_noise, before, after, noise, inputs};
   r.steady = Window(data, options, "steady", k0, k1);
   for (const MetricsWindow& w : options.windows) {
     const auto [b, e] = WindowSamples(w.start_s, w.end_s, fs, n, "windows." + w.name + ".start_s",
@@ -552,8 +592,25 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
     r.windows.push_back(Window(data, options, w.name, b, e));
   }
 
+  // The model's error on the excitation against what is left in the steady window.
+  if (inputs.model_error_band_ms.size() == q && inputs.model_error_total_ms.size() == q) {
+    ModelErrorLevels& me = r.model_error;
+    me.estimated = true;
+    double after_ms = 0.0;
+    for (Index s = 0; s < q; ++s) {
+      const double a = std::pow(r.steady.sensors[static_cast<std::size_t>(s)].after_rms, 2);
+      after_ms += a;
+      me.band_rms.push_back(std::sqrt(inputs.model_error_band_ms(s)));
+      me.total_rms.push_back(std::sqrt(inputs.model_error_total_ms(s)));
+      me.sensor_share_of_residual.push_back(a > 0.0 ? inputs.model_error_band_ms(s) / a : kNaN);
+    }
+    me.overall_band_rms = std::sqrt(inputs.model_error_band_ms.sum());
+    me.overall_total_rms = std::sqrt(inputs.model_error_total_ms.sum());
+    me.share_of_residual = after_ms > 0.0 ? inputs.model_error_band_ms.sum() / after_ms : kNaN;
+  }
+
   // Actuators.
-  double sum_ms = 0.0, sum_steady = 0.0, peak = 0.0, sat = 0.0;
+  double max_ms = 0.0, max_steady = 0.0, peak = 0.0, sat = 0.0;
   for (Index a = 0; a < m; ++a) {
     ActuatorLevels l;
     l.name = inputs.actuator_names[static_cast<std::size_t>(a)];
@@ -566,17 +623,17 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
     l.peak = u.col(a).cwiseAbs().maxCoeff();
     l.saturated_fraction =
         inputs.saturated_fraction.size() == m ? inputs.saturated_fraction(a) : kNaN;
-    sum_ms += ms;
-    sum_steady += ms_steady;
+    max_ms = std::max(max_ms, ms);
+    max_steady = std::max(max_steady, ms_steady);
     peak = std::max(peak, l.peak);
     sat += l.saturated_fraction;
     r.actuators.push_back(l);
   }
-  r.actuator_overall.name = "overall";
   std::set<std::string> units(inputs.actuator_units.begin(), inputs.actuator_units.end());
   r.actuator_overall.unit = units.size() == 1 ? *units.begin() : (m == 0 ? "" : "mixed");
-  r.actuator_overall.rms = m > 0 ? std::sqrt(sum_ms) : kNaN;
-  r.actuator_overall.steady_rms = m > 0 ? std::sqrt(sum_steady) : kNaN;
+  r.actuator_overall.name = "largest";
+  r.actuator_overall.rms = m > 0 ? std::sqrt(max_ms) : kNaN;
+  r.actuator_overall.steady_rms = m > 0 ? std::sqrt(max_steady) : kNaN;
   r.actuator_overall.peak = m > 0 ? peak : kNaN;
   r.actuator_overall.saturated_fraction = m > 0 ? sat / static_cast<double>(m) : kNaN;
   return r;
@@ -592,6 +649,22 @@ nlohmann::json AttenuationReport::ToJson() const {
                         {"end_s", steady.end_s},
                         {"samples", steady.samples},
                         {"source", steady_source}};
+  j["band"] = {{"lo_hz", band_lo_hz}, {"hi_hz", band_hi_hz}, {"source", band_source}};
+  j["noise_source"] = noise_source;
+  if (model_error.estimated) {
+    nlohmann::json me = {{"band_rms", J(model_error.overall_band_rms)},
+                         {"total_rms", J(model_error.overall_total_rms)},
+                         {"share_of_residual", J(model_error.share_of_residual)}};
+    for (std::size_t s = 0; s < steady.sensors.size(); ++s) {
+      me["sensors"][steady.sensors[s].name] = {
+          {"band_rms", J(model_error.band_rms[s])},
+          {"total_rms", J(model_error.total_rms[s])},
+          {"share_of_residual", J(model_error.sensor_share_of_residual[s])}};
+    }
+    j["model_error"] = me;
+  } else {
+    j["model_error"] = nullptr;
+  }
   j["convergence_time_s"] = J(convergence_time_s);
   for (std::size_t s = 0; s < steady.sensors.size(); ++s) {
     j["sensors"][steady.sensors[s].name]["convergence_time_s"] =
@@ -656,7 +729,13 @@ std::string AttenuationReport::BriefReport() const {
     }
   };
   o << "Steady window " << Fixed(steady.start_s, 2) << " - " << Fixed(steady.end_s, 2) << " s ("
-    << steady_source << ", " << steady.samples << " samples)\n";
+    << steady_source << ", " << steady.samples << " samples)";
+  if (band_lo_hz > 0.0 || band_hi_hz < fs / 2) {
+    o << "; broadband figures over " << Num(band_lo_hz) << " - " << Num(band_hi_hz) << " Hz";
+    if (!band_source.empty()) o << " (" << band_source << ")";
+  }
+  if (!noise_source.empty() && noise_source != "noise record") o << "; noise: " << noise_source;
+  o << "\n";
   sensor_table(steady);
   o << "Convergence: ";
   if (std::isfinite(convergence_time_s)) {
@@ -666,12 +745,19 @@ std::string AttenuationReport::BriefReport() const {
   }
   o << " to within " << Num(convergence_margin_db) << " dB of the final level (mean square from "
     << Fixed(final_span_start_s, 2) << " s to the end)\n";
+  if (model_error.estimated) {
+    o << "Model error on the excitation: " << Sci(model_error.overall_total_rms) << " RMS, "
+      << Sci(model_error.overall_band_rms)
+      << " in the band = " << Fixed(100.0 * model_error.share_of_residual, 1)
+      << " % of the controlled residual's mean square there\n";
+  }
   for (const WindowMetrics& w : windows) {
     o << "Window " << w.name << " " << Fixed(w.start_s, 2) << " - " << Fixed(w.end_s, 2) << " s\n";
     sensor_table(w);
   }
   if (!actuators.empty()) {
-    o << "Actuators\n";
+    o << "Actuators" << (actuators.size() > 1 ? " (largest: the largest actuator's figure)" : "")
+      << "\n";
     o << "  " << Pad("actuator", 12) << Pad("unit", 8) << Pad("rms", 12, true)
       << Pad("steady rms", 12, true) << Pad("peak", 12, true) << Pad("saturated %", 12, true)
       << "\n";

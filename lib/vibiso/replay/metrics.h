@@ -3,6 +3,14 @@
 // quantities of the replay reports of Agrawal & Chen 2004). docs/algorithms.md, "Attenuation
 // metrics", gives every definition; the summary:
 //
+// Band. When AttenuationOptions::band_lo_hz > 0 or band_hi_hz < fs / 2, before, after and noise
+// are first limited to [band_lo_hz, band_hi_hz] by an 8th-order zero-phase Butterworth high-pass
+// and/or low-pass (dsp/band_limit.h; -6 dB at each edge): every
+// broadband figure below (RMS, attenuation, residual over noise, envelope, convergence) is over
+// the band; the tone figures always use the unlimited record. On a recorded log the replay picks
+// the band that keeps DC, drift and the identified model's error on the excitation out
+// (replay/model_error.h, stages/replay_stage.h).
+//
 // Inputs (N samples at fs Hz): before = y0, the uncontrolled sensors (N x q); after = y, the
 // controlled sensors (N x q); optionally noise, the sensor noise alone (N x q, known for
 // simulated logs); u, the applied actuator commands (N x m).
@@ -38,7 +46,8 @@
 // median of the after PSD over the bins h < |j - f / df| <= h + floor_search_bins (outside every
 // tone's lobe) times the number of lobe bins (floor_source says which).
 // Actuators: RMS over the record and over the steady window, peak |u|, the saturated fraction
-// from the closed loop; overall = root of the summed mean squares, largest peak, mean fraction.
+// from the closed loop; overall = the largest actuator's RMS (and steady RMS) and peak, so that
+// each is a per-actuator figure like the peak, and the mean saturated fraction.
 //
 // Why metrics.cc is long (about 700 lines): every figure of the report (per sensor, tone, window,
 // actuator; convergence; the JSON and the table for people) is computed from the same windows
@@ -91,6 +100,10 @@ struct AttenuationOptions {
   // Half-width in bins of the neighbourhood whose median after-PSD estimates the floor when
   // there is no noise record, >= 1.
   int floor_search_bins = 20;
+  // Band of the broadband figures, Hz (see above): 0 <= band_lo_hz < band_hi_hz; band_hi_hz
+  // <= 0 or >= fs / 2 = no upper edge. 0, 0 = the whole record.
+  double band_lo_hz = 0.0;
+  double band_hi_hz = 0.0;
   // Further windows reported besides the steady one (e.g. {"ramp", 4, 6}).
   std::vector<MetricsWindow> windows;
 
@@ -113,6 +126,10 @@ struct AttenuationOptions {
     a->Visit("psd_bin_hz", &psd_bin_hz, {"Hz", "target tone PSD bin width", Above(0)});
     a->Visit("floor_search_bins", &floor_search_bins,
              {"bins", "half-width of the noise-floor neighbourhood", AtLeast(1)});
+    a->Visit("band_lo_hz", &band_lo_hz,
+             {"Hz", "lower edge of the broadband figures' band", AtLeast(0)});
+    a->Visit("band_hi_hz", &band_hi_hz,
+             {"Hz", "upper edge of the broadband figures' band; <= 0 = fs/2"});
   }
 };
 
@@ -125,9 +142,16 @@ struct AttenuationInputs {
   std::vector<std::string> actuator_units;  // m or empty
   std::vector<double> tone_hz;              // disturbance frequencies, 0 < f < fs / 2; may be empty
   Eigen::VectorXd saturated_fraction;       // m, in [0, 1] (ClosedLoopResult); empty = unknown
-  // Per-sensor noise RMS (q), used when there is no noise record (a record takes precedence);
-  // empty = unknown.
+  // Per-sensor noise RMS (q) in the band, used when there is no noise record (a record takes
+  // precedence); empty = unknown. noise_source says where it came from (reported).
   Eigen::VectorXd noise_rms;
+  std::string noise_source;
+  // Why the band is what it is (reported; "" = given or the whole record).
+  std::string band_source;
+  // Recorded logs: the identified model's error on the excitation (replay/model_error.h), per
+  // sensor mean square (q) in the band and over all frequencies; empty = not estimated.
+  Eigen::VectorXd model_error_band_ms;
+  Eigen::VectorXd model_error_total_ms;
 };
 
 // One sensor (or the overall sum) over one window. NaN = undefined (JSON null).
@@ -182,8 +206,24 @@ struct ActuatorLevels {
   double saturated_fraction = 0.0;  // NaN when unknown
 };
 
+// The model's error on the excitation of a recorded log (AttenuationInputs::model_error_*), in
+// the sensors' unit, and its share of the controlled residual over the steady window's band.
+struct ModelErrorLevels {
+  bool estimated = false;
+  std::vector<double> band_rms, total_rms;  // q
+  double overall_band_rms = 0.0, overall_total_rms = 0.0;
+  // Model error mean square in the band / after mean square in the band (steady window), overall
+  // and per sensor: how much of what is left is the model's, not the disturbance's.
+  double share_of_residual = 0.0;
+  std::vector<double> sensor_share_of_residual;  // q
+};
+
 struct AttenuationReport {
   double fs = 0.0;
+  double band_lo_hz = 0.0, band_hi_hz = 0.0;  // as used (band_hi_hz = fs/2 without upper edge)
+  std::string band_source;
+  std::string noise_source;  // "noise record", the inputs' noise_source, or ""
+  ModelErrorLevels model_error;
   Eigen::Index samples = 0;
   double duration_s = 0.0;
   // Convergence (of the summed after envelope).
@@ -199,8 +239,8 @@ struct AttenuationReport {
   WindowMetrics steady;
   std::vector<WindowMetrics> windows;
   std::vector<ActuatorLevels> actuators;  // m
-  ActuatorLevels actuator_overall;        // name "overall"
-  std::string psd_window;                 // "hann", ...
+  ActuatorLevels actuator_overall;  // name "largest": each figure the largest over the actuators
+  std::string psd_window;           // "hann", ...
   int lobe_half_width_bins = 0;
 
   // Documented keys (docs/cli.md, `vibiso replay --json`); NaN and infinities are null.

@@ -1,5 +1,6 @@
 #include "vibiso/stages/replay_stage.h"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <sstream>
 #include <variant>
@@ -7,6 +8,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/option_values.h"
+#include "vibiso/dsp/band_limit.h"
 #include "vibiso/dsp/detrend.h"
 #include "vibiso/dsp/highpass.h"
 #include "vibiso/files/atomic_output.h"
@@ -20,10 +22,23 @@
 #include "vibiso/ident/canonical.h"
 #include "vibiso/plant/builtin.h"
 #include "vibiso/replay/batch_metrics.h"
+#include "vibiso/replay/clip_repair.h"
+#include "vibiso/replay/model_error.h"
 #include "vibiso/replay/uncontrolled_record.h"
+#include "vibiso/stages/channel_agreement.h"
 
 namespace vibiso {
 namespace {
+
+// The default band starts at fs / 1000 (replay_stage.h): above DC and the few lowest bins of a
+// record's DFT, where an offset or a drift a user did not remove sits, and below every plant
+// mode and disturbance line of the built-in studies (fs / 1000 = 2 Hz for the UQP at 2 kHz,
+// 0.05 Hz for the microgravity isolator at 50 Hz, whose lowest tone is 0.1 Hz).
+constexpr double kBandLowFraction = 1e-3;
+// Below the trusted band the loop runs on the record less its content there when the model
+// error is more than this share of it (ChooseBand), with a low-pass of this order.
+constexpr double kLoopLowCutShare = 0.5;
+constexpr int kLoopLowCutOrder = 8;
 
 ReplayPlant PlantFromModel(const ModelFile& mf) {
   ReplayPlant p;
@@ -123,6 +138,176 @@ std::string DivergenceHint(const FeedforwardDesign& d) {
   return "";
 }
 
+// Names and units of the log against the design and the model file (channel_agreement.h),
+// after --unit-scale has scaled the log's groups.
+void CheckReplayChannels(const ReplayRequest& q, const FeedforwardDesign& design,
+                         const ModelFile* mf, Log* log, std::vector<std::string>* notes) {
+  const std::map<std::string, double> scales = ParseUnitScales(q.unit_scale, "--unit-scale");
+  for (const auto& [group, factor] : scales) {
+    Signals* sig = group == "y" ? &log->y : group == "u" ? &log->u : log->x ? &*log->x : nullptr;
+    if (sig == nullptr) throw UsageError("--unit-scale: " + q.log + " has no /x to scale");
+    sig->data *= factor;
+    if (group == "y" && log->truth) {
+      log->truth->disturbance.data *= factor;
+      log->truth->sensor_noise.data *= factor;
+    }
+    notes->push_back("the log's " + group + " channels were multiplied by " + ShortNumber(factor) +
+                     " (--unit-scale)");
+  }
+  const std::string flag = "--allow-unit-mismatch";
+  auto check = [&](const ChannelGroupRef& a, const ChannelGroupRef& b) {
+    const std::string note = CheckChannelsAgree(a, b, q.allow_unit_mismatch, flag);
+    if (!note.empty()) notes->push_back(note);
+  };
+  // lqff designs name the model's sensor states, not a log's columns: only the count is theirs.
+  if (design.method() != FeedforwardMethod::kLqff) {
+    check({q.log, "y (sensors)", &log->y.names, &log->y.units},
+          {q.ff, "y (sensors)", &design.sensor_names, &design.sensor_units});
+    if (log->u.channels() != 0) {
+      check({q.log, "u (actuators)", &log->u.names, &log->u.units},
+            {q.ff, "u (actuators)", &design.actuator_names, &design.actuator_units});
+    }
+    const auto* lms = std::get_if<MeLmsDesign>(&design.method_design);
+    if (lms != nullptr && log->x && !lms->reference_names.empty()) {
+      check({q.log, "x (reference)", &log->x->names, &log->x->units},
+            {q.ff, "x (reference)", &lms->reference_names, &lms->reference_units});
+    }
+  }
+  if (mf != nullptr) {
+    check({q.log, "y (sensors)", &log->y.names, &log->y.units},
+          {q.model, "y (sensors)", &mf->output_names, &mf->output_units});
+    if (log->u.channels() != 0 && !mf->input_names.empty()) {
+      check({q.log, "u (actuators)", &log->u.names, &log->u.units},
+            {q.model, "u (actuators)", &mf->input_names, &mf->input_units});
+    }
+  }
+}
+
+// A recorded log's clipped sensor samples (replay/clip_repair.h): y0 is filled across them from
+// a local fit of the tones, with one note per clipped channel.
+void FillClipped(const Log& log, double fs, const std::vector<double>& tones_hz,
+                 Eigen::MatrixXd& y0, std::vector<std::string>* notes) {
+  std::vector<ClippedRun> runs = FindClippedRuns(log.y.data);
+  if (runs.empty()) return;
+  FillClippedRuns(&runs, tones_hz, fs, y0);
+  for (Eigen::Index c = 0; c < log.y.channels(); ++c) {
+    Eigen::Index samples = 0, filled = 0, count = 0;
+    for (const ClippedRun& r : runs) {
+      if (r.channel != c) continue;
+      ++count;
+      samples += r.end - r.begin;
+      if (r.filled) filled += r.end - r.begin;
+    }
+    if (count == 0) continue;
+    const std::string& name = log.y.names[static_cast<std::size_t>(c)];
+    notes->push_back(
+        "recorded log: " + name + " has " + std::to_string(samples) + " samples in " +
+        std::to_string(count) + " clipped runs; the uncontrolled record is filled across " +
+        std::to_string(filled) + " of them from a local fit of " +
+        (tones_hz.empty() ? std::string("a quadratic") : "the tones") +
+        " (the clipping is no disturbance a controller could cancel; --keep-clipped keeps it)");
+  }
+}
+
+// The content of y0 below edge_hz: the tones fitted over the whole record (least squares, one
+// amplitude and phase each, and an offset) are taken out first, so that the low-pass (8th-order
+// zero-phase Butterworth, dsp/band_limit.h) sees no line whose edges it could ring on.
+Eigen::MatrixXd BelowEdge(const Eigen::MatrixXd& y0, const std::vector<double>& tones_hz, double fs,
+                          double edge_hz) {
+  const Eigen::Index n = y0.rows();
+  const Eigen::Index p = 2 * static_cast<Eigen::Index>(tones_hz.size()) + 1;
+  Eigen::MatrixXd phi(n, p);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (std::size_t t = 0; t < tones_hz.size(); ++t) {
+      const double ph = 2.0 * M_PI * tones_hz[t] * static_cast<double>(k) / fs;
+      phi(k, static_cast<Eigen::Index>(2 * t)) = std::cos(ph);
+      phi(k, static_cast<Eigen::Index>(2 * t + 1)) = std::sin(ph);
+    }
+    phi(k, p - 1) = 1.0;
+  }
+  Eigen::MatrixXd low = y0 - phi * phi.colPivHouseholderQr().solve(y0);
+  ButterworthZeroPhase(0.0, edge_hz, fs, kLoopLowCutOrder, low, "--band");
+  return low;
+}
+
+// The band of the broadband figures (replay_stage.h). For a recorded log with an excitation it
+// also fills the model error and the noise floor of `in`.
+std::pair<double, double> ChooseBand(const ReplayRequest& q, const Log& log,
+                                     const Eigen::MatrixXd& recorded_u, Eigen::MatrixXd& y0,
+                                     double fs, AttenuationInputs& in,
+                                     std::vector<std::string>* notes) {
+  std::optional<double> lo, hi;
+  if (q.band) {
+    std::tie(lo, hi) = ParseRange(*q.band, "--band", "LO:HI in Hz", true);
+    if ((lo && !(*lo >= 0.0 && *lo < fs / 2)) || (hi && !(*hi > 0.0)) ||
+        (lo && hi && !(*lo < *hi))) {
+      throw UsageError("--band: expected 0 <= LO < HI, LO below fs/2 = " + ShortNumber(fs / 2) +
+                       " Hz, got '" + *q.band + "'");
+    }
+  }
+  const double top = hi ? std::min(*hi, fs / 2) : fs / 2;
+  if (log.truth) {
+    // A simulated log's disturbance is known exactly, without offset or drift: the whole record.
+    in.band_source = lo || hi ? "--band" : "";
+    return {lo.value_or(0.0), hi.value_or(0.0)};
+  }
+  const double default_lo = std::min(kBandLowFraction * fs, 0.5 * top);
+  double chosen_lo = lo.value_or(default_lo);
+  in.band_source = lo ? "--band" : "default: below fs/1000 excluded (DC, offsets, drift)";
+  {
+    const ModelErrorSpectrum me =
+        EstimateModelErrorSpectrum(y0, recorded_u, fs, in.tone_hz, ModelErrorOptions{});
+    const bool excited = recorded_u.cols() > 0 && recorded_u.cwiseAbs().maxCoeff() > 0.0;
+    if (excited && !lo) {
+      const double edge = TrustedBandLow(me, default_lo, top, ModelErrorOptions{}.max_share);
+      const Eigen::VectorXd below = BandPower(me, me.error_psd, 0.0, edge, true);
+      if (edge >= top) {
+        notes->push_back(
+            "recorded log: the identified model's error on the excitation dominates the "
+            "uncontrolled record at every frequency up to " +
+            ShortNumber(top) +
+            " Hz; the broadband figures are the model's, not the controller's (identify a "
+            "better model, or give --band)");
+      } else if (edge > default_lo) {
+        chosen_lo = edge;
+        in.band_source = "recorded log: below " + ShortNumber(edge) +
+                         " Hz the model's error on the excitation dominates";
+        notes->push_back("recorded log: below " + ShortNumber(edge, 3) +
+                         " Hz the identified model's error on the excitation (" +
+                         ShortNumber(std::sqrt(below.sum()), 3) +
+                         " RMS) dominates the uncontrolled record; broadband figures are over " +
+                         ShortNumber(edge, 3) + " - " + ShortNumber(top, 4) +
+                         " Hz (--band to change)");
+        // A controller should not adapt to an artefact of the excitation either (fdcb's
+        // per-repetition DFT picks up a slow component's leakage at its tones): where the model
+        // error is most of the record below the edge, the loop runs on the record less its
+        // content below the edge.
+        const Eigen::VectorXd record_below = BandPower(me, me.record_psd, default_lo, edge, true);
+        if (below.sum() > kLoopLowCutShare * record_below.sum()) {
+          y0 -= BelowEdge(y0, in.tone_hz, fs, edge);
+          notes->push_back("recorded log: the model error is " +
+                           ShortNumber(100.0 * below.sum() / record_below.sum(), 3) +
+                           " % of the uncontrolled record below " + ShortNumber(edge, 3) +
+                           " Hz, so the loop runs on the record less its content there (--band "
+                           "LO: keeps it)");
+        }
+      }
+    }
+    if (excited) {
+      in.model_error_band_ms = BandPower(me, me.error_psd, chosen_lo, top, true);
+      in.model_error_total_ms = BandPower(me, me.error_psd, 0.0, fs / 2, true);
+    }
+    const Eigen::VectorXd between = BandPower(me, me.record_psd, chosen_lo, top, true);
+    const Eigen::VectorXd floor_ms =
+        (between - (excited ? in.model_error_band_ms : Eigen::VectorXd::Zero(between.size())))
+            .cwiseMax(0.0);
+    in.noise_rms = floor_ms.cwiseSqrt();
+    in.noise_source = "estimated: the uncontrolled record between its tone lines" +
+                      std::string(excited ? ", less the model error" : "");
+  }
+  return {chosen_lo, hi ? *hi : 0.0};
+}
+
 }  // namespace
 
 ReplaySummary RunReplay(const ReplayRequest& q) {
@@ -133,7 +318,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   if (!q.model.empty()) inputs.push_back(q.model);
   CheckOutputPath(q.output, inputs);
 
-  const Log log = ReadLog(q.log);
+  Log log = ReadLog(q.log);
   // The model file is needed for the identified plant (--plant model, recorded logs) and gives
   // the tones the metrics report; a simulated log replayed on its true plant can do without.
   std::optional<ModelFile> mf;
@@ -164,6 +349,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   }
 
   ReplaySummary s;
+  CheckReplayChannels(q, design, mf ? &*mf : nullptr, &log, &s.notes);
   s.method = ToString(design.method());
   s.output = q.output;
   s.fs = fs;
@@ -178,6 +364,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   bool identified = false;  // plant is the model file's (reused for y - G u below)
   Eigen::MatrixXd y0;
   Eigen::MatrixXd noise;
+  Eigen::MatrixXd recorded_u;  // a recorded log's u as the model saw it (trend removed)
   if (which == ReplayPlantChoice::kTruth) {
     if (!log.truth || !log.truth->plant) {
       throw UsageError("--plant truth: " + q.log +
@@ -213,6 +400,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
       HighPassZeroPhase(trends.highpass_hz, fs, y.data);
     }
     y0 = UncontrolledFromRecording(y, u, g);
+    recorded_u = std::move(u.data);
     s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
                       g.source + "); it holds what the model gets wrong");
     if (trends.y_trend.kind != DetrendKind::kNone) {
@@ -221,6 +409,17 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
                         " /preprocessing) is removed from u and y before y - G u");
     }
   }
+
+  // The tones the metrics report, and the band of the broadband figures (with the model error
+  // and the noise floor of a recorded log).
+  AttenuationInputs in;
+  in.tone_hz = q.tones_hz;
+  if (in.tone_hz.empty() && mf) {
+    for (const auto& t : mf->tones) in.tone_hz.push_back(t.frequency_hz);
+  }
+  if (!log.truth && !q.keep_clipped) FillClipped(log, fs, in.tone_hz, y0, &s.notes);
+  AttenuationOptions ao;
+  std::tie(ao.band_lo_hz, ao.band_hi_hz) = ChooseBand(q, log, recorded_u, y0, fs, in, &s.notes);
 
   // Actuator limits.
   const ClosedLoopOptions lo = LoopOptions(q, log, m, &s.notes);
@@ -262,20 +461,12 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   }
 
   // Metrics.
-  AttenuationInputs in;
   in.fs = fs;
   in.sensor_names = log.y.names;
   in.sensor_units = log.y.units;
   in.actuator_names = design.actuator_names;
   in.actuator_units = design.actuator_units;
   in.saturated_fraction = loop.saturated_fraction;
-  in.tone_hz = q.tones_hz;
-  if (in.tone_hz.empty()) {
-    if (mf) {
-      for (const auto& t : mf->tones) in.tone_hz.push_back(t.frequency_hz);
-    }
-  }
-  AttenuationOptions ao;
   if (q.window) std::tie(ao.steady_start_s, ao.steady_end_s) = ParseSpan(*q.window, "--window");
   for (const auto& w : q.eval_windows) {
     ao.windows.push_back(ParseEvalWindow(w, static_cast<double>(log.samples()) / fs));
@@ -287,7 +478,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   } catch (const Error& e) {
     // The metrics name their own fields; say which flags set them.
     if (e.kind() != ErrorKind::kUsage) throw;
-    throw UsageError(std::string("--window/--eval-window/--tones: ") + e.what());
+    throw UsageError(std::string("--window/--eval-window/--tones/--band: ") + e.what());
   }
 
   // The batch methods' repetitions and decays along the predicted directions.
