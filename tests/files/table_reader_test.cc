@@ -257,7 +257,7 @@ const TableRejection kTableRejections[] = {
     {"EmptyFieldIsRejected", "e.csv", "1,2,3\n4,,6\n",
      "line 2, column 2: empty field, expected a number"},
     {"DecimalCommaGetsAHint", "d.csv", "u;y\n1,5;2,25\n",
-     "column 1 ('u'): not a number: '1,5' (decimal commas are not supported"},
+     "column 1 ('u'): not a number: '1,5' (a decimal comma? pass --decimal-comma)"},
     {"OverflowIsRejected", "o.csv", "1e308\n1e309\n", "line 2, column 1: out of the double range"},
     {"DoubleSignIsNotANumber", "s.csv", "+-1\n", "not a number: '+-1'", HeaderMode::kNo},
     {"HexIsNotANumber", "h.csv", "1\n0x10\n", "not a number: '0x10'"},
@@ -321,6 +321,161 @@ TEST(TableReader, DelimiterAndHeaderOptionsParseFromText) {
   EXPECT_THAT(ErrorOf([] { DelimiterFromString("pipe"); }, &kind), HasSubstr("--delimiter"));
   EXPECT_EQ(kind, ErrorKind::kUsage);
   EXPECT_THAT(ErrorOf([] { HeaderModeFromString("maybe"); }), HasSubstr("--header"));
+}
+
+// ---- DAQ exports: preambles, comments, decimal commas, units in headers --------------------
+
+TEST(TableReader, CommentPreambleAndCommentRowsAreSkippedWithRealLineNumbers) {
+  ScratchDir dir;
+  const std::string text =
+      "# exported by DAQ-Studio 4.2\n"
+      "  # channels: 2\n"
+      "\n"
+      "time;geo1\n"
+      "0;1\n"
+      "# marker: shaker on\n"
+      "0.5;2\n"
+      "1;abc\n";
+  WriteText(dir.File("c.csv"), text);
+  TableReader r(dir.File("c.csv"));
+  EXPECT_TRUE(r.has_header());
+  EXPECT_EQ(r.column_names(), (std::vector<std::string>{"time", "geo1"}));
+  EXPECT_EQ(r.delimiter(), Delimiter::kSemicolon);
+  // Line 8 of the file, counting the preamble, the blank line and the comment between rows.
+  EXPECT_THAT(TableErrorOf(dir, "c.csv", text),
+              HasSubstr("c.csv: line 8, column 2 ('geo1'): not a number: 'abc'"));
+  WriteText(dir.File("ok.csv"), text.substr(0, text.rfind("1;abc")));
+  EXPECT_TRUE(
+      BitEqual(ReadTable(dir.File("ok.csv")), (Eigen::MatrixXd(2, 2) << 0, 1, 0.5, 2).finished()));
+}
+
+TEST(TableReader, CommentNoneReadsHashLinesAsText) {
+  ScratchDir dir;
+  TableReadOptions o;
+  o.comment = '\0';
+  WriteText(dir.File("h.csv"), "#u,y\n1,2\n");
+  TableReader r(dir.File("h.csv"), o);
+  EXPECT_EQ(r.column_names(), (std::vector<std::string>{"#u", "y"}));
+  o.comment = '%';
+  EXPECT_THAT(TableErrorOf(dir, "p.csv", "% matlab\nu,y\n1,2\n#3,4\n", o),
+              HasSubstr("p.csv: line 4, column 1 ('u'): not a number: '#3'"));
+}
+
+TEST(TableReader, SkipRowsSkipsLinesBeforeAnythingElse) {
+  ScratchDir dir;
+  // An instrument banner without comment marks, with a ';' that would fool the sniffer.
+  const std::string text = "Recorder XY-8; serial 1234\nDate 2026-12-24\nu,y\n1,2\n3,x\n";
+  TableReadOptions o;
+  o.skip_rows = 2;
+  WriteText(dir.File("s.csv"), text);
+  TableReader r(dir.File("s.csv"), o);
+  EXPECT_EQ(r.delimiter(), Delimiter::kComma);
+  EXPECT_EQ(r.column_names(), (std::vector<std::string>{"u", "y"}));
+  EXPECT_THAT(TableErrorOf(dir, "s.csv", text, o), HasSubstr("s.csv: line 5, column 2 ('y')"));
+  o.skip_rows = 10;
+  ErrorKind kind{};
+  EXPECT_THAT(TableErrorOf(dir, "s.csv", text, o, &kind),
+              HasSubstr("s.csv: no header or data rows after 5 skipped (--skip-rows)"));
+  EXPECT_EQ(kind, ErrorKind::kInput);
+}
+
+TEST(TableReader, DecimalCommaParsesTheSameDoublesAsTheDottedText) {
+  ScratchDir dir;
+  TableReadOptions o;
+  o.decimal_comma = true;
+  WriteText(dir.File("d.csv"), "0,125;1,5e-3\n-2,5;\"3,25\"\n,5;7\n");
+  TableReader r(dir.File("d.csv"), o);
+  EXPECT_EQ(r.delimiter(), Delimiter::kSemicolon);
+  EXPECT_FALSE(r.has_header());
+  const Eigen::MatrixXd want =
+      (Eigen::MatrixXd(3, 2) << 0.125, 1.5e-3, -2.5, 3.25, 0.5, 7.0).finished();
+  EXPECT_TRUE(BitEqual(ReadTable(dir.File("d.csv"), o), want));
+  // Tab-separated and whitespace layouts take decimal commas too.
+  WriteText(dir.File("t.tsv"), "time [s]\tgeo 1 [mV]\n0,001\t-1,25\n");
+  std::vector<std::string> names;
+  EXPECT_TRUE(BitEqual(ReadTable(dir.File("t.tsv"), o, &names),
+                       (Eigen::MatrixXd(1, 2) << 0.001, -1.25).finished()));
+  EXPECT_EQ(names, (std::vector<std::string>{"time [s]", "geo 1 [mV]"}));
+  // A '.' is refused (a thousands separator in such files), and so is a long garbage field.
+  EXPECT_THAT(TableErrorOf(dir, "p.csv", "u;y\n1,5;1.234,5\n", o),
+              HasSubstr("line 2, column 2 ('y'): not a number: '1.234,5' (--decimal-comma "
+                        "expects ',' as the decimal mark)"));
+  EXPECT_THAT(TableErrorOf(dir, "g.csv", "u;y\n1;" + std::string(200, ',') + "\n", o),
+              HasSubstr("line 2, column 2 ('y'): not a number"));
+}
+
+TEST(TableReader, DecimalCommaWithACommaDelimiterIsAUsageError) {
+  ScratchDir dir;
+  TableReadOptions o;
+  o.decimal_comma = true;
+  o.delimiter = Delimiter::kComma;
+  ErrorKind kind{};
+  EXPECT_THAT(TableErrorOf(dir, "d.csv", "1;2\n", o, &kind),
+              HasSubstr("--decimal-comma: needs a delimiter other than comma"));
+  EXPECT_EQ(kind, ErrorKind::kUsage);
+}
+
+TEST(TableReader, SnifferSplitsAHeaderWithSpacedNamesOnTabs) {
+  ScratchDir dir;
+  WriteText(dir.File("t.tsv"), "time [s]\tdrive end accel [g]\tfan end accel [g]\n0\t1\t2\n");
+  TableReader r(dir.File("t.tsv"));
+  EXPECT_EQ(r.delimiter(), Delimiter::kTab);
+  EXPECT_EQ(r.columns(), 3);
+  EXPECT_EQ(r.column_names()[1], "drive end accel [g]");
+  // Tabs beat ';' and ',' inside names; a numeric tabbed row (DaISy) splits on blanks.
+  WriteText(dir.File("m.tsv"), "a;b\tc,d\n1\t2\n");
+  EXPECT_EQ(TableReader(dir.File("m.tsv")).delimiter(), Delimiter::kTab);
+  WriteText(dir.File("n.dat"), "   1.5\t  -2\t\n 3 4\n");
+  EXPECT_EQ(TableReader(dir.File("n.dat")).delimiter(), Delimiter::kWhitespace);
+  WriteText(dir.File("s.csv"), "time [s];geo1 [mV];piezo1 [V]\n0;1;2\n");
+  EXPECT_EQ(TableReader(dir.File("s.csv")).delimiter(), Delimiter::kSemicolon);
+  // One stray trailing tab does not make a comma file tab-separated.
+  WriteText(dir.File("c.csv"), "u,y\t\n1,2\n");
+  EXPECT_EQ(TableReader(dir.File("c.csv")).delimiter(), Delimiter::kComma);
+}
+
+TEST(TableReader, HeaderUnitsSplitFromNames) {
+  auto split = [](const std::string& h) {
+    const HeaderField f = SplitHeaderUnit(h);
+    return f.name + "|" + f.unit;
+  };
+  EXPECT_EQ(split("geo1 [mV]"), "geo1|mV");
+  EXPECT_EQ(split("geo1 (mV)"), "geo1|mV");
+  EXPECT_EQ(split("piezo1[V]"), "piezo1|V");
+  EXPECT_EQ(split("drive end accel [m/s^2]"), "drive end accel|m/s^2");
+  EXPECT_EQ(split("time [ s ]"), "time|s");
+  EXPECT_EQ(split("geo1"), "geo1|");
+  EXPECT_EQ(split("[mV]"), "[mV]|");            // no name: the whole text is the name
+  EXPECT_EQ(split("geo1 []"), "geo1 []|");      // no unit
+  EXPECT_EQ(split("a [b [c]]"), "a [b [c]]|");  // nested: not a unit
+  EXPECT_EQ(split("f(x"), "f(x|");
+  EXPECT_EQ(split("sin(t)"), "sin(t)|");  // a parenthesised unit follows a blank
+  EXPECT_EQ(split(""), "|");
+}
+
+TEST(TableReader, CommentOptionParsesFromText) {
+  EXPECT_EQ(CommentFromString("#"), '#');
+  EXPECT_EQ(CommentFromString(" % "), '%');
+  EXPECT_EQ(CommentFromString("none"), '\0');
+  EXPECT_EQ(CommentToString('\0'), "none");
+  EXPECT_EQ(CommentToString('!'), "!");
+  for (const char* bad : {"5", "-", ".", "##", ","}) {
+    ErrorKind kind{};
+    EXPECT_THAT(ErrorOf([&] { CommentFromString(bad); }, &kind), HasSubstr("--comment")) << bad;
+    EXPECT_EQ(kind, ErrorKind::kUsage) << bad;
+  }
+}
+
+TEST(TableReader, BlockLineNumbersAreTheFilesOwn) {
+  ScratchDir dir;
+  WriteText(dir.File("l.csv"), "# pre\nu\n1\n\n# c\n2\n3\n");
+  TableReader r(dir.File("l.csv"));
+  Eigen::MatrixXd block(8, 1);
+  int64_t lines[8] = {};
+  ASSERT_EQ(r.ReadBlock(block, {0}, lines), 3);
+  EXPECT_EQ(lines[0], 3);
+  EXPECT_EQ(lines[1], 6);
+  EXPECT_EQ(lines[2], 7);
 }
 
 }  // namespace

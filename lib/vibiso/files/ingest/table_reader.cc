@@ -48,11 +48,11 @@ std::string_view Unquote(std::string_view s) {
 
 enum class ParseStatus { kOk, kInvalid, kNotFinite, kOutOfRange };
 
+inline bool IsDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
 // Exact powers of ten as doubles (10^22 is the largest one a double holds exactly).
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                              1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-inline bool IsDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
 // Accumulates the digits at q into m (m = 10 m + digit); returns the first non-digit.
 inline const char* Digits(const char* q, const char* e, uint64_t* m) {
@@ -182,14 +182,100 @@ ParseStatus ParseNumber(const char* p, const char* e, double* out, const char** 
   return std::isfinite(v) ? ParseStatus::kOk : ParseStatus::kNotFinite;
 }
 
-bool IsNumberText(std::string_view s) {
+// ParseNumber for a field [p, token_end) written with a decimal comma: the token is copied with
+// ',' -> '.' so the same exact parser reads it, and *next maps back into the line (the copy is
+// one character for one). A '.' in the token is invalid: in a decimal-comma file it would be a
+// thousands separator ("1.234,5"), which no reading here gets right.
+ParseStatus ParseDecimalCommaNumber(const char* p, const char* token_end, double* out,
+                                    const char** next) {
+  const size_t n = static_cast<size_t>(token_end - p);
+  char small[64];
+  std::string big;
+  char* text = small;
+  if (n > sizeof(small)) {
+    big.assign(p, n);
+    text = big.data();
+  } else if (n > 0) {
+    std::memcpy(small, p, n);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (text[i] == '.') return ParseStatus::kInvalid;
+    if (text[i] == ',') text[i] = '.';
+  }
+  const char* parsed_end = text;
+  const ParseStatus st = ParseNumber(text, text + n, out, &parsed_end);
+  *next = p + (parsed_end - text);
+  return st;
+}
+
+bool IsNumberText(std::string_view s, bool decimal_comma) {
   s = Trim(s);
   if (s.empty()) return false;
   double v;
   const char* next = nullptr;
-  const ParseStatus st = ParseNumber(s.data(), s.data() + s.size(), &v, &next);
+  const char* b = s.data();
+  const char* e = b + s.size();
+  const ParseStatus st =
+      decimal_comma ? ParseDecimalCommaNumber(b, e, &v, &next) : ParseNumber(b, e, &v, &next);
   if (st == ParseStatus::kInvalid) return false;
-  return next == s.data() + s.size();
+  return next == e;
+}
+
+// Fields of `line` split on `delim` (trimmed; one trailing empty field dropped).
+std::vector<std::string_view> SplitOn(std::string_view line, char delim) {
+  std::vector<std::string_view> fields;
+  size_t i = 0;
+  while (true) {
+    const size_t j = line.find(delim, i);
+    fields.push_back(Trim(line.substr(i, j == std::string_view::npos ? j : j - i)));
+    if (j == std::string_view::npos) break;
+    i = j + 1;
+  }
+  if (fields.size() > 1 && fields.back().empty()) fields.pop_back();  // trailing delimiter
+  return fields;
+}
+
+// Fields of `line` split on runs of blanks.
+std::vector<std::string_view> SplitOnBlanks(std::string_view line) {
+  std::vector<std::string_view> fields;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && IsBlank(line[i])) ++i;
+    if (i >= line.size()) break;
+    size_t j = i;
+    while (j < line.size() && !IsBlank(line[j])) ++j;
+    fields.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return fields;
+}
+
+// The delimiter of Delimiter::kAuto, from the first line read (see table_reader.h).
+Delimiter SniffDelimiter(std::string_view line, bool decimal_comma) {
+  if (line.find('\t') != std::string_view::npos) {
+    // A header split on tabs (its names may hold spaces); numeric rows split the same on runs
+    // of blanks, which also takes the DaISy layout (blanks around tabs, a trailing tab). A
+    // single tab-separated field (a stray trailing tab after "u,y") is no tab layout.
+    const std::vector<std::string_view> fields = SplitOn(line, '\t');
+    if (fields.size() > 1) {
+      for (auto f : fields) {
+        for (auto token : SplitOnBlanks(f)) {
+          if (!IsNumberText(token, decimal_comma)) return Delimiter::kTab;
+        }
+      }
+      return Delimiter::kWhitespace;
+    }
+  }
+  if (line.find(';') != std::string_view::npos) return Delimiter::kSemicolon;
+  if (!decimal_comma && line.find(',') != std::string_view::npos) return Delimiter::kComma;
+  return Delimiter::kWhitespace;
+}
+
+// A comment character must not be able to start a number or a field.
+bool IsAllowedComment(char c) {
+  const unsigned char u = static_cast<unsigned char>(c);
+  if (u <= 0x20 || u >= 0x7f) return false;
+  return !IsDigit(c) && c != '+' && c != '-' && c != '.' && c != ',' && c != '"';
 }
 
 // The canonical names ToString gives; the parsers below also take the separators themselves and
@@ -235,11 +321,70 @@ bool TableReadOptions::IsValid(std::string* why) const {
     if (why) *why = "table reader: max_line_bytes must be >= buffer_bytes";
     return false;
   }
+  if (skip_rows < 0) {
+    if (why)
+      *why = "--skip-rows: expected a number of lines >= 0, got " + std::to_string(skip_rows);
+    return false;
+  }
+  if (comment != '\0' && !IsAllowedComment(comment)) {
+    if (why) *why = "--comment: '" + std::string(1, comment) + "' cannot mark comments";
+    return false;
+  }
+  if (decimal_comma && delimiter == Delimiter::kComma) {
+    if (why) {
+      *why =
+          "--decimal-comma: needs a delimiter other than comma (--delimiter semicolon, tab, "
+          "whitespace or auto)";
+    }
+    return false;
+  }
   return true;
 }
 
+HeaderField SplitHeaderUnit(const std::string& header) {
+  HeaderField out{header, ""};
+  const std::string_view h = Trim(header);
+  if (h.size() < 3) return out;
+  const char close = h.back();
+  if (close != ']' && close != ')') return out;
+  const char open = close == ']' ? '[' : '(';
+  const size_t at = h.rfind(open);
+  if (at == std::string_view::npos || at == 0) return out;
+  // "geo1 (mV)" but not "sin(t)": a parenthesised unit follows a blank.
+  if (open == '(' && !IsBlank(h[at - 1])) return out;
+  const std::string_view unit = Trim(h.substr(at + 1, h.size() - at - 2));
+  const std::string_view name = Trim(h.substr(0, at));
+  if (unit.empty() || name.empty()) return out;
+  for (char c : unit) {
+    if (c == '[' || c == ']' || c == '(' || c == ')') return out;
+  }
+  out.name = std::string(name);
+  out.unit = std::string(unit);
+  return out;
+}
+
+char CommentFromString(const std::string& text) {
+  const std::string t = std::string(Trim(text));
+  if (t.empty() || Lower(t) == "none") return '\0';
+  if (t.size() != 1 || !IsAllowedComment(t[0])) {
+    throw UsageError(
+        "--comment: expected one character that cannot start a number (such as #, "
+        "%, !, ;) or 'none', got '" +
+        text + "'");
+  }
+  return t[0];
+}
+
+std::string CommentToString(char comment) {
+  return comment == '\0' ? "none" : std::string(1, comment);
+}
+
 TableReader::TableReader(const std::string& path, const TableReadOptions& options)
-    : path_(path), max_line_bytes_(options.max_line_bytes), delimiter_(options.delimiter) {
+    : path_(path),
+      max_line_bytes_(options.max_line_bytes),
+      delimiter_(options.delimiter),
+      comment_(options.comment),
+      decimal_comma_(options.decimal_comma) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
   struct stat st {};
@@ -258,61 +403,50 @@ TableReader::TableReader(const std::string& path, const TableReadOptions& option
 
     const char* b = nullptr;
     const char* e = nullptr;
+    for (int64_t k = 0; k < options.skip_rows; ++k) {
+      if (!NextLine(&b, &e)) break;
+    }
+    const int64_t skipped = line_no_;
     bool found = false;
+    int64_t comments = 0;
     while (NextLine(&b, &e)) {
       const char* p = b;
       while (p < e && IsBlank(*p)) ++p;
-      if (p != e) {
-        found = true;
-        break;
+      if (p == e) continue;
+      if (comment_ != '\0' && *p == comment_) {
+        ++comments;
+        continue;
       }
+      found = true;
+      break;
     }
     if (!found) {
-      throw InputError(path + (file_size_ == 0 ? ": empty file, expected a header or data rows"
-                                               : ": no data (only blank lines)"));
+      std::string what;
+      if (file_size_ == 0) {
+        what = ": empty file, expected a header or data rows";
+      } else if (skipped > 0 || comments > 0) {
+        what = ": no header or data rows after " + std::to_string(skipped) +
+               " skipped (--skip-rows)" + " and " + std::to_string(comments) + " comment lines";
+      } else {
+        what = ": no data (only blank lines)";
+      }
+      throw InputError(path + what);
     }
     const std::string_view line(b, static_cast<size_t>(e - b));
-    if (delimiter_ == Delimiter::kAuto) {
-      if (line.find(';') != std::string_view::npos) {
-        delimiter_ = Delimiter::kSemicolon;
-      } else if (line.find(',') != std::string_view::npos) {
-        delimiter_ = Delimiter::kComma;
-      } else {
-        delimiter_ = Delimiter::kWhitespace;
-      }
-    }
+    if (delimiter_ == Delimiter::kAuto) delimiter_ = SniffDelimiter(line, decimal_comma_);
     delim_char_ = delimiter_ == Delimiter::kSemicolon ? ';'
                   : delimiter_ == Delimiter::kTab     ? '\t'
                                                       : ',';
 
     // Split the first line into fields (allocation here is once per file).
-    std::vector<std::string_view> fields;
-    if (delimiter_ == Delimiter::kWhitespace) {
-      size_t i = 0;
-      while (i < line.size()) {
-        while (i < line.size() && IsBlank(line[i])) ++i;
-        if (i >= line.size()) break;
-        size_t j = i;
-        while (j < line.size() && !IsBlank(line[j])) ++j;
-        fields.push_back(line.substr(i, j - i));
-        i = j;
-      }
-    } else {
-      size_t i = 0;
-      while (true) {
-        const size_t j = line.find(delim_char_, i);
-        fields.push_back(Trim(line.substr(i, j == std::string_view::npos ? j : j - i)));
-        if (j == std::string_view::npos) break;
-        i = j + 1;
-      }
-      if (fields.size() > 1 && fields.back().empty()) fields.pop_back();  // trailing delimiter
-    }
+    const std::vector<std::string_view> fields =
+        delimiter_ == Delimiter::kWhitespace ? SplitOnBlanks(line) : SplitOn(line, delim_char_);
     columns_ = static_cast<int>(fields.size());
 
     bool header = options.header == HeaderMode::kYes;
     if (options.header == HeaderMode::kAuto) {
       for (auto f : fields) {
-        if (!IsNumberText(f)) header = true;
+        if (!IsNumberText(f, decimal_comma_)) header = true;
       }
     }
     has_header_ = header;
@@ -442,9 +576,13 @@ void TableReader::FieldError(int column, const char* fb, const char* fe, const c
     m += "empty field, expected a number";
   } else {
     m += std::string(what) + " " + Quote(fb, fe);
-    if (delimiter_ != Delimiter::kComma &&
-        std::memchr(fb, ',', static_cast<size_t>(fe - fb)) != nullptr) {
-      m += " (decimal commas are not supported; use '.')";
+    if (decimal_comma_) {
+      if (std::memchr(fb, '.', static_cast<size_t>(fe - fb)) != nullptr) {
+        m += " (--decimal-comma expects ',' as the decimal mark)";
+      }
+    } else if (delimiter_ != Delimiter::kComma &&
+               std::memchr(fb, ',', static_cast<size_t>(fe - fb)) != nullptr) {
+      m += " (a decimal comma? pass --decimal-comma)";
     }
   }
   throw InputError(m);
@@ -476,7 +614,8 @@ void TableReader::ParseRow(const char* b, const char* e, double* row_out, Eigen:
     if (d >= 0) {
       double v = 0.0;
       const char* next = p;
-      const ParseStatus st = ParseNumber(p, e, &v, &next);
+      const ParseStatus st = decimal_comma_ ? ParseDecimalCommaNumber(p, field_end(p), &v, &next)
+                                            : ParseNumber(p, e, &v, &next);
       if (st == ParseStatus::kInvalid) FieldError(c, fb, field_end(fb), "not a number:");
       if (st == ParseStatus::kOutOfRange) {
         FieldError(c, fb, field_end(fb), "out of the double range (|x| > 1.8e308):");
@@ -516,8 +655,8 @@ void TableReader::ParseRow(const char* b, const char* e, double* row_out, Eigen:
   }
 }
 
-Eigen::Index TableReader::ReadBlock(Eigen::Ref<Eigen::MatrixXd> block,
-                                    const std::vector<int>& dest) {
+Eigen::Index TableReader::ReadBlock(Eigen::Ref<Eigen::MatrixXd> block, const std::vector<int>& dest,
+                                    int64_t* lines) {
   assert(static_cast<int>(dest.size()) == columns_);
 #ifndef NDEBUG
   for (int d : dest) assert(d < block.cols());
@@ -532,8 +671,10 @@ Eigen::Index TableReader::ReadBlock(Eigen::Ref<Eigen::MatrixXd> block,
     if (!NextLine(&b, &e)) break;
     const char* p = b;
     while (p < e && IsBlank(*p)) ++p;
-    if (p == e) continue;  // blank line
+    if (p == e) continue;                              // blank line
+    if (comment_ != '\0' && *p == comment_) continue;  // comment line
     ParseRow(b, e, base + n, stride, dest);
+    if (lines != nullptr) lines[n] = line_no_;
     ++n;
   }
   rows_read_ += n;

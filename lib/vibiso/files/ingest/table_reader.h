@@ -1,10 +1,12 @@
 // TableReader: streaming reader of numeric delimited text (CSV, DaISy-style .dat, TSV).
 //
-// A file is a sequence of lines (LF or CRLF). The first non-blank line is either a header of
-// column names or the first data row; every following non-blank line is one sample (row) of
-// `columns()` numbers. The reader holds one fixed-size byte buffer and parses rows straight
-// into a caller-owned block matrix, so a file of any size is read in bounded memory with no
-// per-row allocation.
+// A file is a sequence of lines (LF or CRLF). The first `skip_rows` lines are skipped unread;
+// after them, blank lines and comment lines (first non-blank character the comment character,
+// '#' by default) are skipped anywhere, so a DAQ export's preamble ("# exported by ...") is no
+// data. The first remaining line is either a header of column names or the first data row;
+// every following line is one sample (row) of `columns()` numbers. The reader holds one fixed-size
+// byte buffer and parses rows straight into a caller-owned block matrix, so a file of any size is
+// read in bounded memory with no per-row allocation.
 //
 // Accepted lexical forms (the same set as Python's float(), minus underscores and hex):
 //   fields   separated by one delimiter character (',' ';' '\t', spaces around a field are
@@ -13,10 +15,14 @@
 //   numbers  [+-]digits[.digits][(e|E)[+-]digits], also ".5" and "5."; parsed with
 //            std::from_chars, i.e. correctly rounded to the nearest double (underflow gives the
 //            nearest subnormal or zero, as strtod does)
-//   rejected empty fields, text, decimal commas ("1,5"), values beyond +-1.8e308, nan, inf
+//            with decimal_comma: the same with ',' as the decimal mark ("0,125", "1,5e-3"); a '.'
+//            is then rejected (it could be a thousands separator)
+//   rejected empty fields, text, decimal commas ("1,5") unless decimal_comma, values beyond
+//            +-1.8e308, nan, inf
 // Blank (whitespace-only) lines are skipped anywhere; a UTF-8 byte-order mark is ignored.
-// Every rejection is an InputError naming the file, the line (1-based) and column (1-based,
-// with its header name when there is one).
+// Every rejection is an InputError naming the file, the line (1-based, the file's own line
+// number: skipped and comment lines count) and column (1-based, with its header name when
+// there is one).
 #pragma once
 
 #include <Eigen/Core>
@@ -28,7 +34,11 @@
 namespace vibiso {
 
 enum class Delimiter {
-  kAuto,        // first non-blank line: ';' if present, else ',' if present, else whitespace
+  // Sniffed on the first line read (the header or first row): a tab if the line has one and
+  // is a header (tab-separated names may hold spaces: "drive end accel\tfan end accel"), else
+  // ';' if present, else ',' if present (never with decimal_comma), else whitespace. A numeric
+  // first line with tabs (DaISy .dat: blanks and tabs between numbers) is whitespace-separated.
+  kAuto,
   kComma,       // ','
   kSemicolon,   // ';'
   kTab,         // '\t' (spaces inside a field, e.g. in header names, are kept)
@@ -57,13 +67,37 @@ struct TableReadOptions {
   // Longest line accepted, bytes (>= buffer_bytes): a guard against binary files without
   // newlines, which would otherwise be read into memory whole.
   int64_t max_line_bytes = int64_t{64} << 20;
+  // Lines skipped before anything else is read (>= 0), e.g. a preamble without comment marks.
+  int64_t skip_rows = 0;
+  // Lines whose first non-blank character is this are skipped anywhere; '\0' = no comments.
+  // Not a digit, sign, '.', ',', '"' or blank (those start numbers or fields).
+  char comment = '#';
+  // Numbers use ',' as the decimal mark. Needs a delimiter other than comma.
+  bool decimal_comma = false;
   bool IsValid(std::string* why) const;
 };
 
+// "geo1 [mV]" -> {"geo1", "mV"}, "geo1 (mV)" -> {"geo1", "mV"}, "geo1" -> {"geo1", ""}: a
+// header's channel name and unit. The unit is a trailing bracketed text ("piezo1[V]" too) or
+// a parenthesised one after a blank ("sin(t)" stays a name), holding no brackets, after a
+// non-empty name; anything else is a name without a unit.
+struct HeaderField {
+  std::string name;
+  std::string unit;
+};
+HeaderField SplitHeaderUnit(const std::string& header);
+
+// "#" -> '#', "none" (or "") -> '\0'. UsageError naming --comment on anything that is not one
+// allowed character (see TableReadOptions::comment).
+char CommentFromString(const std::string& text);
+// The text form of TableReadOptions::comment: "#" or "none".
+std::string CommentToString(char comment);
+
 class TableReader {
  public:
-  // Opens `path`, reads the first non-blank line, settles delimiter, header and column count.
-  // InputError when the file is missing, unreadable, a directory, empty or has no columns.
+  // Opens `path`, skips `skip_rows` lines, reads the first line that is neither blank nor a
+  // comment, settles delimiter, header and column count. InputError when the file is missing,
+  // unreadable, a directory, empty or has no columns.
   TableReader(const std::string& path, const TableReadOptions& options = {});
   ~TableReader();
   TableReader(const TableReader&) = delete;
@@ -83,7 +117,9 @@ class TableReader {
   // column may hold text such as a time stamp). dest.size() must equal columns() and each
   // destination must be < block.cols(). Returns the number of rows filled (row i of the
   // block is the i-th row read); 0 means end of file. Throws InputError on a malformed row.
-  Eigen::Index ReadBlock(Eigen::Ref<Eigen::MatrixXd> block, const std::vector<int>& dest);
+  // If `lines` is given (block.rows() entries), lines[i] is the file line number of row i.
+  Eigen::Index ReadBlock(Eigen::Ref<Eigen::MatrixXd> block, const std::vector<int>& dest,
+                         int64_t* lines = nullptr);
 
   int64_t rows_read() const { return rows_read_; }
   // Bytes of the file consumed so far (for progress) and its size at open time.
@@ -115,6 +151,8 @@ class TableReader {
 
   Delimiter delimiter_ = Delimiter::kAuto;
   char delim_char_ = ',';  // for the single-character modes
+  char comment_ = '#';
+  bool decimal_comma_ = false;
   bool has_header_ = false;
   int columns_ = 0;
   std::vector<std::string> names_;
