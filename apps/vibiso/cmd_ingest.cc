@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli.h"
 #include "vibiso/files/ingest/ingest.h"
@@ -14,6 +15,7 @@ struct IngestFlags {
   IngestOptions options;
   std::string delimiter = "auto";
   std::string header = "auto";
+  std::string comment = "#";
   std::string input_units, output_units, reference_units;
 };
 
@@ -23,10 +25,34 @@ nlohmann::json ChannelsJson(const ChannelSet& c) {
   return j;
 }
 
+nlohmann::json TimeJson(const std::optional<TimeColumnReport>& t) {
+  if (!t) return nullptr;
+  return {
+      {"column", t->column},
+      {"unit", t->unit},
+      {"rows_in", t->rows_in},
+      {"start_s", t->start_s},
+      {"end_s", t->end_s},
+      {"median_step_s", t->median_step_s},
+      {"median_sample_steps", t->median_sample},
+      {"fs_hz", t->fs_hz},
+      {"jitter_max_rel", t->jitter_max_rel},
+      {"jitter_rms_rel", t->jitter_rms_rel},
+      {"max_gap", t->max_gap},
+      {"gaps",
+       {{"count", t->gaps},
+        {"largest_s", t->largest_gap_s},
+        {"first_time_s", t->gaps > 0 ? nlohmann::json(t->first_gap_time_s) : nullptr},
+        {"first_line", t->gaps > 0 ? nlohmann::json(t->first_gap_line) : nullptr}}},
+      {"resampled", t->resampled},
+  };
+}
+
 void Run(IngestFlags& f, const GlobalFlags& g) {
   IngestOptions o = f.options;
   o.table.delimiter = DelimiterFromString(f.delimiter);
   o.table.header = HeaderModeFromString(f.header);
+  o.table.comment = CommentFromString(f.comment);
   o.command_line = g.command_line;
   o.progress = !g.quiet;
   o.input_units = SplitUnitList(f.input_units);
@@ -52,6 +78,7 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
         {"channels", {{"u", ChannelsJson(r.u)}, {"y", ChannelsJson(r.y)}}},
         {"bytes_read", r.bytes_read},
         {"notes", r.notes},
+        {"time", TimeJson(r.time)},
         {"seconds", seconds},
         {"mb_per_s", seconds > 0 ? r.bytes_read / 1e6 / seconds : 0.0},
     };
@@ -78,8 +105,20 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("-o,--output", o.output, "Log file to write (HDF5, schema vibiso.log)")
       ->required();
   sub->add_option("--fs", o.fs,
-                  "Sample rate in Hz (required for text and .mat; for .mat also the name of a "
-                  "scalar variable; WAV: taken from the file, must agree if given)");
+                  "Sample rate in Hz (required for text without --time-column and for .mat; for "
+                  ".mat also the name of a scalar variable; WAV: taken from the file, must agree "
+                  "if given)");
+  sub->add_option("--time-column", o.time_column,
+                  "Text: column of sample times (s, or ms/us/ns from a 'time [ms]' header); "
+                  "fs = 1 / median step, jitter and gaps reported");
+  sub->add_option("--max-gap", o.max_gap,
+                  "A time step above this many median steps is a gap (an error without "
+                  "--allow-gaps); > 1")
+      ->capture_default_str();
+  sub->add_flag("--allow-gaps", o.allow_gaps, "Ingest a time column with gaps (they are reported)");
+  sub->add_flag(
+      "--resample", o.resample,
+      "Put the record on a uniform grid at fs by linear interpolation of the time column");
   sub->add_option("--inputs", o.inputs,
                   "Actuator-command columns u, or 'none' for an output-only record")
       ->required();
@@ -99,6 +138,16 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--header", f->header,
                   "Text header line: auto (if the first row is not numeric), yes, no")
       ->capture_default_str();
+  sub->add_option("--skip-rows", o.table.skip_rows,
+                  "Text: lines skipped before anything else is read (a preamble)")
+      ->capture_default_str();
+  sub->add_option("--comment", f->comment,
+                  "Text: lines whose first non-blank character is this are skipped; 'none' "
+                  "disables")
+      ->capture_default_str();
+  sub->add_flag("--decimal-comma", o.table.decimal_comma,
+                "Text: numbers use ',' as the decimal mark (0,125); needs a delimiter other "
+                "than comma (auto picks ';', tab or whitespace)");
   sub->add_option("--compression", o.write.compression, "Deflate level of the log, 0 (off)..9")
       ->capture_default_str();
   sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")

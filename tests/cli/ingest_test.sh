@@ -90,6 +90,62 @@ expect_exit 2 "WAV fs mismatch" -- "$VIBISO" ingest "$WORK/rec.wav" --fs 44100 -
 expect_err_line "usage error: --fs 44100 disagrees with the sample rate of .*rec.wav \(8000 Hz\)" "WAV fs mismatch message"
 expect_no_file "$WORK/wf.h5" "WAV fs mismatch"
 
+# ---- DAQ exports: ';', time column, "name [unit]" headers, comment preamble ------------------
+"$PY" - "$WORK/daq.csv" "$WORK/daq_gap.csv" "$WORK/daq_dc.csv" <<'EOF'
+import math, sys
+def write(path, times, decimal_comma=False):
+    with open(path, 'w') as f:
+        f.write('# exported by DAQ-Studio 4.2\n# channels: 2, rate 2 kHz\n')
+        f.write('time [s];geo1 [mV];piezo1 [V]\n')
+        for t in times:
+            row = '%.6f;%.6f;%.6f' % (t, 2 + math.sin(2 * math.pi * 50 * t), 0.1 * math.cos(2 * math.pi * 50 * t))
+            f.write((row.replace('.', ',') if decimal_comma else row) + '\n')
+times = [k / 2000 for k in range(4000)]
+write(sys.argv[1], times)
+write(sys.argv[2], times[:1000] + [t + 0.01 for t in times[1000:]])  # 20 missing samples after row 1000
+write(sys.argv[3], times, decimal_comma=True)
+EOF
+expect_exit 0 "DAQ export with a time column" -- "$VIBISO" --json ingest "$WORK/daq.csv" --time-column time --inputs none \
+  --outputs geo1,piezo1 -o "$WORK/daq.h5"
+cp "$WORK/out" "$WORK/daq.json"
+check_eq "$(json_get "$WORK/daq.json" "j['fs_hz'], j['rows'], j['time']['column'], j['time']['gaps']['count'], j['time']['resampled']")" \
+  "2000.0 4000 1 ('time [s]') 0 False" "DAQ export summary"
+"$VIBISO" --json info "$WORK/daq.h5" >"$WORK/daq_info.json" 2>"$WORK/err" || fail "info on the DAQ log: $(cat "$WORK/err")"
+check_eq "$(json_get "$WORK/daq_info.json" "j['sample_rate_hz'], j['n_samples'], [(c['name'], c['unit']) for s in j['series'] if s['path'] == '/y' for c in s['channels']]")" \
+  "2000.0 4000 [('geo1', 'mV'), ('piezo1', 'V')]" "DAQ log: rate, names, units in vibiso info"
+expect_exit 0 "decimal-comma DAQ export" -- "$VIBISO" --json ingest "$WORK/daq_dc.csv" --decimal-comma --time-column "time [s]" \
+  --inputs none --outputs "geo1 [mV],piezo1" --resample -o "$WORK/daq_dc.h5"
+check_eq "$(json_get "$WORK/out" "j['fs_hz'], j['rows'], j['time']['resampled']")" "2000.0 4000 True" "decimal-comma DAQ export summary"
+check_eq "$(h5_get "$WORK/daq_dc.h5" "bool((abs(f['y'][:] - h5py.File('$WORK/daq.h5','r')['y'][:]) < 1e-12).all())")" \
+  "True" "decimal-comma export, resampled on its own grid, equals the dotted one"
+
+expect_exit 3 "DAQ export with a gap" -- "$VIBISO" ingest "$WORK/daq_gap.csv" --time-column time --inputs none \
+  --outputs geo1,piezo1 -o "$WORK/daq_gap.h5"
+expect_err_line "^vibiso: input error: .*daq_gap.csv: time column 1 \('time \[s\]'\): gap of 0.0105 s .*at line 1004; .*--allow-gaps" "gap message"
+expect_no_file "$WORK/daq_gap.h5" "gap"
+expect_exit 0 "DAQ export with a gap, --allow-gaps" -- "$VIBISO" --json ingest "$WORK/daq_gap.csv" --time-column time --allow-gaps \
+  --inputs none --outputs geo1,piezo1 -o "$WORK/daq_gap.h5"
+check_eq "$(json_get "$WORK/out" "j['time']['gaps']['count'], j['time']['gaps']['first_line'], j['rows']")" "1 1004 4000" "--allow-gaps summary"
+
+expect_exit 2 "--fs disagreeing with the time column" -- "$VIBISO" ingest "$WORK/daq.csv" --fs 2048 --time-column time \
+  --inputs none --outputs geo1 -o "$WORK/daq_fs.h5"
+expect_err_line "^vibiso: usage error: --fs 2048 disagrees with --time-column time \(1 / median step = 2000 Hz\)" "fs disagreement message"
+expect_no_file "$WORK/daq_fs.h5" "fs disagreement"
+expect_exit 0 "--fs agreeing with the time column" -- "$VIBISO" ingest "$WORK/daq.csv" --fs 2000 --time-column time \
+  --inputs none --outputs geo1 --quiet -o "$WORK/daq_fs.h5"
+
+printf 'Logger v2 banner line\ntime [ms]\tdrive end [g]\tfan end [g]\n0\t1\t2\n0,5\t3\t4\n1\t5\t6\n' >"$WORK/tab.txt"
+expect_exit 0 "tab file, spaced names, skipped banner, ms time" -- "$VIBISO" --json ingest "$WORK/tab.txt" --skip-rows 1 \
+  --decimal-comma --time-column time --inputs "drive end" --outputs "fan end [g]" -o "$WORK/tab.h5"
+check_eq "$(json_get "$WORK/out" "j['fs_hz'], j['channels']['u'][0]['name'], j['channels']['y'][0]['unit'], j['format_detail']")" \
+  "2000.0 drive end g tab-separated text, header, 3 columns" "tab file summary"
+expect_exit 2 "time column with a non-time unit" -- "$VIBISO" ingest "$WORK/daq.csv" --time-column geo1 --inputs none \
+  --outputs piezo1 -o "$WORK/daq_u.h5"
+expect_err_line "usage error: .*--time-column: column 2 \('geo1 \[mV\]'\) has the unit 'mV', not a time" "non-time unit message"
+expect_exit 2 "--decimal-comma with --delimiter comma" -- "$VIBISO" ingest "$WORK/daq.csv" --decimal-comma --delimiter comma \
+  --fs 1 --inputs none --outputs 2 -o "$WORK/daq_c.h5"
+expect_err_line "usage error: --decimal-comma: needs a delimiter other than comma" "decimal comma delimiter message"
+
 # ---- bad input: exit 3, one line naming file, line and column, no output -------------------
 bad() {  # bad NAME CONTENT PATTERN [extra ingest args...]
   local name="$1" content="$2" pat="$3"; shift 3

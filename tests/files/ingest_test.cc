@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -481,6 +482,333 @@ TEST(Ingest, WavRateGivenOnTheCommandLineMustAgree) {
   EXPECT_THAT(c.what, HasSubstr("--fs 8001 disagrees with the sample rate of"));
   EXPECT_THAT(c.what, HasSubstr("(8000 Hz)"));
   EXPECT_THAT(Leftovers(dir, {"a.wav", "ok.h5"}), ::testing::IsEmpty());
+}
+
+// ---- DAQ exports: time column, header units, preambles --------------------------------------
+
+// Jitter figures recomputed here from the same doubles in the same order: only the rounding of
+// the square root and of the sums, N <= 4000 terms.
+constexpr double kDaqJitterRelTol = 1e-9;
+
+// A DAQ-style export: a comment preamble, `header`, then rows "t;v1;v2..." with the time in the
+// header's unit (t_s / seconds_per_unit) and every number printed to round-trip.
+std::string DaqExport(const std::string& header, const std::vector<double>& t_s,
+                      const Eigen::MatrixXd& v, double seconds_per_unit = 1.0) {
+  std::string text = "# exported by DAQ-Studio 4.2 (test)\n# operator: bench 3\n" + header + "\n";
+  char buf[64];
+  for (size_t k = 0; k < t_s.size(); ++k) {
+    std::snprintf(buf, sizeof(buf), "%.17g", t_s[k] / seconds_per_unit);
+    text += buf;
+    for (Eigen::Index c = 0; c < v.cols(); ++c) {
+      std::snprintf(buf, sizeof(buf), ";%.17g", v(static_cast<Eigen::Index>(k), c));
+      text += buf;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+std::vector<double> GridTimes(int rows, double fs) {
+  std::vector<double> t(static_cast<size_t>(rows));
+  for (int k = 0; k < rows; ++k) t[k] = k / fs;
+  return t;
+}
+
+Eigen::MatrixXd TwoChannels(int rows, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d(0.0, 1.0);
+  Eigen::MatrixXd v(rows, 2);
+  for (int k = 0; k < rows; ++k) v.row(k) << d(rng), 0.1 * d(rng);
+  return v;
+}
+
+IngestOptions TimeOptions(const ScratchDir& dir, const std::string& in, const std::string& outputs,
+                          const std::string& time_column = "time") {
+  IngestOptions o = Options(dir.File(in), dir.File("out.h5"), "", "none", outputs);
+  o.time_column = time_column;
+  return o;
+}
+
+TEST(Ingest, DaqExportTakesRateNamesAndUnitsFromTheFile) {
+  ScratchDir dir;
+  const double fs = 2000.0;
+  const Eigen::MatrixXd v = TwoChannels(500, 21);
+  // Time in ms; the columns selected by bare name and by full header text.
+  WriteText(dir.File("daq.csv"),
+            DaqExport("time [ms];geo1 [mV];piezo1 [V]", GridTimes(500, fs), v, 1e-3));
+  const IngestResult r = Ingest(TimeOptions(dir, "daq.csv", "geo1,piezo1 [V]"));
+  EXPECT_EQ(r.fs, fs);  // a uniform grid: (N - 1) / (t_last - t_first) to 12 digits
+  ASSERT_TRUE(r.time.has_value());
+  EXPECT_EQ(r.time->column, "1 ('time [ms]')");
+  EXPECT_EQ(r.time->unit, "ms");
+  EXPECT_EQ(r.time->rows_in, 500);
+  EXPECT_EQ(r.time->gaps, 0);
+  EXPECT_FALSE(r.time->resampled);
+  EXPECT_LT(r.time->jitter_max_rel, 1e-9);  // only the rounding of ms -> s
+  const Log log = ReadLog(dir.File("out.h5"));
+  EXPECT_THAT(log.y.names, ElementsAre("geo1", "piezo1"));
+  EXPECT_THAT(log.y.units, ElementsAre("mV", "V"));
+  EXPECT_EQ(log.u.channels(), 0);
+  EXPECT_TRUE(BitEqual(log.y.data, v));  // the time column is not a channel
+  EXPECT_EQ(log.fs(), fs);
+  EXPECT_THAT(r.BriefReport(), HasSubstr("\ntime: column 1 ('time [ms]'), median step 0.0005 s "
+                                         "(2000 Hz); jitter max"));
+}
+
+TEST(Ingest, TimeColumnSelectedByIndexAndSecondsByDefault) {
+  ScratchDir dir;
+  const Eigen::MatrixXd v = TwoChannels(100, 22);
+  WriteText(dir.File("t.csv"), DaqExport("t;a;b", GridTimes(100, 48000.0), v));
+  IngestOptions o = TimeOptions(dir, "t.csv", "2-3", "1");
+  const IngestResult r = Ingest(o);
+  EXPECT_EQ(r.fs, 48000.0);
+  EXPECT_EQ(r.time->unit, "s");
+}
+
+TEST(Ingest, TimeColumnJitterIsTheMaxAndRmsDeviationFromTheMedianStep) {
+  ScratchDir dir;
+  const int n = 4001;
+  const double h = 1e-3;
+  std::vector<double> t(n);
+  for (int k = 0; k < n; ++k) t[k] = k * h + 0.1 * h * std::sin(0.7 * k);
+  WriteText(dir.File("j.csv"), DaqExport("time [s];geo1 [mV];geo2 [mV]", t, TwoChannels(n, 23)));
+  const IngestResult r = Ingest(TimeOptions(dir, "j.csv", "geo1,geo2"));
+  std::vector<double> steps;
+  for (int k = 1; k < n; ++k) steps.push_back(t[k] - t[k - 1]);
+  std::vector<double> sorted = steps;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2 - 1] +
+                        0.5 * (sorted[sorted.size() / 2] - sorted[sorted.size() / 2 - 1]);
+  double max_rel = 0.0, sum_sq = 0.0;
+  for (double s : steps) {
+    max_rel = std::max(max_rel, std::abs(s - median) / median);
+    sum_sq += ((s - median) / median) * ((s - median) / median);
+  }
+  EXPECT_EQ(r.time->median_step_s, median);  // exact: 4000 steps, all in the sample
+  EXPECT_EQ(r.time->median_sample, 4000);
+  EXPECT_EQ(r.fs, 1.0 / median);
+  EXPECT_NEAR(r.time->jitter_max_rel, max_rel, kDaqJitterRelTol * max_rel);
+  const double rms = std::sqrt(sum_sq / (n - 1));
+  EXPECT_NEAR(r.time->jitter_rms_rel, rms, kDaqJitterRelTol * rms);
+  // Steps deviate by 0.1 (sin(0.7 k) - sin(0.7 (k - 1))), up to 0.2 sin(0.35) = 0.0686.
+  EXPECT_GT(r.time->jitter_max_rel, 0.06);
+  EXPECT_EQ(r.time->gaps, 0);
+}
+
+TEST(Ingest, TimeGapIsAnInputErrorNamingFileColumnLineAndFlag) {
+  ScratchDir dir;
+  std::vector<double> t = GridTimes(300, 100.0);
+  for (size_t k = 150; k < t.size(); ++k) t[k] += 0.04;  // row 150 comes 5 steps after row 149
+  WriteText(dir.File("g.csv"), DaqExport("time [s];geo1 [mV];geo2 [mV]", t, TwoChannels(300, 24)));
+  IngestOptions o = TimeOptions(dir, "g.csv", "geo1,geo2");
+  const Caught c = TryIngest(o);
+  EXPECT_EQ(c.kind, ErrorKind::kInput);
+  // Two preamble lines and the header: row 150 is line 154.
+  EXPECT_THAT(c.what, HasSubstr(dir.File("g.csv") + ": time column 1 ('time [s]'): gap of 0.05 s "
+                                                    "(5 x the median step 0.01 s) after t = 1.49"));
+  EXPECT_THAT(c.what, HasSubstr("at line 154;"));
+  EXPECT_THAT(c.what, HasSubstr("--allow-gaps"));
+  EXPECT_EQ(c.what.find('\n'), std::string::npos);
+  EXPECT_THAT(Leftovers(dir, {"g.csv"}), ::testing::IsEmpty());
+
+  o.allow_gaps = true;
+  const IngestResult r = Ingest(o);
+  EXPECT_EQ(r.rows, 300);
+  EXPECT_EQ(r.time->gaps, 1);
+  EXPECT_NEAR(r.time->largest_gap_s, 0.05, 1e-12);
+  EXPECT_EQ(r.time->first_gap_time_s, t[149]);
+  EXPECT_EQ(r.time->first_gap_line, 154);
+  EXPECT_LT(r.time->jitter_max_rel, 1e-9);  // the gap is not jitter
+  EXPECT_THAT(r.BriefReport(), HasSubstr("1 gap above 1.5 x the median step (largest 0.05 s"));
+
+  // A wider tolerance takes the step as jitter instead.
+  std::filesystem::remove(dir.File("out.h5"));
+  o.allow_gaps = false;
+  o.max_gap = 6.0;
+  const IngestResult wide = Ingest(o);
+  EXPECT_EQ(wide.time->gaps, 0);
+  EXPECT_NEAR(wide.time->jitter_max_rel, 4.0, 1e-9);  // a step of 5 median steps
+}
+
+TEST(Ingest, NonIncreasingTimeIsAnInputError) {
+  ScratchDir dir;
+  WriteText(dir.File("n.csv"), "t;y\n0;1\n0.1;2\n0.1;3\n0.3;4\n");
+  const Caught c = TryIngest(TimeOptions(dir, "n.csv", "y", "t"));
+  EXPECT_EQ(c.kind, ErrorKind::kInput);
+  EXPECT_THAT(c.what, HasSubstr("n.csv: line 4, time column 1 ('t'): 0.1 s is not after the "
+                                "previous row's 0.1 s"));
+  WriteText(dir.File("one.csv"), "t;y\n0;1\n");
+  EXPECT_THAT(TryIngest(TimeOptions(dir, "one.csv", "y", "t")).what,
+              HasSubstr("time column 1 ('t'): 1 row; a rate needs at least 2 time stamps"));
+}
+
+TEST(Ingest, FsAndTimeColumnMustAgree) {
+  ScratchDir dir;
+  WriteText(dir.File("a.csv"),
+            DaqExport("time;y", GridTimes(50, 1000.0), TwoChannels(50, 25).leftCols(1)));
+  IngestOptions o = TimeOptions(dir, "a.csv", "y");
+  o.fs = "1000.5";  // 5e-4 relative: agrees, and the given rate is used
+  EXPECT_EQ(Ingest(o).fs, 1000.5);
+  std::filesystem::remove(dir.File("out.h5"));
+  o.fs = "1024";
+  const Caught c = TryIngest(o);
+  EXPECT_EQ(c.kind, ErrorKind::kUsage);
+  EXPECT_THAT(c.what, HasSubstr("--fs 1024 disagrees with --time-column time (1 / median step = "
+                                "1000 Hz)"));
+  EXPECT_THAT(Leftovers(dir, {"a.csv"}), ::testing::IsEmpty());
+}
+
+TEST(Ingest, TimeColumnOptionsAreCheckedBeforeReading) {
+  ScratchDir dir;
+  WriteText(dir.File("u.csv"), "time [mV];y\n0;1\n1;2\n");
+  const Caught unit = TryIngest(TimeOptions(dir, "u.csv", "y"));
+  EXPECT_EQ(unit.kind, ErrorKind::kUsage);
+  EXPECT_THAT(unit.what, HasSubstr("--time-column: column 1 ('time [mV]') has the unit 'mV', not "
+                                   "a time (s, ms, us or ns)"));
+  WriteText(dir.File("s.csv"), "time [s];y\n0;1\n1;2\n");
+  const Caught twice = TryIngest(TimeOptions(dir, "s.csv", "time"));
+  EXPECT_THAT(twice.what, HasSubstr("is selected twice (--time-column and --outputs)"));
+  IngestOptions o = Options(dir.File("u.csv"), dir.File("o.h5"), "1", "none", "y");
+  o.resample = true;
+  EXPECT_THAT(TryIngest(o).what, HasSubstr("--resample: needs --time-column"));
+  o = TimeOptions(dir, "u.csv", "y");
+  o.max_gap = 1.0;
+  EXPECT_THAT(TryIngest(o).what,
+              HasSubstr("--max-gap: expected a multiple of the median step > 1"));
+  testing::WriteWav(dir.File("w.wav"), 8000, Eigen::MatrixXd::Zero(10, 2));
+  o = TimeOptions(dir, "w.wav", "2", "1");
+  const Caught wav = TryIngest(o);
+  EXPECT_EQ(wav.kind, ErrorKind::kUsage);
+  EXPECT_THAT(wav.what, HasSubstr("--time-column: only for text input"));
+}
+
+TEST(Ingest, ResamplingAJitteredSineMatchesTheExactSineOnTheGrid) {
+  ScratchDir dir;
+  const int n = 3001;
+  const double fs = 1000.0, f = 20.0, w = 2.0 * M_PI * f;
+  std::mt19937_64 rng(26);
+  std::uniform_real_distribution<double> jitter(-0.25, 0.25);
+  std::vector<double> t(n);
+  Eigen::MatrixXd v(n, 2);
+  for (int k = 0; k < n; ++k) {
+    t[k] = 0.5 + (k + jitter(rng)) / fs;
+    v.row(k) << std::sin(w * t[k]), std::cos(w * t[k]);
+  }
+  WriteText(dir.File("s.csv"), DaqExport("time [s];geo1 [mV];geo2 [mV]", t, v));
+  IngestOptions o = TimeOptions(dir, "s.csv", "geo1,geo2");
+  o.resample = true;
+  o.write.chunk_rows = 64;  // grid rows straddle many blocks; the previous row is carried over
+  const IngestResult r = Ingest(o);
+  ASSERT_TRUE(r.time->resampled);
+  const double fs_r = r.fs;
+  EXPECT_NEAR(fs_r, fs, 0.01 * fs);  // the median of jittered steps
+  const int64_t want_rows = static_cast<int64_t>(std::floor((t[n - 1] - t[0]) * fs_r + 1e-9)) + 1;
+  EXPECT_EQ(r.rows, want_rows);
+  const Log log = ReadLog(dir.File("out.h5"));
+  ASSERT_EQ(log.samples(), want_rows);
+  EXPECT_EQ(log.y.data(0, 0), v(0, 0));  // grid time t0 is the first row's own time
+  // Linear interpolation between samples h apart is within h^2 / 8 max|x''| = h^2 w^2 / 8 of a
+  // sine of unit amplitude (plus the rounding of the times, far below).
+  double max_step = 0.0;
+  for (int k = 1; k < n; ++k) max_step = std::max(max_step, t[k] - t[k - 1]);
+  const double interp_bound = max_step * max_step * w * w / 8.0 + 1e-12;
+  double err = 0.0, err_uniform = 0.0;
+  for (Eigen::Index k = 0; k < log.samples(); ++k) {
+    const double tg = t[0] + static_cast<double>(k) / fs_r;
+    err = std::max(err, std::abs(log.y.data(k, 0) - std::sin(w * tg)));
+    err = std::max(err, std::abs(log.y.data(k, 1) - std::cos(w * tg)));
+    if (k < n) err_uniform = std::max(err_uniform, std::abs(v(k, 0) - std::sin(w * tg)));
+  }
+  EXPECT_LT(err, interp_bound);
+  // Taking the jittered rows as uniform samples is several times worse: resampling matters.
+  EXPECT_GT(err_uniform, 3.0 * interp_bound);
+  EXPECT_THAT(r.BriefReport(), HasSubstr("resampled from 3001 rows onto a uniform grid"));
+}
+
+TEST(Ingest, MedianOfALongRecordComesFromABoundedSample) {
+  ScratchDir dir;
+  // 100000 steps: 1 ms, with every fourth 1.2 ms (jitter). The median is 1 ms however the
+  // steps are sampled, but the sample holds at most 65536 of them.
+  const int n = 100001;
+  std::vector<double> t(n);
+  t[0] = 0.0;
+  for (int k = 1; k < n; ++k) t[k] = t[k - 1] + (k % 4 == 0 ? 1.2e-3 : 1e-3);
+  WriteText(dir.File("l.csv"), DaqExport("time;y", t, Eigen::MatrixXd::Zero(n, 1)));
+  const IngestResult r = Ingest(TimeOptions(dir, "l.csv", "y"));
+  EXPECT_LE(r.time->median_sample, 65536);
+  EXPECT_GT(r.time->median_sample, 32768);
+  // The steps are differences of times up to 100 s: within a few ulp(100 s) = 1.4e-14 s.
+  EXPECT_NEAR(r.time->median_step_s, 1e-3, 1e-13);
+  EXPECT_NEAR(r.time->jitter_max_rel, 0.2, 1e-9);
+}
+
+TEST(Ingest, CommandLineUnitOverridesTheHeaderUnitWithANote) {
+  ScratchDir dir;
+  WriteText(dir.File("h.csv"), "time [s];geo1 [mV];geo2 (mV)\n0;1;2\n0.5;-1;-2\n1;1;2\n");
+  IngestOptions o = TimeOptions(dir, "h.csv", "geo1,geo2");
+  o.output_units = {"V", "mV"};
+  const IngestResult r = Ingest(o);
+  EXPECT_THAT(r.y.units, ElementsAre("V", "mV"));
+  EXPECT_THAT(r.notes, ::testing::Contains("geo1: unit 'V' from --output-units overrides the "
+                                           "header's 'mV'"));
+  for (const auto& n : r.notes) EXPECT_THAT(n, ::testing::Not(HasSubstr("geo2: unit"))) << n;
+}
+
+TEST(Ingest, TimeColumnGetsNoDataQualityNotes) {
+  ScratchDir dir;
+  // geo1 sits on a large offset, and the time column itself is one long ramp (drift).
+  Eigen::MatrixXd v = TwoChannels(400, 27);
+  v.col(0).array() += 50.0;
+  WriteText(dir.File("q.csv"), DaqExport("time [s];geo1 [mV];geo2 [mV]", GridTimes(400, 100.0), v));
+  const IngestResult r = Ingest(TimeOptions(dir, "q.csv", "geo1,geo2"));
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_THAT(r.notes[0], HasSubstr("geo1: offset"));
+  for (const auto& n : r.notes) EXPECT_THAT(n, ::testing::Not(HasSubstr("time"))) << n;
+}
+
+TEST(Ingest, DecimalCommaTabExportWithSkippedBanner) {
+  ScratchDir dir;
+  std::string text = "Recorder XY-8, serial 1234\n# comment\ntime [s]\tgeo 1 [mV]\tpiezo 1 [V]\n";
+  for (int k = 0; k < 200; ++k) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "%.3f\t%.4f\t%.4f\n", k * 0.001, 0.5 * k, -0.25 * k);
+    std::string row = buf;
+    std::replace(row.begin(), row.end(), '.', ',');
+    text += row;
+  }
+  WriteText(dir.File("d.txt"), text);
+  IngestOptions o = TimeOptions(dir, "d.txt", "geo 1,piezo 1 [V]");
+  o.table.skip_rows = 1;
+  o.table.decimal_comma = true;
+  const IngestResult r = Ingest(o);
+  EXPECT_EQ(r.fs, 1000.0);
+  EXPECT_EQ(r.format_detail, "tab-separated text, header, 3 columns");
+  const Log log = ReadLog(dir.File("out.h5"));
+  EXPECT_THAT(log.y.names, ElementsAre("geo 1", "piezo 1"));
+  EXPECT_THAT(log.y.units, ElementsAre("mV", "V"));
+  EXPECT_EQ(log.y.data(199, 0), 99.5);
+  EXPECT_EQ(log.y.data(3, 1), -0.75);
+  EXPECT_THAT(log.provenance.options, HasSubstr("skip_rows = 1\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("decimal_comma = true\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("comment = \"#\"\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("time_column = \"time\"\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("resample = false\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("max_gap = 1.5\n"));
+  EXPECT_THAT(log.provenance.options, HasSubstr("time_fs_hz = "));
+}
+
+TEST(ParseColumnList, BareNameAndFullHeaderTextSelectTheSameColumn) {
+  const std::vector<std::string> names = {"time [s]", "geo1 [mV]", "geo2 (mV)", "geo2 [V]"};
+  EXPECT_THAT(ParseColumnList("geo1", names, 4, "--outputs", "f.csv"), ElementsAre(1));
+  EXPECT_THAT(ParseColumnList("geo1 [mV],time [s]", names, 4, "--outputs", "f.csv"),
+              ElementsAre(1, 0));
+  EXPECT_THAT(ParseColumnList("geo2 [V]", names, 4, "--outputs", "f.csv"), ElementsAre(3));
+  ErrorKind kind{};
+  EXPECT_THAT(
+      testing::ErrorOf([&] { ParseColumnList("geo2", names, 4, "--outputs", "f.csv"); }, &kind),
+      HasSubstr("f.csv: --outputs: 'geo2' names column 3 ('geo2 (mV)') and column 4 "
+                "('geo2 [V]'); give the full header text"));
+  EXPECT_EQ(kind, ErrorKind::kUsage);
 }
 
 }  // namespace
