@@ -146,6 +146,28 @@ expect_exit 2 "--decimal-comma with --delimiter comma" -- "$VIBISO" ingest "$WOR
   --fs 1 --inputs none --outputs 2 -o "$WORK/daq_c.h5"
 expect_err_line "usage error: --decimal-comma: needs a delimiter other than comma" "decimal comma delimiter message"
 
+# --resample equals numpy.interp on the grid t0 + k / fs, across blocks of 7 rows and over a gap.
+"$PY" - "$WORK/jit.csv" <<'EOF'
+import math, random, sys
+rnd = random.Random(4); t = [3.0]
+for k in range(499):
+    t.append(t[-1] + 0.001 * (1 + rnd.uniform(-0.3, 0.3)) * (4 if k == 250 else 1))
+with open(sys.argv[1], 'w') as f:
+    f.write('# jittered clock\ntime [s];a [V];b [V]\n')
+    for x in t: f.write('%.17g;%.17g;%.17g\n' % (x, math.sin(40 * x), x * x))
+EOF
+expect_exit 0 "--resample of a jittered record with a gap" -- "$VIBISO" --json ingest "$WORK/jit.csv" --time-column time --allow-gaps \
+  --resample --chunk-rows 7 --inputs a --outputs b -o "$WORK/jit.h5"
+check_eq "$("$PY" -c "
+import h5py, json, numpy as np, sys
+d = np.loadtxt(sys.argv[1], delimiter=';', skiprows=2); fs = json.load(open(sys.argv[3]))['fs_hz']
+f = h5py.File(sys.argv[2], 'r'); t = d[:, 0]
+tg = t[0] + np.arange(f['y'].shape[0]) / fs
+n_want = int(np.floor((t[-1] - t[0]) * fs + 1e-9)) + 1
+ok = f['y'].shape[0] == n_want and np.allclose(f['u'][:, 0], np.interp(tg, t, d[:, 1]), rtol=0, atol=1e-12) \
+     and np.allclose(f['y'][:, 0], np.interp(tg, t, d[:, 2]), rtol=0, atol=1e-12)
+print(ok)" "$WORK/jit.csv" "$WORK/jit.h5" "$WORK/out")" "True" "--resample equals numpy.interp"
+
 # ---- bad input: exit 3, one line naming file, line and column, no output -------------------
 bad() {  # bad NAME CONTENT PATTERN [extra ingest args...]
   local name="$1" content="$2" pat="$3"; shift 3

@@ -359,6 +359,11 @@ TEST(TableReader, CommentNoneReadsHashLinesAsText) {
   o.comment = '%';
   EXPECT_THAT(TableErrorOf(dir, "p.csv", "% matlab\nu,y\n1,2\n#3,4\n", o),
               HasSubstr("p.csv: line 4, column 1 ('u'): not a number: '#3'"));
+  o.comment = ';';
+  ErrorKind kind{};
+  EXPECT_THAT(TableErrorOf(dir, "d.csv", "u;y\n;2\n", o, &kind),
+              HasSubstr("--comment: ';' is also the delimiter of"));
+  EXPECT_EQ(kind, ErrorKind::kUsage);
 }
 
 TEST(TableReader, SkipRowsSkipsLinesBeforeAnythingElse) {

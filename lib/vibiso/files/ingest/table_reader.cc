@@ -437,6 +437,10 @@ TableReader::TableReader(const std::string& path, const TableReadOptions& option
     delim_char_ = delimiter_ == Delimiter::kSemicolon ? ';'
                   : delimiter_ == Delimiter::kTab     ? '\t'
                                                       : ',';
+    if (comment_ != '\0' && delimiter_ != Delimiter::kWhitespace && comment_ == delim_char_) {
+      throw UsageError("--comment: '" + std::string(1, comment_) + "' is also the delimiter of " +
+                       path + "; a row with an empty first field would be skipped unseen");
+    }
 
     // Split the first line into fields (allocation here is once per file).
     const std::vector<std::string_view> fields =
