@@ -13,3 +13,7 @@ vibiso_test(NAME files_test
 add_executable(files_write_sample_log write_sample_log.cc)
 target_link_libraries(files_write_sample_log PRIVATE vibiso::files)
 vibiso_use_pch(files_write_sample_log TEST)
+# vibiso export signals: each format read back by an independent reader (files/export/).
+vibiso_test(NAME files_signal_export_test
+  SOURCES signal_export_test.cc
+  LIBS vibiso::files PkgConfig::MATIO PkgConfig::SNDFILE vibiso_hdf5)
