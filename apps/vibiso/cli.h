@@ -94,5 +94,9 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags);
 void RegisterLqff(CLI::App& app, GlobalFlags& flags);
 void RegisterReport(CLI::App& app, GlobalFlags& flags);
 void RegisterLines(CLI::App& app, GlobalFlags& flags);
+// `export` with its `signals` subcommand (cmd_export.cc), which calls RegisterExportController
+// on the `export` app to add `export controller` (cmd_export_controller.cc).
+void RegisterExport(CLI::App& app, GlobalFlags& flags);
+void RegisterExportController(CLI::App& export_app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli
