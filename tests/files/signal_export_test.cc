@@ -190,6 +190,28 @@ TEST(ExportSignalsTest, CsvRoundTripsEveryDoubleExactly) {
   EXPECT_TRUE(testing::BitEqual(testing::StrtodTable(dir.File("d.csv"), 1), want));
 }
 
+TEST(ExportSignalsTest, BlockSizeDoesNotChangeTheFilesOrThePeaks) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("r.h5"), "melms", 1000, 0);
+  for (const char* ext : {".csv", ".wav"}) {
+    SignalsOptions o = Options(dir.File("r.h5"), dir.File(std::string("whole") + ext));
+    o.samples = "3:998";
+    o.wav_subtype = std::string(ext) == ".wav" ? std::optional(WavSubtype::kPcm24) : std::nullopt;
+    const SignalsResult whole = ExportSignals(o);
+    o.output = dir.File(std::string("blocks") + ext);
+    o.block_rows = 7;  // 995 rows: 142 blocks of 7 and one of 1
+    const SignalsResult blocks = ExportSignals(o);
+    if (std::string(ext) == ".csv") {
+      EXPECT_EQ(testing::ReadText(dir.File("whole.csv")),
+                testing::ReadText(dir.File("blocks.csv")));
+    } else {  // the WAV's date string may differ by a second: compare the samples
+      EXPECT_TRUE(
+          testing::BitEqual(ReadWav(dir.File("whole.wav")), ReadWav(dir.File("blocks.wav"))));
+    }
+    EXPECT_EQ(whole.signals[0].peak, blocks.signals[0].peak);
+  }
+}
+
 TEST(ExportSignalsTest, RangeAndSamplesSelectRowsAndChannelsByNameOrIndex) {
   ScratchDir dir;
   const FakeReplay rep = WriteFakeReplay(dir.File("r.h5"), "melms", 1000, 0);

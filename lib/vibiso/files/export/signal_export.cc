@@ -143,11 +143,46 @@ std::string Label(const ExportedSignal& s, size_t c, bool qualified) {
   return (qualified ? s.name + ":" : "") + s.channel_names[c] + " [" + s.units[c] + "]";
 }
 
+// The exported rows of every selected signal, read block by block from the input datasets.
+class ExportRows {
+ public:
+  ExportRows(std::vector<h5::Dataset> sets, std::vector<std::vector<int>> columns, int64_t first,
+             int64_t rows, int64_t block)
+      : sets_(std::move(sets)),
+        columns_(std::move(columns)),
+        first_(first),
+        rows_(rows),
+        block_rows_(block) {}
+  int64_t rows() const { return rows_; }
+  int64_t block_rows() const { return block_rows_; }
+  // Rows [offset, offset + count) of the export (offset 0 = its first row), one matrix per
+  // signal with its selected columns in export order.
+  void Read(int64_t offset, int64_t count, std::vector<Eigen::MatrixXd>* out) {
+    out->resize(sets_.size());
+    for (size_t i = 0; i < sets_.size(); ++i) {
+      sets_[i].ReadRows(first_ + offset, count, &block_, &buffer_);
+      Eigen::MatrixXd& m = (*out)[i];
+      m.resize(count, static_cast<Eigen::Index>(columns_[i].size()));
+      for (size_t c = 0; c < columns_[i].size(); ++c)
+        m.col(static_cast<Eigen::Index>(c)) = block_.col(columns_[i][c]);
+      if (!m.allFinite())
+        throw InputError(sets_[i].Where() + ": holds NaN or Inf in the exported rows");
+    }
+  }
+
+ private:
+  std::vector<h5::Dataset> sets_;
+  std::vector<std::vector<int>> columns_;
+  int64_t first_ = 0, rows_ = 0, block_rows_ = 1;
+  Eigen::MatrixXd block_;
+  std::vector<double> buffer_;
+};
+
 // ---------------------------------------------------------------------------------------------
 // Writers. Each writes to a temporary path and throws OutputError naming `target`.
 
 void WriteCsv(const std::string& temp, const std::string& target, const SignalsResult& r,
-              const std::vector<Eigen::MatrixXd>& data) {
+              ExportRows& rows) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(temp.c_str(), "wb"), &std::fclose);
   if (!f) throw OutputError(target + ": cannot create: " + std::strerror(errno));
   std::string text;
@@ -169,26 +204,30 @@ void WriteCsv(const std::string& temp, const std::string& target, const SignalsR
     for (size_t c = 0; c < s.channel_names.size(); ++c) text += "," + Label(s, c, qualified);
   }
   text += "\n";
+  // The shortest text that reads back as the same double (std::to_chars; %.17g would also
+  // round-trip, with up to two more digits a value).
   char buf[32];
-  for (int64_t i = 0; i < r.rows; ++i) {
-    const double t = static_cast<double>(r.first_sample + i) / r.fs;
-    auto put = [&](double v) {
-      auto res = std::to_chars(buf, buf + sizeof buf, v);
-      text.append(buf, res.ptr);
-    };
-    put(t);
-    for (const Eigen::MatrixXd& m : data) {
-      for (Eigen::Index c = 0; c < m.cols(); ++c) {
-        text += ',';
-        put(m(i, c));
+  auto put = [&](double v) {
+    auto res = std::to_chars(buf, buf + sizeof buf, v);
+    text.append(buf, res.ptr);
+  };
+  std::vector<Eigen::MatrixXd> data;
+  for (int64_t k0 = 0; k0 < rows.rows(); k0 += rows.block_rows()) {
+    const int64_t n = std::min(rows.block_rows(), rows.rows() - k0);
+    rows.Read(k0, n, &data);
+    for (int64_t i = 0; i < n; ++i) {
+      put(static_cast<double>(r.first_sample + k0 + i) / r.fs);
+      for (const Eigen::MatrixXd& m : data) {
+        for (Eigen::Index c = 0; c < m.cols(); ++c) {
+          text += ',';
+          put(m(i, c));
+        }
       }
+      text += '\n';
     }
-    text += '\n';
-    if (text.size() > (size_t{1} << 20) || i + 1 == r.rows) {
-      if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
-        throw OutputError(target + ": write failed: " + std::strerror(errno));
-      text.clear();
-    }
+    if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
+      throw OutputError(target + ": write failed: " + std::strerror(errno));
+    text.clear();
   }
   std::FILE* raw = f.release();
   if (std::fclose(raw) != 0) throw OutputError(target + ": write failed: " + std::strerror(errno));
@@ -212,15 +251,22 @@ std::string WavComment(const SignalsResult& r) {
 }
 
 void WriteWav(const std::string& temp, const std::string& target, const SignalsResult& r,
-              const Eigen::MatrixXd& data) {
+              ExportRows& rows) {
   const ExportedSignal& s = r.signals[0];
   const WavSubtype sub = r.wav_subtype.value_or(WavSubtype::kFloat);
+  const auto c = static_cast<Eigen::Index>(s.channel_names.size());
+  // RIFF sizes are 32-bit: data of 4 GB or more goes into RF64 (EBU Tech 3306), which
+  // libsndfile and vibiso ingest read the same way.
+  const int bytes = sub == WavSubtype::kPcm16 ? 2 : sub == WavSubtype::kPcm24 ? 3 : 4;
+  const bool rf64 =
+      static_cast<double>(rows.rows()) * static_cast<double>(c) * bytes > 4294967295.0 - (1 << 20);
   SF_INFO info{};
   info.samplerate = static_cast<int>(std::lround(r.fs));
-  info.channels = static_cast<int>(data.cols());
-  info.format = SF_FORMAT_WAV | (sub == WavSubtype::kFloat   ? SF_FORMAT_FLOAT
-                                 : sub == WavSubtype::kPcm24 ? SF_FORMAT_PCM_24
-                                                             : SF_FORMAT_PCM_16);
+  info.channels = static_cast<int>(c);
+  info.format =
+      (rf64 ? SF_FORMAT_RF64 : SF_FORMAT_WAV) | (sub == WavSubtype::kFloat   ? SF_FORMAT_FLOAT
+                                                 : sub == WavSubtype::kPcm24 ? SF_FORMAT_PCM_24
+                                                                             : SF_FORMAT_PCM_16);
   SNDFILE* raw = sf_open(temp.c_str(), SFM_WRITE, &info);
   if (!raw) throw OutputError(target + ": libsndfile cannot create it: " + sf_strerror(nullptr));
   std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf(raw, &sf_close);
@@ -239,15 +285,15 @@ void WriteWav(const std::string& temp, const std::string& target, const SignalsR
   const int bits = Bits(sub);
   if (bits > 0) sf_command(sf.get(), SFC_SET_NORM_DOUBLE, nullptr, SF_FALSE);
   const double codes = bits > 0 ? std::ldexp(1.0, bits - 1) : 1.0;
-  const Eigen::Index c = data.cols();
-  constexpr Eigen::Index kBlockFrames = 8192;
   std::vector<double> inter;
-  for (Eigen::Index k0 = 0; k0 < data.rows(); k0 += kBlockFrames) {
-    const Eigen::Index n = std::min(kBlockFrames, data.rows() - k0);
+  std::vector<Eigen::MatrixXd> data;
+  for (int64_t k0 = 0; k0 < rows.rows(); k0 += rows.block_rows()) {
+    const int64_t n = std::min(rows.block_rows(), rows.rows() - k0);
+    rows.Read(k0, n, &data);
     inter.resize(static_cast<size_t>(n * c));
     for (Eigen::Index k = 0; k < n; ++k) {
       for (Eigen::Index j = 0; j < c; ++j) {
-        double v = data(k0 + k, j) / s.full_scale[static_cast<size_t>(j)];
+        double v = data[0](k, j) / s.full_scale[static_cast<size_t>(j)];
         // PCM: the integer code, +full scale clamped to the largest code (the caller has
         // refused anything beyond full scale).
         if (bits > 0) v = std::clamp(std::nearbyint(v * codes), -codes, codes - 1.0);
@@ -347,7 +393,10 @@ class MatWriter {
 };
 
 void WriteMat(const std::string& temp, const std::string& target, SignalsResult& r,
-              const std::vector<Eigen::MatrixXd>& data) {
+              ExportRows& rows) {
+  // matio writes a variable whole: the rows are read at once (N x channels doubles).
+  std::vector<Eigen::MatrixXd> data;
+  rows.Read(0, rows.rows(), &data);
   MatWriter w(temp, target);
   r.mat_version = w.version();
   std::vector<std::string> names, channels, units;
@@ -610,6 +659,7 @@ SignalsResult Run(const SignalsOptions& o) {
                      std::string(ToString(r.format)) + ")");
   if (wav) r.wav_subtype = o.wav_subtype.value_or(WavSubtype::kFloat);
   if (o.signals.empty()) throw UsageError("--signals: empty; name at least one signal");
+  if (o.block_rows < 1) throw UsageError("block_rows must be >= 1");
   for (size_t i = 0; i < o.signals.size(); ++i) {
     FindSignalKind(o.signals[i]);
     for (size_t j = 0; j < i; ++j) {
@@ -787,21 +837,29 @@ SignalsResult Run(const SignalsOptions& o) {
   r.first_sample = first;
   r.rows = last - first;
 
-  std::vector<Eigen::MatrixXd> data;
+  std::vector<std::vector<int>> columns;
+  for (const ExportedSignal& e : r.signals) columns.push_back(e.columns);
+  ExportRows rows(std::move(sets), std::move(columns), first, r.rows, o.block_rows);
+  // First pass: the peak of every channel (the default WAV scale, the clipping check, the
+  // summary) and where it is; NaN/Inf refused.
+  std::vector<std::vector<int64_t>> peak_at(r.signals.size());
   {
-    Eigen::MatrixXd block;
-    std::vector<double> buf;
-    for (size_t i = 0; i < sets.size(); ++i) {
-      sets[i].ReadRows(first, r.rows, &block, &buf);
-      ExportedSignal& e = r.signals[i];
-      Eigen::MatrixXd m(r.rows, static_cast<Eigen::Index>(e.columns.size()));
-      for (size_t c = 0; c < e.columns.size(); ++c) {
-        m.col(static_cast<Eigen::Index>(c)) = block.col(e.columns[c]);
-        e.peak.push_back(m.col(static_cast<Eigen::Index>(c)).cwiseAbs().maxCoeff());
+    std::vector<Eigen::MatrixXd> data;
+    for (auto& e : r.signals) e.peak.assign(e.columns.size(), 0.0);
+    for (size_t i = 0; i < r.signals.size(); ++i) peak_at[i].assign(r.signals[i].columns.size(), 0);
+    for (int64_t k0 = 0; k0 < r.rows; k0 += o.block_rows) {
+      const int64_t count = std::min(o.block_rows, r.rows - k0);
+      rows.Read(k0, count, &data);
+      for (size_t i = 0; i < data.size(); ++i) {
+        for (Eigen::Index c = 0; c < data[i].cols(); ++c) {
+          Eigen::Index at = 0;
+          const double p = data[i].col(c).cwiseAbs().maxCoeff(&at);
+          if (p > r.signals[i].peak[static_cast<size_t>(c)]) {
+            r.signals[i].peak[static_cast<size_t>(c)] = p;
+            peak_at[i][static_cast<size_t>(c)] = first + k0 + at;
+          }
+        }
       }
-      if (!m.allFinite())
-        throw InputError(sets[i].Where() + ": holds NaN or Inf in the exported rows");
-      data.push_back(std::move(m));
     }
   }
   r.input_sha256 = Sha256File(path);
@@ -819,15 +877,10 @@ SignalsResult Run(const SignalsOptions& o) {
                              : o.full_scale.size() == 1 ? o.full_scale[0]
                                                         : o.full_scale[i]);
       if (e.peak[i] > e.full_scale[i]) {
-        const Eigen::Index k = [&] {
-          Eigen::Index at = 0;
-          data[0].col(static_cast<Eigen::Index>(i)).cwiseAbs().maxCoeff(&at);
-          return at;
-        }();
-        const std::string what = "channel " + e.channel_names[i] + " reaches " +
-                                 ShortNumber(e.peak[i]) + " " + e.units[i] +
-                                 " at t = " + ShortNumber(static_cast<double>(first + k) / r.fs) +
-                                 " s, beyond --full-scale " + ShortNumber(e.full_scale[i]);
+        const std::string what =
+            "channel " + e.channel_names[i] + " reaches " + ShortNumber(e.peak[i]) + " " +
+            e.units[i] + " at t = " + ShortNumber(static_cast<double>(peak_at[0][i]) / r.fs) +
+            " s, beyond --full-scale " + ShortNumber(e.full_scale[i]);
         if (pcm) {
           throw UsageError(path + ": " + what + "; " + ToString(*r.wav_subtype) +
                            " would clip it (raise --full-scale or use --wav-subtype float)");
@@ -845,15 +898,15 @@ SignalsResult Run(const SignalsOptions& o) {
   AtomicOutput main(o.output, {path});
   switch (r.format) {
     case SignalFormat::kCsv:
-      WriteCsv(main.temp_path(), o.output, r, data);
+      WriteCsv(main.temp_path(), o.output, r, rows);
       main.Commit();
       break;
     case SignalFormat::kMat:
-      WriteMat(main.temp_path(), o.output, r, data);
+      WriteMat(main.temp_path(), o.output, r, rows);
       main.Commit();
       break;
     case SignalFormat::kWav: {
-      WriteWav(main.temp_path(), o.output, r, data[0]);
+      WriteWav(main.temp_path(), o.output, r, rows);
       AtomicOutput side(outputs[1], {path});
       WriteText(side.temp_path(), outputs[1], SidecarJson(r, o.command_line).dump(2) + "\n");
       side.Commit();

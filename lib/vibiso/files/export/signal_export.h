@@ -86,6 +86,10 @@ struct SignalsOptions {
   std::vector<double> full_scale;
   bool allow_diverged = false;  // --allow-diverged: export a diverged replay too
   std::string command_line;     // for the WAV software field and the sidecar
+  // Rows per block read and written, >= 1: CSV and WAV stream in blocks, so memory stays at
+  // about block_rows x channels doubles however long the record (.mat holds the rows whole:
+  // matio writes a variable at once). Tests use small blocks.
+  int64_t block_rows = 65536;
 };
 
 // Where a --period export sits in the record, and what playing it back means.
