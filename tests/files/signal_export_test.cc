@@ -481,6 +481,16 @@ TEST(ExportSignalsTest, LogsHaveDriveSensorsAndReferenceOnly) {
   EXPECT_EQ(r.schema, "vibiso.log");
   EXPECT_TRUE(
       testing::BitEqual(testing::StrtodTable(dir.File("s.csv"), 1).col(1), log.y.data.col(1)));
+  // A name with a comma is quoted, so the header keeps one field per column.
+  log.y.names[0] = "acc,1";
+  WriteLog(log, dir.File("log2.h5"));
+  o = Options(dir.File("log2.h5"), dir.File("q.csv"));
+  o.signals = {"sensors"};
+  ExportSignals(o);
+  const std::string text = testing::ReadText(dir.File("q.csv"));
+  EXPECT_EQ(text.substr(0, text.find('\n')), "time [s],\"acc,1 [g]\",acc2 [g]");
+  o = Options(dir.File("log.h5"), dir.File("s.csv"));
+  o.signals = {"sensors"};
   for (const char* s : {"uncontrolled", "command"}) {
     o.signals = {s};
     testing::ExpectErrorNaming([&] { ExportSignals(o); }, ErrorKind::kUsage, s, "replay files");

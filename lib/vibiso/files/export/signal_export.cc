@@ -139,8 +139,15 @@ std::string Join(const std::vector<std::string>& v, const std::string& sep) {
   return s;
 }
 
+// A CSV header field: "name [unit]", quoted (RFC 4180, inner quotes doubled) when a name or
+// unit holds a comma, quote or line break, so the header keeps one field per column.
 std::string Label(const ExportedSignal& s, size_t c, bool qualified) {
-  return (qualified ? s.name + ":" : "") + s.channel_names[c] + " [" + s.units[c] + "]";
+  const std::string text =
+      (qualified ? s.name + ":" : "") + s.channel_names[c] + " [" + s.units[c] + "]";
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char ch : text) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
 }
 
 // The exported rows of every selected signal, read block by block from the input datasets.
