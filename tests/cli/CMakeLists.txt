@@ -1,7 +1,8 @@
 # End-to-end tests of the vibiso binary: each script gets the binary and the source tree (and
 # any helper it needs), works in its own scratch directory, and fails on any unexpected exit
 # code, message or file.
-foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines report lines export)
+foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines report lines export
+    recorded)
   set(extra_args)
   if(cmd STREQUAL "info")
     set(extra_args $<TARGET_FILE:files_write_sample_log>)

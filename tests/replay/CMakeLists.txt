@@ -1,6 +1,7 @@
 vibiso_test(NAME replay_test
   SOURCES metrics_test.cc closed_loop_test.cc repetition_metrics_test.cc
-          uncontrolled_record_test.cc batch_metrics_test.cc
+          uncontrolled_record_test.cc batch_metrics_test.cc model_error_test.cc
+          clip_repair_test.cc
   LIBS vibiso::replay vibiso::control vibiso::plant)
 # The section 4 comparison shares one expensive set-up (two simulations, an identification, six
 # replays) between its tests, so it runs as one CTest entry rather than one process per test.

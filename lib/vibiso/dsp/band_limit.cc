@@ -69,18 +69,29 @@ void ButterworthZeroPhase(double lo_hz, double hi_hz, double fs, int order,
   CheckBand(lo_hz, hi_hz, fs, order, option, &high, &low);
   const Eigen::Index n = x.rows();
   if (n == 0 || (!high && !low)) return;
-  // Odd extension by P samples at each end (x(-i) = 2 x(0) - x(i)): the record continues with
-  // its value and slope, so an oscillation or a ramp at an edge does not look like a step.
+  // The least-squares line of each channel is taken out first (a high-pass of order >= 2 removes
+  // it exactly, a low-pass keeps it) and the rest is extended by P samples at each end as its
+  // mirror image (r(-i) = r(i)): an offset or a drift then leaves no step at the edges, and an
+  // oscillation none in its level either (an odd extension, 2 r(0) - r(i), would shift a tone's
+  // mean by twice its edge value).
   const double slowest = high ? lo_hz : hi_hz;
   const Eigen::Index pad = std::min<Eigen::Index>(
       n - 1, static_cast<Eigen::Index>(std::ceil(kPadPeriods * fs / slowest)));
   Eigen::VectorXd ext(n + 2 * pad);
   const Eigen::Ref<Eigen::VectorXd> view(ext);  // Pass takes its column by value: a view
+  const double centre = 0.5 * static_cast<double>(n - 1);
+  double sxx = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) sxx += (k - centre) * (k - centre);
   for (Eigen::Index c = 0; c < x.cols(); ++c) {
-    ext.segment(pad, n) = x.col(c);
+    const double mean = x.col(c).mean();
+    double sxy = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) sxy += (k - centre) * (x(k, c) - mean);
+    const double slope = sxx > 0.0 ? sxy / sxx : 0.0;
+    auto line = [&](Eigen::Index k) { return mean + slope * (static_cast<double>(k) - centre); };
+    for (Eigen::Index k = 0; k < n; ++k) ext(pad + k) = x(k, c) - line(k);
     for (Eigen::Index i = 1; i <= pad; ++i) {
-      ext(pad - i) = 2.0 * x(0, c) - x(i, c);
-      ext(pad + n - 1 + i) = 2.0 * x(n - 1, c) - x(n - 1 - i, c);
+      ext(pad - i) = ext(pad + i);
+      ext(pad + n - 1 + i) = ext(pad + n - 1 - i);
     }
     for (int edge = 0; edge < 2; ++edge) {
       const bool is_high = edge == 0;
@@ -91,7 +102,7 @@ void ButterworthZeroPhase(double lo_hz, double hi_hz, double fs, int order,
         Pass(s, view, ext.size(), /*backward=*/true);
       }
     }
-    x.col(c) = ext.segment(pad, n);
+    for (Eigen::Index k = 0; k < n; ++k) x(k, c) = ext(pad + k) + (high ? 0.0 : line(k));
   }
 }
 

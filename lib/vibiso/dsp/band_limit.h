@@ -13,11 +13,12 @@
 // and the low-pass likewise with the ratio inverted. With n = 8 the band edge is sharp (-0.5 dB
 // at 1.2 lo, -96 dB at lo / 2) while the impulse response still dies out within a few periods of
 // lo: unlike a DFT brick wall, whose 1/t tails carry an edge discontinuity (an offset or
-// low-frequency content at the record's ends) across the whole record. Each channel is extended
-// at both ends by odd reflection over 4 periods of the slowest edge (x(-i) = 2 x(0) - x(i), as
-// scipy's filtfilt pads), and each section starts from its steady state for a constant equal to
-// the extended channel's first (last) sample: a record that starts on an offset, a ramp or in the
-// middle of a tone has no start-up or end transient worth the name.
+// low-frequency content at the record's ends) across the whole record. Edges: each channel's
+// least-squares line is taken out (the high-pass removes it exactly; a low-pass alone adds it
+// back), the rest is extended at both ends by its mirror image over 4 periods of the slowest
+// edge (r(-i) = r(i)), and each section starts from its steady state for a constant equal to the
+// extended channel's first (last) sample: a record that starts on an offset, a drift or in the
+// middle of a tone gets no start-up or end transient from the filter.
 //
 // Cost: per section 5 multiply-adds per sample per pass; one scratch vector of N + 8 fs / fc.
 #pragma once

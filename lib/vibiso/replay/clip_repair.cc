@@ -21,6 +21,7 @@ constexpr Index kFillRunMultiple = 4;
 constexpr Index kFillSamplesNoTone = 8;
 // Unclipped samples per fitted parameter below which a run is left as it is.
 constexpr Index kFillSamplesPerParameter = 4;
+constexpr int kFillMaxWidening = 8;
 
 }  // namespace
 
@@ -77,11 +78,18 @@ void FillClippedRuns(std::vector<ClippedRun>* runs, const std::vector<double>& t
     Index w = lowest > 0.0 ? static_cast<Index>(std::ceil(kFillPeriods * fs / lowest))
                            : kFillSamplesNoTone;
     w = std::max(w, kFillRunMultiple * len);
-    const Index b = std::max<Index>(0, r.begin - w), e = std::min(n, r.end + w);
     const auto& mask = clipped[static_cast<std::size_t>(r.channel)];
     std::vector<Index> rows;
-    for (Index k = b; k < e; ++k) {
-      if (!mask[static_cast<std::size_t>(k)]) rows.push_back(k);
+    // Near the record's ends the window is short on one side: widen it (up to kFillMaxWidening
+    // times) until it holds enough unclipped samples.
+    for (int widen = 1; widen <= kFillMaxWidening; widen *= 2) {
+      const Index b = std::max<Index>(0, r.begin - widen * w);
+      const Index e = std::min(n, r.end + widen * w);
+      rows.clear();
+      for (Index k = b; k < e; ++k) {
+        if (!mask[static_cast<std::size_t>(k)]) rows.push_back(k);
+      }
+      if (static_cast<Index>(rows.size()) >= kFillSamplesPerParameter * params) break;
     }
     if (static_cast<Index>(rows.size()) < kFillSamplesPerParameter * params) continue;
     auto regressors = [&](Index k, auto&& phi) {

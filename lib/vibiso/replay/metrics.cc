@@ -746,8 +746,9 @@ std::string AttenuationReport::BriefReport() const {
   o << " to within " << Num(convergence_margin_db) << " dB of the final level (mean square from "
     << Fixed(final_span_start_s, 2) << " s to the end)\n";
   if (model_error.estimated) {
-    o << "Model error on the excitation: " << Sci(model_error.overall_total_rms) << " RMS, "
-      << Sci(model_error.overall_band_rms)
+    const std::string unit = steady.overall.unit.empty() ? "" : " " + steady.overall.unit;
+    o << "Model error on the excitation: " << Sci(model_error.overall_total_rms) << unit << " RMS, "
+      << Sci(model_error.overall_band_rms) << unit
       << " in the band = " << Fixed(100.0 * model_error.share_of_residual, 1)
       << " % of the controlled residual's mean square there\n";
   }

@@ -186,13 +186,16 @@ double TrustedBandLow(const ModelErrorSpectrum& s, double lo_min_hz, double hi_h
     suffix_error[static_cast<std::size_t>(j)] = error;
     suffix_record[static_cast<std::size_t>(j)] = record;
   }
+  bool first = true;
   for (Index j = 0; j < bins; ++j) {
     const double f = s.frequency_hz(j);
     if (f < lo_min_hz) continue;
     if (f >= hi_hz) break;
     const double e = suffix_error[static_cast<std::size_t>(j)];
     const double rest = suffix_record[static_cast<std::size_t>(j)] - e;
-    if (e <= max_share * rest) return j == 0 ? lo_min_hz : std::max(lo_min_hz, f);
+    // Already the first candidate passes: nothing dominates above lo_min_hz.
+    if (e <= max_share * rest) return first ? lo_min_hz : f;
+    first = false;
   }
   return hi_hz;
 }

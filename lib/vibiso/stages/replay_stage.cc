@@ -285,9 +285,11 @@ std::pair<double, double> ChooseBand(const ReplayRequest& q, const Log& log,
         const Eigen::VectorXd record_below = BandPower(me, me.record_psd, default_lo, edge, true);
         if (below.sum() > kLoopLowCutShare * record_below.sum()) {
           y0 -= BelowEdge(y0, in.tone_hz, fs, edge);
-          notes->push_back("recorded log: the model error is " +
-                           ShortNumber(100.0 * below.sum() / record_below.sum(), 3) +
-                           " % of the uncontrolled record below " + ShortNumber(edge, 3) +
+          // The estimate is biased up by about r / K of the rest: above 100 % reads "all of it".
+          const double share = std::min(1.0, below.sum() / record_below.sum());
+          notes->push_back("recorded log: the model error is about " +
+                           ShortNumber(100.0 * share, 2) + " % of the uncontrolled record below " +
+                           ShortNumber(edge, 3) +
                            " Hz, so the loop runs on the record less its content there (--band "
                            "LO: keeps it)");
         }
