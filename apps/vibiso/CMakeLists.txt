@@ -9,6 +9,8 @@ add_executable(vibiso
   cmd_lqff.cc
   cmd_report.cc
   cmd_lines.cc
+  cmd_export.cc
+  cmd_export_controller.cc
 )
 vibiso_use_pch(vibiso LIB)
 target_link_libraries(vibiso PRIVATE

@@ -94,5 +94,8 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags);
 void RegisterLqff(CLI::App& app, GlobalFlags& flags);
 void RegisterReport(CLI::App& app, GlobalFlags& flags);
 void RegisterLines(CLI::App& app, GlobalFlags& flags);
+// `export` and its subcommands; RegisterExportController adds `controller` to the export app.
+void RegisterExport(CLI::App& app, GlobalFlags& flags);
+void RegisterExportController(CLI::App& export_app, GlobalFlags& flags);
 
 }  // namespace vibiso::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterReport(app, flags);
   vibiso::cli::RegisterInfo(app, flags);
   vibiso::cli::RegisterLines(app, flags);
+  vibiso::cli::RegisterExport(app, flags);
 
   try {
     app.parse(argc, argv);

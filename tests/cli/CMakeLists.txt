@@ -1,10 +1,13 @@
 # End-to-end tests of the vibiso binary: each script gets the binary and the source tree (and
 # any helper it needs), works in its own scratch directory, and fails on any unexpected exit
 # code, message or file.
-foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines report lines)
+foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines report lines
+    export_controller)
   set(extra_args)
   if(cmd STREQUAL "info")
     set(extra_args $<TARGET_FILE:files_write_sample_log>)
+  elseif(cmd STREQUAL "export_controller")
+    set(extra_args ${CMAKE_C_COMPILER})  # compiles the generated C
   endif()
   add_test(NAME cli_${cmd}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_test.sh $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR}

@@ -13,3 +13,9 @@ vibiso_test(NAME files_test
 add_executable(files_write_sample_log write_sample_log.cc)
 target_link_libraries(files_write_sample_log PRIVATE vibiso::files)
 vibiso_use_pch(files_write_sample_log TEST)
+# The controller export (files/export/): the generated C is compiled with the project's C
+# compiler and run beside the library controller.
+vibiso_test(NAME files_export_test
+  SOURCES export/controller_export_test.cc
+  LIBS vibiso::files vibiso::control vibiso::dsp vibiso::ident)
+target_compile_definitions(files_export_test PRIVATE VIBISO_C_COMPILER="${CMAKE_C_COMPILER}")

@@ -4,6 +4,7 @@
 #     replay_file, on hdf5_util; file_info describes any of them
 #   ingest/: recorded CSV/.dat, .mat and WAV into a log
 #   study files: toml_tree (checked TOML reading), scenario_file
+#   export/: a feedforward design as JSON (controller_json) or portable C99 (controller_c)
 #   atomic_output (temporary beside the target, renamed when complete), checksum (SHA-256)
 vibiso_module(files
   atomic_output.cc
@@ -22,6 +23,8 @@ vibiso_module(files
   ingest/mat_reader.cc
   ingest/wav_reader.cc
   ingest/ingest.cc
+  export/controller_json.cc
+  export/controller_c.cc
 )
 target_link_libraries(vibiso_files
   PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario vibiso::replay

@@ -11,6 +11,7 @@ vibiso_module(stages
   replay_stage.cc
   report_stage.cc
   lines_stage.cc
+  export_controller_stage.cc
 )
 target_link_libraries(vibiso_stages
   PUBLIC vibiso::core vibiso::files vibiso::report nlohmann_json::nlohmann_json

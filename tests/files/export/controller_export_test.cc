@@ -1,0 +1,460 @@
+// The C export (files/export/controller_c.h): for each supported method the generated code
+// compiles with the system C compiler (-std=c99 -Wall -Wextra -Werror -pedantic) and, fed the
+// record of a short closed loop run with the library controller, reproduces the library's
+// commands sample by sample; a perturbed coefficient breaks the agreement. Also the JSON export
+// (controller_json.h) and the refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.h"
+#include "vibiso/control/feedforward_design.h"
+#include "vibiso/core/error.h"
+#include "vibiso/dsp/fir.h"
+#include "vibiso/files/export/controller_c.h"
+#include "vibiso/files/export/controller_json.h"
+
+#ifndef VIBISO_C_COMPILER
+#define VIBISO_C_COMPILER "cc"
+#endif
+
+namespace vibiso {
+namespace {
+
+using testing::ExpectErrorNaming;
+using testing::ScratchDir;
+
+// Double: the generated code does the library's arithmetic in the library's order except for
+// the summation order inside the matrix products (Eigen vectorises) and, for fdcb, an FFT or QR
+// replaced by the same sums; rounding differences of ~1e-16 relative grow through the RLS or
+// LMS recursion to well below 1e-9 of the command's scale over a few thousand samples.
+constexpr double kExportDoubleAgreement = 1e-9;
+// Float: 24-bit arithmetic (eps 6e-8) through the same recursions over 2000 samples: measured
+// 1e-7 .. 4e-6 here (the RLS methods lose most, through H P H^T); 1e-4 leaves a margin of 25.
+constexpr double kExportFloatAgreement = 1e-4;
+// A coefficient perturbed by 1e-3 relative must move the commands by far more than the
+// double agreement.
+constexpr double kExportPerturbedAtLeast = 1e-6;
+// The closed loops clip the commands at these limits (actuator units, a little below each
+// loop's largest command), so that some u_applied(k) differ from u(k) and the generated code
+// must use the applied ones as the library does.
+constexpr double kExportClipLimit = 1.0;
+constexpr double kExportBasisClipLimit = 0.8;
+constexpr double kExportLmsClipLimit = 0.4;
+
+struct Record {
+  Eigen::MatrixXd x, y, u_applied, u;  // N x r, N x q, N x m, N x m (the library's commands)
+};
+
+Eigen::MatrixXd Normal(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
+  std::mt19937_64 g(seed);
+  return scale * testing::RandomNormal(r, c, g);
+}
+
+FeedforwardDesign Base(Eigen::Index q, Eigen::Index m) {
+  FeedforwardDesign d;
+  d.fs = 1000.0;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    d.actuator_names.push_back("u" + std::to_string(i + 1));
+    d.actuator_units.push_back("V");
+  }
+  for (Eigen::Index i = 0; i < q; ++i) {
+    d.sensor_names.push_back("y" + std::to_string(i + 1));
+    d.sensor_units.push_back("m/s^2");
+  }
+  d.model_method = "clearbox";
+  return d;
+}
+
+// A stable ARX of order 2: q = 2 sensors, m = 2 actuators.
+ArxModel SmallArx() {
+  ArxModel a;
+  a.dt = 1e-3;
+  a.alpha = {0.5 * Eigen::MatrixXd::Identity(2, 2) + Normal(2, 2, 1, 0.05),
+             -0.2 * Eigen::MatrixXd::Identity(2, 2) + Normal(2, 2, 2, 0.05)};
+  a.beta = {Eigen::MatrixXd::Identity(2, 2) + Normal(2, 2, 3, 0.2), Normal(2, 2, 4, 0.3)};
+  return a;
+}
+
+FirModel SmallFir(Eigen::Index q, Eigen::Index m, int taps, std::uint64_t seed) {
+  FirModel f;
+  f.dt = 1e-3;
+  for (int j = 0; j < taps; ++j) f.taps.push_back(Normal(q, m, seed + j, 1.0 / (1.0 + j)));
+  return f;
+}
+
+// Tones at the given frequencies on each of q channels, plus a little white noise.
+Eigen::MatrixXd Tones(Eigen::Index n, Eigen::Index q, const std::vector<double>& hz, double fs,
+                      std::uint64_t seed) {
+  Eigen::MatrixXd d = Normal(n, q, seed, 0.01);
+  for (Eigen::Index c = 0; c < q; ++c) {
+    for (std::size_t i = 0; i < hz.size(); ++i) {
+      const double a = 0.5 + 0.3 * static_cast<double>(c + i),
+                   ph = 0.7 * static_cast<double>(c + 2 * i);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        d(k, c) += a * std::cos(2.0 * M_PI * hz[i] / fs * static_cast<double>(k) + ph);
+      }
+    }
+  }
+  return d;
+}
+
+// The closed loop with the library controller: y(k) from the plant (an ARX driven by the
+// applied u(k-1), ... or an FIR with G_0 = 0) plus the disturbance; u_applied = u clipped at
+// +-limit (so the record also exercises u_applied != u).
+Record ClosedLoop(const FeedforwardDesign& design, const Eigen::MatrixXd& x,
+                  const Eigen::MatrixXd& disturbance, const ArxModel* arx, const FirModel* fir,
+                  double limit) {
+  auto c = MakeController(design);
+  const Eigen::Index n = disturbance.rows(), q = c->sensors(), m = c->actuators();
+  Record r;
+  r.x = x;
+  r.y = Eigen::MatrixXd::Zero(n, q);
+  r.u = Eigen::MatrixXd::Zero(n, m);
+  r.u_applied = Eigen::MatrixXd::Zero(n, m);
+  Eigen::VectorXd u(m), xk(std::max<Eigen::Index>(x.cols(), 0));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (x.cols() > 0) xk = x.row(k).transpose();
+    c->Command(xk, u);
+    r.u.row(k) = u.transpose();
+    r.u_applied.row(k) = u.cwiseMax(-limit).cwiseMin(limit).transpose();
+    Eigen::VectorXd y = disturbance.row(k).transpose();
+    if (arx != nullptr) {
+      for (int i = 0; i < arx->order(); ++i) {
+        if (k - 1 - i < 0) break;
+        y += arx->alpha[i] * r.y.row(k - 1 - i).transpose() +
+             arx->beta[i] * r.u_applied.row(k - 1 - i).transpose();
+      }
+    } else {
+      for (Eigen::Index j = 1; j < fir->length(); ++j) {
+        if (k - j < 0) break;
+        y += fir->taps[j] * r.u_applied.row(k - j).transpose();
+      }
+    }
+    r.y.row(k) = y.transpose();
+    c->Observe(y, r.u_applied.row(k).transpose());
+  }
+  return r;
+}
+
+// Reads x, y, u_applied for each sample from in.bin (doubles), writes u (doubles) to out.bin.
+std::string Driver(const std::string& p) {
+  std::string up = p;
+  for (char& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  std::ostringstream d;
+  d << "#include <stdio.h>\n#include \"" << p << ".h\"\n"
+    << "int main(void) {\n"
+    << "  static " << p << "_state s;\n"
+    << "  " << p << "_real x[" << up << "_REFERENCES + 1], y[" << up << "_SENSORS], ua[" << up
+    << "_ACTUATORS], u[" << up << "_ACTUATORS];\n"
+    << "  double v;\n  int i;\n"
+    << "  FILE* in = fopen(\"in.bin\", \"rb\");\n  FILE* out = fopen(\"out.bin\", \"wb\");\n"
+    << "  if (!in || !out) return 2;\n"
+    << "  " << p << "_init(&s);\n"
+    << "  for (;;) {\n"
+    << "    for (i = 0; i < " << up << "_REFERENCES; ++i) {\n"
+    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      x[i] = (" << p
+    << "_real)v;\n    }\n"
+    << "    for (i = 0; i < " << up << "_SENSORS; ++i) {\n"
+    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      y[i] = (" << p
+    << "_real)v;\n    }\n"
+    << "    for (i = 0; i < " << up << "_ACTUATORS; ++i) {\n"
+    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      ua[i] = (" << p
+    << "_real)v;\n    }\n"
+    << "    " << p << "_command(&s, x, u);\n"
+    << "    for (i = 0; i < " << up << "_ACTUATORS; ++i) {\n"
+    << "      v = (double)u[i];\n      fwrite(&v, sizeof v, 1, out);\n    }\n"
+    << "    " << p << "_observe(&s, y, ua);\n"
+    << "  }\ndone:\n  fclose(in);\n  fclose(out);\n  return 0;\n}\n";
+  return d.str();
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+// Compiles the generated code with the driver and runs it on the record; the commands, N x m.
+// An empty matrix (and a test failure) when the compiler or the program fails.
+Eigen::MatrixXd RunGenerated(const GeneratedC& g, const std::string& prefix, const Record& r) {
+  ScratchDir dir;
+  WriteFile(dir.File(prefix + ".h"), g.header);
+  WriteFile(dir.File(prefix + ".c"), g.source);
+  WriteFile(dir.File("driver.c"), Driver(prefix));
+  {
+    std::ofstream in(dir.File("in.bin"), std::ios::binary);
+    for (Eigen::Index k = 0; k < r.y.rows(); ++k) {
+      auto put = [&in](double v) { in.write(reinterpret_cast<const char*>(&v), sizeof v); };
+      for (Eigen::Index i = 0; i < r.x.cols(); ++i) put(r.x(k, i));
+      for (Eigen::Index i = 0; i < r.y.cols(); ++i) put(r.y(k, i));
+      for (Eigen::Index i = 0; i < r.u_applied.cols(); ++i) put(r.u_applied(k, i));
+    }
+  }
+  const std::string d = dir.path().string();
+  const std::string compile = std::string("cd '") + d + "' && " + VIBISO_C_COMPILER +
+                              " -std=c99 -Wall -Wextra -Werror -pedantic -O2 -o run driver.c " +
+                              prefix + ".c -lm > cc.log 2>&1";
+  if (std::system(compile.c_str()) != 0) {
+    std::ifstream log(dir.File("cc.log"));
+    std::stringstream text;
+    text << log.rdbuf();
+    ADD_FAILURE() << "the generated C does not compile:\n" << text.str();
+    return {};
+  }
+  if (std::system((std::string("cd '") + d + "' && ./run").c_str()) != 0) {
+    ADD_FAILURE() << "the generated program failed";
+    return {};
+  }
+  std::ifstream out(dir.File("out.bin"), std::ios::binary);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(r.u.rows(), r.u.cols());
+  for (Eigen::Index k = 0; k < u.rows(); ++k) {
+    for (Eigen::Index a = 0; a < u.cols(); ++a) {
+      double v = 0.0;
+      out.read(reinterpret_cast<char*>(&v), sizeof v);
+      u(k, a) = v;
+    }
+  }
+  if (!out) ADD_FAILURE() << "the generated program wrote too few commands";
+  return u;
+}
+
+// Largest |u_c - u_lib| relative to max(1, max |u_lib|).
+double Disagreement(const Eigen::MatrixXd& c, const Eigen::MatrixXd& lib) {
+  if (c.size() == 0) return INFINITY;
+  return (c - lib).cwiseAbs().maxCoeff() / std::max(1.0, lib.cwiseAbs().maxCoeff());
+}
+
+// The generated source with the first entry of array `name` scaled by 1 + 1e-3.
+std::string Perturbed(const std::string& source, const std::string& name) {
+  const std::size_t at = source.find(" " + name + "[");
+  EXPECT_NE(at, std::string::npos) << name;
+  if (at == std::string::npos) return source;
+  const std::size_t open = source.find('{', at);
+  std::size_t begin = source.find_first_not_of(" \n", open + 1);
+  std::size_t end = source.find_first_of(",\n}", begin);
+  std::string literal = source.substr(begin, end - begin);
+  const bool is_float = !literal.empty() && literal.back() == 'f';
+  if (is_float) literal.pop_back();
+  double v = std::stod(literal);
+  if (v == 0.0) v = 1e-3;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v * (1.0 + 1e-3));
+  std::string replacement =
+      std::string(buf) + (std::string(buf).find_first_of(".e") == std::string::npos ? ".0" : "") +
+      (is_float ? "f" : "");
+  return source.substr(0, begin) + replacement + source.substr(end);
+}
+
+struct Case {
+  FeedforwardDesign design;
+  Record record;
+  std::string coefficient;  // an array of the generated code to perturb
+};
+
+Case SineCosineCase() {
+  Case c;
+  c.design = Base(2, 2);
+  SineCosineDesign& m = c.design.method_design.emplace<SineCosineDesign>();
+  m.disturbance_free = SmallArx();
+  m.options.frequencies_hz = {50.0, 120.0};
+  m.options.track = false;
+  m.options.rls.regularization = 1e-5;  // the ridge path too
+  const ArxModel arx = m.disturbance_free;
+  const Eigen::MatrixXd d = Tones(2000, 2, {50.0, 120.0}, 1000.0, 7);
+  c.record = ClosedLoop(c.design, Eigen::MatrixXd(2000, 0), d, &arx, nullptr, kExportClipLimit);
+  c.coefficient = "BETA";
+  return c;
+}
+
+Case AdaptiveBasisCase() {
+  Case c;
+  c.design = Base(2, 2);
+  AdaptiveBasisDesign& m = c.design.method_design.emplace<AdaptiveBasisDesign>();
+  m.disturbance_free = SmallArx();
+  m.options.frequencies = 1;  // N = 3, delays 1 2 4
+  const ArxModel arx = m.disturbance_free;
+  const Eigen::MatrixXd d = Tones(2000, 2, {80.0}, 1000.0, 8);
+  c.record =
+      ClosedLoop(c.design, Eigen::MatrixXd(2000, 0), d, &arx, nullptr, kExportBasisClipLimit);
+  c.coefficient = "ALPHA";
+  return c;
+}
+
+Case MeLmsCase(bool normalized) {
+  Case c;
+  c.design = Base(2, 2);
+  MeLmsDesign& m = c.design.method_design.emplace<MeLmsDesign>();
+  m.plant_fir = SmallFir(2, 2, 6, 20);
+  m.plant_fir.taps[0].setZero();  // no feedthrough: y(k) needs u only up to k - 1
+  m.options.taps = 8;
+  m.options.normalized = normalized;
+  m.options.leakage = normalized ? 0.0 : 1e-3;
+  m.mu = normalized ? 0.1 : 2e-3;
+  m.reference_names = {"x1"};
+  m.reference_units = {"N"};
+  const FirModel plant = m.plant_fir;
+  const Eigen::MatrixXd x = Tones(2000, 1, {60.0}, 1000.0, 9);
+  Eigen::MatrixXd d = 0.8 * x * Eigen::RowVector2d(1.0, -0.6);
+  for (Eigen::Index k = 3; k < d.rows(); ++k)
+    d.row(k) += 0.3 * x.row(k - 3) * Eigen::RowVector2d(0.2, 1.0);
+  c.record = ClosedLoop(c.design, x, d, nullptr, &plant, kExportLmsClipLimit);
+  c.coefficient = "MODEL";
+  return c;
+}
+
+Case FdcbCase(bool synchronous) {
+  Case c;
+  c.design = Base(2, 2);
+  FrequencyDomainClearBoxDesign& m =
+      c.design.method_design.emplace<FrequencyDomainClearBoxDesign>();
+  const FirModel plant = SmallFir(2, 2, 5, 30);
+  FirModel causal = plant;
+  causal.taps[0].setZero();
+  // One tone on the synchronous path (the generated arrays of one entry), two on the other.
+  m.options.frequencies_hz =
+      synchronous ? std::vector<double>{50.0} : std::vector<double>{52.3, 131.7};
+  m.options.batch = synchronous ? 40 : 60;
+  m.options.settle = 10;
+  m.options.learning.gain = 0.6;
+  m.options.learning.law = LearningLaw::kSvd;
+  for (double f : m.options.frequencies_hz)
+    m.plant_response.push_back(FirFrequencyResponse(causal, f));
+  const Eigen::MatrixXd d = Tones(2000, 2, m.options.frequencies_hz, 1000.0, 10);
+  c.record = ClosedLoop(c.design, Eigen::MatrixXd(2000, 0), d, nullptr, &causal, kExportClipLimit);
+  c.coefficient = "L_RE";
+  return c;
+}
+
+void ExpectReproduces(const Case& c, const std::string& prefix) {
+  CExportOptions o;
+  o.name = prefix;
+  o.header_name = prefix + ".h";
+  const GeneratedC g = GenerateControllerC(c.design, o);
+  // Non-trivial: the commands move, some are clipped, and the loop reduced the error.
+  ASSERT_GT(c.record.u.cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_GT((c.record.u - c.record.u_applied).cwiseAbs().maxCoeff(), 0.0)
+      << "no command was clipped: the record does not exercise u_applied != u";
+  const Eigen::Index n = c.record.y.rows();
+  EXPECT_LT(c.record.y.bottomRows(200).squaredNorm(), c.record.y.topRows(200).squaredNorm())
+      << "the closed loop did not reduce the error";
+  const Eigen::MatrixXd u = RunGenerated(g, prefix, c.record);
+  const double agreement = Disagreement(u, c.record.u);
+  EXPECT_LT(agreement, kExportDoubleAgreement) << "double, " << n << " samples";
+  std::printf("[ %s ] max |u| %.3g, clipped samples %lld\n", prefix.c_str(),
+              c.record.u.cwiseAbs().maxCoeff(),
+              static_cast<long long>(((c.record.u - c.record.u_applied).array() != 0.0).count()));
+  std::printf("[ %s ] double: max |u_c - u_lib| / max(1, max |u_lib|) = %.3g over %lld samples\n",
+              prefix.c_str(), agreement, static_cast<long long>(n));
+
+  GeneratedC bad = g;
+  bad.source = Perturbed(g.source, c.coefficient);
+  EXPECT_GT(Disagreement(RunGenerated(bad, prefix, c.record), c.record.u), kExportPerturbedAtLeast)
+      << "perturbing " << c.coefficient << " did not change the commands";
+
+  o.precision = CPrecision::kFloat;
+  const GeneratedC gf = GenerateControllerC(c.design, o);
+  const double float_agreement = Disagreement(RunGenerated(gf, prefix, c.record), c.record.u);
+  EXPECT_LT(float_agreement, kExportFloatAgreement) << "float";
+  std::printf("[ %s ] float: %.3g\n", prefix.c_str(), float_agreement);
+}
+
+TEST(ControllerC, SineCosineReproducesTheLibrary) { ExpectReproduces(SineCosineCase(), "sc"); }
+TEST(ControllerC, AdaptiveBasisReproducesTheLibrary) {
+  ExpectReproduces(AdaptiveBasisCase(), "ab");
+}
+TEST(ControllerC, MeLmsReproducesTheLibrary) { ExpectReproduces(MeLmsCase(false), "lms"); }
+TEST(ControllerC, NormalizedMeLmsReproducesTheLibrary) {
+  ExpectReproduces(MeLmsCase(true), "nlms");
+}
+TEST(ControllerC, SynchronousFdcbReproducesTheLibrary) { ExpectReproduces(FdcbCase(true), "fd"); }
+TEST(ControllerC, NonSynchronousFdcbReproducesTheLibrary) {
+  ExpectReproduces(FdcbCase(false), "fdn");
+}
+
+TEST(ControllerC, CostFiguresFollowTheSizes) {
+  // melms, no leakage, plain: L M J r + M r I + (L + 1) M r I = 4*6 + 2*8 + 3*16.
+  Case c = MeLmsCase(false);
+  std::get<MeLmsDesign>(c.design.method_design).options.leakage = 0.0;
+  const GeneratedC g = GenerateControllerC(c.design, {});
+  EXPECT_EQ(g.cost.per_sample.multiply_adds, 4 * 6 + 2 * 8 + 3 * 16);
+  EXPECT_EQ(g.cost.per_sample.divisions, 0);
+  // State: x_hist 2 max(I, J) r, v_hist 2 I L M r, w M r I doubles, two ints.
+  EXPECT_EQ(g.cost.state_bytes, 8 * (2 * 8 + 2 * 8 * 4 + 16) + 2 * 4);
+  EXPECT_EQ(g.cost.constant_bytes, 8 * 4 * 6);
+  EXPECT_NE(g.header.find(std::to_string(g.cost.per_sample.multiply_adds) + " multiply-adds"),
+            std::string::npos);
+  {
+    CExportOptions o;
+    o.precision = CPrecision::kFloat;
+    EXPECT_EQ(GenerateControllerC(c.design, o).cost.constant_bytes, 4 * 4 * 6);
+  }
+}
+
+TEST(ControllerC, RefusesWhatItDoesNotImplement) {
+  Case sc = SineCosineCase();
+  std::get<SineCosineDesign>(sc.design.method_design).options.track = true;
+  ExpectErrorNaming([&] { GenerateControllerC(sc.design, {}); }, ErrorKind::kUsage, "sincos.track");
+  Case fd = FdcbCase(true);
+  auto& o = std::get<FrequencyDomainClearBoxDesign>(fd.design.method_design).options;
+  o.allocation = CancellationAllocationRule::kYesNo;
+  o.u_max = Eigen::Vector2d(1.0, 1.0);
+  ExpectErrorNaming([&] { GenerateControllerC(fd.design, {}); }, ErrorKind::kUsage,
+                    "fdcb.allocation", "yesno");
+  Case lms = MeLmsCase(false);
+  auto& lo = std::get<MeLmsDesign>(lms.design.method_design).options;
+  lo.error_band_low_hz = 20.0;
+  lo.error_band_high_hz = 200.0;
+  ExpectErrorNaming([&] { GenerateControllerC(lms.design, {}); }, ErrorKind::kUsage,
+                    "melms.error_band");
+  FeedforwardDesign adj = Base(2, 2);
+  AdjointRcDesign& a = adj.method_design.emplace<AdjointRcDesign>();
+  a.plant_fir = SmallFir(2, 2, 4, 40);
+  ExpectErrorNaming([&] { GenerateControllerC(adj, {}); }, ErrorKind::kUsage,
+                    "C export supports sincos, basis, melms and fdcb");
+  CExportOptions bad;
+  bad.name = "2fast";
+  ExpectErrorNaming([&] { GenerateControllerC(lms.design, bad); }, ErrorKind::kUsage, "--name",
+                    "2fast");
+  EXPECT_FALSE(IsCIdentifier("static"));
+  EXPECT_FALSE(IsCIdentifier("a-b"));
+  EXPECT_TRUE(IsCIdentifier("rig_ctrl2"));
+}
+
+TEST(ControllerJson, HoldsTheCoefficientsUnitsAndProvenance) {
+  Case c = MeLmsCase(false);
+  c.design.provenance.command_line = "vibiso synthesize ...";
+  const nlohmann::json j = ControllerToJson(c.design, {"design.h5", "abc123"});
+  EXPECT_EQ(j["method"], "melms");
+  EXPECT_EQ(j["fs_hz"], 1000.0);
+  EXPECT_EQ(j["schema"]["design_schema"], "vibiso.ff");
+  EXPECT_EQ(j["actuators"][1]["name"], "u2");
+  EXPECT_EQ(j["sensors"][0]["unit"], "m/s^2");
+  EXPECT_EQ(j["references"][0]["unit"], "N");
+  EXPECT_EQ(j["provenance"]["source_sha256"], "abc123");
+  EXPECT_EQ(j["provenance"]["command_line"], "vibiso synthesize ...");
+  const auto& taps = j["design"]["plant_fir"]["taps"];
+  ASSERT_EQ(taps.size(), 6u);
+  EXPECT_EQ(taps[2]["unit"], "m/s^2/V");
+  EXPECT_EQ(taps[2]["data"][1][0].get<double>(),
+            std::get<MeLmsDesign>(c.design.method_design).plant_fir.taps[2](1, 0));
+  EXPECT_EQ(j["design"]["options"]["taps"], 8);
+  EXPECT_EQ(j["design"]["mu"], 2e-3);
+
+  Case f = FdcbCase(false);
+  const nlohmann::json jf = ControllerToJson(f.design, {"d.h5", ""});
+  const auto& g = std::get<FrequencyDomainClearBoxDesign>(f.design.method_design).plant_response;
+  EXPECT_EQ(jf["design"]["plant_response"][1]["imag"][0][1].get<double>(), g[1](0, 1).imag());
+  EXPECT_EQ(jf["design"]["plant_response"][1]["frequency_hz"], 131.7);
+  EXPECT_EQ(RatioUnit("m", "m"), "");
+  EXPECT_EQ(RatioUnit("V", "m/s"), "V/(m/s)");
+}
+
+}  // namespace
+}  // namespace vibiso
