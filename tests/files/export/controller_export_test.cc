@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "files/export/generated_c_runner.h"
 #include "test_util.h"
 #include "vibiso/control/feedforward_design.h"
 #include "vibiso/core/error.h"
@@ -21,15 +22,12 @@
 #include "vibiso/files/export/controller_c.h"
 #include "vibiso/files/export/controller_json.h"
 
-#ifndef VIBISO_C_COMPILER
-#define VIBISO_C_COMPILER "cc"
-#endif
-
 namespace vibiso {
 namespace {
 
+using testing::Disagreement;
 using testing::ExpectErrorNaming;
-using testing::ScratchDir;
+using testing::RunGenerated;
 
 // Double: the generated code does the library's arithmetic in the library's order except for
 // the summation order inside the matrix products (Eigen vectorises) and, for fdcb, an FFT or QR
@@ -48,10 +46,6 @@ constexpr double kExportPerturbedAtLeast = 1e-6;
 constexpr double kExportClipLimit = 1.0;
 constexpr double kExportBasisClipLimit = 0.8;
 constexpr double kExportLmsClipLimit = 0.4;
-
-struct Record {
-  Eigen::MatrixXd x, y, u_applied, u;  // N x r, N x q, N x m, N x m (the library's commands)
-};
 
 Eigen::MatrixXd Normal(Eigen::Index r, Eigen::Index c, std::uint64_t seed, double scale) {
   std::mt19937_64 g(seed);
@@ -109,12 +103,12 @@ Eigen::MatrixXd Tones(Eigen::Index n, Eigen::Index q, const std::vector<double>&
 // The closed loop with the library controller: y(k) from the plant (an ARX driven by the
 // applied u(k-1), ... or an FIR with G_0 = 0) plus the disturbance; u_applied = u clipped at
 // +-limit (so the record also exercises u_applied != u).
-Record ClosedLoop(const FeedforwardDesign& design, const Eigen::MatrixXd& x,
-                  const Eigen::MatrixXd& disturbance, const ArxModel* arx, const FirModel* fir,
-                  double limit) {
+testing::ControllerRecord ClosedLoop(const FeedforwardDesign& design, const Eigen::MatrixXd& x,
+                                     const Eigen::MatrixXd& disturbance, const ArxModel* arx,
+                                     const FirModel* fir, double limit) {
   auto c = MakeController(design);
   const Eigen::Index n = disturbance.rows(), q = c->sensors(), m = c->actuators();
-  Record r;
+  testing::ControllerRecord r;
   r.x = x;
   r.y = Eigen::MatrixXd::Zero(n, q);
   r.u = Eigen::MatrixXd::Zero(n, m);
@@ -144,93 +138,6 @@ Record ClosedLoop(const FeedforwardDesign& design, const Eigen::MatrixXd& x,
   return r;
 }
 
-// Reads x, y, u_applied for each sample from in.bin (doubles), writes u (doubles) to out.bin.
-std::string Driver(const std::string& p) {
-  std::string up = p;
-  for (char& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  std::ostringstream d;
-  d << "#include <stdio.h>\n#include \"" << p << ".h\"\n"
-    << "int main(void) {\n"
-    << "  static " << p << "_state s;\n"
-    << "  " << p << "_real x[" << up << "_REFERENCES + 1], y[" << up << "_SENSORS], ua[" << up
-    << "_ACTUATORS], u[" << up << "_ACTUATORS];\n"
-    << "  double v;\n  int i;\n"
-    << "  FILE* in = fopen(\"in.bin\", \"rb\");\n  FILE* out = fopen(\"out.bin\", \"wb\");\n"
-    << "  if (!in || !out) return 2;\n"
-    << "  " << p << "_init(&s);\n"
-    << "  for (;;) {\n"
-    << "    for (i = 0; i < " << up << "_REFERENCES; ++i) {\n"
-    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      x[i] = (" << p
-    << "_real)v;\n    }\n"
-    << "    for (i = 0; i < " << up << "_SENSORS; ++i) {\n"
-    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      y[i] = (" << p
-    << "_real)v;\n    }\n"
-    << "    for (i = 0; i < " << up << "_ACTUATORS; ++i) {\n"
-    << "      if (fread(&v, sizeof v, 1, in) != 1) goto done;\n      ua[i] = (" << p
-    << "_real)v;\n    }\n"
-    << "    " << p << "_command(&s, x, u);\n"
-    << "    for (i = 0; i < " << up << "_ACTUATORS; ++i) {\n"
-    << "      v = (double)u[i];\n      fwrite(&v, sizeof v, 1, out);\n    }\n"
-    << "    " << p << "_observe(&s, y, ua);\n"
-    << "  }\ndone:\n  fclose(in);\n  fclose(out);\n  return 0;\n}\n";
-  return d.str();
-}
-
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-}
-
-// Compiles the generated code with the driver and runs it on the record; the commands, N x m.
-// An empty matrix (and a test failure) when the compiler or the program fails.
-Eigen::MatrixXd RunGenerated(const GeneratedC& g, const std::string& prefix, const Record& r) {
-  ScratchDir dir;
-  WriteFile(dir.File(prefix + ".h"), g.header);
-  WriteFile(dir.File(prefix + ".c"), g.source);
-  WriteFile(dir.File("driver.c"), Driver(prefix));
-  {
-    std::ofstream in(dir.File("in.bin"), std::ios::binary);
-    for (Eigen::Index k = 0; k < r.y.rows(); ++k) {
-      auto put = [&in](double v) { in.write(reinterpret_cast<const char*>(&v), sizeof v); };
-      for (Eigen::Index i = 0; i < r.x.cols(); ++i) put(r.x(k, i));
-      for (Eigen::Index i = 0; i < r.y.cols(); ++i) put(r.y(k, i));
-      for (Eigen::Index i = 0; i < r.u_applied.cols(); ++i) put(r.u_applied(k, i));
-    }
-  }
-  const std::string d = dir.path().string();
-  const std::string compile = std::string("cd '") + d + "' && " + VIBISO_C_COMPILER +
-                              " -std=c99 -Wall -Wextra -Werror -pedantic -O2 -o run driver.c " +
-                              prefix + ".c -lm > cc.log 2>&1";
-  if (std::system(compile.c_str()) != 0) {
-    std::ifstream log(dir.File("cc.log"));
-    std::stringstream text;
-    text << log.rdbuf();
-    ADD_FAILURE() << "the generated C does not compile:\n" << text.str();
-    return {};
-  }
-  if (std::system((std::string("cd '") + d + "' && ./run").c_str()) != 0) {
-    ADD_FAILURE() << "the generated program failed";
-    return {};
-  }
-  std::ifstream out(dir.File("out.bin"), std::ios::binary);
-  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(r.u.rows(), r.u.cols());
-  for (Eigen::Index k = 0; k < u.rows(); ++k) {
-    for (Eigen::Index a = 0; a < u.cols(); ++a) {
-      double v = 0.0;
-      out.read(reinterpret_cast<char*>(&v), sizeof v);
-      u(k, a) = v;
-    }
-  }
-  if (!out) ADD_FAILURE() << "the generated program wrote too few commands";
-  return u;
-}
-
-// Largest |u_c - u_lib| relative to max(1, max |u_lib|).
-double Disagreement(const Eigen::MatrixXd& c, const Eigen::MatrixXd& lib) {
-  if (c.size() == 0) return INFINITY;
-  return (c - lib).cwiseAbs().maxCoeff() / std::max(1.0, lib.cwiseAbs().maxCoeff());
-}
-
 // The generated source with the first entry of array `name` scaled by 1 + 1e-3.
 std::string Perturbed(const std::string& source, const std::string& name) {
   const std::size_t at = source.find(" " + name + "[");
@@ -254,7 +161,7 @@ std::string Perturbed(const std::string& source, const std::string& name) {
 
 struct Case {
   FeedforwardDesign design;
-  Record record;
+  testing::ControllerRecord record;
   std::string coefficient;  // an array of the generated code to perturb
 };
 
