@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end test of `vibiso export controller`: designs synthesised from a short uqp-120hz study
-# (sincos without tracking, basis, melms, fdcb) exported as JSON (documented keys, provenance,
+# (sincos without tracking, basis, melms, fdcb, causal adjoint) exported as JSON (documented keys, provenance,
 # cost) and as C99 that compiles with the system C compiler under -std=c99 -Wall -Wextra -Werror
 # -pedantic; the refusals (unknown format, unsupported method or option, bad --name, output =
 # input) are one line and leave nothing behind.
@@ -19,17 +19,19 @@ expect_exit 0 "synthesize basis" -- "$VIBISO" -q synthesize "$WORK/model.h5" --m
 expect_exit 0 "synthesize melms" -- \
   "$VIBISO" -q synthesize "$WORK/model.h5" --method melms --log "$WORK/log.h5" -o "$WORK/melms.h5"
 expect_exit 0 "synthesize fdcb" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method fdcb -o "$WORK/fdcb.h5"
+expect_exit 0 "synthesize adjoint" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method adjoint --period 50 -o "$WORK/adjoint.h5"
 before=$(sha256sum "$WORK"/*.h5)
 
 # --- JSON ---------------------------------------------------------------------------------------
-for m in sincos basis melms fdcb sincos_track; do
+for m in sincos basis melms fdcb adjoint sincos_track; do
   expect_exit 0 "export $m as json" -- "$VIBISO" -q export controller "$WORK/$m.h5" --format json \
     -o "$WORK/$m.json"
 done
 expect_exit 0 "JSON keys, units, provenance and cost" -- $PY - "$WORK" <<'PYEOF'
 import hashlib, json, sys
 w = sys.argv[1]
-for m, method in [("sincos", "sincos"), ("basis", "basis"), ("melms", "melms"), ("fdcb", "fdcb")]:
+for m in ["sincos", "basis", "melms", "fdcb", "adjoint"]:
+    method = m
     j = json.load(open(f"{w}/{m}.json"))
     assert j["method"] == method, j["method"]
     for k in ["schema", "fs_hz", "actuators", "sensors", "references", "design", "predictions",
@@ -73,7 +75,7 @@ int main(void) {
   return 0;
 }
 CEOF
-for m in sincos basis melms fdcb; do
+for m in sincos basis melms fdcb adjoint; do
   for prec in double float; do
     expect_exit 0 "export $m as C ($prec)" -- "$VIBISO" --json export controller "$WORK/$m.h5" \
       --format c --precision $prec --name ctrl_$m -o "$WORK/c_${m}_$prec"

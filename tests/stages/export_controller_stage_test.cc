@@ -1,5 +1,6 @@
 // `vibiso export controller` on a real study: uqp-120hz simulated, identified, each supported
-// method synthesised and replayed by the stages; the C the export stage writes, fed the replay's
+// method synthesised and replayed by the stages (sincos without tracking, basis, melms, fdcb,
+// causal adjoint); the C the export stage writes, fed the replay's
 // record (x(k), y(k), u_applied(k)), reproduces the replay's commands u_command(k).
 #include "vibiso/stages/export_controller_stage.h"
 
@@ -131,6 +132,13 @@ TEST_F(ExportControllerStageTest, FdcbCReproducesTheReplay) {
   SynthesizeRequest s;
   s.method = FeedforwardMethod::kFrequencyDomainClearBox;
   ExpectCReproducesReplay(s, "fdcb");
+}
+
+TEST_F(ExportControllerStageTest, AdjointCReproducesTheReplay) {
+  SynthesizeRequest s;
+  s.method = FeedforwardMethod::kAdjoint;
+  s.period = 50;  // three periods of 120 Hz at 2 kHz
+  ExpectCReproducesReplay(s, "adjoint");
 }
 
 TEST_F(ExportControllerStageTest, RefusalsLeaveNothingBehind) {

@@ -239,6 +239,21 @@ Case FdcbCase(bool synchronous) {
   return c;
 }
 
+Case AdjointCase() {
+  Case c;
+  c.design = Base(2, 2);
+  AdjointRcDesign& m = c.design.method_design.emplace<AdjointRcDesign>();
+  m.plant_fir = SmallFir(2, 2, 4, 50);
+  m.plant_fir.taps[0].setZero();
+  m.options.period = 20;  // 50 Hz at 1 kHz
+  m.options.gain = 0.05;
+  const FirModel plant = m.plant_fir;
+  const Eigen::MatrixXd d = Tones(2000, 2, {50.0, 100.0}, 1000.0, 11);
+  c.record = ClosedLoop(c.design, Eigen::MatrixXd(2000, 0), d, nullptr, &plant, kExportClipLimit);
+  c.coefficient = "BW";
+  return c;
+}
+
 void ExpectReproduces(const Case& c, const std::string& prefix) {
   CExportOptions o;
   o.name = prefix;
@@ -285,6 +300,8 @@ TEST(ControllerC, NonSynchronousFdcbReproducesTheLibrary) {
   ExpectReproduces(FdcbCase(false), "fdn");
 }
 
+TEST(ControllerC, AdjointReproducesTheLibrary) { ExpectReproduces(AdjointCase(), "adj"); }
+
 TEST(ControllerC, CostFiguresFollowTheSizes) {
   // melms, no leakage, plain: L M J r + M r I + (L + 1) M r I = 4*6 + 2*8 + 3*16.
   Case c = MeLmsCase(false);
@@ -320,11 +337,14 @@ TEST(ControllerC, RefusesWhatItDoesNotImplement) {
   lo.error_band_high_hz = 200.0;
   ExpectErrorNaming([&] { GenerateControllerC(lms.design, {}); }, ErrorKind::kUsage,
                     "melms.error_band");
-  FeedforwardDesign adj = Base(2, 2);
-  AdjointRcDesign& a = adj.method_design.emplace<AdjointRcDesign>();
-  a.plant_fir = SmallFir(2, 2, 4, 40);
-  ExpectErrorNaming([&] { GenerateControllerC(adj, {}); }, ErrorKind::kUsage,
-                    "C export supports sincos, basis, melms and fdcb");
+  Case adj = AdjointCase();
+  std::get<AdjointRcDesign>(adj.design.method_design).options.form = AdjointForm::kBatch;
+  ExpectErrorNaming([&] { GenerateControllerC(adj.design, {}); }, ErrorKind::kUsage, "adjoint.form",
+                    "batch");
+  FeedforwardDesign lq = Base(1, 1);
+  lq.method_design.emplace<LqffDesign>();
+  ExpectErrorNaming([&] { GenerateControllerC(lq, {}); }, ErrorKind::kUsage,
+                    "C export supports sincos, basis, melms, fdcb and adjoint");
   CExportOptions bad;
   bad.name = "2fast";
   ExpectErrorNaming([&] { GenerateControllerC(lms.design, bad); }, ErrorKind::kUsage, "--name",

@@ -14,6 +14,7 @@
 #include "vibiso/control/adaptive/adaptive_basis.h"
 #include "vibiso/control/adaptive/me_lms.h"
 #include "vibiso/control/adaptive/sine_cosine.h"
+#include "vibiso/control/batch/adjoint_rc.h"
 #include "vibiso/control/batch/frequency_domain_clear_box.h"
 #include "vibiso/core/error.h"
 
@@ -830,6 +831,69 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
   return g;
 }
 
+Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDesign& m,
+                      const std::string& plant_unit, ControllerCost* cost) {
+  if (m.options.form != AdjointForm::kCausal) {
+    throw UsageError(
+        "export controller: adjoint.form: the C export supports the causal form, "
+        "this design uses '" +
+        ToString(m.options.form) + "'");
+  }
+  const AdjointRepetitiveController lib(m.plant_fir, d.fs, m.options);  // resolves J
+  const long long n = lib.period(), j = lib.taps();
+  const long long q = lib.sensors(), mm = lib.actuators();
+  e.Define("NPERIOD", n);
+  e.Define("NJ", j);
+  e.Define("NQ", q);
+  e.Define("NM", mm);
+  // As the library: bW = b [G_0^T ... G_{J-1}^T], m x q J.
+  Eigen::MatrixXd bw(mm, q * j);
+  for (long long i = 0; i < j; ++i) {
+    bw.middleCols(i * q, q) =
+        m.options.gain * m.plant_fir.taps[static_cast<std::size_t>(i)].transpose();
+  }
+  e.RealArray("BW", Flatten(bw),
+              "b [G_0^T ... G_{J-1}^T] (eq. 6), m x q J column-major, actuator unit per sensor "
+              "unit (b times the transposed " +
+                  plant_unit + ")");
+  e.State("real", "y_ring", 2 * n * q,
+          "y over the last period, doubled ring buffer (column t mod N "
+          "and t mod N + N), sensor units");
+  e.State("real", "u_ring", n * mm, "u_applied(t - N) at column t mod N, actuator units");
+  e.State("int", "idx", 0, "t mod N for the next command");
+  Generated g;
+  const std::string R = e.Real();
+  g.command_body = "  int a, c;\n  const " + R +
+                   "* window = s->y_ring + s->idx * NQ;\n  (void)x;\n"
+                   "  /* u(t) = u(t - N) - b sum_i G_i^T y(t - N + i) (eq. 6, causal). */\n"
+                   "  for (a = 0; a < NM; ++a) {\n"
+                   "    " +
+                   R +
+                   " v = s->u_ring[s->idx * NM + a];\n"
+                   "    for (c = 0; c < NQ * NJ; ++c) v -= BW[a + NM * c] * window[c];\n"
+                   "    u[a] = v;\n"
+                   "    s->u_ring[s->idx * NM + a] = v;\n  }\n";
+  g.observe_body =
+      "  int r;\n"
+      "  for (r = 0; r < NQ; ++r) {\n"
+      "    s->y_ring[s->idx * NQ + r] = y[r];\n"
+      "    s->y_ring[(s->idx + NPERIOD) * NQ + r] = y[r];\n  }\n"
+      "  for (r = 0; r < NM; ++r) s->u_ring[s->idx * NM + r] = u_applied[r];\n"
+      "  s->idx = (s->idx + 1) % NPERIOD;\n";
+  g.init_body =
+      "  int i;\n"
+      "  for (i = 0; i < 2 * NPERIOD * NQ; ++i) s->y_ring[i] = 0;\n"
+      "  for (i = 0; i < NPERIOD * NM; ++i) s->u_ring[i] = 0;\n"
+      "  s->idx = 0;\n";
+  cost->per_sample.multiply_adds += mm * q * j;
+  std::ostringstream desc;
+  desc << "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6), causal form: period N = "
+       << n << " samples, J = " << j << " taps, gain b = " << Emitter::DoubleLit(m.options.gain)
+       << ". The internal model's memory u(t - N) is the command as applied.";
+  g.description = desc.str();
+  return g;
+}
+
 }  // namespace
 
 std::string ToString(CPrecision precision) {
@@ -892,9 +956,12 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
     case FeedforwardMethod::kFrequencyDomainClearBox:
       g = EmitFdcb(e, d, std::get<FrequencyDomainClearBoxDesign>(d.method_design), &cost);
       break;
+    case FeedforwardMethod::kAdjoint:
+      g = EmitAdjoint(e, d, std::get<AdjointRcDesign>(d.method_design), plant_unit, &cost);
+      break;
     default:
       throw UsageError("export controller: method '" + ToString(d.method()) +
-                       "': C export supports sincos, basis, melms and fdcb");
+                       "': C export supports sincos, basis, melms, fdcb and adjoint");
   }
   cost.state_bytes = e.state_bytes();
   cost.constant_bytes = e.constant_bytes();

@@ -8,8 +8,8 @@
 //                    ... apply u(k) (limits), measure y(k) ...
 //                    PREFIX_observe(&s, y(k), u_applied(k));   // adapt on y(k)
 //
-// Supported: sincos (fixed frequencies: track = false), basis, melms (no error weighting) and
-// fdcb (allocation none). Anything else, or an option the generator does not implement, is a
+// Supported: sincos (fixed frequencies: track = false), basis, melms (no error weighting), fdcb
+// (allocation none) and adjoint (the causal form). Anything else, or an option the generator does not implement, is a
 // UsageError naming it: the generated code never differs silently from the library.
 //
 // Cost figures: multiply-adds (a multiplication, usually fused with an addition, counted once;
