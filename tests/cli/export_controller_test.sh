@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end test of `vibiso export controller`: designs synthesised from a short uqp-120hz study
-# (sincos without tracking, basis, melms, fdcb, causal adjoint) exported as JSON (documented keys, provenance,
+# (sincos without tracking, basis, melms, fdcb, causal adjoint) and an lqff design exported as JSON (documented keys, provenance,
 # cost) and as C99 that compiles with the system C compiler under -std=c99 -Wall -Wextra -Werror
 # -pedantic; the refusals (unknown format, unsupported method or option, bad --name, output =
 # input) are one line and leave nothing behind.
@@ -20,17 +20,19 @@ expect_exit 0 "synthesize melms" -- \
   "$VIBISO" -q synthesize "$WORK/model.h5" --method melms --log "$WORK/log.h5" -o "$WORK/melms.h5"
 expect_exit 0 "synthesize fdcb" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method fdcb -o "$WORK/fdcb.h5"
 expect_exit 0 "synthesize adjoint" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method adjoint --period 50 -o "$WORK/adjoint.h5"
+expect_exit 0 "lqff sdof" -- "$VIBISO" -q lqff --model sdof --paper-units --w11 1 --w22 1 --w3 1 \
+  --derivatives 2 -o "$WORK/lqff.h5"
 before=$(sha256sum "$WORK"/*.h5)
 
 # --- JSON ---------------------------------------------------------------------------------------
-for m in sincos basis melms fdcb adjoint sincos_track; do
+for m in sincos basis melms fdcb adjoint lqff sincos_track; do
   expect_exit 0 "export $m as json" -- "$VIBISO" -q export controller "$WORK/$m.h5" --format json \
     -o "$WORK/$m.json"
 done
 expect_exit 0 "JSON keys, units, provenance and cost" -- $PY - "$WORK" <<'PYEOF'
 import hashlib, json, sys
 w = sys.argv[1]
-for m in ["sincos", "basis", "melms", "fdcb", "adjoint"]:
+for m in ["sincos", "basis", "melms", "fdcb", "adjoint", "lqff"]:
     method = m
     j = json.load(open(f"{w}/{m}.json"))
     assert j["method"] == method, j["method"]
@@ -42,7 +44,7 @@ for m in ["sincos", "basis", "melms", "fdcb", "adjoint"]:
     assert all("unit" in c for c in j["actuators"] + j["sensors"])
     sha = hashlib.sha256(open(f"{w}/{m}.h5", "rb").read()).hexdigest()
     assert j["provenance"]["source_sha256"] == sha
-    assert "synthesize" in j["provenance"]["command_line"]
+    assert "synthesize" in j["provenance"]["command_line"] or m == "lqff"
     assert j["cost"]["per_sample"]["multiply_adds"] > 0
     assert "options" in j["design"]
 d = json.load(open(f"{w}/sincos.json"))["design"]
@@ -53,6 +55,8 @@ assert json.load(open(f"{w}/melms.json"))["references"][0]["name"]
 f = json.load(open(f"{w}/fdcb.json"))
 assert f["design"]["plant_response"][0]["real"] and f["cost"]["repetition_samples"] > 0
 assert json.load(open(f"{w}/sincos_track.json"))["cost"] is None  # no C export for tracking
+lq = json.load(open(f"{w}/lqff.json"))["design"]
+assert lq["controller"]["K"]["cols"] == len(lq["states"]) and len(lq["controller"]["g"]) == 3
 PYEOF
 
 # --- C ------------------------------------------------------------------------------------------
@@ -75,7 +79,7 @@ int main(void) {
   return 0;
 }
 CEOF
-for m in sincos basis melms fdcb adjoint; do
+for m in sincos basis melms fdcb adjoint lqff; do
   for prec in double float; do
     expect_exit 0 "export $m as C ($prec)" -- "$VIBISO" --json export controller "$WORK/$m.h5" \
       --format c --precision $prec --name ctrl_$m -o "$WORK/c_${m}_$prec"

@@ -16,6 +16,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/stages/identify_stage.h"
+#include "vibiso/stages/lqff_stage.h"
 #include "vibiso/stages/replay_stage.h"
 #include "vibiso/stages/simulate_stage.h"
 #include "vibiso/stages/synthesize_stage.h"
@@ -71,18 +72,25 @@ class ExportControllerStageTest : public ::testing::Test {
     rep.output = dir_->File(tag + "_replay.h5");
     rep.progress = false;
     RunReplay(rep);
+    ExpectCReproduces(rep.ff, rep.output,
+                      syn.method == FeedforwardMethod::kMeLms ? rep.output : std::string(), tag);
+  }
 
+  // Exports the design `ff` as C and runs the C on the record of the replay file `replay`.
+  // x_file: the file whose /x is the reference ("" = none).
+  void ExpectCReproduces(const std::string& ff, const std::string& replay,
+                         const std::string& x_file, const std::string& tag) {
     testing::ControllerRecord r;
     {
-      h5::File f(rep.output, h5::File::Mode::kRead);
+      h5::File f(replay, h5::File::Mode::kRead);
       r.y = f.ReadMatrix("y");
       r.u_applied = f.ReadMatrix("u");
       r.u = f.ReadMatrix("u_command");
-      r.x = syn.method == FeedforwardMethod::kMeLms ? f.ReadMatrix("x")
-                                                    : Eigen::MatrixXd(r.y.rows(), 0);
     }
+    r.x = Eigen::MatrixXd(r.y.rows(), 0);
+    if (!x_file.empty()) r.x = h5::File(x_file, h5::File::Mode::kRead).ReadMatrix("x");
     ExportControllerRequest ex;
-    ex.design = syn.output;
+    ex.design = ff;
     ex.format = "c";
     ex.output = dir_->File(tag);
     ex.progress = false;
@@ -96,7 +104,7 @@ class ExportControllerStageTest : public ::testing::Test {
     const double agreement = testing::Disagreement(u, r.u);
     EXPECT_LT(agreement, kReplayExportAgreement) << tag;
     std::printf(
-        "[ %s ] replay %lld samples, %lld x %lld: max |u_c - u_replay| / max(1, max |u|) "
+        "[ %s ] replay %lld samples, %lld x %lld: max |u_c - u_replay| / max |u| "
         "= %.3g; %lld multiply-adds per sample\n",
         tag.c_str(), static_cast<long long>(r.y.rows()), static_cast<long long>(r.u.cols()),
         static_cast<long long>(r.y.cols()), agreement,
@@ -139,6 +147,35 @@ TEST_F(ExportControllerStageTest, AdjointCReproducesTheReplay) {
   s.method = FeedforwardMethod::kAdjoint;
   s.period = 50;  // three periods of 120 Hz at 2 kHz
   ExpectCReproducesReplay(s, "adjoint");
+}
+
+// lqff on sdof-microgravity (as tests/cli/lqff_test.sh): the LQR + feedforward design, replayed
+// without a model file (the derivative terms are covered in tests/files/export: at 50 Hz their
+// backward differences make this loop diverge).
+TEST_F(ExportControllerStageTest, LqffCReproducesTheReplay) {
+  SimulateRequest sim;
+  sim.scenario = "sdof-microgravity";
+  sim.duration = "100";
+  sim.output = dir_->File("micro.h5");
+  sim.progress = false;
+  RunSimulate(sim);
+  LqffRequest lq;
+  lq.model = "sdof-accel";
+  lq.log = sim.output;
+  lq.rho = 1e3;
+  lq.w11 = 1e-3;
+  lq.w22 = 0.0;
+  lq.output = dir_->File("lqff.h5");
+  RunLqff(lq);
+  ReplayRequest rep;
+  rep.ff = lq.output;
+  rep.log = sim.output;
+  rep.tones_hz = {0.1, 1.0, 3.2, 8.5};
+  rep.divergence_db = 80.0;
+  rep.output = dir_->File("lqff_replay.h5");
+  rep.progress = false;
+  RunReplay(rep);
+  ExpectCReproduces(lq.output, rep.output, sim.output, "lqff");  // the replay stores no x here
 }
 
 TEST_F(ExportControllerStageTest, RefusalsLeaveNothingBehind) {

@@ -39,7 +39,8 @@ std::string ExportControllerSummary::BriefReport() const {
     const auto& ps = cost["per_sample"];
     s << "  per sample: " << ps["multiply_adds"].get<long long>() << " multiply-adds, "
       << ps["divisions"].get<long long>() << " divisions, " << ps["square_roots"].get<long long>()
-      << " square roots, " << ps["trig"].get<long long>() << " cos/sin\n";
+      << " square roots, " << ps["trig"].get<long long>() << " cos/sin, "
+      << ps["powers"].get<long long>() << " pow\n";
     if (cost["repetition_samples"].get<long long>() > 0) {
       const auto& pr = cost["per_repetition"];
       s << "  per repetition (" << cost["repetition_samples"].get<long long>()

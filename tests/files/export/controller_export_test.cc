@@ -5,6 +5,7 @@
 // (controller_json.h) and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -163,6 +164,7 @@ struct Case {
   FeedforwardDesign design;
   testing::ControllerRecord record;
   std::string coefficient;  // an array of the generated code to perturb
+  bool cancels = true;      // the loop reduces the error (the adaptive methods)
 };
 
 Case SineCosineCase() {
@@ -254,6 +256,59 @@ Case AdjointCase() {
   return c;
 }
 
+// lqff: a made-up 3-state design with two derivatives of the reference, run against its own
+// model (s(k+1) = Ad s + Bd u_applied + Ed w, y = Cy s + Dy u_applied + Fy w + noise); with
+// current_state the actuator current is a state set from u_applied, else the design input is
+// recovered from u_applied through current_row / current_input.
+Case LqffCase(bool current_state) {
+  Case c;
+  c.design = Base(2, 1);
+  c.design.fs = 100.0;
+  LqffDesign& m = c.design.method_design.emplace<LqffDesign>();
+  m.model = "made-up";
+  m.state_names = {"position", "velocity", "current"};
+  m.state_units = {"m", "m/s", "A"};
+  m.input_unit = "A";
+  m.disturbance_unit = "m/s^2";
+  LqffControllerData& k = m.controller;
+  k.dt = 0.01;
+  k.Ad = 0.6 * Eigen::MatrixXd::Identity(3, 3) + Normal(3, 3, 60, 0.05);
+  k.Bd = Normal(3, 1, 61, 0.5);
+  k.Ed = Normal(3, 1, 62, 0.5);
+  k.K = Normal(1, 3, 63, 0.3);
+  k.g = Eigen::Vector3d(0.5, 0.02, 1e-3);
+  k.L = Normal(3, 2, 64, 0.2);
+  k.Cy = Normal(2, 3, 65, 1.0);
+  k.Dy = Normal(2, 1, 66, 0.1);
+  k.Fy = Normal(2, 1, 67, 0.1);
+  k.current_row = Normal(1, 3, 68, 0.2);
+  k.current_input = 0.8;
+  k.current_state = current_state ? 2 : -1;
+  const Eigen::Index n = 1500;
+  const Eigen::MatrixXd w = Tones(n, 1, {2.0, 7.0}, 100.0, 69);
+  const Eigen::MatrixXd noise = Normal(n, 2, 70, 0.01);
+  auto lib = MakeController(c.design);
+  testing::ControllerRecord& r = c.record;
+  r.x = w;
+  r.y = Eigen::MatrixXd::Zero(n, 2);
+  r.u = Eigen::MatrixXd::Zero(n, 1);
+  r.u_applied = Eigen::MatrixXd::Zero(n, 1);
+  Eigen::VectorXd state = Eigen::VectorXd::Zero(3), u(1);
+  for (Eigen::Index t = 0; t < n; ++t) {
+    lib->Command(w.row(t).transpose(), u);
+    r.u(t, 0) = u(0);
+    r.u_applied(t, 0) = std::clamp(u(0), -kExportLmsClipLimit, kExportLmsClipLimit);
+    const Eigen::VectorXd y =
+        k.Cy * state + k.Dy * r.u_applied(t, 0) + k.Fy * w(t, 0) + noise.row(t).transpose();
+    r.y.row(t) = y.transpose();
+    lib->Observe(y, r.u_applied.row(t).transpose());
+    state = k.Ad * state + k.Bd * r.u_applied(t, 0) + k.Ed * w(t, 0);
+  }
+  c.coefficient = "AD";
+  c.cancels = false;
+  return c;
+}
+
 void ExpectReproduces(const Case& c, const std::string& prefix) {
   CExportOptions o;
   o.name = prefix;
@@ -264,15 +319,17 @@ void ExpectReproduces(const Case& c, const std::string& prefix) {
   EXPECT_GT((c.record.u - c.record.u_applied).cwiseAbs().maxCoeff(), 0.0)
       << "no command was clipped: the record does not exercise u_applied != u";
   const Eigen::Index n = c.record.y.rows();
-  EXPECT_LT(c.record.y.bottomRows(200).squaredNorm(), c.record.y.topRows(200).squaredNorm())
-      << "the closed loop did not reduce the error";
+  if (c.cancels) {
+    EXPECT_LT(c.record.y.bottomRows(200).squaredNorm(), c.record.y.topRows(200).squaredNorm())
+        << "the closed loop did not reduce the error";
+  }
   const Eigen::MatrixXd u = RunGenerated(g, prefix, c.record);
   const double agreement = Disagreement(u, c.record.u);
   EXPECT_LT(agreement, kExportDoubleAgreement) << "double, " << n << " samples";
   std::printf("[ %s ] max |u| %.3g, clipped samples %lld\n", prefix.c_str(),
               c.record.u.cwiseAbs().maxCoeff(),
               static_cast<long long>(((c.record.u - c.record.u_applied).array() != 0.0).count()));
-  std::printf("[ %s ] double: max |u_c - u_lib| / max(1, max |u_lib|) = %.3g over %lld samples\n",
+  std::printf("[ %s ] double: max |u_c - u_lib| / max |u_lib| = %.3g over %lld samples\n",
               prefix.c_str(), agreement, static_cast<long long>(n));
 
   GeneratedC bad = g;
@@ -301,6 +358,11 @@ TEST(ControllerC, NonSynchronousFdcbReproducesTheLibrary) {
 }
 
 TEST(ControllerC, AdjointReproducesTheLibrary) { ExpectReproduces(AdjointCase(), "adj"); }
+
+TEST(ControllerC, LqffReproducesTheLibrary) { ExpectReproduces(LqffCase(false), "lq"); }
+TEST(ControllerC, LqffWithACurrentStateReproducesTheLibrary) {
+  ExpectReproduces(LqffCase(true), "lqc");
+}
 
 TEST(ControllerC, CostFiguresFollowTheSizes) {
   // melms, no leakage, plain: L M J r + M r I + (L + 1) M r I = 4*6 + 2*8 + 3*16.
@@ -342,9 +404,8 @@ TEST(ControllerC, RefusesWhatItDoesNotImplement) {
   ExpectErrorNaming([&] { GenerateControllerC(adj.design, {}); }, ErrorKind::kUsage, "adjoint.form",
                     "batch");
   FeedforwardDesign lq = Base(1, 1);
-  lq.method_design.emplace<LqffDesign>();
-  ExpectErrorNaming([&] { GenerateControllerC(lq, {}); }, ErrorKind::kUsage,
-                    "C export supports sincos, basis, melms, fdcb and adjoint");
+  lq.method_design.emplace<LqffDesign>();  // empty: invalid
+  ExpectErrorNaming([&] { GenerateControllerC(lq, {}); }, ErrorKind::kUsage, "lqff controller");
   CExportOptions bad;
   bad.name = "2fast";
   ExpectErrorNaming([&] { GenerateControllerC(lms.design, bad); }, ErrorKind::kUsage, "--name",

@@ -111,10 +111,10 @@ inline Eigen::MatrixXd RunGenerated(const GeneratedC& g, const std::string& pref
   return u;
 }
 
-// Largest |u_c - u_lib| relative to max(1, max |u_lib|).
+// Largest |u_c - u_lib| relative to max |u_lib| (the tests assert that this is not zero).
 inline double Disagreement(const Eigen::MatrixXd& c, const Eigen::MatrixXd& lib) {
   if (c.size() == 0) return INFINITY;
-  return (c - lib).cwiseAbs().maxCoeff() / std::max(1.0, lib.cwiseAbs().maxCoeff());
+  return (c - lib).cwiseAbs().maxCoeff() / lib.cwiseAbs().maxCoeff();
 }
 
 }  // namespace vibiso::testing

@@ -16,6 +16,7 @@
 #include "vibiso/control/adaptive/sine_cosine.h"
 #include "vibiso/control/batch/adjoint_rc.h"
 #include "vibiso/control/batch/frequency_domain_clear_box.h"
+#include "vibiso/control/lq/lqff_controller.h"
 #include "vibiso/core/error.h"
 
 namespace vibiso {
@@ -894,6 +895,112 @@ Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDes
   return g;
 }
 
+Generated EmitLqff(Emitter& e, const LqffDesign& m, ControllerCost* cost) {
+  const LqffControllerData& c = m.controller;
+  const LqffController lib(c);  // validates
+  const long long n = c.Ad.rows(), q = c.Cy.rows(), orders = c.g.size();
+  e.Define("NS", n);
+  e.Define("NQ", q);
+  e.Define("NORD", orders);
+  e.Define("COUNTER_CEILING", kCounterCeiling);
+  e.DefineDouble("DT", c.dt, "sample time, s");
+  std::string states;
+  for (std::size_t i = 0; i < m.state_names.size(); ++i) {
+    states += (i > 0 ? ", " : "") + m.state_names[i] + " [" +
+              (i < m.state_units.size() ? m.state_units[i] : std::string()) + "]";
+  }
+  e.RealArray("AD", Flatten(c.Ad), "Ad (ZOH of A), n x n column-major; states: " + states);
+  e.RealArray("BD", Flatten(c.Bd), "Bd, state units per " + m.input_unit);
+  e.RealArray("ED", Flatten(c.Ed), "Ed, state units per " + m.disturbance_unit);
+  e.RealArray("KF", Flatten(c.K),
+              "K, the feedback gain (u = -K x), " + m.input_unit + " per state unit");
+  e.RealArray("GF", Flatten(c.g), "g, feedforward gains on w, w', ..., w^(R) (eq. 35)");
+  e.RealArray("LP", Flatten(c.L),
+              "L, predictor gain, n x q column-major, state units per sensor unit");
+  e.RealArray("CY", Flatten(c.Cy), "Cy, sensor model, q x n column-major");
+  e.RealArray("DY", Flatten(c.Dy), "Dy, sensors' dependence on the design input");
+  e.RealArray("FY", Flatten(c.Fy), "Fy, sensors' dependence on w");
+  e.RealArray("CROW", Flatten(c.current_row), "the actuator command's dependence on the state");
+  e.DefineReal("CURRENT_INPUT", c.current_input, "the actuator command per design input");
+  e.State("real", "xh", n, "state estimate, state units");
+  e.State("real", "next", n, "workspace: the next estimate");
+  e.State("real", "innov", q, "workspace: the innovation, sensor units");
+  e.State("real", "history", orders, "w(k), w(k-1), ..., w(k-R), " + m.disturbance_unit);
+  e.State("real", "deriv", orders, "w and its backward-difference derivatives");
+  e.State("real", "w", 0, "the reference w(k) of the last command");
+  e.State("real", "u_design", 0, "the design input of the last command, " + m.input_unit);
+  e.State("int", "seen", 0, "references seen (saturating)");
+  const std::string R = e.Real();
+  Generated g;
+  std::ostringstream cmd;
+  cmd << "  int j, r;\n  " << R << " v;\n"
+      << "  for (j = NORD - 1; j > 0; --j) s->history[j] = s->history[j - 1];\n"
+      << "  s->history[0] = x[0];\n  s->w = x[0];\n"
+      << "  if (s->seen < COUNTER_CEILING) ++s->seen;\n"
+      << "  /* Backward differences, zero until r + 1 samples have been seen. */\n"
+      << "  s->deriv[0] = s->w;\n"
+      << "  for (r = 1; r < NORD; ++r) {\n"
+      << "    double sum = 0.0, binomial = 1.0;\n"
+      << "    if (s->seen <= r) {\n      s->deriv[r] = 0;\n      continue;\n    }\n"
+      << "    for (j = 0; j <= r; ++j) {\n"
+      << "      sum += ((j % 2) ? -binomial : binomial) * (double)s->history[j];\n"
+      << "      binomial = binomial * (double)(r - j) / (double)(j + 1);\n    }\n"
+      << "    s->deriv[r] = (" << R << ")(sum / pow(DT, (double)r));\n  }\n"
+      << "  v = 0;\n  for (j = 0; j < NS; ++j) v += KF[j] * s->xh[j];\n"
+      << "  s->u_design = -v;\n"
+      << "  v = 0;\n  for (j = 0; j < NORD; ++j) v += GF[j] * s->deriv[j];\n"
+      << "  s->u_design += v;\n"
+      << "  v = 0;\n  for (j = 0; j < NS; ++j) v += CROW[j] * s->xh[j];\n"
+      << "  u[0] = v + CURRENT_INPUT * s->u_design;\n";
+  g.command_body = cmd.str();
+  std::ostringstream obs;
+  obs << "  int i, j;\n  " << R << " v;\n";
+  if (c.current_state >= 0) {
+    obs << "  s->xh[" << c.current_state << "] = u_applied[0];  /* the actuator current state */\n";
+  } else if (c.current_input != 0.0) {
+    obs << "  /* What the plant received, so saturation is seen by the estimate. */\n"
+        << "  v = 0;\n  for (j = 0; j < NS; ++j) v += CROW[j] * s->xh[j];\n"
+        << "  s->u_design = (u_applied[0] - v) / CURRENT_INPUT;\n";
+    cost->per_sample.multiply_adds += n;
+    cost->per_sample.divisions += 1;
+  } else {
+    obs << "  (void)u_applied;\n";
+  }
+  obs << "  for (i = 0; i < NQ; ++i) {\n"
+      << "    v = y[i];\n"
+      << "    for (j = 0; j < NS; ++j) v -= CY[i + NQ * j] * s->xh[j];\n"
+      << "    s->innov[i] = v - (DY[i] * s->u_design + FY[i] * s->w);\n  }\n"
+      << "  for (i = 0; i < NS; ++i) {\n"
+      << "    v = 0;\n"
+      << "    for (j = 0; j < NS; ++j) v += AD[i + NS * j] * s->xh[j];\n"
+      << "    v += BD[i] * s->u_design + ED[i] * s->w;\n"
+      << "    for (j = 0; j < NQ; ++j) v += LP[i + NS * j] * s->innov[j];\n"
+      << "    s->next[i] = v;\n  }\n"
+      << "  for (i = 0; i < NS; ++i) s->xh[i] = s->next[i];\n";
+  g.observe_body = obs.str();
+  g.init_body =
+      "  int i;\n"
+      "  for (i = 0; i < NS; ++i) {\n    s->xh[i] = 0;\n    s->next[i] = 0;\n  }\n"
+      "  for (i = 0; i < NQ; ++i) s->innov[i] = 0;\n"
+      "  for (i = 0; i < NORD; ++i) {\n    s->history[i] = 0;\n    s->deriv[i] = 0;\n  }\n"
+      "  s->w = 0;\n  s->u_design = 0;\n  s->seen = 0;\n";
+  OperationCount& k = cost->per_sample;
+  for (long long r = 1; r < orders; ++r) {
+    k.multiply_adds += 2 * (r + 1);
+    k.divisions += (r + 1) + 1;
+    k.powers += 1;
+  }
+  k.multiply_adds += n + orders + n + 1;                     // command
+  k.multiply_adds += q * n + 2 * q + n * n + 2 * n + n * q;  // observe
+  std::ostringstream desc;
+  desc << "LQR + preview feedforward (Hampton et al. 1992), model " << m.model << ": n = " << n
+       << " states (" << states << "), q = " << q << " sensors, R = " << orders - 1
+       << " derivatives of the reference w [" << m.disturbance_unit << "]; u = " << m.input_unit
+       << (c.current_state >= 0 ? " (the current state is set from u_applied)" : "") << ".";
+  g.description = desc.str();
+  return g;
+}
+
 }  // namespace
 
 std::string ToString(CPrecision precision) {
@@ -910,7 +1017,8 @@ nlohmann::json OperationCount::ToJson() const {
   return {{"multiply_adds", multiply_adds},
           {"divisions", divisions},
           {"square_roots", square_roots},
-          {"trig", trig}};
+          {"trig", trig},
+          {"powers", powers}};
 }
 
 nlohmann::json ControllerCost::ToJson() const {
@@ -959,9 +1067,9 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
     case FeedforwardMethod::kAdjoint:
       g = EmitAdjoint(e, d, std::get<AdjointRcDesign>(d.method_design), plant_unit, &cost);
       break;
-    default:
-      throw UsageError("export controller: method '" + ToString(d.method()) +
-                       "': C export supports sincos, basis, melms, fdcb and adjoint");
+    case FeedforwardMethod::kLqff:
+      g = EmitLqff(e, std::get<LqffDesign>(d.method_design), &cost);
+      break;
   }
   cost.state_bytes = e.state_bytes();
   cost.constant_bytes = e.constant_bytes();
@@ -997,12 +1105,12 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
     << " *   " << P << "_command(&s, x(k), u(k));      u(k) from data up to k - 1 and x(k)\n"
     << " *   apply u(k) (after your limits), measure y(k)\n"
     << " *   " << P << "_observe(&s, y(k), u_applied(k));  adapts on y(k), the applied u(k)\n"
-    << " * " << P << "_init(&s) starts from rest (all coefficients zero, k = 0).\n"
+    << " * " << P << "_init(&s) starts from rest (adapted coefficients and state zero, k = 0).\n"
     << " *\n"
     << " * Cost (" << ToString(options.precision) << "): per sample "
     << cost.per_sample.multiply_adds << " multiply-adds, " << cost.per_sample.divisions
     << " divisions, " << cost.per_sample.square_roots << " square roots, " << cost.per_sample.trig
-    << " cos/sin;\n";
+    << " cos/sin, " << cost.per_sample.powers << " pow;\n";
   if (cost.repetition_samples > 0) {
     h << " *   per repetition (" << cost.repetition_samples << " samples) in addition "
       << cost.per_repetition.multiply_adds << " multiply-adds, " << cost.per_repetition.divisions

@@ -9,11 +9,11 @@
 //                    PREFIX_observe(&s, y(k), u_applied(k));   // adapt on y(k)
 //
 // Supported: sincos (fixed frequencies: track = false), basis, melms (no error weighting), fdcb
-// (allocation none) and adjoint (the causal form). Anything else, or an option the generator does not implement, is a
+// (allocation none), adjoint (the causal form) and lqff. Anything else, or an option the generator does not implement, is a
 // UsageError naming it: the generated code never differs silently from the library.
 //
 // Cost figures: multiply-adds (a multiplication, usually fused with an addition, counted once;
-// additions alone are not counted), divisions, square roots and cos/sin calls, per sample on the
+// additions alone are not counted), divisions, square roots, cos/sin and pow calls, per sample on the
 // per-sample path and, for fdcb, per repetition at the repetition's end; the state and constant
 // memory in bytes (sizeof of the struct's members and of the static const arrays, without
 // padding).
@@ -35,7 +35,8 @@ struct OperationCount {
   long long multiply_adds = 0;
   long long divisions = 0;
   long long square_roots = 0;
-  long long trig = 0;  // cos or sin calls
+  long long trig = 0;    // cos or sin calls
+  long long powers = 0;  // pow calls (lqff's backward differences)
   nlohmann::json ToJson() const;
 };
 

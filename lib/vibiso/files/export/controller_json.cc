@@ -165,7 +165,14 @@ json Method(const FeedforwardDesign&, const LqffDesign& m) {
   for (const auto& [k, v] : m.parameters) parameters[k] = Number(v);
   const LqffControllerData& c = m.controller;
   json states = Channels(m.state_names, m.state_units);
-  return {{"model", m.model},
+  // lqff has no options struct: its design choices and the predictor's noise model.
+  const json options = {{"discrete_design", m.discrete_design},
+                        {"derivatives", m.controller.g.size() - 1},
+                        {"process_noise", m.process_noise},
+                        {"input_noise", m.input_noise},
+                        {"sensor_noise", Vector(m.sensor_noise)}};
+  return {{"options", options},
+          {"model", m.model},
           {"model_description", m.model_description},
           {"parameters_si", parameters},
           {"states", states},
