@@ -16,14 +16,14 @@
 namespace vibiso {
 namespace {
 
-void WriteText(const AtomicOutput& out, const std::string& text) {
+void ExportWriteText(const AtomicOutput& out, const std::string& text) {
   std::ofstream f(out.temp_path(), std::ios::binary);
   f << text;
   f.close();
   if (!f) throw OutputError(out.target() + ": cannot write (disk full or no permission?)");
 }
 
-std::string BaseName(const std::string& path) {
+std::string ExportBaseName(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
@@ -68,7 +68,7 @@ ExportControllerSummary RunExportController(const ExportControllerRequest& q) {
   std::string name;
   std::vector<std::string> targets;
   if (q.format == "c") {
-    name = q.name ? *q.name : BaseName(q.output);
+    name = q.name ? *q.name : ExportBaseName(q.output);
     if (!IsCIdentifier(name)) {
       throw UsageError(
           std::string("--name: expected a C identifier ([A-Za-z_][A-Za-z0-9_]*, at most 48 "
@@ -103,7 +103,7 @@ ExportControllerSummary RunExportController(const ExportControllerRequest& q) {
     const nlohmann::json doc = ControllerToJson(design, {q.design, Sha256File(q.design)},
                                                 cost.is_null() ? nullptr : &cost);
     AtomicOutput out(q.output, {q.design});
-    WriteText(out, doc.dump(2) + "\n");
+    ExportWriteText(out, doc.dump(2) + "\n");
     out.Commit();
     s.cost = cost;
     s.files = {q.output};
@@ -113,12 +113,12 @@ ExportControllerSummary RunExportController(const ExportControllerRequest& q) {
   CExportOptions c;
   c.name = name;
   c.precision = precision;
-  c.header_name = BaseName(q.output) + ".h";
+  c.header_name = ExportBaseName(q.output) + ".h";
   const GeneratedC generated = GenerateControllerC(design, c);
   AtomicOutput header(targets[0], {q.design});
   AtomicOutput source(targets[1], {q.design});
-  WriteText(header, generated.header);
-  WriteText(source, generated.source);
+  ExportWriteText(header, generated.header);
+  ExportWriteText(source, generated.source);
   header.Commit();
   try {
     source.Commit();

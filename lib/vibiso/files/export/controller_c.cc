@@ -26,16 +26,16 @@ constexpr double kExportTwoPi = 6.28318530717958647692;
 // The step counters of the generated code saturate here: they are only compared with small
 // numbers (the model order, the basis depth), so saturating keeps the library's behaviour for
 // any run length without a 64-bit counter.
-constexpr int kCounterCeiling = 1 << 30;
+constexpr int kCExportCounterCeiling = 1 << 30;
 
-const char* const kCKeywords[] = {
+const char* const kCExportKeywords[] = {
     "auto",     "break",  "case",   "char",     "const",     "continue", "default",  "do",
     "double",   "else",   "enum",   "extern",   "float",     "for",      "goto",     "if",
     "inline",   "int",    "long",   "register", "restrict",  "return",   "short",    "signed",
     "sizeof",   "static", "struct", "switch",   "typedef",   "union",    "unsigned", "void",
     "volatile", "while",  "_Bool",  "_Complex", "_Imaginary"};
 
-struct Member {
+struct CMember {
   std::string type, name;
   long long count;
   long long element_bytes;
@@ -43,9 +43,9 @@ struct Member {
 };
 
 // Collects the generated text: constants, state members and functions, with their byte counts.
-class Emitter {
+class CEmitter {
  public:
-  Emitter(std::string prefix, CPrecision precision)
+  CEmitter(std::string prefix, CPrecision precision)
       : p_(std::move(prefix)), float_(precision == CPrecision::kFloat) {}
 
   const std::string& prefix() const { return p_; }
@@ -133,14 +133,14 @@ class Emitter {
   long long constant_bytes() const { return constant_bytes_; }
   long long state_bytes() const {
     long long b = 0;
-    for (const Member& m : members_) b += std::max(m.count, 1LL) * m.element_bytes;
+    for (const CMember& m : members_) b += std::max(m.count, 1LL) * m.element_bytes;
     return b;
   }
 
   std::string StructText() const {
     std::ostringstream s;
     s << "typedef struct {\n";
-    for (const Member& m : members_) {
+    for (const CMember& m : members_) {
       s << "  " << m.type << " " << m.name;
       if (m.count > 0) s << "[" << m.count << "]";  // 0: a scalar
       s << ";  /* " << m.comment << " */\n";
@@ -156,15 +156,15 @@ class Emitter {
   std::string p_;
   bool float_;
   std::ostringstream defines_, consts_, body_;
-  std::vector<Member> members_;
+  std::vector<CMember> members_;
   long long constant_bytes_ = 0;
 };
 
-std::vector<double> Flatten(const Eigen::MatrixXd& a) {
+std::vector<double> CFlatten(const Eigen::MatrixXd& a) {
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
-std::string Units(const std::vector<std::string>& names, const std::vector<std::string>& units) {
+std::string CUnits(const std::vector<std::string>& names, const std::vector<std::string>& units) {
   std::string s;
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (i > 0) s += ", ";
@@ -176,11 +176,7 @@ std::string Units(const std::vector<std::string>& names, const std::vector<std::
 // ---------------------------------------------------------------------------------------------
 // The clear box's shared part: disturbance-effect filter (eq. 16), regression (eq. 17), RLS.
 
-struct ClearBoxSizes {
-  long long p, q, m, nb, nt;  // order, sensors, actuators, basis size, parameters m nb
-};
-
-void EmitClearBox(Emitter& e, const ArxModel& model, const RlsOptions& rls, long long nb,
+void EmitClearBox(CEmitter& e, const ArxModel& model, const RlsOptions& rls, long long nb,
                   const std::string& plant_unit, ControllerCost* cost) {
   const long long p = model.order(), q = model.outputs(), m = model.inputs(), nt = m * nb;
   e.Define("NP", p);
@@ -188,7 +184,7 @@ void EmitClearBox(Emitter& e, const ArxModel& model, const RlsOptions& rls, long
   e.Define("NM", m);
   e.Define("NB", nb);
   e.Define("NT", nt);
-  e.Define("COUNTER_CEILING", kCounterCeiling);
+  e.Define("COUNTER_CEILING", kCExportCounterCeiling);
   e.DefineReal("LAMBDA", rls.forgetting, "RLS forgetting factor lambda_f");
   e.DefineReal("AUTO_GAIN", rls.automatic_gain, "automatic initial covariance gain");
   e.DefineReal("RIDGE", rls.regularization, "anti-windup ridge weight, 0 = off");
@@ -197,11 +193,11 @@ void EmitClearBox(Emitter& e, const ArxModel& model, const RlsOptions& rls, long
     alpha.middleCols(i * q, q) = model.alpha[static_cast<std::size_t>(i)];
     beta.middleCols(i * m, m) = model.beta[static_cast<std::size_t>(i)];
   }
-  e.RealArray("ALPHA", Flatten(alpha),
+  e.RealArray("ALPHA", CFlatten(alpha),
               "disturbance-free ARX [alpha_bar_1 .. alpha_bar_p], q x p q column-major "
               "(dimensionless: sensor unit per sensor unit)");
   e.RealArray(
-      "BETA", Flatten(beta),
+      "BETA", CFlatten(beta),
       "disturbance-free ARX [beta_bar_1 .. beta_bar_p], q x p m column-major, " + plant_unit);
   e.State("real", "y_hist", 2 * p * q, "y(k-1) .. y(k-p), doubled ring buffer, sensor units");
   e.State("real", "u_hist", 2 * p * m, "u_applied(k-1) .. u_applied(k-p), actuator units");
@@ -396,7 +392,7 @@ void EmitClearBox(Emitter& e, const ArxModel& model, const RlsOptions& rls, long
 
 // ---------------------------------------------------------------------------------------------
 
-struct Generated {
+struct CGeneratedParts {
   std::string command_body, observe_body, init_body;
   std::string description;  // header comment lines
 };
@@ -409,8 +405,8 @@ void CheckSineCosine(const SineCosineOptions& o) {
   }
 }
 
-Generated EmitSineCosine(Emitter& e, const FeedforwardDesign& d, const SineCosineDesign& m,
-                         const std::string& plant_unit, ControllerCost* cost) {
+CGeneratedParts EmitSineCosine(CEmitter& e, const FeedforwardDesign& d, const SineCosineDesign& m,
+                               const std::string& plant_unit, ControllerCost* cost) {
   CheckSineCosine(m.options);
   const ClearBoxSineCosine check(m.disturbance_free, d.fs, m.options);  // validates
   const long long tones = static_cast<long long>(m.options.frequencies_hz.size());
@@ -421,7 +417,7 @@ Generated EmitSineCosine(Emitter& e, const FeedforwardDesign& d, const SineCosin
   e.DoubleArray("OMEGA", omega, "2 pi f_i / fs, rad/sample (the fixed tone frequencies)");
   e.State("double", "phase", tones, "phi_i of the next command, rad, in (-pi, pi]");
   e.State("real", "basis", 2 * tones, "b(k) = [cos phi_1; sin phi_1; ...] of the last command");
-  Generated g;
+  CGeneratedParts g;
   const std::string R = e.Real();
   std::ostringstream c;
   c << "  int i;\n  (void)x;\n"
@@ -442,15 +438,16 @@ Generated EmitSineCosine(Emitter& e, const FeedforwardDesign& d, const SineCosin
   cost->per_sample.trig += 2 * tones;
   std::ostringstream desc;
   desc << "clear-box sine/cosine (Agrawal & Chen 2004, eqs. 16-18), fixed frequencies (Hz):";
-  for (double f : m.options.frequencies_hz) desc << " " << Emitter::DoubleLit(f);
-  desc << "; RLS lambda_f = " << Emitter::DoubleLit(m.options.rls.forgetting)
+  for (double f : m.options.frequencies_hz) desc << " " << CEmitter::DoubleLit(f);
+  desc << "; RLS lambda_f = " << CEmitter::DoubleLit(m.options.rls.forgetting)
        << ". theta = vec(Psi) = [a_1; b_1; ...] starts at zero.";
   g.description = desc.str();
   return g;
 }
 
-Generated EmitAdaptiveBasis(Emitter& e, const FeedforwardDesign& d, const AdaptiveBasisDesign& m,
-                            const std::string& plant_unit, ControllerCost* cost) {
+CGeneratedParts EmitAdaptiveBasis(CEmitter& e, const FeedforwardDesign& d,
+                                  const AdaptiveBasisDesign& m, const std::string& plant_unit,
+                                  ControllerCost* cost) {
   const ClearBoxAdaptiveBasis lib(m.disturbance_free, d.fs, m.options);  // resolves the delays
   const std::vector<int>& delays = lib.delays();
   const long long q = m.disturbance_free.outputs();
@@ -465,7 +462,7 @@ Generated EmitAdaptiveBasis(Emitter& e, const FeedforwardDesign& d, const Adapti
   e.State("int", "e_head", 0, "ring position of eta_hist");
   e.State("int", "valid_etas", 0, "exact etas stored (saturating)");
   e.State("real", "basis", n * q, "b(k) = [eta(k - Delta_1); ...] of the last command");
-  Generated g;
+  CGeneratedParts g;
   g.command_body =
       "  int i, r;\n  (void)x;\n"
       "  for (i = 0; i < NDELAYS; ++i) {\n"
@@ -493,14 +490,14 @@ Generated EmitAdaptiveBasis(Emitter& e, const FeedforwardDesign& d, const Adapti
   std::ostringstream desc;
   desc << "clear-box adaptive basis (Agrawal & Chen 2004, eqs. 16, 17, 19), delays (samples):";
   for (int dl : delays) desc << " " << dl;
-  desc << "; RLS lambda_f = " << Emitter::DoubleLit(m.options.rls.forgetting)
+  desc << "; RLS lambda_f = " << CEmitter::DoubleLit(m.options.rls.forgetting)
        << ". theta = vec(Psi), Psi = [Psi_1 ... Psi_N] (m x N q), starts at zero.";
   g.description = desc.str();
   return g;
 }
 
-Generated EmitMeLms(Emitter& e, const FeedforwardDesign& d, const MeLmsDesign& m,
-                    const std::string& plant_unit, ControllerCost* cost) {
+CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDesign& m,
+                          const std::string& plant_unit, ControllerCost* cost) {
   if (m.options.weighted()) {
     throw UsageError(
         "export controller: melms.error_band_high_hz: the C export does not implement the error "
@@ -526,7 +523,7 @@ Generated EmitMeLms(Emitter& e, const FeedforwardDesign& d, const MeLmsDesign& m
     model.col(t) =
         Eigen::Map<const Eigen::VectorXd>(m.plant_fir.taps[static_cast<std::size_t>(t)].data(), lm);
   }
-  e.RealArray("MODEL", Flatten(model),
+  e.RealArray("MODEL", CFlatten(model),
               "plant model FIR C: column j = G_j (L x M, column-major), (L M) x J, " + plant_unit);
   const double mu = m.mu;
   if (m.options.normalized) {
@@ -543,7 +540,7 @@ Generated EmitMeLms(Emitter& e, const FeedforwardDesign& d, const MeLmsDesign& m
   e.State("real", "w", mri,
           "coefficients w, index m + M (rho + r i), actuator unit per reference unit");
   const std::string R = e.Real();
-  Generated g;
+  CGeneratedParts g;
   g.command_body = "  int a, rho, c, t;\n  const " + R + "* xw;\n  " + R +
                    " v;\n"
                    "  s->x_pos = (s->x_pos == 0 ? CAPX : s->x_pos) - 1;\n"
@@ -601,16 +598,16 @@ Generated EmitMeLms(Emitter& e, const FeedforwardDesign& d, const MeLmsDesign& m
   desc << "multiple-error (filtered-x) LMS (Agrawal & Chen 2004, eqs. 1-7)"
        << (m.options.normalized ? ", normalized" : "") << ": I = " << taps
        << " taps per (actuator, reference), plant model J = " << j << " taps; step "
-       << (m.options.normalized ? "mu_n = " : "mu = ") << Emitter::DoubleLit(mu) << ", leakage "
-       << Emitter::DoubleLit(m.options.leakage)
+       << (m.options.normalized ? "mu_n = " : "mu = ") << CEmitter::DoubleLit(mu) << ", leakage "
+       << CEmitter::DoubleLit(m.options.leakage)
        << ". w starts at zero. Observe ignores u_applied (the library's gradient uses the "
           "command).";
   g.description = desc.str();
   return g;
 }
 
-Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomainClearBoxDesign& m,
-                   ControllerCost* cost) {
+CGeneratedParts EmitFdcb(CEmitter& e, const FeedforwardDesign& d,
+                         const FrequencyDomainClearBoxDesign& m, ControllerCost* cost) {
   if (m.options.allocation != CancellationAllocationRule::kNone) {
     throw UsageError(
         "export controller: fdcb.allocation: the C export supports allocation = none, "
@@ -677,7 +674,7 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
         << "  for (i = 0; i < NF * NQ; ++i) {\n    s->X_re[i] = 0;\n    s->X_im[i] = 0;\n  }\n";
     accumulate << "    for (i = 0; i < NF; ++i) {\n"
                << "      const long long idx = ((long long)BIN[i] * n) % BATCH;\n"
-               << "      const double ang = " << Emitter::DoubleLit(kExportTwoPi)
+               << "      const double ang = " << CEmitter::DoubleLit(kExportTwoPi)
                << " * (double)idx / (double)BATCH;\n"
                << "      const " << R << " cs = (" << R << ")cos(ang), sn = (" << R
                << ")sin(ang);\n"
@@ -713,7 +710,7 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
     const Eigen::MatrixXd r = qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
     e.Define("NPHI", p);
     e.DoubleArray("OMEGA", w, "2 pi f_i / fs, rad/sample");
-    e.RealArray("RFIT", Flatten(r),
+    e.RealArray("RFIT", CFlatten(r),
                 "R of the QR factorisation of the joint-fit basis [cos w_i n, sin w_i n, 1], "
                 "(2 f + 1) square, column-major");
     e.State("real", "G", p * q, "running Phi^T y of the batch, entry j + (2 f + 1) c");
@@ -757,7 +754,7 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
       << "      t[j] = v / RFIT[j + NPHI * j];\n    }\n  }\n";
   }
   b << "  for (i = 0; i < NF; ++i) {\n"
-    << "    const double ang = -" << Emitter::DoubleLit(kExportTwoPi)
+    << "    const double ang = -" << CEmitter::DoubleLit(kExportTwoPi)
     << " * fraction_of_cycles(FREQ_HZ[i], k0);\n"
     << "    const " << R << " ref_re = (" << R << ")cos(ang), ref_im = (" << R << ")sin(ang);\n";
   if (!sync) b << "    const " << R << "* t = s->t;\n";
@@ -783,7 +780,7 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
   cost->per_repetition.divisions += 2 * f;     // the two long double divisions
   cost->repetition_samples = period;
 
-  Generated g;
+  CGeneratedParts g;
   g.command_body =
       "  int a, i;\n  (void)x;\n"
       "  for (a = 0; a < NM; ++a) {\n"
@@ -809,7 +806,7 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
     << "    /* Re-anchor the rotators once per repetition (the products drift ~1e-16 a sample). "
        "*/\n"
     << "    for (i = 0; i < NF; ++i) {\n"
-    << "      const double ang = " << Emitter::DoubleLit(kExportTwoPi)
+    << "      const double ang = " << CEmitter::DoubleLit(kExportTwoPi)
     << " * fraction_of_cycles(FREQ_HZ[i], s->k);\n"
     << "      s->rot_re[i] = cos(ang);\n      s->rot_im[i] = sin(ang);\n    }\n  }\n";
   g.observe_body = o.str();
@@ -822,18 +819,18 @@ Generated EmitFdcb(Emitter& e, const FeedforwardDesign& d, const FrequencyDomain
   cost->per_sample.multiply_adds += 2 * f * mm + 4 * f;  // command, rotators
   std::ostringstream desc;
   desc << "frequency-domain clear box (Agrawal & Chen 2004, sec. 3.3), frequencies (Hz):";
-  for (double fi : m.options.frequencies_hz) desc << " " << Emitter::DoubleLit(fi);
+  for (double fi : m.options.frequencies_hz) desc << " " << CEmitter::DoubleLit(fi);
   desc << "; repetition = settle " << settle << " + batch " << batch << " = " << period
        << " samples; phasors by " << (sync ? "DFT bins (whole periods)" : "the joint fit")
        << "; learning law " << ToString(m.options.learning.law) << ", gain "
-       << Emitter::DoubleLit(m.options.learning.gain)
+       << CEmitter::DoubleLit(m.options.learning.gain)
        << "; allocation none. Phases refer to sample k = 0, the first command after init.";
   g.description = desc.str();
   return g;
 }
 
-Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDesign& m,
-                      const std::string& plant_unit, ControllerCost* cost) {
+CGeneratedParts EmitAdjoint(CEmitter& e, const FeedforwardDesign& d, const AdjointRcDesign& m,
+                            const std::string& plant_unit, ControllerCost* cost) {
   if (m.options.form != AdjointForm::kCausal) {
     throw UsageError(
         "export controller: adjoint.form: the C export supports the causal form, "
@@ -853,7 +850,7 @@ Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDes
     bw.middleCols(i * q, q) =
         m.options.gain * m.plant_fir.taps[static_cast<std::size_t>(i)].transpose();
   }
-  e.RealArray("BW", Flatten(bw),
+  e.RealArray("BW", CFlatten(bw),
               "b [G_0^T ... G_{J-1}^T] (eq. 6), m x q J column-major, actuator unit per sensor "
               "unit (b times the transposed " +
                   plant_unit + ")");
@@ -862,7 +859,7 @@ Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDes
           "and t mod N + N), sensor units");
   e.State("real", "u_ring", n * mm, "u_applied(t - N) at column t mod N, actuator units");
   e.State("int", "idx", 0, "t mod N for the next command");
-  Generated g;
+  CGeneratedParts g;
   const std::string R = e.Real();
   g.command_body = "  int a, c;\n  const " + R +
                    "* window = s->y_ring + s->idx * NQ;\n  (void)x;\n"
@@ -889,38 +886,38 @@ Generated EmitAdjoint(Emitter& e, const FeedforwardDesign& d, const AdjointRcDes
   cost->per_sample.multiply_adds += mm * q * j;
   std::ostringstream desc;
   desc << "adjoint MIMO repetitive control (Hatonen et al. 2007, eq. 6), causal form: period N = "
-       << n << " samples, J = " << j << " taps, gain b = " << Emitter::DoubleLit(m.options.gain)
+       << n << " samples, J = " << j << " taps, gain b = " << CEmitter::DoubleLit(m.options.gain)
        << ". The internal model's memory u(t - N) is the command as applied.";
   g.description = desc.str();
   return g;
 }
 
-Generated EmitLqff(Emitter& e, const LqffDesign& m, ControllerCost* cost) {
+CGeneratedParts EmitLqff(CEmitter& e, const LqffDesign& m, ControllerCost* cost) {
   const LqffControllerData& c = m.controller;
   const LqffController lib(c);  // validates
   const long long n = c.Ad.rows(), q = c.Cy.rows(), orders = c.g.size();
   e.Define("NS", n);
   e.Define("NQ", q);
   e.Define("NORD", orders);
-  e.Define("COUNTER_CEILING", kCounterCeiling);
+  e.Define("COUNTER_CEILING", kCExportCounterCeiling);
   e.DefineDouble("DT", c.dt, "sample time, s");
   std::string states;
   for (std::size_t i = 0; i < m.state_names.size(); ++i) {
     states += (i > 0 ? ", " : "") + m.state_names[i] + " [" +
               (i < m.state_units.size() ? m.state_units[i] : std::string()) + "]";
   }
-  e.RealArray("AD", Flatten(c.Ad), "Ad (ZOH of A), n x n column-major; states: " + states);
-  e.RealArray("BD", Flatten(c.Bd), "Bd, state units per " + m.input_unit);
-  e.RealArray("ED", Flatten(c.Ed), "Ed, state units per " + m.disturbance_unit);
-  e.RealArray("KF", Flatten(c.K),
+  e.RealArray("AD", CFlatten(c.Ad), "Ad (ZOH of A), n x n column-major; states: " + states);
+  e.RealArray("BD", CFlatten(c.Bd), "Bd, state units per " + m.input_unit);
+  e.RealArray("ED", CFlatten(c.Ed), "Ed, state units per " + m.disturbance_unit);
+  e.RealArray("KF", CFlatten(c.K),
               "K, the feedback gain (u = -K x), " + m.input_unit + " per state unit");
-  e.RealArray("GF", Flatten(c.g), "g, feedforward gains on w, w', ..., w^(R) (eq. 35)");
-  e.RealArray("LP", Flatten(c.L),
+  e.RealArray("GF", CFlatten(c.g), "g, feedforward gains on w, w', ..., w^(R) (eq. 35)");
+  e.RealArray("LP", CFlatten(c.L),
               "L, predictor gain, n x q column-major, state units per sensor unit");
-  e.RealArray("CY", Flatten(c.Cy), "Cy, sensor model, q x n column-major");
-  e.RealArray("DY", Flatten(c.Dy), "Dy, sensors' dependence on the design input");
-  e.RealArray("FY", Flatten(c.Fy), "Fy, sensors' dependence on w");
-  e.RealArray("CROW", Flatten(c.current_row), "the actuator command's dependence on the state");
+  e.RealArray("CY", CFlatten(c.Cy), "Cy, sensor model, q x n column-major");
+  e.RealArray("DY", CFlatten(c.Dy), "Dy, sensors' dependence on the design input");
+  e.RealArray("FY", CFlatten(c.Fy), "Fy, sensors' dependence on w");
+  e.RealArray("CROW", CFlatten(c.current_row), "the actuator command's dependence on the state");
   e.DefineReal("CURRENT_INPUT", c.current_input, "the actuator command per design input");
   e.State("real", "xh", n, "state estimate, state units");
   e.State("real", "next", n, "workspace: the next estimate");
@@ -931,7 +928,7 @@ Generated EmitLqff(Emitter& e, const LqffDesign& m, ControllerCost* cost) {
   e.State("real", "u_design", 0, "the design input of the last command, " + m.input_unit);
   e.State("int", "seen", 0, "references seen (saturating)");
   const std::string R = e.Real();
-  Generated g;
+  CGeneratedParts g;
   std::ostringstream cmd;
   cmd << "  int j, r;\n  " << R << " v;\n"
       << "  for (j = NORD - 1; j > 0; --j) s->history[j] = s->history[j - 1];\n"
@@ -1033,7 +1030,7 @@ bool IsCIdentifier(const std::string& name) {
   for (char ch : name) {
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) return false;
   }
-  for (const char* k : kCKeywords) {
+  for (const char* k : kCExportKeywords) {
     if (name == k) return false;
   }
   return true;
@@ -1046,10 +1043,10 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
         "characters, not a keyword), got '" +
         options.name + "'");
   }
-  Emitter e(options.name, options.precision);
+  CEmitter e(options.name, options.precision);
   ControllerCost cost;
   std::string plant_unit = "sensor unit per actuator unit";
-  Generated g;
+  CGeneratedParts g;
   switch (d.method()) {
     case FeedforwardMethod::kSineCosine:
       g = EmitSineCosine(e, d, std::get<SineCosineDesign>(d.method_design), plant_unit, &cost);
@@ -1091,12 +1088,12 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
   h << "/* " << P << ".h: generated by `vibiso export controller` from a vibiso.ff design.\n"
     << " *\n"
     << " * Method: " << ToString(d.method()) << ". " << g.description << "\n"
-    << " * Sample rate fs = " << Emitter::DoubleLit(d.fs) << " Hz.\n"
-    << " * u (" << lib->actuators() << "): " << Units(d.actuator_names, d.actuator_units) << "\n"
-    << " * y (" << lib->sensors() << "): " << Units(d.sensor_names, d.sensor_units) << "\n";
+    << " * Sample rate fs = " << CEmitter::DoubleLit(d.fs) << " Hz.\n"
+    << " * u (" << lib->actuators() << "): " << CUnits(d.actuator_names, d.actuator_units) << "\n"
+    << " * y (" << lib->sensors() << "): " << CUnits(d.sensor_names, d.sensor_units) << "\n";
   if (const auto* melms = std::get_if<MeLmsDesign>(&d.method_design)) {
     h << " * x (" << lib->references()
-      << "): " << Units(melms->reference_names, melms->reference_units) << "\n";
+      << "): " << CUnits(melms->reference_names, melms->reference_units) << "\n";
   } else {
     h << " * x: not used (the method needs no reference; pass NULL or any pointer)\n";
   }

@@ -17,35 +17,43 @@ namespace {
 using nlohmann::json;
 
 // JSON has no NaN or infinity: those become null (a reader sees "no value").
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json ExportNumber(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json Rows(const Eigen::MatrixXd& a) {
+json ExportRows(const Eigen::MatrixXd& a) {
   json rows = json::array();
   for (Eigen::Index r = 0; r < a.rows(); ++r) {
     json row = json::array();
-    for (Eigen::Index c = 0; c < a.cols(); ++c) row.push_back(Number(a(r, c)));
+    for (Eigen::Index c = 0; c < a.cols(); ++c) row.push_back(ExportNumber(a(r, c)));
     rows.push_back(std::move(row));
   }
   return rows;
 }
 
-json Matrix(const std::string& name, const std::string& unit, const Eigen::MatrixXd& a) {
-  return {
-      {"name", name}, {"unit", unit}, {"rows", a.rows()}, {"cols", a.cols()}, {"data", Rows(a)}};
+json ExportMatrix(const std::string& name, const std::string& unit, const Eigen::MatrixXd& a) {
+  return {{"name", name},
+          {"unit", unit},
+          {"rows", a.rows()},
+          {"cols", a.cols()},
+          {"data", ExportRows(a)}};
 }
 
-json ComplexMatrix(const std::string& name, const std::string& unit, const Eigen::MatrixXcd& a) {
-  return {{"name", name},     {"unit", unit},           {"rows", a.rows()},
-          {"cols", a.cols()}, {"real", Rows(a.real())}, {"imag", Rows(a.imag())}};
+json ExportComplexMatrix(const std::string& name, const std::string& unit,
+                         const Eigen::MatrixXcd& a) {
+  return {{"name", name},
+          {"unit", unit},
+          {"rows", a.rows()},
+          {"cols", a.cols()},
+          {"real", ExportRows(a.real())},
+          {"imag", ExportRows(a.imag())}};
 }
 
-json Vector(const Eigen::VectorXd& v) {
+json ExportVector(const Eigen::VectorXd& v) {
   json out = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(Number(v(i)));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(ExportNumber(v(i)));
   return out;
 }
 
-json Channels(const std::vector<std::string>& names, const std::vector<std::string>& units) {
+json ExportChannels(const std::vector<std::string>& names, const std::vector<std::string>& units) {
   json out = json::array();
   for (std::size_t i = 0; i < names.size(); ++i) {
     out.push_back({{"name", names[i]}, {"unit", i < units.size() ? units[i] : std::string()}});
@@ -55,7 +63,7 @@ json Channels(const std::vector<std::string>& names, const std::vector<std::stri
 
 // The unit of a q x m gain from actuator to sensor; one per design (all channels alike) when
 // they agree, else "mixed: see actuators and sensors".
-std::string PlantUnit(const FeedforwardDesign& d) {
+std::string ExportPlantUnit(const FeedforwardDesign& d) {
   auto same = [](const std::vector<std::string>& u) {
     for (const std::string& s : u) {
       if (s != u.front()) return false;
@@ -69,40 +77,40 @@ std::string PlantUnit(const FeedforwardDesign& d) {
   return RatioUnit(d.sensor_units.front(), d.actuator_units.front());
 }
 
-json Fir(const FirModel& fir, const std::string& unit) {
+json ExportFir(const FirModel& fir, const std::string& unit) {
   json taps = json::array();
   for (std::size_t j = 0; j < fir.taps.size(); ++j) {
-    taps.push_back(Matrix("G_" + std::to_string(j), unit, fir.taps[j]));
+    taps.push_back(ExportMatrix("G_" + std::to_string(j), unit, fir.taps[j]));
   }
   return {{"taps", taps}, {"dt_s", fir.dt}, {"length", fir.length()}};
 }
 
-json Arx(const ArxModel& model, const std::string& plant_unit) {
+json ExportArx(const ArxModel& model, const std::string& plant_unit) {
   json alpha = json::array(), beta = json::array();
   for (int i = 0; i < model.order(); ++i) {
-    alpha.push_back(Matrix("alpha_bar_" + std::to_string(i + 1), "", model.alpha[i]));
-    beta.push_back(Matrix("beta_bar_" + std::to_string(i + 1), plant_unit, model.beta[i]));
+    alpha.push_back(ExportMatrix("alpha_bar_" + std::to_string(i + 1), "", model.alpha[i]));
+    beta.push_back(ExportMatrix("beta_bar_" + std::to_string(i + 1), plant_unit, model.beta[i]));
   }
   return {{"order", model.order()}, {"dt_s", model.dt}, {"alpha", alpha}, {"beta", beta}};
 }
 
-json Iteration(const IterationAnalysis& a) {
-  return {{"spectral_radius", Number(a.spectral_radius)},
-          {"norm", Number(a.norm)},
-          {"contraction", Vector(a.contraction)},
-          {"repetitions_to_20db", Vector(a.repetitions_to_20db)},
-          {"repetitions_to_40db", Vector(a.repetitions_to_40db)}};
+json ExportIteration(const IterationAnalysis& a) {
+  return {{"spectral_radius", ExportNumber(a.spectral_radius)},
+          {"norm", ExportNumber(a.norm)},
+          {"contraction", ExportVector(a.contraction)},
+          {"repetitions_to_20db", ExportVector(a.repetitions_to_20db)},
+          {"repetitions_to_40db", ExportVector(a.repetitions_to_40db)}};
 }
 
-json Method(const FeedforwardDesign& d, const MeLmsDesign& m) {
+json ExportMethod(const FeedforwardDesign& d, const MeLmsDesign& m) {
   json j = {{"options", FieldsToJson(m.options)},
-            {"mu", Number(m.mu)},
+            {"mu", ExportNumber(m.mu)},
             {"mu_unit", "1/(filtered-reference unit)^2"},
             {"model_scale", m.model_scale},
             {"model_delay_samples", m.model_delay},
             {"plant_fir_source", m.plant_fir_source},
-            {"plant_fir", Fir(m.plant_fir, PlantUnit(d))},
-            {"references", Channels(m.reference_names, m.reference_units)},
+            {"plant_fir", ExportFir(m.plant_fir, ExportPlantUnit(d))},
+            {"references", ExportChannels(m.reference_names, m.reference_units)},
             {"coefficients",
              {{"name", "w"},
               {"count",
@@ -117,32 +125,33 @@ json Method(const FeedforwardDesign& d, const MeLmsDesign& m) {
   return j;
 }
 
-json Method(const FeedforwardDesign& d, const SineCosineDesign& m) {
+json ExportMethod(const FeedforwardDesign& d, const SineCosineDesign& m) {
   return {
       {"options", FieldsToJson(m.options)},
       {"reset_threshold_hz", m.options.reset_threshold_hz},
-      {"disturbance_free_arx", Arx(m.disturbance_free, PlantUnit(d))},
+      {"disturbance_free_arx", ExportArx(m.disturbance_free, ExportPlantUnit(d))},
       {"coefficients",
        {{"name", "Psi"}, {"note", "vec(Psi) starts at zero and is estimated by RLS (eq. 17)"}}}};
 }
 
-json Method(const FeedforwardDesign& d, const AdaptiveBasisDesign& m) {
+json ExportMethod(const FeedforwardDesign& d, const AdaptiveBasisDesign& m) {
   return {
       {"options", FieldsToJson(m.options)},
-      {"disturbance_free_arx", Arx(m.disturbance_free, PlantUnit(d))},
+      {"disturbance_free_arx", ExportArx(m.disturbance_free, ExportPlantUnit(d))},
       {"coefficients",
        {{"name", "Psi"}, {"note", "vec(Psi) starts at zero and is estimated by RLS (eq. 17)"}}}};
 }
 
-json Method(const FeedforwardDesign& d, const FrequencyDomainClearBoxDesign& m) {
+json ExportMethod(const FeedforwardDesign& d, const FrequencyDomainClearBoxDesign& m) {
   json g = json::array();
   for (std::size_t i = 0; i < m.plant_response.size(); ++i) {
-    json e = ComplexMatrix("G_" + std::to_string(i + 1), PlantUnit(d), m.plant_response[i]);
+    json e =
+        ExportComplexMatrix("G_" + std::to_string(i + 1), ExportPlantUnit(d), m.plant_response[i]);
     if (i < m.options.frequencies_hz.size()) e["frequency_hz"] = m.options.frequencies_hz[i];
     g.push_back(std::move(e));
   }
   json options = FieldsToJson(m.options);
-  options["u_max"] = Vector(m.options.u_max);
+  options["u_max"] = ExportVector(m.options.u_max);
   return {{"options", options},
           {"plant_response_source", m.plant_response_source},
           {"model_scale", m.model_scale},
@@ -150,27 +159,27 @@ json Method(const FeedforwardDesign& d, const FrequencyDomainClearBoxDesign& m) 
           {"plant_response", g}};
 }
 
-json Method(const FeedforwardDesign& d, const AdjointRcDesign& m) {
+json ExportMethod(const FeedforwardDesign& d, const AdjointRcDesign& m) {
   json j = {{"options", FieldsToJson(m.options)},
             {"plant_fir_source", m.plant_fir_source},
             {"model_scale", m.model_scale},
             {"model_delay_samples", m.model_delay},
-            {"plant_fir", Fir(m.plant_fir, PlantUnit(d))}};
+            {"plant_fir", ExportFir(m.plant_fir, ExportPlantUnit(d))}};
   if (m.proposition1) j["proposition1"] = FieldsToJson(*m.proposition1);
   return j;
 }
 
-json Method(const FeedforwardDesign&, const LqffDesign& m) {
+json ExportMethod(const FeedforwardDesign&, const LqffDesign& m) {
   json parameters = json::object();
-  for (const auto& [k, v] : m.parameters) parameters[k] = Number(v);
+  for (const auto& [k, v] : m.parameters) parameters[k] = ExportNumber(v);
   const LqffControllerData& c = m.controller;
-  json states = Channels(m.state_names, m.state_units);
+  json states = ExportChannels(m.state_names, m.state_units);
   // lqff has no options struct: its design choices and the predictor's noise model.
   const json options = {{"discrete_design", m.discrete_design},
                         {"derivatives", m.controller.g.size() - 1},
                         {"process_noise", m.process_noise},
                         {"input_noise", m.input_noise},
-                        {"sensor_noise", Vector(m.sensor_noise)}};
+                        {"sensor_noise", ExportVector(m.sensor_noise)}};
   return {{"options", options},
           {"model", m.model},
           {"model_description", m.model_description},
@@ -179,23 +188,23 @@ json Method(const FeedforwardDesign&, const LqffDesign& m) {
           {"input", {{"name", m.input_name}, {"unit", m.input_unit}}},
           {"disturbance", {{"name", m.disturbance_name}, {"unit", m.disturbance_unit}}},
           {"discrete_design", m.discrete_design},
-          {"A", Matrix("A", "SI (state units per state unit per s)", m.A)},
-          {"B", Matrix("B", "SI", m.B)},
-          {"E", Matrix("E", "SI", m.E)},
-          {"K", Matrix("K", m.input_unit + " per state unit", m.K)},
+          {"A", ExportMatrix("A", "SI (state units per state unit per s)", m.A)},
+          {"B", ExportMatrix("B", "SI", m.B)},
+          {"E", ExportMatrix("E", "SI", m.E)},
+          {"K", ExportMatrix("K", m.input_unit + " per state unit", m.K)},
           {"feedforward_count", m.feedforward.size()},
-          {"dc_gain_reduction", Number(m.dc_gain_reduction)},
+          {"dc_gain_reduction", ExportNumber(m.dc_gain_reduction)},
           {"controller",
            {{"dt_s", c.dt},
-            {"Ad", Matrix("Ad", "", c.Ad)},
-            {"Bd", Matrix("Bd", "state units per " + m.input_unit, c.Bd)},
-            {"Ed", Matrix("Ed", "state units per " + m.disturbance_unit, c.Ed)},
-            {"K", Matrix("K", m.input_unit + " per state unit", c.K)},
-            {"g", Vector(c.g)},
-            {"L", Matrix("L", "state units per sensor unit", c.L)},
-            {"Cy", Matrix("Cy", "sensor units per state unit", c.Cy)},
-            {"Dy", Vector(c.Dy)},
-            {"Fy", Vector(c.Fy)},
+            {"Ad", ExportMatrix("Ad", "", c.Ad)},
+            {"Bd", ExportMatrix("Bd", "state units per " + m.input_unit, c.Bd)},
+            {"Ed", ExportMatrix("Ed", "state units per " + m.disturbance_unit, c.Ed)},
+            {"K", ExportMatrix("K", m.input_unit + " per state unit", c.K)},
+            {"g", ExportVector(c.g)},
+            {"L", ExportMatrix("L", "state units per sensor unit", c.L)},
+            {"Cy", ExportMatrix("Cy", "sensor units per state unit", c.Cy)},
+            {"Dy", ExportVector(c.Dy)},
+            {"Fy", ExportVector(c.Fy)},
             {"current_state", c.current_state}}}};
 }
 
@@ -220,22 +229,22 @@ json ControllerToJson(const FeedforwardDesign& d, const ControllerSource& source
   j["method"] = ToString(d.method());
   j["fs_hz"] = d.fs;
   j["model_method"] = d.model_method;
-  j["actuators"] = Channels(d.actuator_names, d.actuator_units);
-  j["sensors"] = Channels(d.sensor_names, d.sensor_units);
+  j["actuators"] = ExportChannels(d.actuator_names, d.actuator_units);
+  j["sensors"] = ExportChannels(d.sensor_names, d.sensor_units);
   if (const auto* melms = std::get_if<MeLmsDesign>(&d.method_design)) {
-    j["references"] = Channels(melms->reference_names, melms->reference_units);
+    j["references"] = ExportChannels(melms->reference_names, melms->reference_units);
   } else {
     j["references"] = json::array();
   }
-  j["design"] = std::visit([&d](const auto& m) { return Method(d, m); }, d.method_design);
+  j["design"] = std::visit([&d](const auto& m) { return ExportMethod(d, m); }, d.method_design);
   json predictions = json::array();
   for (const ConvergencePrediction& p : d.predictions) {
-    json e = Iteration(p.iteration);
+    json e = ExportIteration(p.iteration);
     e["frequency_hz"] = p.frequency_hz;
     if (p.plant_eigenvalues.size() > 0) {
       json ev = json::array();
       for (Eigen::Index i = 0; i < p.plant_eigenvalues.size(); ++i) {
-        ev.push_back(Number(p.plant_eigenvalues(i)));
+        ev.push_back(ExportNumber(p.plant_eigenvalues(i)));
       }
       e["plant_eigenvalues"] = ev;
     }
