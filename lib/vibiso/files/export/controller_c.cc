@@ -18,6 +18,7 @@
 #include "vibiso/control/batch/frequency_domain_clear_box.h"
 #include "vibiso/control/lq/lqff_controller.h"
 #include "vibiso/core/error.h"
+#include "vibiso/files/export/controller_json.h"
 
 namespace vibiso {
 namespace {
@@ -1045,7 +1046,18 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
   }
   CEmitter e(options.name, options.precision);
   ControllerCost cost;
+  // The unit of the plant's gains (sensor per actuator) when every channel agrees.
   std::string plant_unit = "sensor unit per actuator unit";
+  auto all_same = [](const std::vector<std::string>& u) {
+    return !u.empty() &&
+           std::all_of(u.begin(), u.end(), [&](const std::string& x) { return x == u[0]; });
+  };
+  if (all_same(d.sensor_units) && all_same(d.actuator_units)) {
+    const std::string ratio = RatioUnit(d.sensor_units[0], d.actuator_units[0]);
+    plant_unit = ratio.empty()
+                     ? "dimensionless (" + d.sensor_units[0] + " per " + d.actuator_units[0] + ")"
+                     : ratio;
+  }
   CGeneratedParts g;
   switch (d.method()) {
     case FeedforwardMethod::kSineCosine:
@@ -1094,6 +1106,9 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
   if (const auto* melms = std::get_if<MeLmsDesign>(&d.method_design)) {
     h << " * x (" << lib->references()
       << "): " << CUnits(melms->reference_names, melms->reference_units) << "\n";
+  } else if (const auto* lq = std::get_if<LqffDesign>(&d.method_design)) {
+    h << " * x (1): the disturbance reference w, " << lq->disturbance_name << " ["
+      << lq->disturbance_unit << "]\n";
   } else {
     h << " * x: not used (the method needs no reference; pass NULL or any pointer)\n";
   }
@@ -1101,7 +1116,8 @@ GeneratedC GenerateControllerC(const FeedforwardDesign& d, const CExportOptions&
     << " * Calling order, each sample k (as the library's FeedforwardController):\n"
     << " *   " << P << "_command(&s, x(k), u(k));      u(k) from data up to k - 1 and x(k)\n"
     << " *   apply u(k) (after your limits), measure y(k)\n"
-    << " *   " << P << "_observe(&s, y(k), u_applied(k));  adapts on y(k), the applied u(k)\n"
+    << " *   " << P
+    << "_observe(&s, y(k), u_applied(k));  adapts (lqff: estimates) on y(k), the applied u(k)\n"
     << " * " << P << "_init(&s) starts from rest (adapted coefficients and state zero, k = 0).\n"
     << " *\n"
     << " * Cost (" << ToString(options.precision) << "): per sample "
