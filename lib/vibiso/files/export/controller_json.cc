@@ -233,6 +233,9 @@ json ControllerToJson(const FeedforwardDesign& d, const ControllerSource& source
   j["sensors"] = ExportChannels(d.sensor_names, d.sensor_units);
   if (const auto* melms = std::get_if<MeLmsDesign>(&d.method_design)) {
     j["references"] = ExportChannels(melms->reference_names, melms->reference_units);
+  } else if (const auto* lq = std::get_if<LqffDesign>(&d.method_design)) {
+    j["references"] =
+        json::array({{{"name", lq->disturbance_name}, {"unit", lq->disturbance_unit}}});
   } else {
     j["references"] = json::array();
   }
