@@ -383,6 +383,43 @@ TEST(ControllerC, CostFiguresFollowTheSizes) {
   }
 }
 
+// The smallest clear box and fdcb, counted by hand from the generated loops.
+TEST(ControllerC, CostFiguresOfTheSmallestClearBoxAndFdcb) {
+  FeedforwardDesign d = Base(1, 1);
+  SineCosineDesign& m = d.method_design.emplace<SineCosineDesign>();
+  m.disturbance_free.dt = 1e-3;
+  m.disturbance_free.alpha = {Eigen::MatrixXd::Constant(1, 1, 0.5)};
+  m.disturbance_free.beta = {Eigen::MatrixXd::Constant(1, 1, 1.0)};
+  m.options.frequencies_hz = {50.0};
+  m.options.track = false;
+  // q = m = p = 1, L = 1: nb = 2, n = 2 parameters. eta 2, H 2, P H^T 4, S 2, e 2, theta 2,
+  // P 4, 1 / lambda 4, symmetrise 1, command 2; divisions: the two solves 2 per parameter and
+  // 1 / lambda; one square root; cos and sin.
+  const ControllerCost sc = GenerateControllerC(d, {}).cost;
+  EXPECT_EQ(sc.per_sample.multiply_adds, 25);
+  EXPECT_EQ(sc.per_sample.divisions, 5);
+  EXPECT_EQ(sc.per_sample.square_roots, 1);
+  EXPECT_EQ(sc.per_sample.trig, 2);
+
+  FeedforwardDesign f = Base(1, 1);
+  FrequencyDomainClearBoxDesign& b = f.method_design.emplace<FrequencyDomainClearBoxDesign>();
+  b.options.frequencies_hz = {50.0};
+  b.options.batch = 40;
+  b.options.settle = 10;
+  b.plant_response = {Eigen::MatrixXcd::Constant(1, 1, std::complex<double>(0.5, 0.2))};
+  // Per sample: command 2, rotator 4, the DFT bin's index and angle 2 and the two products 2;
+  // one division (the angle), cos and sin. Per repetition: the phasor 2 + 4, L e 4, the phase
+  // reference and re-anchoring 2 + 2 products, 2 divisions and 4 cos/sin.
+  const ControllerCost fc = GenerateControllerC(f, {}).cost;
+  EXPECT_EQ(fc.per_sample.multiply_adds, 10);
+  EXPECT_EQ(fc.per_sample.divisions, 1);
+  EXPECT_EQ(fc.per_sample.trig, 2);
+  EXPECT_EQ(fc.per_repetition.multiply_adds, 14);
+  EXPECT_EQ(fc.per_repetition.divisions, 2);
+  EXPECT_EQ(fc.per_repetition.trig, 4);
+  EXPECT_EQ(fc.repetition_samples, 50);
+}
+
 TEST(ControllerC, RefusesWhatItDoesNotImplement) {
   Case sc = SineCosineCase();
   std::get<SineCosineDesign>(sc.design.method_design).options.track = true;
