@@ -17,3 +17,9 @@ vibiso_use_pch(files_write_sample_log TEST)
 vibiso_test(NAME files_signal_export_test
   SOURCES signal_export_test.cc
   LIBS vibiso::files PkgConfig::MATIO PkgConfig::SNDFILE vibiso_hdf5)
+# The controller export (files/export/): the generated C is compiled with the project's C
+# compiler and run beside the library controller.
+vibiso_test(NAME files_export_test
+  SOURCES export/controller_export_test.cc
+  LIBS vibiso::files vibiso::control vibiso::dsp vibiso::ident)
+target_compile_definitions(files_export_test PRIVATE VIBISO_C_COMPILER="${CMAKE_C_COMPILER}")

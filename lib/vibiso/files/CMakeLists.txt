@@ -5,6 +5,7 @@
 #   ingest/: recorded CSV/.dat, .mat and WAV into a log
 #   study files: toml_tree (checked TOML reading), scenario_file
 #   export/: signals of a replay file or log out to CSV, WAV, .mat (signal_export)
+#   export/: a feedforward design as JSON (controller_json) or portable C99 (controller_c)
 #   atomic_output (temporary beside the target, renamed when complete), checksum (SHA-256)
 vibiso_module(files
   atomic_output.cc
@@ -24,6 +25,8 @@ vibiso_module(files
   ingest/wav_reader.cc
   ingest/ingest.cc
   export/signal_export.cc
+  export/controller_json.cc
+  export/controller_c.cc
 )
 target_link_libraries(vibiso_files
   PUBLIC vibiso::core vibiso::dsp vibiso::ident vibiso::control vibiso::scenario vibiso::replay

@@ -12,6 +12,7 @@ vibiso_module(stages
   report_stage.cc
   lines_stage.cc
   channel_agreement.cc
+  export_controller_stage.cc
 )
 target_link_libraries(vibiso_stages
   PUBLIC vibiso::core vibiso::files vibiso::report nlohmann_json::nlohmann_json
