@@ -79,6 +79,17 @@ print(f"{m}: band {rr['band']['lo_hz']:.1f} Hz: attenuation {rr['attenuation_db'
 PYEOF
 done
 [[ "$(sha256sum "$WORK/daq.csv")" == "$csv_sum" ]] && pass || fail "the DAQ file was modified"
+# The report's comparison table says over which band each run's broadband figures are.
+expect_exit 0 "report the recorded and the truth replays side by side" -- "$VIBISO" -q report \
+  --no-pdf "$WORK/rr-sincos.h5" "$WORK/rt-sincos.h5" -o "$WORK/report"
+expect_exit 0 "the comparison table has the band column" -- $PY - "$WORK" <<'PYEOF'
+import csv, json, sys
+w = sys.argv[1]
+rows = list(csv.DictReader(open(f"{w}/report/tables/attenuation.csv")))
+lo = json.load(open(f"{w}/rr-sincos.json"))["band"]["lo_hz"]
+assert [r["band [Hz]"].split("-")[0] for r in rows] == [f"{lo:.3g}"] * 2, rows
+assert float(rows[0]["largest actuator RMS [V]"]) <= float(rows[0]["largest actuator peak [V]"])
+PYEOF
 
 # --- names and units across files ---------------------------------------------------------------
 # The simulated design is in V (the log's sensors), the recorded log in mV.
@@ -129,4 +140,9 @@ expect_err_line "--unit-scale: expected GROUP=FACTOR" "bad --unit-scale"
 expect_exit 2 "--band outside the record's range" -- "$VIBISO" replay --model "$WORK/model-rec.h5" \
   --ff "$WORK/ffr-sincos.h5" --log "$WORK/rec.h5" --band 1500:1000 -o "$WORK/bad.h5"
 expect_err_line "--band: expected 0 <= LO < HI" "bad --band"
+expect_exit 2 "an update interval too short for the tracker names the flag" -- "$VIBISO" synthesize \
+  "$WORK/model-rec.h5" --method sincos --update-interval 0.001 -o "$WORK/bad.h5"
+expect_err_line "^vibiso: usage error: --update-interval: expected at least 8 samples" \
+  "update interval error names the flag"
+expect_no_file "$WORK/bad.h5" "short update interval leaves no output"
 finish

@@ -152,8 +152,8 @@ for row in rows:
     for col, key in [("attenuation [dB]", "attenuation_db"),
                      ("residual over noise [dB]", "residual_over_noise_db"),
                      ("convergence [s]", "convergence_time_s"),
-                     ("actuator RMS [%s]" % unit, "actuator_rms"),
-                     ("actuator peak [%s]" % unit, "actuator_peak"),
+                     ("largest actuator RMS [%s]" % unit, "actuator_rms"),
+                     ("largest actuator peak [%s]" % unit, "actuator_peak"),
                      ("saturated fraction [1]", "saturated_fraction")]:
         if col not in row: errors.append("no column %r in %s" % (col, list(row))); continue
         if not same(row[col], m[key]): errors.append("%s %s: %r vs %r" % (row["file"], col, row[col], m[key]))

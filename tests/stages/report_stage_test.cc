@@ -310,8 +310,8 @@ TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
   ASSERT_EQ(a["tones"].size(), 1u);
   EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]),
             Rounded6(a["tones"][0]["tone_reduction_db"].get<double>()));
-  EXPECT_EQ(std::stod(rows[1][col("actuator RMS [V]")]), Rounded6(a["actuator_rms"].get<double>()));
-  EXPECT_NEAR(std::stod(rows[1][col("actuator RMS [V]")]), 1.5 / std::sqrt(2.0), 1e-3);
+  EXPECT_EQ(std::stod(rows[1][col("largest actuator RMS [V]")]), Rounded6(a["actuator_rms"].get<double>()));
+  EXPECT_NEAR(std::stod(rows[1][col("largest actuator RMS [V]")]), 1.5 / std::sqrt(2.0), 1e-3);
   // No sensor noise record, so the residual over noise is undefined: null, an empty cell.
   EXPECT_TRUE(a["residual_over_noise_db"].is_null());
   EXPECT_EQ(rows[1][col("residual over noise [dB]")], "");

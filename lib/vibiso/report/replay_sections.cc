@@ -1,8 +1,9 @@
 // The report sections of replay files (docs/report.md): the comparison of several runs, and
 // each run's tables and figures.
-#include "vibiso/report/section_builder.h"
+#include <algorithm>
 
 #include "vibiso/dsp/welch.h"
+#include "vibiso/report/section_builder.h"
 
 namespace vibiso::report_internal {
 
@@ -46,6 +47,16 @@ std::string ActuatorUnit(const std::vector<Run>& runs) {
   return units.size() == 1 ? UnitOr1(*units.begin()) : "mixed units";
 }
 
+// "46.9-1000" for a run whose broadband figures are over a band, "" for the whole record (or a
+// file written before bands existed).
+std::string BandText(const json& m) {
+  if (!m.contains("band") || !m["band"].is_object()) return "";
+  const double lo = m["band"].value("lo_hz", 0.0), hi = m["band"].value("hi_hz", 0.0);
+  const double nyquist = 0.5 * m.value("fs_hz", 0.0);
+  if (!(lo > 0.0) && !(hi > 0.0 && hi < nyquist)) return "";
+  return ShortNumber(lo, 3) + "-" + ShortNumber(hi, 4);
+}
+
 void Comparison(const std::vector<Run>& runs, Builder& b) {
   const std::vector<std::string> tones = ToneFrequencies(runs);
   const std::string au = ActuatorUnit(runs);
@@ -55,12 +66,21 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
                   ? "Attenuation over the steady window (metrics of the replay file)."
                   : "Side-by-side attenuation of the " + std::to_string(runs.size()) +
                         " runs over each run's steady window (metrics of the replay files).";
+  // Recorded logs report their broadband figures over a band (replay/metrics.h): say which.
+  const bool banded = std::any_of(runs.begin(), runs.end(),
+                                  [](const Run& r) { return !BandText(r.in.metrics).empty(); });
+  if (banded) {
+    t.caption +=
+        " Broadband figures of a run with a band are over that band (recorded logs: "
+        "above DC, drift and the identified model's error on the excitation).";
+  }
   t.columns = {{"run", "", 0},    {"file", "", 0},          {"method", "", 0},
                {"status", "", 0}, {"attenuation", "dB", 3}, {"residual over noise", "dB", 3}};
+  if (banded) t.columns.push_back({"band", "Hz", 0});
   for (const std::string& f : tones) t.columns.push_back({"tone " + f + " Hz reduction", "dB", 3});
   t.columns.push_back({"convergence", "s", 3});
-  t.columns.push_back({"actuator RMS", au, 3});
-  t.columns.push_back({"actuator peak", au, 3});
+  t.columns.push_back({"largest actuator RMS", au, 3});
+  t.columns.push_back({"largest actuator peak", au, 3});
   t.columns.push_back({"saturated fraction", "1", 3});
   for (const Run& r : runs) {
     const json& m = r.in.metrics;
@@ -70,6 +90,10 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
                                   TableCell::Text(r.in.status),
                                   TableCell::Number(Get(m, "attenuation_db")),
                                   TableCell::Number(Get(m, "residual_over_noise_db"))};
+    if (banded) {
+      const std::string band = BandText(m);
+      row.push_back(TableCell::Text(band.empty() ? "whole record" : band));
+    }
     for (const std::string& f : tones) row.push_back(TableCell::Number(ToneReduction(m, f)));
     row.push_back(TableCell::Number(Get(m, "convergence_time_s")));
     row.push_back(TableCell::Number(Get(m, "actuator_rms")));

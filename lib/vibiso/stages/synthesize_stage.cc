@@ -19,6 +19,9 @@
 namespace vibiso {
 namespace {
 
+// The frequency tracker's shortest window (control/adaptive/frequency_tracker.h).
+constexpr long kMinTrackerWindowSamples = 8;
+
 void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
                std::vector<std::string>* notes) {
   MeLmsDesign& m = d->method_design.emplace<MeLmsDesign>();
@@ -149,6 +152,14 @@ void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, Feedforwa
   }
   o.tones = static_cast<int>(o.frequencies_hz.size());
   if (q.update_interval_s) {
+    // The tracker's window is the update interval: name the flag, not the option it sets.
+    const double samples = *q.update_interval_s * mf.fs;
+    if (!(std::lround(samples) >= kMinTrackerWindowSamples)) {
+      throw UsageError(
+          "--update-interval: expected at least " + std::to_string(kMinTrackerWindowSamples) +
+          " samples (" + ShortNumber(kMinTrackerWindowSamples / mf.fs) + " s at " +
+          ShortNumber(mf.fs) + " Hz), got " + ShortNumber(*q.update_interval_s) + " s");
+    }
     o.tracker.update_interval_s = *q.update_interval_s;
     o.tracker.window_s = *q.update_interval_s;
   }
