@@ -7,6 +7,7 @@
 #include <random>
 
 #include "test_util.h"
+#include "vibiso/core/error.h"
 #include "vibiso/dsp/fir.h"
 
 namespace vibiso {
@@ -164,6 +165,13 @@ TEST(EstimateModelErrorSpectrum, NoErrorMeansTheWholeBandIsTrusted) {
   const ModelErrorSpectrum s =
       EstimateModelErrorSpectrum(r.y0, r.u, kMeFs, {120.0}, ModelErrorOptions{});
   EXPECT_DOUBLE_EQ(TrustedBandLow(s, 1.0, kMeFs / 2, 0.1), 1.0);
+}
+
+TEST(EstimateModelErrorSpectrum, ATooShortRecordIsAnInputErrorTheReplayTurnsIntoANote) {
+  const Eigen::MatrixXd y0 = Eigen::MatrixXd::Ones(200, 1), u = Eigen::MatrixXd::Ones(200, 1);
+  testing::ExpectErrorNaming(
+      [&] { EstimateModelErrorSpectrum(y0, u, kMeFs, {}, ModelErrorOptions{}); },
+      ErrorKind::kInput, "model error estimate", "200 samples");
 }
 
 }  // namespace

@@ -254,59 +254,65 @@ std::pair<double, double> ChooseBand(const ReplayRequest& q, const Log& log,
   const double default_lo = std::min(kBandLowFraction * fs, 0.5 * top);
   double chosen_lo = lo.value_or(default_lo);
   in.band_source = lo ? "--band" : "default: below fs/1000 excluded (DC, offsets, drift)";
-  {
-    const ModelErrorSpectrum me =
-        EstimateModelErrorSpectrum(y0, recorded_u, fs, in.tone_hz, ModelErrorOptions{});
-    const bool excited = recorded_u.cols() > 0 && recorded_u.cwiseAbs().maxCoeff() > 0.0;
-    if (excited && !lo) {
-      const double edge = TrustedBandLow(me, default_lo, top, ModelErrorOptions{}.max_share);
-      const Eigen::VectorXd below = BandPower(me, me.error_psd, 0.0, edge, true);
-      if (edge >= top) {
-        notes->push_back(
-            "recorded log: the identified model's error on the excitation dominates the "
-            "uncontrolled record at every frequency up to " +
-            ShortNumber(top) +
-            " Hz; the broadband figures are the model's, not the controller's (identify a "
-            "better model, or give --band)");
-      } else if (edge > default_lo) {
-        chosen_lo = edge;
-        in.band_source = "recorded log: below " + ShortNumber(edge) +
-                         " Hz the model's error on the excitation dominates";
-        notes->push_back("recorded log: below " + ShortNumber(edge, 3) +
-                         " Hz the identified model's error on the excitation (" +
-                         ShortNumber(std::sqrt(below.sum()), 3) +
-                         " RMS) dominates the uncontrolled record; broadband figures are over " +
-                         ShortNumber(edge, 3) + " - " + ShortNumber(top, 4) +
-                         " Hz (--band to change)");
-        // A controller should not adapt to an artefact of the excitation either (fdcb's
-        // per-repetition DFT picks up a slow component's leakage at its tones): where the model
-        // error is most of the record below the edge, the loop runs on the record less its
-        // content below the edge.
-        const Eigen::VectorXd record_below = BandPower(me, me.record_psd, default_lo, edge, true);
-        if (below.sum() > kLoopLowCutShare * record_below.sum()) {
-          y0 -= BelowEdge(y0, in.tone_hz, fs, edge);
-          // The estimate is biased up by about r / K of the rest: above 100 % reads "all of it".
-          const double share = std::min(1.0, below.sum() / record_below.sum());
-          notes->push_back("recorded log: the model error is about " +
-                           ShortNumber(100.0 * share, 2) + " % of the uncontrolled record below " +
-                           ShortNumber(edge, 3) +
-                           " Hz, so the loop runs on the record less its content there (--band "
-                           "LO: keeps it)");
-        }
+  ModelErrorSpectrum me;
+  try {
+    me = EstimateModelErrorSpectrum(y0, recorded_u, fs, in.tone_hz, ModelErrorOptions{});
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kInput) throw;
+    notes->push_back(
+        "recorded log: too short for the model-error estimate (16 Welch averages of "
+        "32 samples); the broadband figures are over the default band and the "
+        "noise floor is unknown");
+    return {chosen_lo, hi ? *hi : 0.0};
+  }
+  const bool excited = recorded_u.cols() > 0 && recorded_u.cwiseAbs().maxCoeff() > 0.0;
+  if (excited && !lo) {
+    const double edge = TrustedBandLow(me, default_lo, top, ModelErrorOptions{}.max_share);
+    const Eigen::VectorXd below = BandPower(me, me.error_psd, 0.0, edge, true);
+    if (edge >= top) {
+      notes->push_back(
+          "recorded log: the identified model's error on the excitation dominates the "
+          "uncontrolled record at every frequency up to " +
+          ShortNumber(top) +
+          " Hz; the broadband figures are the model's, not the controller's (identify a "
+          "better model, or give --band)");
+    } else if (edge > default_lo) {
+      chosen_lo = edge;
+      in.band_source = "recorded log: below " + ShortNumber(edge) +
+                       " Hz the model's error on the excitation dominates";
+      notes->push_back("recorded log: below " + ShortNumber(edge, 3) +
+                       " Hz the identified model's error on the excitation (" +
+                       ShortNumber(std::sqrt(below.sum()), 3) +
+                       " RMS) dominates the uncontrolled record; broadband figures are over " +
+                       ShortNumber(edge, 3) + " - " + ShortNumber(top, 4) +
+                       " Hz (--band to change)");
+      // A controller should not adapt to an artefact of the excitation either (fdcb's
+      // per-repetition DFT picks up a slow component's leakage at its tones): where the model
+      // error is most of the record below the edge, the loop runs on the record less its
+      // content below the edge.
+      const Eigen::VectorXd record_below = BandPower(me, me.record_psd, default_lo, edge, true);
+      if (below.sum() > kLoopLowCutShare * record_below.sum()) {
+        y0 -= BelowEdge(y0, in.tone_hz, fs, edge);
+        // The estimate is biased up by about r / K of the rest: above 100 % reads "all of it".
+        const double share = std::min(1.0, below.sum() / record_below.sum());
+        notes->push_back("recorded log: the model error is about " + ShortNumber(100.0 * share, 2) +
+                         " % of the uncontrolled record below " + ShortNumber(edge, 3) +
+                         " Hz, so the loop runs on the record less its content there (--band "
+                         "LO: keeps it)");
       }
     }
-    if (excited) {
-      in.model_error_band_ms = BandPower(me, me.error_psd, chosen_lo, top, true);
-      in.model_error_total_ms = BandPower(me, me.error_psd, 0.0, fs / 2, true);
-    }
-    const Eigen::VectorXd between = BandPower(me, me.record_psd, chosen_lo, top, true);
-    const Eigen::VectorXd floor_ms =
-        (between - (excited ? in.model_error_band_ms : Eigen::VectorXd::Zero(between.size())))
-            .cwiseMax(0.0);
-    in.noise_rms = floor_ms.cwiseSqrt();
-    in.noise_source = "estimated: the uncontrolled record between its tone lines" +
-                      std::string(excited ? ", less the model error" : "");
   }
+  if (excited) {
+    in.model_error_band_ms = BandPower(me, me.error_psd, chosen_lo, top, true);
+    in.model_error_total_ms = BandPower(me, me.error_psd, 0.0, fs / 2, true);
+  }
+  const Eigen::VectorXd between = BandPower(me, me.record_psd, chosen_lo, top, true);
+  const Eigen::VectorXd floor_ms =
+      (between - (excited ? in.model_error_band_ms : Eigen::VectorXd::Zero(between.size())))
+          .cwiseMax(0.0);
+  in.noise_rms = floor_ms.cwiseSqrt();
+  in.noise_source = "estimated: the uncontrolled record between its tone lines" +
+                    std::string(excited ? ", less the model error" : "");
   return {chosen_lo, hi ? *hi : 0.0};
 }
 
