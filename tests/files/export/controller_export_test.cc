@@ -196,7 +196,9 @@ Case AdaptiveBasisCase() {
   return c;
 }
 
-Case MeLmsCase(bool normalized) {
+// weighted: the error weighting's band-pass (30 - 120 Hz around the 60 Hz tone, two sections)
+// on the errors and the references.
+Case MeLmsCase(bool normalized, bool weighted = false) {
   Case c;
   c.design = Base(2, 2);
   MeLmsDesign& m = c.design.method_design.emplace<MeLmsDesign>();
@@ -204,6 +206,11 @@ Case MeLmsCase(bool normalized) {
   m.plant_fir.taps[0].setZero();  // no feedthrough: y(k) needs u only up to k - 1
   m.options.taps = 8;
   m.options.normalized = normalized;
+  if (weighted) {
+    m.options.error_band_low_hz = 30.0;
+    m.options.error_band_high_hz = 120.0;
+    m.options.error_band_sections = 2;
+  }
   m.options.leakage = normalized ? 0.0 : 1e-3;
   m.mu = normalized ? 0.1 : 2e-3;
   m.reference_names = {"x1"};
@@ -352,6 +359,37 @@ TEST(ControllerC, MeLmsReproducesTheLibrary) { ExpectReproduces(MeLmsCase(false)
 TEST(ControllerC, NormalizedMeLmsReproducesTheLibrary) {
   ExpectReproduces(MeLmsCase(true), "nlms");
 }
+TEST(ControllerC, MeLmsWithErrorWeightingReproducesTheLibrary) {
+  ExpectReproduces(MeLmsCase(false, true), "wlms");
+}
+TEST(ControllerC, NormalizedMeLmsWithErrorWeightingReproducesTheLibrary) {
+  ExpectReproduces(MeLmsCase(true, true), "wnlms");
+}
+
+// The band-pass is on the generated path: its coefficient moved by 1e-3 relative moves the
+// commands, and the weighted design's commands differ from the unweighted one's.
+TEST(ControllerC, ErrorWeightingBandPassIsUsed) {
+  const Case c = MeLmsCase(false, true);
+  CExportOptions o;
+  o.name = "wb";
+  o.header_name = "wb.h";
+  const GeneratedC g = GenerateControllerC(c.design, o);
+  const std::string key = "#define BP_A1 (";
+  const std::size_t at = g.source.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t begin = at + key.size(), end = g.source.find(')', begin);
+  const double a1 = std::stod(g.source.substr(begin, end - begin));
+  GeneratedC bad = g;
+  char lit[64];
+  std::snprintf(lit, sizeof lit, "%.17g", a1 * (1.0 + 1e-3));
+  bad.source.replace(begin, end - begin, lit);
+  EXPECT_GT(Disagreement(RunGenerated(bad, "wb", c.record), c.record.u), kExportPerturbedAtLeast)
+      << "perturbing BP_A1 did not change the commands";
+  const Case plain = MeLmsCase(false, false);
+  EXPECT_GT(Disagreement(plain.record.u, c.record.u), kExportPerturbedAtLeast)
+      << "the weighting did not change the library's commands";
+}
+
 TEST(ControllerC, SynchronousFdcbReproducesTheLibrary) { ExpectReproduces(FdcbCase(true), "fd"); }
 TEST(ControllerC, NonSynchronousFdcbReproducesTheLibrary) {
   ExpectReproduces(FdcbCase(false), "fdn");
@@ -380,7 +418,18 @@ TEST(ControllerC, CostFiguresFollowTheSizes) {
     CExportOptions o;
     o.precision = CPrecision::kFloat;
     EXPECT_EQ(GenerateControllerC(c.design, o).cost.constant_bytes, 4 * 4 * 6);
-  }
+  }  // Weighted, 3 sections: 4 products per section on r = 1 reference and L = 2 errors more;
+  // state: the band-pass states 2 x 3 (r + L), the F(x) ring 2 J r, F(eps) L, one more int.
+  auto& o = std::get<MeLmsDesign>(c.design.method_design).options;
+  o.error_band_low_hz = 30.0;
+  o.error_band_high_hz = 120.0;
+  o.error_band_sections = 3;
+  const GeneratedC w = GenerateControllerC(c.design, {});
+  EXPECT_EQ(w.cost.per_sample.multiply_adds, 4 * 6 + 2 * 8 + 3 * 16 + 4 * 3 * (1 + 2));
+  EXPECT_EQ(w.cost.per_sample.divisions, 0);
+  EXPECT_EQ(w.cost.state_bytes,
+            8 * (2 * 8 + 2 * 8 * 4 + 16 + 2 * 3 * (1 + 2) + 2 * 6 * 1 + 2) + 3 * 4);
+  EXPECT_EQ(w.cost.constant_bytes, 8 * 4 * 6);
 }
 
 // The smallest clear box and fdcb, counted by hand from the generated loops.
@@ -430,12 +479,13 @@ TEST(ControllerC, RefusesWhatItDoesNotImplement) {
   o.u_max = Eigen::Vector2d(1.0, 1.0);
   ExpectErrorNaming([&] { GenerateControllerC(fd.design, {}); }, ErrorKind::kUsage,
                     "fdcb.allocation", "yesno");
+  ExpectErrorNaming([&] { GenerateControllerC(sc.design, {}); }, ErrorKind::kUsage,
+                    "--no-tracking");
   Case lms = MeLmsCase(false);
   auto& lo = std::get<MeLmsDesign>(lms.design.method_design).options;
   lo.error_band_low_hz = 20.0;
-  lo.error_band_high_hz = 200.0;
-  ExpectErrorNaming([&] { GenerateControllerC(lms.design, {}); }, ErrorKind::kUsage,
-                    "melms.error_band");
+  lo.error_band_high_hz = 600.0;  // above fs / 2 = 500 Hz: the library's filter refuses it
+  ExpectErrorNaming([&] { GenerateControllerC(lms.design, {}); }, ErrorKind::kUsage, "error band");
   Case adj = AdjointCase();
   std::get<AdjointRcDesign>(adj.design.method_design).options.form = AdjointForm::kBatch;
   ExpectErrorNaming([&] { GenerateControllerC(adj.design, {}); }, ErrorKind::kUsage, "adjoint.form",

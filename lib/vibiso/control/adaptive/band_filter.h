@@ -19,6 +19,13 @@
 
 namespace vibiso {
 
+// The normalised coefficients of one section (b1 = 0, a0 = 1), for code that must run the same
+// recursion elsewhere (files/export/controller_c.h): per section, in this order,
+//   y = b0 v + s1;  s1 = -a1 y + s2;  s2 = b2 v - a2 y;  v = y.
+struct BandPassSection {
+  double b0 = 0, b2 = 0, a1 = 0, a2 = 0;
+};
+
 struct BandPassDesign {
   double low_hz = 0.0;  // band edges, 0 < low < high < fs / 2
   double high_hz = 0.0;
@@ -40,6 +47,8 @@ class BandPassFilter {
   // |H(e^{i 2 pi f / fs})| of the cascade.
   double Magnitude(double f_hz) const;
   Eigen::Index channels() const { return s1_.rows(); }
+  int sections() const { return sections_; }
+  BandPassSection section() const { return {b0_, b2_, a1_, a2_}; }
 
  private:
   double b0_ = 0, b2_ = 0, a1_ = 0, a2_ = 0;  // normalised by a0; b1 = 0

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "vibiso/control/adaptive/adaptive_basis.h"
+#include "vibiso/control/adaptive/band_filter.h"
 #include "vibiso/control/adaptive/me_lms.h"
 #include "vibiso/control/adaptive/sine_cosine.h"
 #include "vibiso/control/batch/adjoint_rc.h"
@@ -398,11 +399,17 @@ struct CGeneratedParts {
   std::string description;  // header comment lines
 };
 
+// The frequency tracker (control/adaptive/frequency_tracker.h) is not generated: its refinement
+// (refine = true, the default) is ident's FitTones, a Ceres Levenberg-Marquardt fit whose
+// iterates and stopping test C cannot reproduce to 1e-9, and the tracked frequencies move every
+// tone's phase, so any difference would grow without bound. Refused, saying what exports.
 void CheckSineCosine(const SineCosineOptions& o) {
   if (o.track) {
     throw UsageError(
-        "export controller: sincos.track: the C export supports fixed frequencies only (track = "
-        "false); this design re-estimates them (frequency tracker)");
+        "export controller: sincos.track: the C export supports fixed frequencies only; this "
+        "design re-estimates them (frequency tracker, refined by a Ceres tone fit that C cannot "
+        "reproduce): synthesize it again with `vibiso synthesize --method sincos --no-tracking` "
+        "(and --frequencies if the model's tones are not the ones to cancel)");
   }
 }
 
@@ -499,12 +506,8 @@ CGeneratedParts EmitAdaptiveBasis(CEmitter& e, const FeedforwardDesign& d,
 
 CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDesign& m,
                           const std::string& plant_unit, ControllerCost* cost) {
-  if (m.options.weighted()) {
-    throw UsageError(
-        "export controller: melms.error_band_high_hz: the C export does not implement the error "
-        "weighting (band-pass); this design uses it");
-  }
   const auto lib = MakeController(d);  // validates
+  const bool weighted = m.options.weighted();
   const long long r = lib->references();
   const long long mm = lib->actuators(), l = lib->sensors();
   const long long taps = m.options.taps, j = m.plant_fir.length();
@@ -541,30 +544,82 @@ CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDe
   e.State("real", "w", mri,
           "coefficients w, index m + M (rho + r i), actuator unit per reference unit");
   const std::string R = e.Real();
+  long long sections = 0;
+  if (weighted) {
+    // The library's own filter (the same fs = 1 / dt and design) gives the coefficients, so the
+    // generated recursion runs on the very numbers the library's does.
+    const BandPassFilter band(
+        {m.options.error_band_low_hz, m.options.error_band_high_hz, m.options.error_band_sections},
+        1.0 / m.plant_fir.dt, 1);
+    const BandPassSection bp = band.section();
+    sections = band.sections();
+    e.Define("NSEC", sections);
+    e.DefineReal("BP_B0", bp.b0, "band-pass section b0 (b1 = 0, a0 = 1)");
+    e.DefineReal("BP_B2", bp.b2, "band-pass section b2");
+    e.DefineReal("BP_A1", bp.a1, "band-pass section a1");
+    e.DefineReal("BP_A2", bp.a2, "band-pass section a2");
+    e.State("real", "xf_s1", r * sections,
+            "band-pass states of the references, channel c, section k at c + r k");
+    e.State("real", "xf_s2", r * sections, "second band-pass states of the references");
+    e.State("real", "ef_s1", l * sections,
+            "band-pass states of the errors, channel c, section k at c + L k");
+    e.State("real", "ef_s2", l * sections, "second band-pass states of the errors");
+    e.State("real", "xf_hist", 2 * j * r,
+            "band-passed references F(x), doubled ring buffer, reference units");
+    e.State("int", "xf_pos", 0, "ring position of xf_hist (newest)");
+    e.State("real", "ef", l, "band-passed errors F(eps)(k), sensor units");
+    e.body()
+        << "/* One sample of the band-pass cascade F on `channels` channels (transposed direct\n"
+        << "   form II, as control/adaptive/band_filter.h): out = F(in). */\n"
+        << "static void band_pass(" << R << "* s1, " << R << "* s2, const " << R << "* in, " << R
+        << "* out, int channels) {\n"
+        << "  int c, k;\n"
+        << "  for (c = 0; c < channels; ++c) {\n"
+        << "    " << R << " v = in[c];\n"
+        << "    for (k = 0; k < NSEC; ++k) {\n"
+        << "      const " << R << " y = BP_B0 * v + s1[c + channels * k];\n"
+        << "      s1[c + channels * k] = -BP_A1 * y + s2[c + channels * k];\n"
+        << "      s2[c + channels * k] = BP_B2 * v - BP_A2 * y;\n"
+        << "      v = y;\n    }\n"
+        << "    out[c] = v;\n  }\n}\n\n";
+  }
   CGeneratedParts g;
-  g.command_body = "  int a, rho, c, t;\n  const " + R + "* xw;\n  " + R +
-                   " v;\n"
-                   "  s->x_pos = (s->x_pos == 0 ? CAPX : s->x_pos) - 1;\n"
-                   "  for (rho = 0; rho < NR; ++rho) {\n"
-                   "    s->x_hist[s->x_pos * NR + rho] = x[rho];\n"
-                   "    s->x_hist[(s->x_pos + CAPX) * NR + rho] = x[rho];\n  }\n"
-                   "  xw = s->x_hist + s->x_pos * NR;\n"
-                   "  /* r(k) = [G_0 .. G_{J-1}] [x(k) .. x(k-J+1)] (eqs. 4-5). */\n"
-                   "  s->v_pos = (s->v_pos == 0 ? NI : s->v_pos) - 1;\n"
-                   "  for (rho = 0; rho < NR; ++rho) {\n"
-                   "    for (c = 0; c < NLM; ++c) {\n"
-                   "      v = 0;\n"
-                   "      for (t = 0; t < NJ; ++t) v += MODEL[c + NLM * t] * xw[rho + NR * t];\n"
-                   "      s->v_hist[s->v_pos * NLMR + c + NLM * rho] = v;\n"
-                   "      s->v_hist[(s->v_pos + NI) * NLMR + c + NLM * rho] = v;\n    }\n  }\n"
-                   "  /* u(k) = W [x(k); ...; x(k-I+1)]. */\n"
-                   "  for (a = 0; a < NM; ++a) {\n"
-                   "    v = 0;\n"
-                   "    for (c = 0; c < NR * NI; ++c) v += s->w[a + NM * c] * xw[c];\n"
-                   "    u[a] = v;\n  }\n";
+  g.command_body =
+      "  int a, rho, c, t;\n  const " + R + "* xw;\n  const " + R + "* xj;\n  " + R +
+      " v;\n"
+      "  s->x_pos = (s->x_pos == 0 ? CAPX : s->x_pos) - 1;\n"
+      "  for (rho = 0; rho < NR; ++rho) {\n"
+      "    s->x_hist[s->x_pos * NR + rho] = x[rho];\n"
+      "    s->x_hist[(s->x_pos + CAPX) * NR + rho] = x[rho];\n  }\n"
+      "  xw = s->x_hist + s->x_pos * NR;\n" +
+      (weighted ? "  /* F(x)(k) into its own ring of J samples: the filtered references are\n"
+                  "     formed from F(x) (F commutes with the model). */\n"
+                  "  s->xf_pos = (s->xf_pos == 0 ? NJ : s->xf_pos) - 1;\n"
+                  "  band_pass(s->xf_s1, s->xf_s2, x, s->xf_hist + s->xf_pos * NR, NR);\n"
+                  "  for (rho = 0; rho < NR; ++rho) {\n"
+                  "    s->xf_hist[(s->xf_pos + NJ) * NR + rho] = s->xf_hist[s->xf_pos * NR "
+                  "+ rho];\n  }\n"
+                  "  xj = s->xf_hist + s->xf_pos * NR;\n"
+                  "  /* r(k) = [G_0 .. G_{J-1}] [F(x)(k) .. F(x)(k-J+1)] (eqs. 4-5, "
+                  "weighted). */\n"
+                : "  xj = xw;\n"
+                  "  /* r(k) = [G_0 .. G_{J-1}] [x(k) .. x(k-J+1)] (eqs. 4-5). */\n") +
+      "  s->v_pos = (s->v_pos == 0 ? NI : s->v_pos) - 1;\n"
+      "  for (rho = 0; rho < NR; ++rho) {\n"
+      "    for (c = 0; c < NLM; ++c) {\n"
+      "      v = 0;\n"
+      "      for (t = 0; t < NJ; ++t) v += MODEL[c + NLM * t] * xj[rho + NR * t];\n"
+      "      s->v_hist[s->v_pos * NLMR + c + NLM * rho] = v;\n"
+      "      s->v_hist[(s->v_pos + NI) * NLMR + c + NLM * rho] = v;\n    }\n  }\n"
+      "  /* u(k) = W [x(k); ...; x(k-I+1)]. */\n"
+      "  for (a = 0; a < NM; ++a) {\n"
+      "    v = 0;\n"
+      "    for (c = 0; c < NR * NI; ++c) v += s->w[a + NM * c] * xw[c];\n"
+      "    u[a] = v;\n  }\n";
   std::ostringstream o;
   o << "  int l, c;\n  const " << R << "* win = s->v_hist + s->v_pos * NLMR;\n  " << R
     << " step;\n  (void)u_applied;\n";
+  if (weighted) o << "  band_pass(s->ef_s1, s->ef_s2, y, s->ef, NL);\n";
   if (m.options.normalized) {
     o << "  {\n    " << R << " power = 0;\n"
       << "    for (c = 0; c < NL * NMRI; ++c) power += win[c] * win[c];\n"
@@ -576,11 +631,19 @@ CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDe
     o << "  {\n    const " << R << " leak = 1 - step * LEAKAGE;\n"
       << "    for (c = 0; c < NMRI; ++c) s->w[c] *= leak;\n  }\n";
   }
-  o << "  /* w <- w - step sum_l eps_l r_l(k) (eq. 6), eps = y. */\n"
-    << "  for (c = 0; c < NMRI; ++c) {\n"
-    << "    " << R << " v = 0;\n"
-    << "    for (l = 0; l < NL; ++l) v += win[l + NL * c] * y[l];\n"
-    << "    s->w[c] -= step * v;\n  }\n";
+  if (weighted) {
+    o << "  /* w <- w - step sum_l F(eps)_l r_l(k) (eq. 6 on the weighted cost), eps = y. */\n"
+      << "  for (c = 0; c < NMRI; ++c) {\n"
+      << "    " << R << " v = 0;\n"
+      << "    for (l = 0; l < NL; ++l) v += win[l + NL * c] * s->ef[l];\n"
+      << "    s->w[c] -= step * v;\n  }\n";
+  } else {
+    o << "  /* w <- w - step sum_l eps_l r_l(k) (eq. 6), eps = y. */\n"
+      << "  for (c = 0; c < NMRI; ++c) {\n"
+      << "    " << R << " v = 0;\n"
+      << "    for (l = 0; l < NL; ++l) v += win[l + NL * c] * y[l];\n"
+      << "    s->w[c] -= step * v;\n  }\n";
+  }
   g.observe_body = o.str();
   g.init_body =
       "  int i;\n"
@@ -588,8 +651,18 @@ CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDe
       "  for (i = 0; i < 2 * NI * NLMR; ++i) s->v_hist[i] = 0;\n"
       "  for (i = 0; i < NMRI; ++i) s->w[i] = 0;\n"
       "  s->x_pos = 0;\n  s->v_pos = 0;\n";
+  if (weighted) {
+    g.init_body +=
+        "  for (i = 0; i < NR * NSEC; ++i) {\n    s->xf_s1[i] = 0;\n    s->xf_s2[i] = 0;\n  }\n"
+        "  for (i = 0; i < NL * NSEC; ++i) {\n    s->ef_s1[i] = 0;\n    s->ef_s2[i] = 0;\n  }\n"
+        "  for (i = 0; i < 2 * NJ * NR; ++i) s->xf_hist[i] = 0;\n"
+        "  for (i = 0; i < NL; ++i) s->ef[i] = 0;\n"
+        "  s->xf_pos = 0;\n";
+  }
   OperationCount& c = cost->per_sample;
   c.multiply_adds += lm * j * r + mm * r * taps + (l + 1) * mri;
+  // The band-pass: 4 products per section and channel, on the r references and the L errors.
+  if (weighted) c.multiply_adds += 4 * sections * (r + l);
   if (m.options.normalized) {
     c.multiply_adds += l * mri;
     c.divisions += 1;
@@ -600,8 +673,13 @@ CGeneratedParts EmitMeLms(CEmitter& e, const FeedforwardDesign& d, const MeLmsDe
        << (m.options.normalized ? ", normalized" : "") << ": I = " << taps
        << " taps per (actuator, reference), plant model J = " << j << " taps; step "
        << (m.options.normalized ? "mu_n = " : "mu = ") << CEmitter::DoubleLit(mu) << ", leakage "
-       << CEmitter::DoubleLit(m.options.leakage)
-       << ". w starts at zero. Observe ignores u_applied (the library's gradient uses the "
+       << CEmitter::DoubleLit(m.options.leakage);
+  if (weighted) {
+    desc << "; error weighting: band-pass " << CEmitter::DoubleLit(m.options.error_band_low_hz)
+         << " - " << CEmitter::DoubleLit(m.options.error_band_high_hz) << " Hz, " << sections
+         << " second-order sections on the errors and the references";
+  }
+  desc << ". w starts at zero. Observe ignores u_applied (the library's gradient uses the "
           "command).";
   g.description = desc.str();
   return g;

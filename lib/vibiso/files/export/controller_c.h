@@ -8,13 +8,15 @@
 //                    ... apply u(k) (limits), measure y(k) ...
 //                    PREFIX_observe(&s, y(k), u_applied(k));   // adapt on y(k)
 //
-// Supported: sincos (fixed frequencies: track = false), basis, melms (no error weighting), fdcb
-// (allocation none), adjoint (the causal form) and lqff. Anything else, or an option the generator does not implement, is a
-// UsageError naming it: the generated code never differs silently from the library.
+// Supported: sincos (fixed frequencies: track = false; the tracker's Ceres tone fit has no exact
+// C counterpart), basis, melms (with or without the error weighting's band-pass), fdcb
+// (allocation none), adjoint (the causal form) and lqff. Anything else, or an option the generator
+// does not implement, is a UsageError naming it: the generated code never differs silently from the
+// library.
 //
 // Cost figures: multiply-adds (a multiplication, usually fused with an addition, counted once;
-// additions alone are not counted), divisions, square roots, cos/sin and pow calls, per sample on the
-// per-sample path and, for fdcb, per repetition at the repetition's end; the state and constant
+// additions alone are not counted), divisions, square roots, cos/sin and pow calls, per sample on
+// the per-sample path and, for fdcb, per repetition at the repetition's end; the state and constant
 // memory in bytes (sizeof of the struct's members and of the static const arrays, without
 // padding).
 #pragma once
