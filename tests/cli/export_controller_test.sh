@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end test of `vibiso export controller`: designs synthesised from a short uqp-120hz study
-# (sincos without tracking, basis, melms, fdcb, causal adjoint) and an lqff design exported as JSON (documented keys, provenance,
+# (sincos without tracking, basis, melms with and without --error-band, fdcb, causal adjoint) and an lqff design exported as JSON (documented keys, provenance,
 # cost) and as C99 that compiles with the system C compiler under -std=c99 -Wall -Wextra -Werror
 # -pedantic; the refusals (unknown format, unsupported method or option, bad --name, output =
 # input) are one line and leave nothing behind.
@@ -18,6 +18,8 @@ expect_exit 0 "synthesize sincos (tracking)" -- \
 expect_exit 0 "synthesize basis" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method basis -o "$WORK/basis.h5"
 expect_exit 0 "synthesize melms" -- \
   "$VIBISO" -q synthesize "$WORK/model.h5" --method melms --log "$WORK/log.h5" -o "$WORK/melms.h5"
+expect_exit 0 "synthesize melms --error-band" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method melms \
+  --error-band 80:180 --log "$WORK/log.h5" -o "$WORK/melms_band.h5"
 expect_exit 0 "synthesize fdcb" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method fdcb -o "$WORK/fdcb.h5"
 expect_exit 0 "synthesize adjoint" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method adjoint --period 50 -o "$WORK/adjoint.h5"
 expect_exit 0 "lqff sdof" -- "$VIBISO" -q lqff --model sdof --paper-units --w11 1 --w22 1 --w3 1 \
@@ -25,7 +27,7 @@ expect_exit 0 "lqff sdof" -- "$VIBISO" -q lqff --model sdof --paper-units --w11 
 before=$(sha256sum "$WORK"/*.h5)
 
 # --- JSON ---------------------------------------------------------------------------------------
-for m in sincos basis melms fdcb adjoint lqff sincos_track; do
+for m in sincos basis melms melms_band fdcb adjoint lqff sincos_track; do
   expect_exit 0 "export $m as json" -- "$VIBISO" -q export controller "$WORK/$m.h5" --format json \
     -o "$WORK/$m.json"
 done
@@ -55,6 +57,10 @@ assert json.load(open(f"{w}/melms.json"))["references"][0]["name"]
 f = json.load(open(f"{w}/fdcb.json"))
 assert f["design"]["plant_response"][0]["real"] and f["cost"]["repetition_samples"] > 0
 assert json.load(open(f"{w}/sincos_track.json"))["cost"] is None  # no C export for tracking
+band = json.load(open(f"{w}/melms_band.json"))  # the error weighting exports, and costs more
+assert band["design"]["options"]["error_band_high_hz"] == 180.0, band["design"]["options"]
+assert band["cost"]["per_sample"]["multiply_adds"] > \
+    json.load(open(f"{w}/melms.json"))["cost"]["per_sample"]["multiply_adds"]
 lq = json.load(open(f"{w}/lqff.json"))["design"]
 assert lq["controller"]["K"]["cols"] == len(lq["states"]) and len(lq["controller"]["g"]) == 3
 PYEOF
@@ -79,7 +85,7 @@ int main(void) {
   return 0;
 }
 CEOF
-for m in sincos basis melms fdcb adjoint lqff; do
+for m in sincos basis melms melms_band fdcb adjoint lqff; do
   for prec in double float; do
     expect_exit 0 "export $m as C ($prec)" -- "$VIBISO" --json export controller "$WORK/$m.h5" \
       --format c --precision $prec --name ctrl_$m -o "$WORK/c_${m}_$prec"
@@ -115,6 +121,7 @@ expect_no_file "$WORK/bad" "unknown format"
 expect_exit 2 "sincos with tracking as C" -- "$VIBISO" export controller "$WORK/sincos_track.h5" \
   --format c -o "$WORK/bad"
 expect_err_line "sincos.track: the C export supports fixed frequencies only" "tracking message"
+expect_err_line "--no-tracking" "tracking message says what exports"
 expect_no_file "$WORK/bad" "tracking"
 expect_exit 2 "bad --name" -- "$VIBISO" export controller "$WORK/sincos.h5" --format c --name 9lives -o "$WORK/bad"
 expect_err_line "--name: expected a C identifier.*'9lives'" "bad name message"

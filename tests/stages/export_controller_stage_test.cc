@@ -1,6 +1,6 @@
 // `vibiso export controller` on a real study: uqp-120hz simulated, identified, each supported
-// method synthesised and replayed by the stages (sincos without tracking, basis, melms, fdcb,
-// causal adjoint); the C the export stage writes, fed the replay's
+// method synthesised and replayed by the stages (sincos without tracking, basis, melms with and
+// without --error-band, fdcb, causal adjoint); the C the export stage writes, fed the replay's
 // record (x(k), y(k), u_applied(k)), reproduces the replay's commands u_command(k).
 #include "vibiso/stages/export_controller_stage.h"
 
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "files/export/generated_c_runner.h"
 #include "test_util.h"
@@ -136,6 +137,16 @@ TEST_F(ExportControllerStageTest, MeLmsCReproducesTheReplay) {
   ExpectCReproducesReplay(s, "melms");
 }
 
+// The UQP's usual melms design: the error weighting's band-pass around the 120 Hz tone
+// (`vibiso synthesize --method melms --error-band 80:180`, as the project's pipelines use).
+TEST_F(ExportControllerStageTest, MeLmsWithErrorBandCReproducesTheReplay) {
+  SynthesizeRequest s;
+  s.method = FeedforwardMethod::kMeLms;
+  s.log = dir_->File("log.h5");
+  s.error_band = std::make_pair(80.0, 180.0);
+  ExpectCReproducesReplay(s, "melms_band");
+}
+
 TEST_F(ExportControllerStageTest, FdcbCReproducesTheReplay) {
   SynthesizeRequest s;
   s.method = FeedforwardMethod::kFrequencyDomainClearBox;
@@ -189,7 +200,8 @@ TEST_F(ExportControllerStageTest, RefusalsLeaveNothingBehind) {
   ex.design = s.output;
   ex.format = "c";
   ex.output = dir_->File("track_c");
-  testing::ExpectErrorNaming([&] { RunExportController(ex); }, ErrorKind::kUsage, "sincos.track");
+  testing::ExpectErrorNaming([&] { RunExportController(ex); }, ErrorKind::kUsage, "sincos.track",
+                             "--no-tracking");
   EXPECT_FALSE(std::ifstream(ex.output + ".h").good());
   EXPECT_FALSE(std::ifstream(ex.output + ".c").good());
   ex.format = "json";
