@@ -140,6 +140,21 @@ expect_err_line "--unit-scale: expected GROUP=FACTOR" "bad --unit-scale"
 expect_exit 2 "--band outside the record's range" -- "$VIBISO" replay --model "$WORK/model-rec.h5" \
   --ff "$WORK/ffr-sincos.h5" --log "$WORK/rec.h5" --band 1500:1000 -o "$WORK/bad.h5"
 expect_err_line "--band: expected 0 <= LO < HI" "bad --band"
+# An output-only record and one too short for the model-error estimate still replay, and say so.
+expect_exit 0 "ingest the sensors alone" -- "$VIBISO" -q ingest "$WORK/daq.csv" -o "$WORK/oo.h5" \
+  --time-column time --inputs none --outputs geo1,geo2,geo3,geo4,geo5,geo6 --reference shaker
+expect_exit 0 "replay on the output-only record" -- "$VIBISO" --json replay \
+  --model "$WORK/model-rec.h5" --ff "$WORK/ffr-sincos.h5" --log "$WORK/oo.h5" -o "$WORK/oo-rep.h5"
+grep -q "without actuator channels: the uncontrolled record is the recorded y itself" "$WORK/out" \
+  && pass || fail "output-only replay: no note saying y0 = y"
+head -n 203 "$WORK/daq.csv" > "$WORK/short.csv"
+expect_exit 0 "ingest 200 rows" -- "$VIBISO" -q ingest "$WORK/short.csv" -o "$WORK/short.h5" \
+  --time-column time --inputs piezo1,piezo2,piezo3,piezo4,piezo5,piezo6 \
+  --outputs geo1,geo2,geo3,geo4,geo5,geo6 --reference shaker
+expect_exit 0 "replay on 200 rows" -- "$VIBISO" --json replay --model "$WORK/model-rec.h5" \
+  --ff "$WORK/ffr-sincos.h5" --log "$WORK/short.h5" -o "$WORK/short-rep.h5"
+grep -q "too short for the model-error estimate" "$WORK/out" && pass \
+  || fail "short replay: no note about the model-error estimate"
 expect_exit 2 "an update interval too short for the tracker names the flag" -- "$VIBISO" synthesize \
   "$WORK/model-rec.h5" --method sincos --update-interval 0.001 -o "$WORK/bad.h5"
 expect_err_line "^vibiso: usage error: --update-interval: expected at least 8 samples" \

@@ -409,8 +409,15 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
     }
     y0 = UncontrolledFromRecording(y, u, g);
     recorded_u = std::move(u.data);
-    s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
-                      g.source + "); it holds what the model gets wrong");
+    if (u.channels() == 0) {
+      s.notes.push_back(
+          "recorded log without actuator channels: the uncontrolled record is the "
+          "recorded y itself (whatever drove the plant during the record stays in "
+          "it)");
+    } else {
+      s.notes.push_back("recorded log: the uncontrolled record is y - G u with G identified (" +
+                        g.source + "); it holds what the model gets wrong");
+    }
     if (trends.y_trend.kind != DetrendKind::kNone) {
       s.notes.push_back("recorded log: the trend identify removed (--detrend " +
                         ToString(trends.y_trend.kind) + ", " + q.model +
