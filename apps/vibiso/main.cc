@@ -40,6 +40,21 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterExport(app, flags);
 
   try {
+    // An unknown first word is named (CLI11 would only say that a subcommand is required).
+    for (int i = 1; i < argc; ++i) {
+      const std::string word = argv[i];
+      if (!word.empty() && word[0] == '-') continue;  // a global flag
+      bool known = false;
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({})) {
+        known = known || sub->get_name() == word;
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known) {
+        throw vibiso::UsageError("unknown command '" + word + "' (commands: " + names + ")");
+      }
+      break;
+    }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -127,4 +127,8 @@ for d in ("u", "y", "truth/disturbance"):
 expect_exit 2 "compression level out of range" -- run -o "$WORK/bad-level.h5" --compression 10
 expect_no_file "$WORK/bad-level.h5" "compression level out of range"
 
+# An unknown command is named, with the commands there are.
+expect_exit 2 "an unknown command" -- "$VIBISO" --json frobnicate -o "$WORK/x.h5"
+expect_err_line "^vibiso: usage error: unknown command 'frobnicate' \(commands: simulate, ingest, .*export\)$" \
+  "unknown command named"
 finish

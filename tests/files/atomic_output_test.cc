@@ -4,6 +4,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -100,6 +102,28 @@ TEST(AtomicOutput, TwoOutputsForTheSameTargetGetDifferentTemporaries) {
   AtomicOutput a(dir.File("out.h5"));
   AtomicOutput b(dir.File("out.h5"));
   EXPECT_NE(a.temp_path(), b.temp_path());
+}
+
+TEST(AtomicOutput, RemovesTemporariesLeftByProcessesThatNoLongerRun) {
+  ScratchDir dir;
+  const std::string target = dir.File("run.h5");
+  // A process that certainly no longer runs: a child that has exited and been reaped.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);
+  const std::string stale = target + ".tmp." + std::to_string(child) + ".3";
+  const std::string mine = target + ".tmp." + std::to_string(getpid()) + ".99";
+  const std::string running = target + ".tmp.1.0";  // init always runs
+  const std::string other = target + ".tmp.notes";
+  const std::string other_target = dir.File("other.h5") + ".tmp." + std::to_string(child) + ".0";
+  for (const auto& f : {stale, mine, running, other, other_target}) std::ofstream(f) << "x";
+  { AtomicOutput out(target); }
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(mine));
+  EXPECT_TRUE(fs::exists(running));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(other_target));  // another target's: its own next run cleans it
 }
 
 TEST(AtomicOutput, RefusesOutputEqualToAnInput) {

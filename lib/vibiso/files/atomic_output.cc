@@ -1,5 +1,6 @@
 #include "vibiso/files/atomic_output.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,9 +38,44 @@ void CheckOutputPath(const std::string& target, const std::vector<std::string>& 
   }
 }
 
+std::vector<std::string> RemoveStaleTemporaries(const std::string& target) {
+  std::vector<std::string> removed;
+  const fs::path t(target);
+  const std::string prefix = t.filename().string() + ".tmp.";
+  const fs::path dir = t.parent_path().empty() ? fs::path(".") : t.parent_path();
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    // "<pid>.<n>", both all digits.
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dot = rest.find('.');
+    auto digits = [](const std::string& x) {
+      return !x.empty() && x.size() <= 9 && x.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (dot == std::string::npos || !digits(rest.substr(0, dot)) || !digits(rest.substr(dot + 1))) {
+      continue;
+    }
+    const pid_t pid = static_cast<pid_t>(std::stol(rest.substr(0, dot)));
+    if (pid <= 0 || pid == getpid()) continue;
+    // Only a process that certainly no longer runs: kill(pid, 0) fails with ESRCH.
+    if (kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (std::remove(it->path().c_str()) == 0) {
+      removed.push_back(it->path().string());
+      std::fprintf(stderr,
+                   "vibiso: note: removed %s, a temporary left by process %ld, which no "
+                   "longer runs (an interrupted earlier run)\n",
+                   it->path().c_str(), static_cast<long>(pid));
+    }
+  }
+  return removed;
+}
+
 AtomicOutput::AtomicOutput(std::string target, const std::vector<std::string>& inputs)
     : target_(std::move(target)) {
   CheckOutputPath(target_, inputs);
+  RemoveStaleTemporaries(target_);
   static std::atomic<int> counter{0};
   temp_ = target_ + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
 }

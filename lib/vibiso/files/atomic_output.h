@@ -2,7 +2,10 @@
 //
 // An interrupted or failed stage therefore never leaves a half-written output, and an existing
 // target is replaced only by a complete file. The temporary lives in the same directory as the
-// target ("<target>.tmp.<pid>.<n>") so the rename is atomic on POSIX file systems.
+// target ("<target>.tmp.<pid>.<n>") so the rename is atomic on POSIX file systems. A process
+// killed outright (SIGKILL, a power cut) cannot remove its temporary: the next AtomicOutput for
+// the same target removes every "<target>.tmp.<pid>.<n>" whose process no longer exists, with a
+// one-line note on stderr (RemoveStaleTemporaries), so nothing stale accumulates.
 #pragma once
 
 #include <string>
@@ -34,6 +37,11 @@ class AtomicOutput {
 // The checks of the constructor, without making a temporary name: lets a stage refuse a bad -o
 // before doing the work. Throws OutputError.
 void CheckOutputPath(const std::string& target, const std::vector<std::string>& inputs = {});
+
+// Removes the temporaries "<target>.tmp.<pid>.<n>" beside target whose process pid no longer
+// exists (kill(pid, 0) fails with ESRCH); a running process's, this process's and any other
+// file are kept. Returns the paths removed; notes each on stderr.
+std::vector<std::string> RemoveStaleTemporaries(const std::string& target);
 
 // True when a and b name the same existing file (same device and inode).
 bool SameFile(const std::string& a, const std::string& b);
