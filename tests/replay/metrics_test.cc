@@ -42,6 +42,9 @@ constexpr double kMedianFloorDb = 0.5;
 constexpr double kToneOverFloorDb = 0.5;
 // Sample sums of sin^2 over whole periods: exact but for rounding.
 constexpr double kSumTol = 1e-12;
+// The share of the residual uses the band-limited after RMS: the edges' start-up and the
+// passband loss at ten times the edge change it by far less than 1e-3 of its 0.02.
+constexpr double kBandShareTol = 1e-5;
 
 MatrixXd Tone(Index n, double fs, double f, double amplitude, double phase = 0.3) {
   MatrixXd x(n, 1);
@@ -291,6 +294,40 @@ TEST(Actuators, RmsPeakAndSaturatedFractionPerActuatorAndTheLargest) {
   EXPECT_NEAR(r.actuator_overall.peak, 3.0, kSumTol);
   EXPECT_LE(r.actuator_overall.rms, r.actuator_overall.peak);
   EXPECT_NEAR(r.actuator_overall.saturated_fraction, 0.2, kSumTol);
+}
+
+TEST(AttenuationBand, KeepsAnOffsetOutOfTheBroadbandFiguresButNotOutOfTheTones) {
+  // A 50 Hz tone reduced tenfold on a 10-unit offset nobody removed: over the whole record the
+  // offset is the attenuation (0.04 dB); over 5 Hz and up the tone's 20 dB, to the band edge's
+  // passband error at 50 Hz (1e-16 relative for 8th order at ten times the edge).
+  const double fs = 1000.0;
+  const MatrixXd tone = Tone(20000, fs, 50.0, 1.0);
+  const MatrixXd before = tone.array() + 10.0, after = 0.1 * tone.array() + 10.0;
+  AttenuationOptions whole = WholeRecord();
+  const AttenuationReport w =
+      ComputeAttenuation(before, after, MatrixXd(), Inputs(fs, {50.0}), whole);
+  EXPECT_LT(w.steady.overall.attenuation_db, 0.1);
+  AttenuationOptions banded = WholeRecord();
+  banded.band_lo_hz = 5.0;
+  AttenuationInputs in = Inputs(fs, {50.0});
+  in.band_source = "--band";
+  in.model_error_band_ms = Eigen::VectorXd::Constant(1, 1e-4);
+  in.model_error_total_ms = Eigen::VectorXd::Constant(1, 4e-4);
+  const AttenuationReport r = ComputeAttenuation(before, after, MatrixXd(), in, banded);
+  EXPECT_NEAR(r.steady.overall.attenuation_db, 20.0, kLobeCaptureDb);
+  EXPECT_DOUBLE_EQ(r.band_lo_hz, 5.0);
+  EXPECT_DOUBLE_EQ(r.band_hi_hz, fs / 2);
+  // The tone figures are the whole record's either way.
+  EXPECT_NEAR(r.steady.tones[0].overall.tone_reduction_db,
+              w.steady.tones[0].overall.tone_reduction_db, kExactRatioDb);
+  // The model error against the controlled residual in the band: 1e-4 / (0.1^2 / 2).
+  ASSERT_TRUE(r.model_error.estimated);
+  EXPECT_NEAR(r.model_error.share_of_residual, 1e-4 / 0.005, kBandShareTol);
+  EXPECT_NEAR(r.model_error.overall_total_rms, 0.02, kSumTol);
+  const nlohmann::json j = r.ToJson();
+  EXPECT_EQ(j["band"]["source"], "--band");
+  EXPECT_NEAR(j["model_error"]["share_of_residual"].get<double>(), 0.02, kBandShareTol);
+  EXPECT_TRUE(w.ToJson()["model_error"].is_null());
 }
 
 TEST(AttenuationJson, HasTheDocumentedKeys) {
