@@ -1,7 +1,7 @@
 #include "vibiso/stages/replay_stage.h"
 
-#include <Eigen/QR>
 #include <cmath>
+#include <complex>
 #include <sstream>
 #include <variant>
 
@@ -11,6 +11,7 @@
 #include "vibiso/dsp/band_limit.h"
 #include "vibiso/dsp/detrend.h"
 #include "vibiso/dsp/highpass.h"
+#include "vibiso/dsp/tone_phasor.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
@@ -209,23 +210,26 @@ void FillClipped(const Log& log, double fs, const std::vector<double>& tones_hz,
   }
 }
 
-// The content of y0 below edge_hz: the tones fitted over the whole record (least squares, one
-// amplitude and phase each, and an offset) are taken out first, so that the low-pass (8th-order
+// The content of y0 below edge_hz: the tones (their phasors over the whole record,
+// dsp/tone_phasor.h) and the mean are taken out first, so that the low-pass (8th-order
 // zero-phase Butterworth, dsp/band_limit.h) sees no line whose edges it could ring on.
 Eigen::MatrixXd BelowEdge(const Eigen::MatrixXd& y0, const std::vector<double>& tones_hz, double fs,
                           double edge_hz) {
   const Eigen::Index n = y0.rows();
-  const Eigen::Index p = 2 * static_cast<Eigen::Index>(tones_hz.size()) + 1;
-  Eigen::MatrixXd phi(n, p);
-  for (Eigen::Index k = 0; k < n; ++k) {
+  Eigen::MatrixXd low = y0;
+  if (!tones_hz.empty()) {
+    TonePhasorEstimator phasors(tones_hz, fs, static_cast<int>(n), static_cast<int>(y0.cols()));
+    Eigen::MatrixXcd a(static_cast<Eigen::Index>(tones_hz.size()), y0.cols());
+    phasors.Estimate(y0, 0, a);
     for (std::size_t t = 0; t < tones_hz.size(); ++t) {
-      const double ph = 2.0 * M_PI * tones_hz[t] * static_cast<double>(k) / fs;
-      phi(k, static_cast<Eigen::Index>(2 * t)) = std::cos(ph);
-      phi(k, static_cast<Eigen::Index>(2 * t + 1)) = std::sin(ph);
+      const double w = 2.0 * M_PI * tones_hz[t] / fs;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const std::complex<double> e = std::polar(1.0, w * static_cast<double>(k));
+        low.row(k) -= (a.row(static_cast<Eigen::Index>(t)) * e).real();
+      }
     }
-    phi(k, p - 1) = 1.0;
   }
-  Eigen::MatrixXd low = y0 - phi * phi.colPivHouseholderQr().solve(y0);
+  low.rowwise() -= low.colwise().mean();
   ButterworthZeroPhase(0.0, edge_hz, fs, kLoopLowCutOrder, low, "--band");
   return low;
 }
