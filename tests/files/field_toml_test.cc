@@ -13,12 +13,12 @@ namespace vibiso {
 namespace {
 
 using scenario_internal::ParseToml;
-using scenario_internal::TableReader;
+using scenario_internal::TomlTableReader;
 using ::testing::HasSubstr;
 
 IdentifyOptions Read(const std::string& text, IdentifyOptions o = {}) {
   const toml::table root = ParseToml(text, "study.toml");
-  TableReader r(root.get("identify")->as_table(), "identify", "study.toml");
+  TomlTableReader r(root.get("identify")->as_table(), "identify", "study.toml");
   ReadFields(&r, &o);
   return o;
 }

@@ -22,7 +22,7 @@ namespace vibiso {
 // Reads the fields present in the table; absent ones keep their values.
 class TomlFieldReader {
  public:
-  explicit TomlFieldReader(scenario_internal::TableReader* table) : table_(table) {}
+  explicit TomlFieldReader(scenario_internal::TomlTableReader* table) : table_(table) {}
   template <typename T>
   void Visit(std::string_view name, T* value, const FieldInfo& info);
   void Visit(std::string_view name, NumberOrAuto value, const FieldInfo& info);
@@ -30,7 +30,7 @@ class TomlFieldReader {
 
  private:
   scenario_internal::Range RangeOf(const FieldInfo& info) const;
-  scenario_internal::TableReader* table_;
+  scenario_internal::TomlTableReader* table_;
 };
 
 // Writes every field into a toml::table.
@@ -46,9 +46,9 @@ class TomlFieldWriter {
   toml::table* out_;
 };
 
-// Reads `options` from `table` and rejects unknown keys (TableReader::Finish).
+// Reads `options` from `table` and rejects unknown keys (TomlTableReader::Finish).
 template <typename Options>
-void ReadFields(scenario_internal::TableReader* table, Options* options) {
+void ReadFields(scenario_internal::TomlTableReader* table, Options* options) {
   TomlFieldReader r(table);
   options->Serialize(&r);
   table->Finish();

@@ -23,7 +23,7 @@ using scenario_internal::BelowNyquist;
 using scenario_internal::Between;
 using scenario_internal::FailAt;
 using scenario_internal::Range;
-using scenario_internal::TableReader;
+using scenario_internal::TomlTableReader;
 
 constexpr double kMaxDuration = 1e7;         // s
 constexpr double kMaxSettle = 1e6;           // s
@@ -45,7 +45,7 @@ std::string SourceUnit(const PlantFacts& p, int source) {
   return source >= 1 && source <= p.d ? p.source_units[source - 1] : "";
 }
 
-int ReadSource(TableReader& r, const PlantFacts& p) {
+int ReadSource(TomlTableReader& r, const PlantFacts& p) {
   if (p.d == 0 && r.Has("source"))
     r.Fail("source", "plant '" + p.name + "' has no disturbance sources");
   return static_cast<int>(r.Integer("source", 1, 1, std::max(p.d, 1)));
@@ -65,7 +65,7 @@ void ReadTones(const std::vector<const toml::table*>& tables, const std::string&
                const char* frequency_key, const std::string& doc, const PlantFacts& p,
                ReadFrequency read_frequency, std::vector<Spec>* out) {
   for (size_t i = 0; i < tables.size(); ++i) {
-    TableReader t(tables[i], path + "." + std::to_string(i), doc);
+    TomlTableReader t(tables[i], path + "." + std::to_string(i), doc);
     for (const char* k : {frequency_key, "amplitude", "phase_deg", "source"}) t.Allow(k);
     Spec s;
     s.source = ReadSource(t, p);
@@ -79,7 +79,7 @@ void ReadTones(const std::vector<const toml::table*>& tables, const std::string&
 
 void ParseDisturbance(const toml::table* table, const std::string& doc, const PlantFacts& p,
                       DisturbanceSpec* out) {
-  TableReader r(table, "disturbance", doc);
+  TomlTableReader r(table, "disturbance", doc);
   r.Allow("bias");
   const auto tones = r.Tables("tones");
   const auto varying = r.Tables("varying_tones");
@@ -96,16 +96,16 @@ void ParseDisturbance(const toml::table* table, const std::string& doc, const Pl
   const Range nyq = BelowNyquist(p.nyquist, "below fs/2");
   ReadTones<ToneSpec>(
       tones, "disturbance.tones", "frequency_hz", doc, p,
-      [&nyq](TableReader& t, ToneSpec* s) {
+      [&nyq](TomlTableReader& t, ToneSpec* s) {
         s->frequency_hz = t.RequiredNumber("frequency_hz", nyq);
       },
       &out->tones);
   ReadTones<VaryingToneSpec>(
       varying, "disturbance.varying_tones", "profile", doc, p,
-      [&nyq](TableReader& t, VaryingToneSpec* s) { s->profile = t.Profile("profile", nyq); },
+      [&nyq](TomlTableReader& t, VaryingToneSpec* s) { s->profile = t.Profile("profile", nyq); },
       &out->varying_tones);
   for (size_t i = 0; i < harmonics.size(); ++i) {
-    TableReader t(harmonics[i], "disturbance.harmonics." + std::to_string(i), doc);
+    TomlTableReader t(harmonics[i], "disturbance.harmonics." + std::to_string(i), doc);
     for (const char* k : {"fundamental_hz", "profile", "amplitudes", "phases_deg", "source"}) {
       t.Allow(k);
     }
@@ -137,7 +137,7 @@ void ParseDisturbance(const toml::table* table, const std::string& doc, const Pl
     out->harmonics.push_back(s);
   }
   for (size_t i = 0; i < noise.size(); ++i) {
-    TableReader t(noise[i], "disturbance.noise." + std::to_string(i), doc);
+    TomlTableReader t(noise[i], "disturbance.noise." + std::to_string(i), doc);
     for (const char* k : {"rms", "band_hz", "source"}) t.Allow(k);
     NoiseSpec s;
     s.source = ReadSource(t, p);
@@ -159,14 +159,14 @@ void ParseDisturbance(const toml::table* table, const std::string& doc, const Pl
 
 void ParseSensorDisturbance(const toml::table* table, const std::string& doc, const PlantFacts& p,
                             SensorDisturbanceSpec* out) {
-  TableReader r(table, "sensor_disturbance", doc);
+  TomlTableReader r(table, "sensor_disturbance", doc);
   r.Allow("bias");
   const auto tones = r.Tables("tones");
   out->bias = r.Numbers("bias", static_cast<size_t>(p.q), std::vector<double>(p.q, 0.0),
                         AnyFinite(p.output_unit));
   r.Finish();
   for (size_t i = 0; i < tones.size(); ++i) {
-    TableReader t(tones[i], "sensor_disturbance.tones." + std::to_string(i), doc);
+    TomlTableReader t(tones[i], "sensor_disturbance.tones." + std::to_string(i), doc);
     SensorToneSpec s;
     s.frequency_hz = t.RequiredNumber("frequency_hz", BelowNyquist(p.nyquist, "below fs/2"));
     s.amplitude =
@@ -180,7 +180,7 @@ void ParseSensorDisturbance(const toml::table* table, const std::string& doc, co
 
 void ParseExcitation(const toml::table* table, const std::string& doc, const PlantFacts& p,
                      double duration_s, ExcitationSpec* out) {
-  TableReader r(table, "excitation", doc);
+  TomlTableReader r(table, "excitation", doc);
   const std::string type =
       r.Choice("type", "none", {"none", "white", "prbs", "multisine", "chirp"});
   FromString(type, &out->type);
@@ -283,7 +283,7 @@ void ParseExcitation(const toml::table* table, const std::string& doc, const Pla
 
 void ParseReference(const toml::table* table, const std::string& doc, const PlantFacts& p,
                     const DisturbanceSpec& dist, ReferenceSpec* out) {
-  TableReader r(table, "reference", doc);
+  TomlTableReader r(table, "reference", doc);
   const std::string type = r.Choice("type", "none", {"none", "drive", "tachometer"});
   FromString(type, &out->type);
   if (out->type == ReferenceType::kNone) {
@@ -370,7 +370,7 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
   for (const auto& o : overrides) scenario_internal::ApplyOverride(root, o);
 
   Scenario s;
-  TableReader top(&root, "", origin);
+  TomlTableReader top(&root, "", origin);
   s.name = top.String("name", default_name);
   s.summary = top.String("summary", "");
   s.description = top.String("description", "");
@@ -391,12 +391,12 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
   if (plant_t == nullptr) top.FailTable("missing required table [plant] (with name = \"...\")");
 
   // Plant: built first, because defaults and ranges below depend on it.
-  TableReader pr(plant_t, "plant", origin);
+  TomlTableReader pr(plant_t, "plant", origin);
   s.plant.name = pr.String("name", "");
   const toml::table* params_t = pr.Table("parameters");
   ParamMap params;
   if (params_t != nullptr) {
-    TableReader par(params_t, "plant.parameters", origin);
+    TomlTableReader par(params_t, "plant.parameters", origin);
     for (const auto& [k, v] : *params_t) {
       par.Allow(k.str());
       params[std::string(k.str())] = par.Number(k.str(), 0.0, AnyFinite(""));
@@ -435,7 +435,7 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
   ParseDisturbance(dist_t, origin, p, &s.disturbance);
   ParseSensorDisturbance(sdist_t, origin, p, &s.sensor_disturbance);
   {
-    TableReader r(noise_t, "sensor_noise", origin);
+    TomlTableReader r(noise_t, "sensor_noise", origin);
     s.sensor_noise.rms = r.Numbers("rms", static_cast<size_t>(p.q), DefaultSensorNoiseRms(model),
                                    AtLeast(0, p.output_unit));
     r.Finish();

@@ -204,32 +204,32 @@ Range AnyFinite(const std::string& unit) {
 
 // ---------------------------------------------------------------------------------------------
 
-TableReader::TableReader(const toml::table* table, std::string path, std::string document)
+TomlTableReader::TomlTableReader(const toml::table* table, std::string path, std::string document)
     : table_(table), path_(std::move(path)), document_(std::move(document)) {}
 
-bool TableReader::Has(std::string_view key) const { return Node(key) != nullptr; }
+bool TomlTableReader::Has(std::string_view key) const { return Node(key) != nullptr; }
 
-const toml::node* TableReader::Node(std::string_view key) const {
+const toml::node* TomlTableReader::Node(std::string_view key) const {
   return table_ == nullptr ? nullptr : table_->get(key);
 }
 
-std::string TableReader::KeyPath(std::string_view key) const {
+std::string TomlTableReader::KeyPath(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
 
-void TableReader::Allow(std::string_view key) {
+void TomlTableReader::Allow(std::string_view key) {
   for (const auto& a : allowed_) {
     if (a == key) return;
   }
   allowed_.emplace_back(key);
 }
 
-const toml::node* TableReader::Get(std::string_view key) {
+const toml::node* TomlTableReader::Get(std::string_view key) {
   Allow(key);
   return Node(key);
 }
 
-std::string TableReader::Describe(const toml::node& n) const {
+std::string TomlTableReader::Describe(const toml::node& n) const {
   if (n.is_string()) return "a string";
   if (n.is_integer()) return "an integer";
   if (n.is_floating_point()) return "a number";
@@ -239,12 +239,12 @@ std::string TableReader::Describe(const toml::node& n) const {
   return "a date/time";
 }
 
-void TableReader::Fail(std::string_view key, const std::string& message) const {
+void TomlTableReader::Fail(std::string_view key, const std::string& message) const {
   const toml::node* n = Node(key);
   FailAt(n != nullptr ? n : table_, document_, KeyPath(key) + ": " + message);
 }
 
-void TableReader::FailTable(const std::string& message) const {
+void TomlTableReader::FailTable(const std::string& message) const {
   FailAt(table_, document_, (path_.empty() ? std::string("scenario") : path_) + ": " + message);
 }
 
@@ -266,7 +266,7 @@ std::string Unit(const Range& r) { return r.unit.empty() ? "" : " (" + r.unit + 
 
 }  // namespace
 
-double TableReader::Number(std::string_view key, double fallback, const Range& range) {
+double TomlTableReader::Number(std::string_view key, double fallback, const Range& range) {
   const toml::node* n = Get(key);
   if (n == nullptr) return fallback;
   double v = 0;
@@ -277,7 +277,7 @@ double TableReader::Number(std::string_view key, double fallback, const Range& r
   return v;
 }
 
-double TableReader::RequiredNumber(std::string_view key, const Range& range) {
+double TomlTableReader::RequiredNumber(std::string_view key, const Range& range) {
   if (!Has(key)) {
     Allow(key);
     FailTable("missing required key '" + std::string(key) + "' (a number in " + range.Text() + ")");
@@ -285,7 +285,7 @@ double TableReader::RequiredNumber(std::string_view key, const Range& range) {
   return Number(key, 0.0, range);
 }
 
-std::int64_t TableReader::Integer(std::string_view key, std::int64_t fallback, std::int64_t lo,
+std::int64_t TomlTableReader::Integer(std::string_view key, std::int64_t fallback, std::int64_t lo,
                                   std::int64_t hi) {
   const toml::node* n = Get(key);
   if (n == nullptr) return fallback;
@@ -299,7 +299,7 @@ std::int64_t TableReader::Integer(std::string_view key, std::int64_t fallback, s
   return v;
 }
 
-std::string TableReader::String(std::string_view key, const std::string& fallback) {
+std::string TomlTableReader::String(std::string_view key, const std::string& fallback) {
   const toml::node* n = Get(key);
   if (n == nullptr) return fallback;
   const auto* s = n->as_string();
@@ -307,7 +307,7 @@ std::string TableReader::String(std::string_view key, const std::string& fallbac
   return s->get();
 }
 
-std::string TableReader::Choice(std::string_view key, const std::string& fallback,
+std::string TomlTableReader::Choice(std::string_view key, const std::string& fallback,
                                 const std::vector<std::string>& allowed) {
   const std::string v = String(key, fallback);
   for (const auto& a : allowed) {
@@ -318,7 +318,7 @@ std::string TableReader::Choice(std::string_view key, const std::string& fallbac
   Fail(key, "unknown value \"" + v + "\"; expected one of " + list);
 }
 
-std::vector<double> TableReader::Numbers(std::string_view key, size_t count,
+std::vector<double> TomlTableReader::Numbers(std::string_view key, size_t count,
                                          const std::optional<std::vector<double>>& fallback,
                                          const Range& range) {
   const toml::node* n = Get(key);
@@ -360,7 +360,7 @@ std::vector<double> TableReader::Numbers(std::string_view key, size_t count,
   return out;
 }
 
-std::vector<std::int64_t> TableReader::Integers(std::string_view key,
+std::vector<std::int64_t> TomlTableReader::Integers(std::string_view key,
                                                 const std::vector<std::int64_t>& fallback,
                                                 std::int64_t lo, std::int64_t hi) {
   const toml::node* n = Get(key);
@@ -383,7 +383,7 @@ std::vector<std::int64_t> TableReader::Integers(std::string_view key,
   return out;
 }
 
-std::vector<ProfilePoint> TableReader::Profile(std::string_view key, const Range& frequency) {
+std::vector<ProfilePoint> TomlTableReader::Profile(std::string_view key, const Range& frequency) {
   const toml::node* n = Get(key);
   if (n == nullptr) FailTable("missing required key '" + std::string(key) + "'");
   const auto* a = n->as_array();
@@ -413,7 +413,7 @@ std::vector<ProfilePoint> TableReader::Profile(std::string_view key, const Range
   return out;
 }
 
-const toml::table* TableReader::Table(std::string_view key) {
+const toml::table* TomlTableReader::Table(std::string_view key) {
   const toml::node* n = Get(key);
   if (n == nullptr) return nullptr;
   const auto* t = n->as_table();
@@ -421,7 +421,7 @@ const toml::table* TableReader::Table(std::string_view key) {
   return t;
 }
 
-std::vector<const toml::table*> TableReader::Tables(std::string_view key) {
+std::vector<const toml::table*> TomlTableReader::Tables(std::string_view key) {
   const toml::node* n = Get(key);
   std::vector<const toml::table*> out;
   if (n == nullptr) return out;
@@ -440,7 +440,7 @@ std::vector<const toml::table*> TableReader::Tables(std::string_view key) {
   return out;
 }
 
-void TableReader::Finish() const {
+void TomlTableReader::Finish() const {
   if (table_ == nullptr) return;
   for (const auto& [k, v] : *table_) {
     bool ok = false;

@@ -51,9 +51,9 @@ Range AnyFinite(const std::string& unit);
 // Reads one table of the schema. Every accessor registers its key as valid for this table;
 // Finish() then rejects any other key present. Key paths in messages use the override syntax
 // (disturbance.tones.0.amplitude), so a user can copy them into --set.
-class TableReader {
+class TomlTableReader {
  public:
-  TableReader(const toml::table* table, std::string path, std::string document);
+  TomlTableReader(const toml::table* table, std::string path, std::string document);
 
   bool Has(std::string_view key) const;
   const toml::node* Node(std::string_view key) const;  // nullptr when absent

@@ -14,7 +14,7 @@
 namespace vibiso {
 namespace {
 
-using scenario_internal::TableReader;
+using scenario_internal::TomlTableReader;
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -55,7 +55,7 @@ void ApplyIdentifyToml(const std::string& toml_text, const std::string& origin,
   if (!node->is_table()) {
     scenario_internal::FailAt(node, origin, "'identify' must be a table ([identify])");
   }
-  TableReader r(node->as_table(), "identify", origin);
+  TomlTableReader r(node->as_table(), "identify", origin);
   ReadFields(&r, o);
 }
 
