@@ -10,6 +10,31 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/version.h"
 
+namespace {
+
+// A message as one line: a newline or other control character in it (a damaged file's text
+// quoted in an error, say) is written as an escape, so every error stays one line on stderr.
+std::string OneLine(const char* message) {
+  std::string out;
+  for (const char* p = message; *p != '\0'; ++p) {
+    const auto c = static_cast<unsigned char>(*p);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   vibiso::TuneAllocatorForLargeBlocks();
   using vibiso::cli::GlobalFlags;
@@ -63,13 +88,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "vibiso: usage: %s (see vibiso --help)\n", e.what());
+    std::fprintf(stderr, "vibiso: usage: %s (see vibiso --help)\n", OneLine(e.what()).c_str());
     return vibiso::ExitCode(vibiso::ErrorKind::kUsage);
   } catch (const vibiso::Error& e) {
-    std::fprintf(stderr, "vibiso: %s error: %s\n", vibiso::ToString(e.kind()), e.what());
+    std::fprintf(stderr, "vibiso: %s error: %s\n", vibiso::ToString(e.kind()),
+                 OneLine(e.what()).c_str());
     return vibiso::ExitCode(e.kind());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vibiso: internal error: %s\n", e.what());
+    std::fprintf(stderr, "vibiso: internal error: %s\n", OneLine(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -16,3 +16,16 @@ foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines repo
   # beside the unit tests instead of after them.
   set_tests_properties(cli_${cmd} PROPERTIES TIMEOUT 300 COST 50)
 endforeach()
+
+# Damaged copies of every vibiso file kind through `vibiso info` and the stage that reads it
+# (issue 18): no signal, no hang, exit 0 or one line and exit 3. 2000 copies per kind here; the
+# sanitizer tree, where each run is several times slower, runs 200.
+if(VIBISO_SANITIZE)
+  set(damaged_copies 200)
+else()
+  set(damaged_copies 2000)
+endif()
+add_test(NAME cli_damaged_files
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_files_test.py $<TARGET_FILE:vibiso>
+          ${PROJECT_SOURCE_DIR} --copies ${damaged_copies})
+set_tests_properties(cli_damaged_files PROPERTIES TIMEOUT 1500 COST 100)

@@ -6,6 +6,7 @@ vibiso_test(NAME files_test
           table_reader_test.cc mat_reader_test.cc wav_reader_test.cc ingest_test.cc
           hdf5_util_test.cc field_hdf5_test.cc feedforward_file_test.cc
           scenario_file_test.cc field_toml_test.cc read_sample_rate_test.cc
+          isolated_read_test.cc
   LIBS vibiso::files vibiso::control vibiso::scenario vibiso::plant vibiso::ident
        PkgConfig::MATIO PkgConfig::SNDFILE vibiso_hdf5 tomlplusplus::tomlplusplus)
 # Test-only helper that writes a small sample log through LogWriter; used by tests/cli/info_test.sh

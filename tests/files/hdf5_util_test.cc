@@ -115,7 +115,7 @@ TEST(Hdf5Attributes, WrongTypeOrMissingNamesTheAttribute) {
   EXPECT_EQ(f.GetString("gone", "fallback"), "fallback");
 }
 
-TEST(Hdf5Matrix, ContiguousAndChunkedRoundTripExactly) {
+TEST(Hdf5Matrix, DefaultAndChunkedRoundTripExactlyAndCarryAChecksum) {
   ScratchDir dir;
   const std::string path = dir.File("m.h5");
   const Eigen::MatrixXd m = Ramp(37, 4);
@@ -129,9 +129,12 @@ TEST(Hdf5Matrix, ContiguousAndChunkedRoundTripExactly) {
   for (const char* name : {"plain", "chunked", "deflated"}) {
     EXPECT_TRUE(vibiso::testing::MatrixNear(f.ReadMatrix(name), m, kExact)) << name;
   }
-  EXPECT_EQ(f.OpenDataset("plain").ChunkRows(), 0);
+  // A small fixed matrix is one chunk, only so that it carries the Fletcher-32 checksum.
+  EXPECT_EQ(f.OpenDataset("plain").ChunkRows(), 37);
+  EXPECT_EQ(f.OpenDataset("plain").Filters(), (std::vector<std::string>{"fletcher32"}));
   EXPECT_EQ(f.OpenDataset("chunked").ChunkRows(), 10);
-  EXPECT_EQ(f.OpenDataset("deflated").Filters(), (std::vector<std::string>{"shuffle", "deflate"}));
+  EXPECT_EQ(f.OpenDataset("deflated").Filters(),
+            (std::vector<std::string>{"shuffle", "deflate", "fletcher32"}));
 }
 
 TEST(Hdf5Matrix, BlockReadsEqualTheSameRowsOfAWholeRead) {

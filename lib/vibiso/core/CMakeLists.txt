@@ -1,5 +1,6 @@
 vibiso_module(core
   error.cc
+  child_process.cc
   checks.cc
   log.cc
   allocator.cc

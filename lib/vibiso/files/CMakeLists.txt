@@ -11,6 +11,7 @@ vibiso_module(files
   atomic_output.cc
   checksum.cc
   hdf5_util.cc
+  isolated_read.cc
   log_file.cc
   file_info.cc
   model_groups.cc

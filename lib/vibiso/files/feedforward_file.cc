@@ -12,6 +12,7 @@
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/field_hdf5.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/isolated_read.h"
 #include "vibiso/files/model_groups.h"
 #include "vibiso/files/schemas.h"
 
@@ -550,6 +551,9 @@ void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
 }
 
 FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadFeedforwardFile(path); });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   h5::CheckSchema(f, kFeedforwardSchema.name, kFeedforwardSchema.version);
   FeedforwardDesign d;

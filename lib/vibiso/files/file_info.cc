@@ -11,6 +11,7 @@
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/isolated_read.h"
 #include "vibiso/files/log_file.h"
 #include "vibiso/files/schemas.h"
 
@@ -225,6 +226,9 @@ bool FileInfoOptions::IsValid(std::string* why) const {
 FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return DescribeFile(path, options); });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   FileInfo info;
   info.path = path;

@@ -15,9 +15,33 @@
 
 #include "vibiso/core/checks.h"
 #include "vibiso/core/version.h"
+#include "vibiso/files/isolated_read.h"
 
 namespace vibiso::h5 {
 namespace {
+
+// The largest chunk of a fixed dataset that is chunked only to carry a checksum.
+constexpr int64_t kChecksumChunkBytes = 1 << 20;
+
+// Unwritten (or, in a damaged file, lost) chunks read as NaN rather than 0.
+bool SetNanFill(hid_t dcpl) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return H5Pset_fill_value(dcpl, H5T_NATIVE_DOUBLE, &nan) >= 0;
+}
+
+// A dataset-creation list for a fixed 1-D float64 dataset of n elements of `element_bytes`:
+// chunked with Fletcher-32 when n > 0 (see WriteMatrix), HDF5's default (contiguous) when empty.
+Handle ChecksummedList(hsize_t n, int64_t element_bytes) {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (dcpl.valid() && n > 0) {
+    const hsize_t chunk =
+        std::clamp<hsize_t>(static_cast<hsize_t>(kChecksumChunkBytes / element_bytes), 1, n);
+    if (H5Pset_chunk(dcpl.get(), 1, &chunk) < 0 || H5Pset_fletcher32(dcpl.get()) < 0 ||
+        !SetNanFill(dcpl.get()))
+      return Handle();
+  }
+  return dcpl;
+}
 
 // Shortest text that reads back as the same double ("250", "0.002").
 std::string Num(double v) { return fmt::format("{}", v); }
@@ -39,6 +63,15 @@ Handle AccessList(int64_t chunk_bytes) {
     H5Pset_chunk_cache(dapl.get(), 521, bytes, 1.0);
   }
   return dapl;
+}
+
+// The size in bytes of the file that holds `obj` (0 when HDF5 cannot tell).
+double FileBytes(hid_t obj) {
+  const hid_t f = H5Iget_file_id(obj);
+  hsize_t size = 0;
+  if (f < 0 || H5Fget_filesize(f, &size) < 0) size = 0;
+  if (f >= 0) H5Fclose(f);
+  return static_cast<double>(size);
 }
 
 std::string JoinPath(const std::string& parent, const std::string& name) {
@@ -235,6 +268,12 @@ OpenedAttr OpenAttr(const Object& o, const std::string& name) {
   r.points = H5Sget_simple_extent_npoints(r.space.get());
   // A null dataspace (h5py.Empty) holds no elements.
   if (H5Sget_simple_extent_type(r.space.get()) == H5S_NULL) r.points = 0;
+  // Every element takes at least a byte of the file: more is a damaged dataspace, refused
+  // before anything is allocated for it.
+  if (o.kind() == ErrorKind::kInput && static_cast<double>(r.points) > FileBytes(o.id())) {
+    throw Error(o.kind(), o.WhereAttr(name) + " claims " + std::to_string(r.points) +
+                              " values, more than the file holds (the file is damaged)");
+  }
   return r;
 }
 
@@ -385,6 +424,23 @@ std::vector<hsize_t> Dataset::dims() const {
   if (r < 0) Fail("cannot read the dataset's shape");
   std::vector<hsize_t> d(static_cast<size_t>(r));
   if (r > 0) H5Sget_simple_extent_dims(s.get(), d.data(), nullptr);
+  if (kind_ == ErrorKind::kInput && H5Sget_simple_extent_type(s.get()) != H5S_NULL) {
+    // A shape no file of this size can hold is a damaged dataspace (or data never written):
+    // refused here, before a reader sizes a matrix from it.
+    Handle t(H5Dget_type(id()), H5Tclose);
+    double bytes =
+        t.valid() ? std::max<double>(1.0, static_cast<double>(H5Tget_size(t.get()))) : 1.0;
+    for (hsize_t n : d) bytes *= static_cast<double>(n);
+    const double file_bytes = FileBytes(id());
+    if (bytes > kMaxStoredExpansion * file_bytes + kPlausibleSlackBytes) {
+      std::string shape;
+      for (hsize_t n : d) shape += (shape.empty() ? "" : " x ") + std::to_string(n);
+      Fail("claims shape " + shape + " (" + fmt::format("{:.3g}", bytes) +
+               " bytes), more than a file of " + fmt::format("{:.0f}", file_bytes) +
+               " bytes can hold (the file is damaged)",
+           false);
+    }
+  }
   return d;
 }
 
@@ -545,6 +601,7 @@ void Dataset::AppendRows(const Eigen::Ref<const Eigen::MatrixXd>& block,
 }
 
 std::vector<std::string> Dataset::ReadStrings() const {
+  (void)dims();  // refuses a shape the file cannot hold
   Handle t(H5Dget_type(id()), H5Tclose);
   Handle s(H5Dget_space(id()), H5Sclose);
   if (!t.valid() || !s.valid()) Fail("cannot read the dataset's type");
@@ -577,13 +634,18 @@ bool Location::Has(const std::string& name) const {
     if (next > pos) {
       if (!prefix.empty() && prefix.back() != '/') prefix += '/';
       prefix += name.substr(pos, next - pos);
+      // 0 is "no such link" (or a dangling soft link); a negative answer is HDF5 failing to
+      // read the group's links or the object's header (a checksum that does not match): in a
+      // file being read that is damage, reported, not taken for absence.
       const htri_t r = H5Lexists(id(), prefix.c_str(), H5P_DEFAULT);
+      if (r < 0 && kind_ == ErrorKind::kInput) Fail("cannot look up '" + prefix + "'");
       if (r <= 0) {
         H5Eclear2(H5E_DEFAULT);
         return false;
       }
       const htri_t obj = H5Oexists_by_name(id(), prefix.c_str(), H5P_DEFAULT);
-      if (obj <= 0) {  // dangling soft link
+      if (obj < 0 && kind_ == ErrorKind::kInput) Fail("cannot open '" + prefix + "'");
+      if (obj <= 0) {
         H5Eclear2(H5E_DEFAULT);
         return false;
       }
@@ -595,9 +657,12 @@ bool Location::Has(const std::string& name) const {
 
 namespace {
 
-H5I_type_t ObjectType(hid_t loc, const std::string& name) {
-  Handle o(H5Oopen(loc, name.c_str(), H5P_DEFAULT), H5Oclose);
+// The kind of the existing object `name` of `at`; in a file being read, an object that exists
+// but cannot be opened is damage (at.Fail), elsewhere H5I_BADID.
+H5I_type_t ObjectType(const Location& at, const std::string& name) {
+  Handle o(H5Oopen(at.id(), name.c_str(), H5P_DEFAULT), H5Oclose);
   if (!o.valid()) {
+    if (at.kind() == ErrorKind::kInput) at.Fail("cannot open '" + name + "'");
     H5Eclear2(H5E_DEFAULT);
     return H5I_BADID;
   }
@@ -607,11 +672,11 @@ H5I_type_t ObjectType(hid_t loc, const std::string& name) {
 }  // namespace
 
 bool Location::HasGroup(const std::string& name) const {
-  return Has(name) && ObjectType(id(), name) == H5I_GROUP;
+  return Has(name) && ObjectType(*this, name) == H5I_GROUP;
 }
 
 bool Location::HasDataset(const std::string& name) const {
-  return Has(name) && ObjectType(id(), name) == H5I_DATASET;
+  return Has(name) && ObjectType(*this, name) == H5I_DATASET;
 }
 
 std::vector<std::string> Location::Children() const {
@@ -692,6 +757,11 @@ Dataset Location::CreateMatrix(const std::string& name, int64_t rows, int64_t co
         Fail("cannot set compression for '" + name + "'");
       }
     }
+    // Last in the pipeline, so it checks the bytes as stored: a damaged chunk is an error on
+    // reading, not a wrong number. The chunk index (a v1 B-tree) has no checksum; a damaged key
+    // hides a chunk, which then reads as the fill value: NaN, which every reader refuses.
+    if (H5Pset_fletcher32(dcpl.get()) < 0 || !SetNanFill(dcpl.get()))
+      Fail("cannot set the checksum for '" + name + "'");
   }
   Handle dapl = AccessList(chunk_bytes);
   Handle d(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
@@ -705,6 +775,12 @@ Dataset Location::WriteMatrix(const std::string& name, const Eigen::Ref<const Ei
                               const MatrixLayout& layout) const {
   MatrixLayout fixed = layout;
   fixed.extensible = false;
+  // Even a small fixed matrix is stored in chunks (of at most kChecksumChunkBytes), because only
+  // chunked data carries the Fletcher-32 checksum; an empty one has nothing to check.
+  if (!fixed.chunked && m.size() > 0) {
+    fixed.chunked = true;
+    fixed.chunk_rows = std::clamp<int64_t>(kChecksumChunkBytes / (8 * m.cols()), 1, m.rows());
+  }
   Dataset d = CreateMatrix(name, m.rows(), m.cols(), fixed);
   std::vector<double> buffer;
   d.WriteRows(0, m, &buffer);
@@ -719,9 +795,11 @@ Dataset Location::WriteVector(const std::string& name,
                               const Eigen::Ref<const Eigen::VectorXd>& v) const {
   const std::string where = file_ + ":" + Child(name);
   Handle s = Dataspace({static_cast<hsize_t>(v.size())}, {}, kind_, where);
-  Handle d(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, H5P_DEFAULT,
-                      H5P_DEFAULT),
-           H5Dclose);
+  Handle dcpl = ChecksummedList(static_cast<hsize_t>(v.size()), 8);
+  if (!dcpl.valid()) Fail("cannot create dataset properties for '" + name + "'");
+  Handle d(
+      H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   if (!d.valid()) Fail("cannot create dataset '" + name + "'");
   if (v.size() > 0) {
     const Eigen::VectorXd copy = v;  // contiguous
@@ -747,6 +825,7 @@ Dataset Location::WriteStrings(const std::string& name,
   const std::string where = file_ + ":" + Child(name);
   Handle t = StringType(kind_, where);
   Handle s = Dataspace({values.size()}, {}, kind_, where);
+  // Contiguous: HDF5 applies no filter (so no checksum) to variable-length data.
   Handle d(H5Dcreate2(id(), name.c_str(), t.get(), s.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
            H5Dclose);
   if (!d.valid()) Fail("cannot create dataset '" + name + "'");
@@ -807,8 +886,12 @@ File::File(const std::string& path, Mode mode, const std::string& display) {
     kind_ = ErrorKind::kOutput;
     // SEMI: closing the file fails while objects in it are still open, instead of silently
     // deferring the final write past the point where the writer renames the file into place.
+    // The 1.8 file format (superblock 2, object headers 2): HDF5 checks a checksum on every
+    // piece of metadata it reads back, so a damaged file is refused rather than misread; HDF5
+    // 1.8 and later (h5py, MATLAB R2011a and later) read it.
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-    if (!fapl.valid() || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0) {
+    if (!fapl.valid() || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0 ||
+        H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
       throw OutputError(file_ + ": cannot set up HDF5 file access: " + LastErrorMessage());
     }
     Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
@@ -816,6 +899,49 @@ File::File(const std::string& path, Mode mode, const std::string& display) {
       throw OutputError(file_ + ": cannot create HDF5 file: " + LastErrorMessage());
     }
     h_ = std::move(f);
+  }
+}
+
+namespace {
+
+// Runs `read`, ignoring vibiso's errors: the walk below goes on past what it cannot read.
+template <typename Read>
+void Try(Read read) {
+  try {
+    read();
+  } catch (const Error&) {
+  }
+}
+
+void ReadAttributesOf(const Object& o) {
+  std::vector<std::string> names;
+  Try([&] { names = o.AttributeNames(); });
+  for (const std::string& a : names) {
+    Try([&] {
+      const AttrKind k = o.AttributeKind(a);
+      if (k == AttrKind::kString) {
+        (void)o.GetStrings(a);
+      } else if ((k == AttrKind::kInteger || k == AttrKind::kFloat) && OpenAttr(o, a).points == 1) {
+        (void)o.GetDouble(a);
+      }
+    });
+  }
+}
+
+}  // namespace
+
+void ReadEveryAttribute(const Location& at) {
+  ReadAttributesOf(at);
+  std::vector<std::string> children;
+  Try([&] { children = at.Children(); });
+  for (const std::string& name : children) {
+    Try([&] {
+      if (at.HasGroup(name)) {
+        ReadEveryAttribute(at.OpenGroup(name));
+      } else if (at.HasDataset(name)) {
+        ReadAttributesOf(at.OpenDataset(name));
+      }
+    });
   }
 }
 

@@ -14,6 +14,13 @@
 //     MATLAB h5read returns the transpose, channels x N). Chunked along time, optional
 //     shuffle + deflate, optionally extensible (unlimited rows) for streaming appends by
 //     hyperslab, and block reads of any row range.
+//   - Damage shows as an error, not as other numbers (docs/hdf5-schema.md, "Damaged files"):
+//     files are written in the 1.8 format (superblock 2, object headers 2, all metadata
+//     checksummed), every non-empty float64 dataset is chunked with a Fletcher-32 checksum, a
+//     link or object HDF5 cannot read in a file being read is an error rather than absent, and
+//     a dataset shape or attribute size the file cannot hold is refused before anything is
+//     allocated for it. Readers of whole files run first in a child process
+//     (isolated_read.h), which turns a crash or hang inside libhdf5 into an error.
 //   - Attributes: scalar UTF-8 variable-length strings, 1-D arrays of them (h5py reads str /
 //     numpy object arrays of str; MATLAB h5readatt returns char / cellstr), float64 and int64.
 //   - Existence checks and child listing.
@@ -85,7 +92,8 @@ Handle StringType(ErrorKind kind, const std::string& where);
 
 // Storage of a matrix dataset.
 struct MatrixLayout {
-  bool chunked = true;        // false: contiguous (small fixed matrices such as plant A, B, C, D)
+  bool chunked = true;        // false: small fixed matrices such as plant A, B, C, D (stored
+                              // in chunks of at most 1 MiB anyway, for the checksum)
   bool extensible = false;    // unlimited rows, grown by AppendRows (requires chunked)
   int64_t chunk_rows = 8192;  // rows per chunk (>= 1), clipped to the row count when fixed
   int compression = 0;        // deflate level 0 (off) .. 9, with byte shuffle; requires chunked
@@ -250,6 +258,12 @@ class File : public Location {
   // True when the file exists and is HDF5 (no exception).
   static bool IsHdf5(const std::string& path);
 };
+
+// Reads every attribute of `at` and of every group and dataset below it (strings decoded,
+// numbers as float64), going on past those that cannot be read (vibiso errors are ignored). For
+// the checking child of a reader that streams (isolated_read.h): it meets a damaged attribute
+// the reader would meet.
+void ReadEveryAttribute(const Location& at);
 
 // ---------------------------------------------------------------------------------------------
 // Conventions shared by every vibiso file kind (docs/hdf5-schema.md, "Common to all files").

@@ -9,6 +9,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/isolated_read.h"
 
 namespace vibiso {
 namespace {
@@ -382,6 +383,7 @@ LogTruth ReadTruth(const h5::File& f, double fs) {
 }  // namespace
 
 Log ReadLog(const std::string& path) {
+  if (!InCheckedRead()) return ReadIsolated(path, kHdf5Library, [&] { return ReadLog(path); });
   h5::File f(path, h5::File::Mode::kRead);
   h5::CheckSchema(f, kLogSchemaName, kLogSchemaVersion);
   if (!f.HasAttribute("sample_rate_hz")) {

@@ -7,6 +7,7 @@
 #include "vibiso/core/format.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/isolated_read.h"
 #include "vibiso/files/model_groups.h"
 
 namespace vibiso {
@@ -526,6 +527,9 @@ std::vector<Mode> ReadModes(const h5::Group& g) {
 }  // namespace
 
 ModelFile ReadModelFile(const std::string& path) {
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadModelFile(path); });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   h5::CheckSchema(f, kModelSchemaName, kModelSchemaVersion);
   ModelFile mf;

@@ -11,6 +11,7 @@
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/feedforward_file.h"
 #include "vibiso/files/hdf5_util.h"
+#include "vibiso/files/isolated_read.h"
 #include "vibiso/files/model_file.h"
 #include "vibiso/files/schemas.h"
 
@@ -33,6 +34,9 @@ InputProvenance ReadHeader(const h5::File& f, const std::string& path, const Sch
 
 // The header alone, for files whose contents a typed reader of files/ reads.
 InputProvenance ReadHeader(const std::string& path, const SchemaId& schema) {
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadHeader(path, schema); });
+  }
   const h5::File f(path, h5::File::Mode::kRead);
   return ReadHeader(f, path, schema);
 }
@@ -86,6 +90,9 @@ std::vector<ModeRow> ModesOfDiscreteA(const Eigen::MatrixXd& a, double fs) {
 }  // namespace
 
 ReportInputKind ClassifyReportInput(const std::string& path) {
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return ClassifyReportInput(path); });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   if (f.AttributeKind("schema") != h5::AttrKind::kString)
     throw InputError(path +
@@ -105,6 +112,9 @@ ReportInputKind ClassifyReportInput(const std::string& path) {
 }
 
 ReplayInput ReadReplayInput(const std::string& path, bool series) {
+  if (!InCheckedRead()) {
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadReplayInput(path, series); });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   ReplayInput r;
   r.file = ReadHeader(f, path, kReplaySchema);

@@ -20,8 +20,10 @@
 #include "vibiso/core/version.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
+#include "vibiso/files/file_info.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/files/ingest/ingest.h"
+#include "vibiso/files/isolated_read.h"
 #include "vibiso/files/schemas.h"
 
 namespace vibiso {
@@ -690,6 +692,19 @@ SignalsResult Run(const SignalsOptions& o) {
   if (wav) outputs.push_back(o.output + ".json");
   for (const auto& out : outputs) CheckOutputPath(out, {path});
 
+  // The reading below streams into the outputs, so the child of files/isolated_read.h cannot run
+  // it; it reads what this reading reads instead: every series in blocks (DescribeFile, through
+  // h5::Dataset::ReadRows) and every attribute.
+  if (!InCheckedRead()) {
+    CheckedReadScope scope;
+    CheckReadInChild(path, path, kHdf5Library, [&] {
+      try {
+        (void)DescribeFile(path);
+      } catch (const Error&) {  // the attributes are still read below
+      }
+      h5::ReadEveryAttribute(h5::File(path, h5::File::Mode::kRead));
+    });
+  }
   h5::File f(path, h5::File::Mode::kRead);
   const std::string schema = f.GetString("schema", "");
   const bool replay = schema == kReplaySchema.name;
