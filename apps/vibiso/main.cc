@@ -9,9 +9,12 @@
 #include "vibiso/core/allocator.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/version.h"
+#include "vibiso/files/atomic_output.h"
 
 int main(int argc, char** argv) {
   vibiso::TuneAllocatorForLargeBlocks();
+  // Ctrl-C, SIGTERM, SIGHUP: unlink the temporaries of unfinished outputs, then die of the signal.
+  vibiso::InstallInterruptCleanup();
   using vibiso::cli::GlobalFlags;
   GlobalFlags flags;
   for (int i = 0; i < argc; ++i) {

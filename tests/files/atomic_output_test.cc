@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -124,6 +125,97 @@ TEST(AtomicOutput, RemovesTemporariesLeftByProcessesThatNoLongerRun) {
   EXPECT_TRUE(fs::exists(running));
   EXPECT_TRUE(fs::exists(other));
   EXPECT_TRUE(fs::exists(other_target));  // another target's: its own next run cleans it
+}
+
+// The pid of a process that certainly no longer runs: a child that has exited and been reaped.
+pid_t DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  EXPECT_GT(child, 0);
+  EXPECT_EQ(waitpid(child, nullptr, 0), child);
+  return child;
+}
+
+TEST(AtomicOutput, RemovesTemporaryFoldersLeftByProcessesThatNoLongerRun) {
+  ScratchDir dir;
+  const std::string target = dir.File("rep");
+  const std::string stale = target + ".tmp." + std::to_string(DeadPid()) + ".0";
+  fs::create_directories(stale + "/figures");
+  std::ofstream(stale + "/figures/a.svg") << "x";
+  const std::string running = target + ".tmp.1.0";
+  fs::create_directory(running);
+  const auto removed = RemoveStaleTemporaries(target);
+  EXPECT_EQ(removed, std::vector<std::string>{stale});
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(running));
+}
+
+TEST(AtomicOutput, RestoresAnEarlierOutputMovedAsideWhenTheTargetIsMissing) {
+  ScratchDir dir;
+  const std::string target = dir.File("rep");
+  const std::string old = target + ".old." + std::to_string(DeadPid());
+  fs::create_directory(old);
+  std::ofstream(old + "/index.html") << "earlier report";
+  EXPECT_EQ(RecoverStaleEarlierOutputs(target), std::vector<std::string>{old});
+  EXPECT_FALSE(fs::exists(old));
+  EXPECT_EQ(Slurp(target + "/index.html"), "earlier report");
+}
+
+TEST(AtomicOutput, RemovesAnEarlierOutputMovedAsideWhenTheTargetExists) {
+  ScratchDir dir;
+  const std::string target = dir.File("rep");
+  fs::create_directory(target);
+  std::ofstream(target + "/index.html") << "new report";
+  const std::string old = target + ".old." + std::to_string(DeadPid());
+  const std::string running = target + ".old.1";  // init's: kept
+  const std::string other = target + ".old.notes";
+  for (const auto& d : {old, running, other}) fs::create_directory(d);
+  std::ofstream(old + "/index.html") << "earlier report";
+  EXPECT_EQ(RecoverStaleEarlierOutputs(target), std::vector<std::string>{old});
+  EXPECT_FALSE(fs::exists(old));
+  EXPECT_TRUE(fs::exists(running));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_EQ(Slurp(target + "/index.html"), "new report");
+}
+
+// A child with the interrupt cleanup installed makes an AtomicOutput, writes its temporary and
+// is sent `sig`: it must die of that signal and leave neither the temporary nor the target.
+void ExpectInterruptLeavesNoTemporary(int sig) {
+  ScratchDir dir;
+  const std::string target = dir.File("out.h5");
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    InstallInterruptCleanup();
+    AtomicOutput out(target);
+    std::ofstream(out.temp_path()) << "partial";
+    AtomicOutput committed(dir.File("done.h5"));
+    std::ofstream(committed.temp_path()) << "complete";
+    committed.Commit();
+    const char c = 'r';
+    if (write(ready[1], &c, 1) != 1) _exit(3);
+    for (;;) pause();
+  }
+  close(ready[1]);
+  char c = 0;
+  ASSERT_EQ(read(ready[0], &c, 1), 1);
+  close(ready[0]);
+  ASSERT_EQ(kill(child, sig), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "status " << status;
+  EXPECT_EQ(WTERMSIG(status), sig);
+  EXPECT_FALSE(fs::exists(target));
+  EXPECT_EQ(Slurp(dir.File("done.h5")), "complete");  // a committed output is not touched
+  EXPECT_EQ(CountFiles(dir), 1u) << "a temporary was left behind";
+}
+
+TEST(AtomicOutput, InterruptUnlinksTheTemporaryAndDiesOfTheSignal) {
+  ExpectInterruptLeavesNoTemporary(SIGINT);
+  ExpectInterruptLeavesNoTemporary(SIGTERM);
+  ExpectInterruptLeavesNoTemporary(SIGHUP);
 }
 
 TEST(AtomicOutput, RefusesOutputEqualToAnInput) {

@@ -14,6 +14,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/core/version.h"
+#include "vibiso/files/atomic_output.h"
 #include "vibiso/files/hdf5_util.h"
 #include "vibiso/report/report_html.h"
 #include "vibiso/report/report_inputs.h"
@@ -167,6 +168,13 @@ ReportSummary RunReport(const ReportRequest& q) {
   if (q.max_points < 16) throw UsageError("--max-points: expected at least 16 points per curve");
   if (q.max_psd_sensors < 0) throw UsageError("--max-psd-sensors: expected a count >= 0");
   const std::string out = StripSlashes(q.output);
+  // What a killed earlier report to the same folder left: its earlier report moved aside
+  // (restored when the folder itself is missing, so it is never lost) and its temporary folder.
+  // First, so the checks below see the restored folder.
+  if (!out.empty()) {
+    RecoverStaleEarlierOutputs(out);
+    RemoveStaleTemporaries(out);
+  }
   CheckOutputDir(out, q.inputs);
 
   // Dispatch by schema first, so a bad input fails before any work.
