@@ -70,7 +70,9 @@ std::vector<StaleEntry> FindStale(const std::string& target, const std::string& 
     const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
     if (pid <= 0 || pid == getpid()) continue;
     if (kill(pid, 0) == 0 || errno != ESRCH) continue;
-    found.push_back({it->path(), static_cast<long>(pid)});
+    // Spelled as the target is (no "./" for a target in the current directory).
+    found.push_back({t.parent_path().empty() ? fs::path(name) : t.parent_path() / name,
+                     static_cast<long>(pid)});
   }
   std::sort(found.begin(), found.end(),
             [](const StaleEntry& a, const StaleEntry& b) { return a.path < b.path; });
