@@ -6,6 +6,7 @@ vibiso_module(core
   format.cc
   option_values.cc
   progress.cc
+  resources.cc
   signals.cc
   state_space.cc
   toml_text.cc

@@ -1247,4 +1247,66 @@ nlohmann::json IdentifyResult::ToJson() const {
   return j;
 }
 
+IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::Index m,
+                                              Eigen::Index q, Eigen::Index n) {
+  constexpr double kDouble = sizeof(double);
+  const double dm = static_cast<double>(m), dq = static_cast<double>(std::max<Eigen::Index>(q, 1));
+  const double dn = static_cast<double>(n);
+  const std::string record = std::to_string(n) + " samples, " + std::to_string(m) +
+                             " inputs, " + std::to_string(q) + " outputs";
+  IdentifyMemoryEstimate e;
+  switch (o.method) {
+    case IdentifyMethod::kClearBox: {
+      // The largest order tried: the given one, the top of an automatic sweep, or eq. (10).
+      double p = o.order;
+      std::string option = "--order " + std::to_string(o.order);
+      if (o.automatic_order) {
+        p = o.max_order > 0 ? o.max_order : 20.0;
+        option = "--order auto up to " + ShortNumber(p) + (o.max_order > 0 ? " (--max-order)" : "");
+      } else if (o.order == 0) {
+        p = std::ceil((o.plant_order_bound + 2.0 * o.tone_bound + 1.0) / dq);
+        option = "the eq. (10) order " + ShortNumber(p) + " (--plant-order, --tones)";
+      }
+      const double nb = o.input_order > 0 ? o.input_order : p;
+      const double r = p * dq + nb * dm;
+      e.bytes = 2.0 * r * r * kDouble;  // Gram and its Cholesky factor
+      if (o.solver != ArxSolver::kCholesky) e.bytes += std::max(0.0, dn - p) * r * kDouble;
+      e.what = "identify: " + option + " (ARX with " + ShortNumber(r) + " regressors; " + record +
+               ")";
+      e.advice = o.solver != ArxSolver::kCholesky
+                     ? "lower --order, or --solver cholesky, which does not store the regressor"
+                     : "lower --order";
+      break;
+    }
+    case IdentifyMethod::kOkid: {
+      const double p = o.order > 0 ? o.order : std::max(10, o.plant_order_bound);
+      const double r = p * (dm + dq) + dm;
+      e.bytes = 2.0 * r * r * kDouble;
+      e.what = "identify: observer order " + ShortNumber(p) + " (--order; " + ShortNumber(r) +
+               " regressors; " + record + ")";
+      e.advice = "lower --order";
+      break;
+    }
+    case IdentifyMethod::kN4sid: {
+      const double rows = 2.0 * o.block_rows * (dm + dq);
+      e.bytes = 3.0 * rows * rows * kDouble;  // the Gram, its factor and an SVD's copy
+      e.what = "identify: --block-rows " + std::to_string(o.block_rows) + " (" +
+               ShortNumber(rows) + " stacked lags; " + record + ")";
+      e.advice = "lower --block-rows";
+      break;
+    }
+    case IdentifyMethod::kFrf: {
+      const double l = o.welch.segment_length > 0
+                           ? static_cast<double>(o.welch.segment_length)
+                           : std::min(dn, 4096.0);
+      const double channels = dm + dq;
+      e.bytes = channels * channels * (l / 2.0 + 1.0) * 2.0 * kDouble + channels * l * kDouble;
+      e.what = "identify: --segment-length " + ShortNumber(l) + " (" + record + ")";
+      e.advice = "shorten --segment-length";
+      break;
+    }
+  }
+  return e;
+}
+
 }  // namespace vibiso

@@ -260,6 +260,20 @@ struct IdentifyResult {
 // stage progress on stderr (only if it is a terminal).
 IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool progress = false);
 
+// The largest working arrays Identify would allocate for a log of n samples with m inputs and q
+// outputs, in bytes, and the option that sets them (for the up-front check of core/resources.h):
+// clearbox the ARX Gram (r x r, r = na q + nb m) and its factor, plus the (N - p) x r regressor
+// when the solver may take QR; okid the observer regression's Gram (r = p (m + q) + m); n4sid the
+// Gram of the 2 s (m + q) stacked lags; frf the Welch cross-spectra ((m + q)^2 x (L / 2 + 1)
+// complex). An estimate of the dominant terms, not of every allocation.
+struct IdentifyMemoryEstimate {
+  double bytes = 0.0;
+  std::string what;    // "--order 5000 (ARX, r = 50000 regressors, 40000 samples)"
+  std::string advice;  // "lower --order"
+};
+IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& options, Eigen::Index m,
+                                              Eigen::Index q, Eigen::Index n);
+
 // Validates result's model on another log with the same channels (InputError otherwise) and
 // stores it in result->cross_validation under `path`.
 void CrossValidate(const Log& other, const std::string& path, IdentifyResult* result);

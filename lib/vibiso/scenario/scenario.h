@@ -53,6 +53,10 @@ struct Scenario {
   ReferenceSpec reference;
 
   std::int64_t samples() const;  // round(duration_s * fs_hz), >= 1
+  // Values the simulated log holds per sample (u, y, truth/disturbance, truth/sensor_noise and
+  // the reference: m + 3 q + r), set by ResolveScenario for the memory and disk estimates; 0 when
+  // not resolved from a file.
+  int log_values_per_sample = 0;
 };
 
 // One edit of the parsed tree before it is checked: `assignment` is "key.path=value" where the

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/resources.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/field_toml.h"
@@ -119,6 +120,9 @@ IdentifyResult RunIdentify(const IdentifyRequest& q) {
   CheckOutputPath(q.output, inputs);
 
   const Log log = ReadLog(q.log);
+  const IdentifyMemoryEstimate need =
+      EstimateIdentifyMemory(options, log.u.channels(), log.y.channels(), log.samples());
+  CheckMemoryFor(need.bytes, need.what, need.advice);
   IdentifyResult result = Identify(log, options, q.progress);
   if (!q.validate.empty()) CrossValidate(ReadLog(q.validate), q.validate, &result);
 

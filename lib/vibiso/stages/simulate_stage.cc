@@ -7,6 +7,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/core/resources.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/log_file.h"
@@ -67,6 +68,16 @@ SimulateSummary RunSimulate(const SimulateRequest& req) {
   // Fail before simulating when the log cannot be written (WriteLog checks again atomically).
   CheckOutputPath(req.output, IsScenarioFile(req.scenario) ? std::vector<std::string>{req.scenario}
                                                            : std::vector<std::string>{});
+  // The log's arrays as written (deflate may make them smaller; then this is an upper bound
+  // and not checked).
+  if (req.compression == 0) {
+    const double log_bytes = static_cast<double>(scenario.samples()) *
+                             scenario.log_values_per_sample * static_cast<double>(sizeof(double));
+    CheckDiskFor(log_bytes, req.output,
+                 "simulate: a log of " + FormatNumber(scenario.duration_s) + " s at " +
+                     FormatNumber(scenario.plant.fs_hz) + " Hz",
+                 "free some space, write it elsewhere with -o, or shorten --duration");
+  }
   SimulateScenarioOptions opt;
   opt.progress = req.progress;
   Log log = SimulateScenario(scenario, opt);
