@@ -7,6 +7,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
+#include "vibiso/core/resources.h"
 #include "vibiso/core/version.h"
 #include "vibiso/dsp/envelope.h"
 #include "vibiso/files/log_file.h"
@@ -89,6 +90,12 @@ LinesSummary RunLines(const LinesRequest& q) {
   // The envelopes of all selected sensors at once: one FFT plan pair for every channel.
   Eigen::MatrixXd envelopes;
   if (q.envelope) {
+    // The selected record, its analytic signal (complex, forward and back) and the envelopes.
+    const double values = static_cast<double>(s.samples) * static_cast<double>(cols.size());
+    CheckMemoryFor(values * (8.0 + 32.0 + 8.0),
+                   "lines: --envelope on " + std::to_string(cols.size()) + " sensor(s) of " +
+                       std::to_string(s.samples) + " samples",
+                   "select fewer sensors with --channels");
     Eigen::MatrixXd selected(s.samples, static_cast<Eigen::Index>(cols.size()));
     for (size_t i = 0; i < cols.size(); ++i) {
       selected.col(static_cast<Eigen::Index>(i)) = log.y.data.col(cols[i]);

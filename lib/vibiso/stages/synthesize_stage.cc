@@ -9,6 +9,7 @@
 #include "vibiso/control/plant_fir.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
+#include "vibiso/core/resources.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/checksum.h"
 #include "vibiso/files/log_file.h"
@@ -242,6 +243,60 @@ static_assert(std::size(kMethodDesigners) == std::variant_size_v<FeedforwardMeth
 static_assert(static_cast<std::size_t>(FeedforwardMethod::kLqff) ==
               std::size(kMethodDesigners) - 1);
 
+// The largest arrays a method's controller allocates for the sizes the options give (core/
+// resources.h): the LMS weights and filtered references (2 q m L per reference channel; one
+// assumed, the reference comes from the log at replay) and plant FIR (q m J); the adjoint's
+// period buffers and spectra (about 8 N (m + q)) and FIR (J q m, twice: taps and folded); the
+// basis RLS covariance ((m N_b)^2, and its update); fdcb's batch buffers (8 B (m + q)). Only
+// the sizes given on the command line are checked: the defaults are small.
+void CheckSynthesizeMemory(const SynthesizeRequest& q, double m, double p) {
+  constexpr double kDouble = sizeof(double);
+  double bytes = 0.0;
+  std::string what, advice;
+  switch (q.method) {
+    case FeedforwardMethod::kMeLms:
+      if (!q.taps && !q.plant_taps) return;
+      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) + p * m * q.plant_taps.value_or(64));
+      what = "synthesize: --method melms with " +
+             (q.taps ? "--taps " + std::to_string(*q.taps) : std::string()) +
+             (q.taps && q.plant_taps ? " and " : "") +
+             (q.plant_taps ? "--plant-taps " + std::to_string(*q.plant_taps) : std::string());
+      advice = "fewer taps";
+      break;
+    case FeedforwardMethod::kAdjoint: {
+      if (!q.period && !q.plant_taps) return;
+      const double n = q.period.value_or(0);
+      const double j = q.plant_taps.value_or(static_cast<int>(n));
+      bytes = kDouble * (8.0 * n * (m + p) + 2.0 * j * p * m);
+      what = "synthesize: --method adjoint with " +
+             (q.period ? "--period " + std::to_string(*q.period) : std::string()) +
+             (q.period && q.plant_taps ? " and " : "") +
+             (q.plant_taps ? "--plant-taps " + std::to_string(*q.plant_taps) : std::string());
+      advice = "a shorter --period or fewer --plant-taps";
+      break;
+    }
+    case FeedforwardMethod::kAdaptiveBasis: {
+      if (!q.basis_count) return;
+      const double regressors = m * *q.basis_count;
+      bytes = kDouble * 2.0 * regressors * regressors;
+      what = "synthesize: --method basis with --basis-count " + std::to_string(*q.basis_count);
+      advice = "a smaller --basis-count";
+      break;
+    }
+    case FeedforwardMethod::kFrequencyDomainClearBox:
+      if (!q.batch) return;
+      bytes = kDouble * 8.0 * *q.batch * (m + p);
+      what = "synthesize: --method fdcb with --batch " + std::to_string(*q.batch);
+      advice = "a shorter --batch";
+      break;
+    default:
+      return;
+  }
+  CheckMemoryFor(bytes, what + " (" + ShortNumber(m) + " actuators, " + ShortNumber(p) +
+                            " sensors)",
+                 advice);
+}
+
 }  // namespace
 
 FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std::string>* notes) {
@@ -263,6 +318,8 @@ FeedforwardDesign DesignFeedforward(const SynthesizeRequest& q, std::vector<std:
         "--method lqff: the LQR + preview design comes from a model of the "
         "paper, not from a model file; use vibiso lqff");
   }
+  CheckSynthesizeMemory(q, static_cast<double>(mf.input_names.size()),
+                        static_cast<double>(mf.output_names.size()));
   kMethodDesigners[static_cast<std::size_t>(q.method)](q, mf, &d, notes);
   return d;
 }

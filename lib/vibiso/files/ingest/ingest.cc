@@ -17,6 +17,7 @@
 #include "vibiso/core/error.h"
 #include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
+#include "vibiso/core/resources.h"
 #include "vibiso/core/toml_text.h"
 #include "vibiso/dsp/channel_stats.h"
 #include "vibiso/files/atomic_output.h"
@@ -828,6 +829,23 @@ IngestResult Ingest(const IngestOptions& o) {
   prov.options = ResolvedToml(o, r);
 
   Eigen::MatrixXd block(block_rows, width);
+  // The log's size is known before the second pass when a time column was read (resampling
+  // can make far more rows than the file has): refuse it up front when the disk cannot hold it.
+  // Deflate makes it smaller by an unknown factor: then it is not checked.
+  if (r.time && o.write.compression == 0) {
+    const double rows =
+        o.resample ? std::floor((r.time->end_s - r.time->start_s) * fs + 1e-9) + 1.0
+                   : static_cast<double>(r.time->rows_in);
+    const std::string what =
+        o.resample ? "ingest: --resample at " + ShortNumber(fs) + " Hz over " +
+                         ShortNumber(r.time->end_s - r.time->start_s) + " s of " + in + " (" +
+                         ShortNumber(rows) + " rows)"
+                   : "ingest: " + ShortNumber(rows) + " rows of " + in;
+    CheckDiskFor(rows * width * static_cast<double>(sizeof(double)), o.output,
+                 what + " x " + std::to_string(width) + " channels",
+                 o.resample ? "lower --fs, free some space or write elsewhere with -o"
+                            : "free some space or write elsewhere with -o");
+  }
   LogWriter writer(o.output, fs, r.u, r.y, r.x, prov, o.write, {in});
   ChannelStatsAccumulator stats(width);
   auto append_rows = [&](const Eigen::Ref<const Eigen::MatrixXd>& rows) {
