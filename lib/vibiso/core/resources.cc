@@ -21,8 +21,8 @@ std::optional<double> EnvironmentLimit(const char* name) {
   if (text == nullptr || *text == '\0') return std::nullopt;
   const std::optional<double> v = ParseByteSize(text);
   if (!v) {
-    throw UsageError(std::string(name) + ": expected a size in bytes such as 2000000000 or 2G, got '" +
-                     text + "'");
+    throw UsageError(std::string(name) +
+                     ": expected a size in bytes such as 2000000000 or 2G, got '" + text + "'");
   }
   return v;
 }
@@ -62,7 +62,8 @@ std::optional<double> ParseByteSize(const std::string& text) {
   const char* begin = text.c_str();
   char* end = nullptr;
   const double v = std::strtod(begin, &end);
-  if (end == begin || !std::isfinite(v) || v < 0 || *begin == '-' || *begin == '+') return std::nullopt;
+  if (end == begin || !std::isfinite(v) || v < 0 || *begin == '-' || *begin == '+')
+    return std::nullopt;
   std::string unit(end);
   if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
   double scale = 1.0;

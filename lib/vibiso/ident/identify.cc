@@ -1252,8 +1252,8 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
   constexpr double kDouble = sizeof(double);
   const double dm = static_cast<double>(m), dq = static_cast<double>(std::max<Eigen::Index>(q, 1));
   const double dn = static_cast<double>(n);
-  const std::string record = std::to_string(n) + " samples, " + std::to_string(m) +
-                             " inputs, " + std::to_string(q) + " outputs";
+  const std::string record = std::to_string(n) + " samples, " + std::to_string(m) + " inputs, " +
+                             std::to_string(q) + " outputs";
   IdentifyMemoryEstimate e;
   switch (o.method) {
     case IdentifyMethod::kClearBox: {
@@ -1271,8 +1271,8 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
       const double r = p * dq + nb * dm;
       e.bytes = 2.0 * r * r * kDouble;  // Gram and its Cholesky factor
       if (o.solver != ArxSolver::kCholesky) e.bytes += std::max(0.0, dn - p) * r * kDouble;
-      e.what = "identify: " + option + " (ARX with " + ShortNumber(r) + " regressors; " + record +
-               ")";
+      e.what =
+          "identify: " + option + " (ARX with " + ShortNumber(r) + " regressors; " + record + ")";
       e.advice = o.solver != ArxSolver::kCholesky
                      ? "lower --order, or --solver cholesky, which does not store the regressor"
                      : "lower --order";
@@ -1290,15 +1290,14 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
     case IdentifyMethod::kN4sid: {
       const double rows = 2.0 * o.block_rows * (dm + dq);
       e.bytes = 3.0 * rows * rows * kDouble;  // the Gram, its factor and an SVD's copy
-      e.what = "identify: --block-rows " + std::to_string(o.block_rows) + " (" +
-               ShortNumber(rows) + " stacked lags; " + record + ")";
+      e.what = "identify: --block-rows " + std::to_string(o.block_rows) + " (" + ShortNumber(rows) +
+               " stacked lags; " + record + ")";
       e.advice = "lower --block-rows";
       break;
     }
     case IdentifyMethod::kFrf: {
-      const double l = o.welch.segment_length > 0
-                           ? static_cast<double>(o.welch.segment_length)
-                           : std::min(dn, 4096.0);
+      const double l = o.welch.segment_length > 0 ? static_cast<double>(o.welch.segment_length)
+                                                  : std::min(dn, 4096.0);
       const double channels = dm + dq;
       e.bytes = channels * channels * (l / 2.0 + 1.0) * 2.0 * kDouble + channels * l * kDouble;
       e.what = "identify: --segment-length " + ShortNumber(l) + " (" + record + ")";

@@ -292,9 +292,8 @@ void CheckSynthesizeMemory(const SynthesizeRequest& q, double m, double p) {
     default:
       return;
   }
-  CheckMemoryFor(bytes, what + " (" + ShortNumber(m) + " actuators, " + ShortNumber(p) +
-                            " sensors)",
-                 advice);
+  CheckMemoryFor(
+      bytes, what + " (" + ShortNumber(m) + " actuators, " + ShortNumber(p) + " sensors)", advice);
 }
 
 }  // namespace

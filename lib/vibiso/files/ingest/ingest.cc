@@ -833,14 +833,12 @@ IngestResult Ingest(const IngestOptions& o) {
   // can make far more rows than the file has): refuse it up front when the disk cannot hold it.
   // Deflate makes it smaller by an unknown factor: then it is not checked.
   if (r.time && o.write.compression == 0) {
-    const double rows =
-        o.resample ? std::floor((r.time->end_s - r.time->start_s) * fs + 1e-9) + 1.0
-                   : static_cast<double>(r.time->rows_in);
-    const std::string what =
-        o.resample ? "ingest: --resample at " + ShortNumber(fs) + " Hz over " +
-                         ShortNumber(r.time->end_s - r.time->start_s) + " s of " + in + " (" +
-                         ShortNumber(rows) + " rows)"
-                   : "ingest: " + ShortNumber(rows) + " rows of " + in;
+    const double rows = o.resample ? std::floor((r.time->end_s - r.time->start_s) * fs + 1e-9) + 1.0
+                                   : static_cast<double>(r.time->rows_in);
+    const std::string what = o.resample ? "ingest: --resample at " + ShortNumber(fs) + " Hz over " +
+                                              ShortNumber(r.time->end_s - r.time->start_s) +
+                                              " s of " + in + " (" + ShortNumber(rows) + " rows)"
+                                        : "ingest: " + ShortNumber(rows) + " rows of " + in;
     CheckDiskFor(rows * width * static_cast<double>(sizeof(double)), o.output,
                  what + " x " + std::to_string(width) + " channels",
                  o.resample ? "lower --fs, free some space or write elsewhere with -o"
