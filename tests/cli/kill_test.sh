@@ -7,7 +7,7 @@
 # command to the same target), and nothing `*.tmp.*` / `*.old.*`
 # remains. SIGINT and SIGTERM once each for every command: the interrupted run dies of the
 # signal and leaves no temporary file at all (a report's temporary folder is removed by the next
-# report, with the note).
+# report, with the note); these signals are sent as soon as the temporary exists.
 #
 # Timing: each command's size is calibrated so one run takes about RUN_SECONDS, and kill points
 # are random fractions of the measured run time, so the test holds in the slower sanitizer
@@ -57,6 +57,27 @@ kill_at() {
   { wait "$pid"; } 2>/dev/null  # without bash's "Killed" line
   STATUS=$?
   local k tries
+  for k in $kids; do
+    tries=0
+    while ((tries++ < 200)) && kill -0 "$k" 2>/dev/null; do sleep 0.05; done
+  done
+}
+
+# signal_when_writing SIG TARGET CMD...: runs CMD in the background and sends SIG as soon as
+# its temporary beside TARGET exists (so the signal certainly lands while the output is being
+# written, however fast or slow the build); waits for it. Sets STATUS.
+signal_when_writing() {
+  local sig="$1" target="$2"; shift 2
+  "$@" >"$WORK/killed.out" 2>"$WORK/killed.err" &
+  local pid=$! tries=0
+  while ((tries++ < 3000)) && kill -0 "$pid" 2>/dev/null && ! compgen -G "$target.tmp.*" >/dev/null; do
+    sleep 0.01
+  done
+  local kids; kids=$(pgrep -P "$pid" 2>/dev/null)
+  kill -s "$sig" "$pid" 2>/dev/null
+  { wait "$pid"; } 2>/dev/null
+  STATUS=$?
+  local k
   for k in $kids; do
     tries=0
     while ((tries++ < 200)) && kill -0 "$k" 2>/dev/null; do sleep 0.05; done
@@ -121,14 +142,13 @@ kill_points() {
   done
 }
 
-# interrupt NAME TARGET SIG EXIT -- CMD...: SIG at half a run: the run dies of SIG (exit EXIT
-# from the shell), and no temporary file is left.
+# interrupt NAME TARGET SIG EXIT -- CMD...: SIG while the output is being written: the run dies
+# of SIG (exit EXIT from the shell), and no temporary file is left.
 interrupt() {
   local name="$1" target="$2" sig="$3" want="$4"; shift 5
   local inputs_before; inputs_before=$(input_hashes)
   rm -rf "$target"
-  local delay; delay=$(awk -v t="$T" 'BEGIN { printf "%.3f", t * 0.5 }')
-  kill_at "$sig" "$delay" "$@"
+  signal_when_writing "$sig" "$target" "$@"
   [[ $STATUS -eq $want ]] && pass || fail "$name SIG$sig: exit $STATUS, expected $want (died of the signal)"
   [[ ! -e "$target" ]] && pass || fail "$name SIG$sig: left an output $(ls -d "$target")"
   local files; files=$(for f in $(leftovers "$target"); do [[ -f "$f" ]] && echo "$f"; done)
@@ -168,7 +188,7 @@ interrupt simulate sim.h5 TERM 143 -- "${SIM[@]}"
 awk 'BEGIN { srand(18); for (i = 0; i < 65536; i++) printf "%.6f,%.6f,%.6f\n", rand() - 0.5, rand() - 0.5, rand() - 0.5 }' >blk.csv
 input_hashes() { sha256sum big.csv; }
 ING=("$VIBISO" ingest big.csv --fs 1000 --inputs 1 --outputs 2,3 -o ing.h5)
-copies=4
+copies=16
 for ((step = 0; step < 3; step++)); do
   for ((i = 0; i < copies; i++)); do cat blk.csv; done >big.csv
   timed "${ING[@]}"
