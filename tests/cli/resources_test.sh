@@ -15,7 +15,7 @@ before=$(sha256sum log.h5 model.h5)
 # --- simulate: memory for the log, disk for the file ------------------------------------------
 expect_exit 2 "simulate over the memory limit" -- \
   env VIBISO_MEMORY_LIMIT=50M "$VIBISO" simulate --scenario uqp-120hz --duration 100 -o big.h5
-expect_err_line "^vibiso: usage error: --duration 100: .*100.0 s at 2000.0 Hz needs about 60 MB of memory; 50 MB is available \(shorten" \
+expect_err_line "^vibiso: usage error: simulate: a log of 100.0 s at 2000.0 Hz needs about 60 MB of memory; 50 MB is available \(shorten --duration" \
   "simulate memory: the option, the estimate and what is available"
 expect_no_file big.h5 "simulate memory"
 expect_exit 0 "simulate under a generous memory limit" -- \
@@ -28,7 +28,8 @@ expect_err_line "^vibiso: output error: simulate: a log of 100.0 s at 2000.0 Hz 
 expect_no_file big.h5 "simulate disk"
 expect_exit 2 "a malformed limit" -- \
   env VIBISO_MEMORY_LIMIT=lots "$VIBISO" simulate --scenario uqp-120hz --duration 1 -o big.h5
-expect_err_line "VIBISO_MEMORY_LIMIT: expected a size in bytes .* got 'lots'" "a malformed limit is named"
+expect_err_line "^vibiso: usage error: VIBISO_MEMORY_LIMIT: expected a size in bytes .* got 'lots'$" "a malformed limit is named"
+expect_exit 0 "simulate --list is not a simulation: no check" -- env VIBISO_MEMORY_LIMIT=1 "$VIBISO" simulate --list
 
 # --- identify: the regression of each method ----------------------------------------------------
 expect_exit 2 "clearbox order over the memory limit" -- \

@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
-#include "vibiso/core/resources.h"
 #include "vibiso/core/toml_text.h"
 #include "vibiso/files/toml_tree.h"
 #include "vibiso/plant/builtin.h"
@@ -31,10 +30,6 @@ constexpr double kMaxSettle = 1e6;           // s
 constexpr double kMaxSettleSamples = 1e8;    // a few minutes of simulation for the largest plant
 constexpr double kMaxFs = 1e6;               // Hz
 constexpr double kMaxOutputDoubles = 2.5e8;  // 2 GB of output arrays
-// Peak memory of a simulation per byte of its log's arrays: the arrays, the simulation's working
-// copies and HDF5's chunk buffers. Measured 1.39 (222 MB peak RSS for a 160 MB log: 400 s of
-// uqp-120hz); 1.5 leaves room for larger plants.
-constexpr double kSimulatePeakBytesPerLogByte = 1.5;
 constexpr std::int64_t kMaxMultisinePeriod = std::int64_t{1} << 22;
 constexpr double kMaxMultisineWork = 2e9;  // lines x period samples to tabulate one period
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
@@ -458,13 +453,6 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
                                " GB of output arrays (limit 2 GB); simulate a shorter record");
   }
   s.log_values_per_sample = static_cast<int>(p.m + 3 * p.q + r);
-  // The machine's own limit, below the fixed one on a small machine or under a cgroup limit.
-  if (const std::optional<std::string> why = MemoryShortfall(
-          doubles * 8.0 * kSimulatePeakBytesPerLogByte,
-          "a log of " + FormatNumber(s.duration_s) + " s at " + FormatNumber(p.fs) + " Hz",
-          "shorten duration_s (--duration) or lower plant.fs_hz")) {
-    top.Fail("duration_s", *why);
-  }
   return s;
 }
 

@@ -62,20 +62,30 @@ Scenario ResolveRequestScenario(const SimulateRequest& req) {
   return ResolveScenario(text.str(), req.scenario, overrides, stem);
 }
 
+namespace {
+// Peak memory of a simulation per byte of its log's arrays: the arrays, the simulation's working
+// copies and HDF5's chunk buffers. Measured 1.39 (222 MB peak RSS for a 160 MB log: 400 s of
+// uqp-120hz); 1.5 leaves room for larger plants.
+constexpr double kSimulatePeakBytesPerLogByte = 1.5;
+}  // namespace
+
 SimulateSummary RunSimulate(const SimulateRequest& req) {
   const Scenario scenario = ResolveRequestScenario(req);
   if (req.output.empty()) throw UsageError("simulate: -o/--output is required (the log to write)");
   // Fail before simulating when the log cannot be written (WriteLog checks again atomically).
   CheckOutputPath(req.output, IsScenarioFile(req.scenario) ? std::vector<std::string>{req.scenario}
                                                            : std::vector<std::string>{});
-  // The log's arrays as written (deflate may make them smaller; then this is an upper bound
-  // and not checked).
+  // Refused up front when this machine cannot hold the log (below the scenario file's fixed
+  // 2 GB cap on a small machine or under a cgroup limit), or its disk cannot: the log's arrays as
+  // written (deflate may make them smaller; then that is an upper bound and not checked).
+  const double log_bytes = static_cast<double>(scenario.samples()) *
+                           scenario.log_values_per_sample * static_cast<double>(sizeof(double));
+  const std::string what = "simulate: a log of " + FormatNumber(scenario.duration_s) + " s at " +
+                           FormatNumber(scenario.plant.fs_hz) + " Hz";
+  CheckMemoryFor(log_bytes * kSimulatePeakBytesPerLogByte, what,
+                 "shorten --duration (duration_s) or lower plant.fs_hz");
   if (req.compression == 0) {
-    const double log_bytes = static_cast<double>(scenario.samples()) *
-                             scenario.log_values_per_sample * static_cast<double>(sizeof(double));
-    CheckDiskFor(log_bytes, req.output,
-                 "simulate: a log of " + FormatNumber(scenario.duration_s) + " s at " +
-                     FormatNumber(scenario.plant.fs_hz) + " Hz",
+    CheckDiskFor(log_bytes, req.output, what,
                  "free some space, write it elsewhere with -o, or shorten --duration");
   }
   SimulateScenarioOptions opt;
