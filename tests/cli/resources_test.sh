@@ -33,13 +33,17 @@ expect_exit 0 "simulate --list is not a simulation: no check" -- env VIBISO_MEMO
 
 # --- identify: the regression of each method ----------------------------------------------------
 expect_exit 2 "clearbox order over the memory limit" -- \
-  env VIBISO_MEMORY_LIMIT=100M "$VIBISO" identify log.h5 --order 1000 -o m.h5
-expect_err_line "identify: --order 1000 \(ARX with 12000 regressors; 6000 samples.*\) needs about [0-9.]+ GB of memory; 100 MB is available \(lower --order" \
+  env VIBISO_MEMORY_LIMIT=100M "$VIBISO" identify log.h5 --order 200 -o m.h5
+expect_err_line "identify: --order 200 \(ARX with 2400 regressors; 6000 samples.*\) needs about 204 MB of memory; 100 MB is available \(lower --order" \
   "clearbox: the order and the estimate"
 expect_no_file m.h5 "clearbox memory"
 expect_exit 2 "okid order over the memory limit" -- \
-  env VIBISO_MEMORY_LIMIT=100M "$VIBISO" identify log.h5 --method okid --order 1000 -o m.h5
-expect_err_line "identify: observer order 1000 \(--order; 12006 regressors" "okid: the order"
+  env VIBISO_MEMORY_LIMIT=50M "$VIBISO" identify log.h5 --method okid --order 200 -o m.h5
+expect_err_line "identify: observer order 200 \(--order; 2406 regressors.* needs about 92.6 MB of memory; 50 MB" "okid: the order"
+# A record too short for the order keeps its own, more precise error (exit 3).
+expect_exit 3 "an order too large for the record" -- \
+  env VIBISO_MEMORY_LIMIT=100M "$VIBISO" identify log.h5 --order 1000 -o m.h5
+expect_err_line "too few samples for ARX order 1000" "too short a record is said as such"
 expect_exit 2 "n4sid block rows over the memory limit" -- \
   env VIBISO_MEMORY_LIMIT=10M "$VIBISO" identify log.h5 --method n4sid --block-rows 100 -o m.h5
 expect_err_line "identify: --block-rows 100 \(2400 stacked lags.* needs about 138 MB of memory; 10 MB" "n4sid: the block rows"

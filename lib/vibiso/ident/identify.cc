@@ -1269,6 +1269,7 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
       }
       const double nb = o.input_order > 0 ? o.input_order : p;
       const double r = p * dq + nb * dm;
+      if (dn - p < r) return e;         // too few samples: FitArx says so, more precisely
       e.bytes = 2.0 * r * r * kDouble;  // Gram and its Cholesky factor
       if (o.solver != ArxSolver::kCholesky) e.bytes += std::max(0.0, dn - p) * r * kDouble;
       e.what =
@@ -1281,6 +1282,7 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
     case IdentifyMethod::kOkid: {
       const double p = o.order > 0 ? o.order : std::max(10, o.plant_order_bound);
       const double r = p * (dm + dq) + dm;
+      if (dn - p < r) return e;  // too few samples: IdentifyOkid says so
       e.bytes = 2.0 * r * r * kDouble;
       e.what = "identify: observer order " + ShortNumber(p) + " (--order; " + ShortNumber(r) +
                " regressors; " + record + ")";
@@ -1289,6 +1291,7 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
     }
     case IdentifyMethod::kN4sid: {
       const double rows = 2.0 * o.block_rows * (dm + dq);
+      if (dn < rows) return e;  // too few samples for the block rows: IdentifySubspace says so
       e.bytes = 3.0 * rows * rows * kDouble;  // the Gram, its factor and an SVD's copy
       e.what = "identify: --block-rows " + std::to_string(o.block_rows) + " (" + ShortNumber(rows) +
                " stacked lags; " + record + ")";
@@ -1298,6 +1301,7 @@ IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::I
     case IdentifyMethod::kFrf: {
       const double l = o.welch.segment_length > 0 ? static_cast<double>(o.welch.segment_length)
                                                   : std::min(dn, 4096.0);
+      if (l > dn) return e;  // a segment longer than the record: refused as such
       const double channels = dm + dq;
       e.bytes = channels * channels * (l / 2.0 + 1.0) * 2.0 * kDouble + channels * l * kDouble;
       e.what = "identify: --segment-length " + ShortNumber(l) + " (" + record + ")";

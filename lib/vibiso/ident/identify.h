@@ -265,7 +265,8 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
 // clearbox the ARX Gram (r x r, r = na q + nb m) and its factor, plus the (N - p) x r regressor
 // when the solver may take QR; okid the observer regression's Gram (r = p (m + q) + m); n4sid the
 // Gram of the 2 s (m + q) stacked lags; frf the Welch cross-spectra ((m + q)^2 x (L / 2 + 1)
-// complex). An estimate of the dominant terms, not of every allocation.
+// complex). An estimate of the dominant terms, not of every allocation. 0 bytes when the record
+// is too short for the orders: the method refuses that itself, with the more precise message.
 struct IdentifyMemoryEstimate {
   double bytes = 0.0;
   std::string what;    // "--order 5000 (ARX, r = 50000 regressors, 40000 samples)"
