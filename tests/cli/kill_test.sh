@@ -35,13 +35,13 @@ timed() {
   ELAPSED=$(secs_since "$t0")
 }
 
-# run_time CMD...: the shorter of two timed runs of CMD, after the one just made (ELAPSED): a
+# run_time CMD...: sets T to the shorter of the run just made (ELAPSED) and one more of CMD: a
 # first run pays for cold caches, and the machine's load varies; an overestimate would put the
 # kill points after the end.
 run_time() {
   local first="$ELAPSED"
   timed "$@"
-  awk -v a="$first" -v b="$ELAPSED" 'BEGIN { printf "%.3f", a < b ? a : b }'
+  T=$(awk -v a="$first" -v b="$ELAPSED" 'BEGIN { printf "%.3f", a < b ? a : b }')
 }
 
 # tree_hash PATH: one hash of a file, or of every file (names and contents) in a folder.
@@ -186,7 +186,7 @@ for ((step = 0; step < 3; step++)); do
   awk -v t="$ELAPSED" -v r="$RUN_SECONDS" 'BEGIN { exit !(t >= 0.7 * r) }' && break
   SIM_DURATION=$(scale "$SIM_DURATION" "$ELAPSED")
 done
-T=$(run_time "${SIM[@]}")
+run_time "${SIM[@]}"
 RERUN=("$VIBISO" simulate --scenario uqp-120hz --duration 1 -o sim.h5)
 echo "simulate --duration $SIM_DURATION: $T s per run (calibrated at $(secs_since "$T_START") s)"
 kill_points simulate sim.h5 h5 -- "${SIM[@]}"
@@ -207,7 +207,7 @@ for ((step = 0; step < 3; step++)); do
 done
 head -n 1000 blk.csv >small.csv
 rm -f blk.csv
-T=$(run_time "${ING[@]}")
+run_time "${ING[@]}"
 RERUN=("$VIBISO" ingest small.csv --fs 1000 --inputs 1 --outputs 2,3 -o ing.h5)
 echo "ingest of $((copies * 65536)) rows: $T s per run (calibrated at $(secs_since "$T_START") s)"
 kill_points ingest ing.h5 h5 -- "${ING[@]}"
@@ -225,7 +225,7 @@ if command -v gnuplot >/dev/null; then
   input_hashes() { sha256sum log.h5 model.h5 sincos.h5 run.h5; }
   REP=("$VIBISO" report run.h5 model.h5 sincos.h5 -o rep)
   timed "${REP[@]}"
-  T=$(run_time "${REP[@]}")
+  run_time "${REP[@]}"
   REPORT_FILES=$(cd rep && find . -type f | LC_ALL=C sort)
   RERUN=("$VIBISO" report sincos.h5 -o rep)
   "${RERUN[@]}" >/dev/null 2>&1 || fail "short report"
