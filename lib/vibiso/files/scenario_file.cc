@@ -452,6 +452,7 @@ Scenario ResolveScenario(const std::string& toml_text, const std::string& origin
                                " Hz needs " + FormatNumber(std::ceil(doubles * 8 / 1e9)) +
                                " GB of output arrays (limit 2 GB); simulate a shorter record");
   }
+  s.log_values_per_sample = static_cast<int>(p.m + 3 * p.q + r);
   return s;
 }
 
