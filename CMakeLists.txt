@@ -42,6 +42,7 @@ endif()
 if(VIBISO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)  # fuzz harnesses (replayed by the suite; libFuzzer targets under ASan)
 
 # Every executable links the Eigen instances' objects itself, ahead of every archive
 # (lib/vibiso/core/CMakeLists.txt says why). Walks every folder, so a new executable needs

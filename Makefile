@@ -1,5 +1,5 @@
 # vibiso: thin wrapper around CMake. `make demo`, `make test`, `make bench`, `make pipelines`,
-# `make clean`.
+# `make fuzz`, `make clean`.
 # SANITIZE=1 builds into build-asan with AddressSanitizer + UndefinedBehaviorSanitizer.
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
@@ -19,7 +19,7 @@ CMAKE_FLAGS += -DVIBISO_ASSERTIONS=ON
 
 VIBISO := $(BUILD_DIR)/apps/vibiso/vibiso
 
-.PHONY: all deps configure build test demo pipelines bench clean
+.PHONY: all deps configure build test demo pipelines bench fuzz clean
 
 all: build
 
@@ -68,6 +68,16 @@ pipelines: build
 bench: CMAKE_FLAGS += -DVIBISO_BUILD_BENCH=ON
 bench: build
 	@bench/run.sh $(BUILD_DIR)
+
+# The fuzz harnesses (fuzz/) as libFuzzer targets of the sanitizer tree (build-asan), each run
+# for FUZZ_TIME seconds on seeds from data/ and from files vibiso writes (scripts/fuzz.sh;
+# docs/build.md, "Fuzzing"). FUZZ_TARGETS="table mat" picks harnesses. Fails on any crash, leak
+# or timeout found; the inputs are in build-asan/fuzz/crashes/<harness>/.
+FUZZ_TIME ?= 60
+FUZZ_TARGETS ?=
+fuzz:
+	@$(MAKE) --no-print-directory build SANITIZE=1
+	@FUZZ_TIME="$(FUZZ_TIME)" FUZZ_TARGETS="$(FUZZ_TARGETS)" scripts/fuzz.sh build-asan
 
 clean:
 	rm -rf build build-asan build-bench
