@@ -130,6 +130,14 @@ TEST(ScenarioOverride, UnknownKeyIsAUsageErrorListingTheValidKeys) {
   EXPECT_EQ(e.find('\n'), std::string::npos);
 }
 
+// A value that is not even a TOML string (invalid UTF-8) is a usage error naming the override;
+// toml++'s own exception escaped before (found by fuzz/set_fuzz.cc).
+TEST(ScenarioOverride, InvalidUtf8ValueIsAUsageErrorNamingTheOverride) {
+  const std::string e = OverrideUsageError({"duration_s=\xff\xfe"});
+  EXPECT_THAT(e, AllOf(StartsWith("--set duration_s=\xff\xfe: "),
+                       HasSubstr("neither a TOML value nor text")));
+}
+
 TEST(ScenarioOverride, UnknownTopLevelTableIsRejected) {
   const std::string e = OverrideUsageError({"disturbanse.tones.0.amplitude=1"});
   EXPECT_THAT(e, AllOf(HasSubstr("unknown key 'disturbanse'"),

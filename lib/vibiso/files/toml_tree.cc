@@ -45,13 +45,19 @@ std::string TomlTrim(const std::string& s) {
 }
 
 // Moves the parsed value of `text` (or `text` as a string when it is not a TOML value) out of a
-// one-key document whose source is the override's label.
+// one-key document whose source is the override's label. Text that is not even a TOML string
+// (invalid UTF-8, control characters) is a UsageError: toml++'s parse_error must not escape.
 toml::table ParseOverrideValue(const std::string& text, const std::string& label) {
   const std::string source = std::string(1, kOverrideMark) + label;
   try {
     return toml::parse("v = " + text, source);
   } catch (const toml::parse_error&) {
+  }
+  try {
     return toml::parse("v = " + TomlQuote(text), source);
+  } catch (const toml::parse_error& e) {
+    throw UsageError(label + ": the value is neither a TOML value nor text (" +
+                     std::string(e.description()) + ")");
   }
 }
 
