@@ -10,6 +10,7 @@ find_package(OpenSSL 3.0 REQUIRED)  # SHA-256 of input files for provenance
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3>=3.3)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio>=1.5)
+find_package(ZLIB REQUIRED)  # inflating the headers of compressed .mat v5 variables to check them
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile>=1.0.28)
 find_package(LAPACK REQUIRED)  # ordered Schur / QZ (dgees, dgges, dtrsyl) for the Riccati solvers
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt>=2.7)  # SLSQP for the partial-cancellation QP

@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libfftw3-dev libhdf5-dev libceres-dev libcli11-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev zlib1g-dev
   libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
   python3 python3-numpy python3-h5py time gnuplot-nox ccache clang libclang-rt-14-dev
 )

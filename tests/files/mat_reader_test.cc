@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -143,6 +144,57 @@ TEST(MatReader, NanIsRejectedWithItsMatlabIndex) {
   WriteMat(dir.File("n.mat"), MAT_FT_MAT5, {{"y", 10, 2, MAT_C_DOUBLE, v}});
   EXPECT_THAT(ErrorOf([&] { MatReader(dir.File("n.mat")).ReadSignal("y"); }),
               HasSubstr("n.mat: variable 'y' (4,2): NaN is not allowed"));
+}
+
+// A v5 file's declared sizes are checked before matio trusts them (mat5_structure.h): the
+// dimensions element of the first variable claims 4 GB, which made matio allocate 8 GB for the
+// dimensions and loop over a billion of them (found by fuzz/mat_fuzz.cc).
+TEST(MatReader, DamagedV5DimensionsAreRefusedBeforeMatioReadsThem) {
+  ScratchDir dir;
+  const std::string path = dir.File("d.mat");
+  WriteMat(path, MAT_FT_MAT5, {{"y", 4, 1, MAT_C_DOUBLE, {1, 2, 3, 4}}});
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    // 128-byte header, the miMATRIX tag (8), the array flags element (16), the dimensions
+    // element's type (4): its size.
+    f.seekp(128 + 8 + 16 + 4);
+    const char huge[4] = {'\xff', '\xff', '\xff', '\xff'};
+    f.write(huge, 4);
+  }
+  ErrorKind kind{};
+  EXPECT_THAT(ErrorOf([&] { MatReader r(path); }, &kind),
+              HasSubstr("d.mat: damaged MAT-file: an element of 4294967295 bytes"));
+  EXPECT_EQ(kind, ErrorKind::kInput);
+}
+
+// The check accepts what matio writes, cells and structs included, compressed or not.
+TEST(MatReader, StructureCheckAcceptsCellsAndStructsMatioWrites) {
+  for (const matio_compression compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    ScratchDir dir;
+    const std::string path = dir.File("s.mat");
+    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    size_t one[2] = {1, 1};
+    size_t two[2] = {1, 2};
+    double a = 1.5;
+    double b[2] = {2.5, 3.5};
+    const char* fields[2] = {"a", "bb"};
+    matvar_t* st = Mat_VarCreateStruct("s", 2, one, fields, 2);
+    Mat_VarSetStructFieldByName(st, "a", 0,
+                                Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &a, 0));
+    Mat_VarSetStructFieldByName(st, "bb", 0,
+                                Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, b, 0));
+    Mat_VarWrite(mat, st, compression);
+    Mat_VarFree(st);
+    matvar_t* cell = Mat_VarCreate("c", MAT_C_CELL, MAT_T_CELL, 2, two, nullptr, 0);
+    Mat_VarSetCell(cell, 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &a, 0));
+    Mat_VarSetCell(cell, 1, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, b, 0));
+    Mat_VarWrite(mat, cell, compression);
+    Mat_VarFree(cell);
+    Mat_Close(mat);
+    const MatReader r(path);
+    EXPECT_EQ(r.ListVariables(), "s (1x1 struct), c (1x2 cell)") << compression;
+  }
 }
 
 TEST(MatReader, TextFileIsNotAMatFile) {

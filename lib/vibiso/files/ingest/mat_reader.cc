@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "vibiso/core/error.h"
+#include "vibiso/files/ingest/mat5_structure.h"
 
 namespace vibiso {
 namespace {
@@ -148,6 +149,8 @@ MatReader::MatReader(const std::string& path) : path_(path), mat_(std::make_uniq
     version_ = "7.3";
   } else if (ver == MAT_FT_MAT5) {
     version_ = "5";
+    // matio trusts the sizes a v5 file declares (mat5_structure.h): check them first.
+    CheckMat5Structure(path);
   } else {
     throw InputError(path + ": MAT v4 files are not supported; re-save with save -v7 or -v7.3");
   }
