@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.block_rows = 7;  // several blocks even for a small file
     const vibiso::FileInfo info = vibiso::DescribeFile(path, o);
     (void)info.ToText();
-    (void)info.ToJson().dump();
+    (void)info.ToJson().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   });
   Try([] { (void)vibiso::ReadLog(path); });
   Try([] { (void)vibiso::ReadModelFile(path); });

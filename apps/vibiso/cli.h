@@ -69,7 +69,7 @@ void PrintSummary(const Summary& summary, const GlobalFlags& flags, const std::s
   if (flags.json) {
     auto j = summary.ToJson();
     if (json_output) j["output"] = output;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, decltype(j)::error_handler_t::replace) << "\n";
   } else if (!flags.quiet) {
     std::fputs(summary.BriefReport().c_str(), stderr);
     if (!output.empty()) std::fprintf(stderr, "wrote %s\n", output.c_str());

@@ -63,7 +63,8 @@ void Run(ExportSignalsFlags& f, const GlobalFlags& g) {
   }
   const SignalsResult r = ExportSignals(o);
   if (g.json) {
-    std::printf("%s\n", r.ToJson().dump(2).c_str());
+    std::printf("%s\n",
+                r.ToJson().dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else if (!g.quiet) {
     std::fputs(r.BriefReport().c_str(), stderr);
   }

@@ -22,7 +22,9 @@ void RegisterInfo(CLI::App& app, GlobalFlags& flags) {
     options->progress = !flags.quiet;
     const FileInfo info = DescribeFile(*path, *options);
     if (flags.json) {
-      std::printf("%s\n", info.ToJson().dump(2).c_str());
+      std::printf(
+          "%s\n",
+          info.ToJson().dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     } else {
       std::fputs(info.ToText().c_str(), stdout);
     }

@@ -83,7 +83,7 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
         {"mb_per_s", seconds > 0 ? r.bytes_read / 1e6 / seconds : 0.0},
     };
     j["channels"]["x"] = r.x ? ChannelsJson(*r.x) : nlohmann::json::array();
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else if (!g.quiet) {
     // Like every writing stage: the text summary is informational (stderr), so stdout carries
     // only what a script asked for (--json).

@@ -111,6 +111,18 @@ expect_err_line "acme\.h5: HDF5 file but not a vibiso file: its schema attribute
   "foreign-schema message"
 [[ -s "$WORK/out" ]] && fail "--json printed something on failure: $(head -c 200 "$WORK/out")" || pass
 
+# A channel name that is not UTF-8 (a CSV header in another encoding) is kept as it is, and the
+# JSON summaries print it with U+FFFD in its place instead of failing (found by fuzz/hdf5_fuzz.cc).
+printf '\xff\xfey\n1\n2\n3\n' >"$WORK/latin.csv"
+expect_exit 0 "--json ingest of a non-UTF-8 header" -- \
+  "$VIBISO" --json ingest "$WORK/latin.csv" --inputs none --outputs 1 --fs 10 -o "$WORK/latin.h5"
+expect_exit 0 "--json info of a non-UTF-8 channel name" -- "$VIBISO" --json info "$WORK/latin.h5"
+if $PY -c "import json, sys; json.load(open(sys.argv[1], encoding='utf-8'))" "$WORK/out"; then
+  pass
+else
+  fail "--json info printed no valid JSON for a non-UTF-8 channel name"
+fi
+
 expect_exit 2 "no file argument" -- "$VIBISO" info
 expect_err_line "^vibiso: usage:" "usage message"
 expect_exit 2 "unknown option" -- "$VIBISO" info "$WORK/sample.h5" --frobnicate

@@ -134,7 +134,8 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
     }
     {
       h5::Group m = f.CreateGroup("metrics");
-      m.SetString("json", s.metrics.ToJson().dump());
+      m.SetString("json", s.metrics.ToJson().dump(-1, ' ', false,
+                                                  nlohmann::json::error_handler_t::replace));
       h5::WriteFields(m, s.metrics_options);
       m.SetString("description",
                   "attenuation metrics (docs/algorithms.md, 'Attenuation metrics'); json holds the "

@@ -103,7 +103,7 @@ ExportControllerSummary RunExportController(const ExportControllerRequest& q) {
     const nlohmann::json doc = ControllerToJson(design, {q.design, Sha256File(q.design)},
                                                 cost.is_null() ? nullptr : &cost);
     AtomicOutput out(q.output, {q.design});
-    ExportWriteText(out, doc.dump(2) + "\n");
+    ExportWriteText(out, doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     out.Commit();
     s.cost = cost;
     s.files = {q.output};

@@ -915,7 +915,10 @@ SignalsResult Run(const SignalsOptions& o) {
     case SignalFormat::kWav: {
       WriteWav(main.temp_path(), o.output, r, rows);
       AtomicOutput side(outputs[1], {path});
-      WriteText(side.temp_path(), outputs[1], SidecarJson(r, o.command_line).dump(2) + "\n");
+      WriteText(side.temp_path(), outputs[1],
+                SidecarJson(r, o.command_line)
+                        .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                    "\n");
       side.Commit();
       try {
         main.Commit();
