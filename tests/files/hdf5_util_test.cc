@@ -193,6 +193,30 @@ TEST(Hdf5Matrix, ZeroColumnDatasetKeepsItsRowCount) {
   EXPECT_EQ(f.ReadMatrix("empty").size(), 0);
 }
 
+// A shape the stored bytes cannot hold (a damaged file: found by fuzz/hdf5_fuzz.cc, whose input
+// asked for 51 GB) is refused before the matrix is allocated. Here: 2^20 x 2^20 doubles declared,
+// chunked and never written, so nothing is stored.
+TEST(Hdf5Matrix, ShapeBeyondTheStoredBytesIsAnInputErrorNotAnAllocation) {
+  ScratchDir dir;
+  const std::string path = dir.File("m.h5");
+  {
+    File f(path, File::Mode::kCreate);
+    const hsize_t huge = hsize_t{1} << 20;
+    Handle s = Dataspace({huge, huge}, {}, ErrorKind::kOutput, "test");
+    Handle p(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    const hsize_t chunk[2] = {64, 64};
+    ASSERT_GE(H5Pset_chunk(p.get(), 2, chunk), 0);
+    Handle d(H5Dcreate2(f.id(), "huge", H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, p.get(), H5P_DEFAULT),
+             H5Dclose);
+    ASSERT_GE(d.get(), 0);
+  }
+  File f(path, File::Mode::kRead);
+  ErrorKind kind{};
+  EXPECT_THAT(ErrorOf([&] { f.ReadMatrix("huge"); }, &kind),
+              HasSubstr("declares 1048576 x 1048576 values but stores 0 bytes"));
+  EXPECT_EQ(kind, ErrorKind::kInput);
+}
+
 TEST(Hdf5Matrix, IntegerDatasetsAreReadAsDoubles) {
   ScratchDir dir;
   const std::string path = dir.File("m.h5");

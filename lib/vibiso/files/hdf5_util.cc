@@ -474,8 +474,22 @@ Eigen::MatrixXd Dataset::ReadMatrix() const {
   if (d.size() > 2)
     Fail("expected a 1-D or 2-D dataset, found " + std::to_string(d.size()) + "-D", false);
   if (!IsNumeric()) Fail("expected numbers, found " + TypeName(), false);
-  const int64_t r = d.empty() ? 1 : static_cast<int64_t>(d[0]);
-  const int64_t c = d.size() < 2 ? 1 : static_cast<int64_t>(d[1]);
+  const double rows = d.empty() ? 1.0 : static_cast<double>(d[0]);
+  const double cols = d.size() < 2 ? 1.0 : static_cast<double>(d[1]);
+  // A damaged file can declare any shape; the values must come from what the file stores
+  // (deflate expands at most 1032:1, a float32 dataset doubles as doubles), so a shape beyond
+  // that is refused before anything is allocated (found by fuzz/hdf5_fuzz.cc: 51 GB).
+  constexpr double kMaxValuesPerStoredByte = 1032.0;
+  constexpr double kSmallDatasetValues = 65536.0;  // compact or fill-value datasets
+  const double stored = static_cast<double>(H5Dget_storage_size(id()));
+  const double bound = kMaxValuesPerStoredByte * stored + kSmallDatasetValues;
+  if (rows > bound || cols > bound || rows * cols > bound) {
+    Fail(fmt::format("declares {:.0f} x {:.0f} values but stores {:.0f} bytes (a damaged file)",
+                     rows, cols, stored),
+         false);
+  }
+  const auto r = static_cast<int64_t>(rows);
+  const auto c = static_cast<int64_t>(cols);
   Eigen::MatrixXd out(r, c);
   if (r * c == 0) return out;
   RowMajor buf(r, c);
