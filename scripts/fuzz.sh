@@ -136,6 +136,7 @@ printf 'fuzz: %s s per harness (FUZZ_TIME), artifacts in %s/crashes/<harness>/\n
 for h in $targets; do
   mkdir -p "$out/corpus/$h" "$out/crashes/$h"
   log="$out/logs/$h.log"
+  found_before="$(find "$out/crashes/$h" -type f | wc -l)"
   set +e
   # Run in the scratch folder: ingest writes its logs there, a crash leaves nothing elsewhere.
   (cd "$work" && "$out/fuzz_$h" -max_total_time="$fuzz_time" -timeout=10 -rss_limit_mb=2048 \
@@ -146,8 +147,14 @@ for h in $targets; do
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
   [[ -n $runs ]] || runs="$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')"
   cov="$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)"
-  if [[ $rc -eq 0 ]]; then
+  # With -fork=N -ignore_crashes=1 (FUZZ_FLAGS) libFuzzer exits 0 after crashes; the artifacts
+  # tell.
+  found=$(($(find "$out/crashes/$h" -type f | wc -l) - found_before))
+  if [[ $rc -eq 0 && $found -eq 0 ]]; then
     result="ok"
+  elif [[ $rc -eq 0 ]]; then
+    result="FAILED: $found new inputs in $out/crashes/$h/"
+    failed+=("$h")
   else
     result="FAILED (exit $rc): $(grep -m1 -E 'ERROR: |SUMMARY: |Test unit written' "$log" || true)"
     failed+=("$h")
