@@ -12,6 +12,7 @@
 
 #include "vibiso/core/error.h"
 #include "vibiso/files/ingest/mat5_structure.h"
+#include "vibiso/files/isolated_read.h"
 
 namespace vibiso {
 namespace {
@@ -139,6 +140,18 @@ MatReader::MatReader(const std::string& path) : path_(path), mat_(std::make_uniq
     throw InputError(path +
                      ": not a MATLAB v5/v7.3 MAT-file (no 'MATLAB ... MAT-file' header; v4 "
                      "files are not supported, re-save with save -v7 or -v7.3)");
+  }
+  // matio (and libhdf5 under it, for v7.3 files) trusts much of what a damaged file declares:
+  // everything ingest could read of the file is read first in a checking child
+  // (files/isolated_read.h), so a crash or hang there is one line and exit 3.
+  if (!InCheckedRead()) {
+    CheckedReadScope scope;
+    CheckReadInChild(path, path, "matio", [&path] {
+      const MatReader probe(path);
+      for (const MatVariable& v : probe.variables()) {
+        if (v.IsSignal()) (void)probe.ReadSignal(v.name);
+      }
+    });
   }
   mat_->mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
   if (mat_->mat == nullptr) {
