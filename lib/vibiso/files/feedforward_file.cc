@@ -1,3 +1,4 @@
+#include "vibiso/core/checks.h"
 #include "vibiso/files/feedforward_file.h"
 
 #include <cmath>
@@ -297,6 +298,19 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
     throw InputError(g.Where() + ": expected " + std::to_string(P) + " rows (frequencies) and " +
                      std::to_string(q) + " columns (sensors) in every dataset");
   }
+  // The predictions are finite numbers but for the repetition counts, infinite when an
+  // iteration does not contract; NaN anywhere is a chunk lost in a damaged file.
+  auto require_finite = [&g](const char* what, const auto& v) {
+    if (FirstNonFinite(v)) {
+      throw InputError(g.Where() + "/" + what + ": expected finite numbers, found NaN or Inf");
+    }
+  };
+  require_finite("frequencies_hz", freq);
+  require_finite("spectral_radius", radius);
+  require_finite("norm", norm);
+  require_finite("contraction", contraction);
+  if (r20.hasNaN() || r40.hasNaN())
+    throw InputError(g.Where() + "/repetitions_to_20db, _40db: NaN where counts are expected");
   Eigen::MatrixXd plant_eig;
   if (g.HasDataset("plant_eigenvalues")) plant_eig = g.ReadMatrix("plant_eigenvalues");
   const auto eig = ReadComplexMatrices(g, "eigenvalues", 1, q);

@@ -145,6 +145,15 @@ std::vector<Eigen::MatrixXcd> ReadComplexMatrices(const h5::Location& where,
                      std::to_string(cols) + " entries) in both, found " + ShapeText(re) + " and " +
                      ShapeText(im));
   }
+  // Responses, eigenvalues and directions are finite by construction; NaN is what a chunk lost
+  // in a damaged file reads as (hdf5_util.cc).
+  for (const auto* part : {&re, &im}) {
+    if (const auto bad = FirstNonFinite(*part)) {
+      throw InputError(where.Where() + "/" + name + (part == &re ? "_real" : "_imag") +
+                       ": row " + std::to_string(bad->row + 1) + ", column " +
+                       std::to_string(bad->col + 1) + " is not a finite number");
+    }
+  }
   std::vector<Eigen::MatrixXcd> out;
   for (Eigen::Index k = 0; k < re.rows(); ++k) {
     Eigen::MatrixXcd m(rows, cols);
