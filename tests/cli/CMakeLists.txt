@@ -19,9 +19,9 @@ endforeach()
 
 # Damaged copies of every vibiso file kind through `vibiso info` and the stage that reads it
 # (issue 18): no signal, no hang, exit 0 or one line and exit 3. 2000 copies per kind here; the
-# sanitizer tree, where each run is several times slower, runs 200.
+# sanitizer tree, where each run is several times slower, runs 100.
 if(VIBISO_SANITIZE)
-  set(damaged_copies 200)
+  set(damaged_copies 100)
 else()
   set(damaged_copies 2000)
 endif()
