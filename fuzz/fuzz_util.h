@@ -10,6 +10,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "vibiso/core/error.h"
+#include "vibiso/files/ingest/ingest.h"
+
 namespace vibiso::fuzz {
 
 // A path of this process's own, "<dir>/vibiso-fuzz-<pid>-<name>": <dir> is /dev/shm when it is
@@ -50,5 +53,17 @@ inline void WriteScratch(const std::string& path, const uint8_t* data, size_t si
 
 // Removes a file the code under test may have written (ingest's log), ignoring absence.
 inline void RemoveScratch(const std::string& path) { unlink(path.c_str()); }
+
+// The whole ingest of `o.input` into the scratch log `o.output` (no inputs, no progress),
+// vibiso's errors ignored; the log is removed afterwards.
+inline void IngestToScratch(IngestOptions o) {
+  o.inputs = "none";
+  o.progress = false;
+  try {
+    (void)Ingest(o);
+  } catch (const Error&) {
+  }
+  RemoveScratch(o.output);
+}
 
 }  // namespace vibiso::fuzz

@@ -57,9 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     vibiso::IngestOptions o;
     o.input = path;
     o.output = log_path;
-    o.inputs = "none";
     o.table = t;
-    o.progress = false;
     if ((b1 & 0x10) != 0) {
       o.time_column = "1";
       o.outputs = "2";
@@ -69,11 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     o.resample = (b1 & 0x20) != 0;
     o.allow_gaps = (b1 & 0x40) != 0;
-    try {
-      (void)vibiso::Ingest(o);
-    } catch (const vibiso::Error&) {
-    }
-    vibiso::fuzz::RemoveScratch(log_path);
+    vibiso::fuzz::IngestToScratch(o);
   }
   return 0;
 }

@@ -43,14 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     vibiso::IngestOptions o;
     o.input = path;
     o.output = log_path;
-    o.inputs = "none";
     o.outputs = "1";
-    o.progress = false;
-    try {
-      (void)vibiso::Ingest(o);
-    } catch (const vibiso::Error&) {
-    }
-    vibiso::fuzz::RemoveScratch(log_path);
+    vibiso::fuzz::IngestToScratch(o);
   }
   return 0;
 }
