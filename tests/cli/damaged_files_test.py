@@ -137,6 +137,8 @@ def regressions(vibiso, src, work):
         out = os.path.join(work, "regression-" + name)
         if name.startswith("export-signals-"):
             stage = [vibiso, "export", "signals", path, "-o", out + ".csv", "-q"]
+        elif name.startswith("synthesize-"):
+            stage = [vibiso, "synthesize", path, "--method", "fdcb", "-o", out, "-q"]
         elif name.startswith("info-"):
             stage = None
         else:
