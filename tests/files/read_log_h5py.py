@@ -60,6 +60,11 @@ def main():
         check(y.shape == want_y.shape and np.max(np.abs(y[()] - want_y)) < 1e-12, "/y values")
         check(y.chunks is not None and y.chunks[0] == 256, f"/y chunked along time, got {y.chunks}")
         check(y.maxshape == (None, 3), f"/y extensible along time, got {y.maxshape}")
+        # Damaged files (docs/hdf5-schema.md): checksummed data, NaN fill, the 1.8 format.
+        check(y.fletcher32, "/y carries the Fletcher-32 checksum")
+        check(np.isnan(y.fillvalue), f"/y fill value NaN, got {y.fillvalue}")
+        check(f.id.get_create_plist().get_version()[0] >= 2,
+              f"superblock version 2 or later, got {f.id.get_create_plist().get_version()}")
 
         u = f["u"]
         check(u.shape == (N, m), f"/u shape (N, {m}), got {u.shape}")
