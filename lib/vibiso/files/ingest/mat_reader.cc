@@ -148,8 +148,15 @@ MatReader::MatReader(const std::string& path) : path_(path), mat_(std::make_uniq
     CheckedReadScope scope;
     CheckReadInChild(path, path, "matio", [&path] {
       const MatReader probe(path);
+      // Every variable a caller may read, each on its own: a caller goes on past one it cannot
+      // read, so the check must too.
       for (const MatVariable& v : probe.variables()) {
-        if (v.IsSignal()) (void)probe.ReadSignal(v.name);
+        if (!v.IsSignal()) continue;
+        try {
+          (void)probe.ReadSignal(v.name);
+          if (v.rows == 1 && v.cols == 1) (void)probe.ReadScalar(v.name);
+        } catch (const Error&) {
+        }
       }
     });
   }
