@@ -199,24 +199,37 @@ TEST(Hdf5Matrix, ZeroColumnDatasetKeepsItsRowCount) {
 // A shape the stored bytes cannot hold (a damaged file: found by fuzz/hdf5_fuzz.cc, whose input
 // asked for 51 GB) is refused before the matrix is allocated. Here: 2^20 x 2^20 doubles declared,
 // chunked and never written, so nothing is stored.
+// Two defences, each tested where it is the one that answers: a shape no file of this size could
+// hold (Dataset::dims, for every reader), and, within that, a shape beyond what the dataset itself
+// stores (ReadMatrix). Both are errors before anything is allocated for the shape.
 TEST(Hdf5Matrix, ShapeBeyondTheStoredBytesIsAnInputErrorNotAnAllocation) {
   ScratchDir dir;
   const std::string path = dir.File("m.h5");
   {
     File f(path, File::Mode::kCreate);
-    const hsize_t huge = hsize_t{1} << 20;
-    Handle s = Dataspace({huge, huge}, {}, ErrorKind::kOutput, "test");
-    Handle p(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    const hsize_t chunk[2] = {64, 64};
-    ASSERT_GE(H5Pset_chunk(p.get(), 2, chunk), 0);
-    Handle d(H5Dcreate2(f.id(), "huge", H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, p.get(), H5P_DEFAULT),
-             H5Dclose);
-    ASSERT_GE(d.get(), 0);
+    // 2 MB of real data, so that the file-size bound (1100 x the file) admits "stored-bound".
+    f.WriteMatrix("filler", Eigen::MatrixXd::Ones(512, 512));
+    auto unwritten = [&f](const char* name, hsize_t n) {
+      Handle s = Dataspace({n, n}, {}, ErrorKind::kOutput, "test");
+      Handle p(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+      const hsize_t chunk[2] = {64, 64};
+      ASSERT_GE(H5Pset_chunk(p.get(), 2, chunk), 0);
+      Handle d(H5Dcreate2(f.id(), name, H5T_IEEE_F64LE, s.get(), H5P_DEFAULT, p.get(),
+                          H5P_DEFAULT),
+               H5Dclose);
+      ASSERT_GE(d.get(), 0);
+    };
+    unwritten("file-bound", hsize_t{1} << 20);  // 8.8 TB
+    unwritten("stored-bound", 10000);           // 800 MB, none of it stored
   }
   File f(path, File::Mode::kRead);
   ErrorKind kind{};
-  EXPECT_THAT(ErrorOf([&] { f.ReadMatrix("huge"); }, &kind),
-              HasSubstr("declares 1048576 x 1048576 values but stores 0 bytes"));
+  EXPECT_THAT(ErrorOf([&] { f.ReadMatrix("file-bound"); }, &kind),
+              HasSubstr("claims shape 1048576 x 1048576 (8.8e+12 bytes), more than a file of"));
+  EXPECT_EQ(kind, ErrorKind::kInput);
+  kind = ErrorKind::kUsage;
+  EXPECT_THAT(ErrorOf([&] { f.ReadMatrix("stored-bound"); }, &kind),
+              HasSubstr("declares 10000 x 10000 values but stores 0 bytes"));
   EXPECT_EQ(kind, ErrorKind::kInput);
 }
 
