@@ -54,6 +54,15 @@ inline void WriteScratch(const std::string& path, const uint8_t* data, size_t si
 // Removes a file the code under test may have written (ingest's log), ignoring absence.
 inline void RemoveScratch(const std::string& path) { unlink(path.c_str()); }
 
+// A damaged file that makes libhdf5 or matio loop is stopped by the checking child of
+// files/isolated_read.h after its time limit (5 s for small files); a harness runs several
+// readers per input under libFuzzer's 10 s limit per input, so it sets 1 s (unless the
+// environment already sets one). Call at the start of each input; it acts once.
+inline void ShortReadCheckLimit() {
+  static const bool done = [] { return setenv("VIBISO_READ_CHECK_TIMEOUT_S", "1", 0) == 0; }();
+  (void)done;
+}
+
 // The whole ingest of `o.input` into the scratch log `o.output` (no inputs, no progress),
 // vibiso's errors ignored; the log is removed afterwards.
 inline void IngestToScratch(IngestOptions o) {

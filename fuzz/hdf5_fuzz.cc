@@ -3,9 +3,9 @@
 // report's readers of replay, model and ff files (report/report_inputs.h), which are how replay
 // files are read. The input is the file.
 //
-// Crashes inside libhdf5 on a damaged file (H5HG_read, H5T__conv_vlen, H5O_*, H5B_*) are what
-// h5::File's read-side isolation is for (issue 18, item 2); until that is in, such inputs are
-// kept beside the regression inputs, not among them.
+// A crash or hang inside libhdf5 on a damaged file (H5HG_read, H5T__conv_vlen, H5O_*, H5B_*) is
+// met by each reader's checking child (files/isolated_read.h) and becomes an InputError; the
+// inputs that showed them are regression inputs (tests/fuzz/hdf5/, tests/files/damaged/).
 // Every vibiso::Error is the documented answer to a bad file; anything else is a defect.
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +32,7 @@ void Try(F&& read) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  vibiso::fuzz::ShortReadCheckLimit();
   static const std::string path = vibiso::fuzz::ScratchPath("input.h5");
   vibiso::fuzz::WriteScratch(path, data, size);
   Try([] {

@@ -13,6 +13,7 @@
 #include "vibiso/files/ingest/mat_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  vibiso::fuzz::ShortReadCheckLimit();
   static const std::string path = vibiso::fuzz::ScratchPath("input.mat");
   static const std::string log_path = vibiso::fuzz::ScratchPath("mat-log.h5");
   vibiso::fuzz::WriteScratch(path, data, size);
