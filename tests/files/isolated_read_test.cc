@@ -79,7 +79,7 @@ TEST(ReadIsolated, AReaderThatHangsIsStoppedAtTheTimeLimit) {
   const std::string e = ErrorOf(
       [] {
         ReadIsolated("loop.h5", kHdf5Library, [] {
-          for (volatile int spin = 0;; spin = spin + 1) {
+          for (volatile unsigned spin = 0;; spin = spin + 1u) {
           }
           return 0;
         });
