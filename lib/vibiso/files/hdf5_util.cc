@@ -15,10 +15,15 @@
 
 #include "vibiso/core/checks.h"
 #include "vibiso/core/version.h"
-#include "vibiso/files/isolated_read.h"
 
 namespace vibiso::h5 {
 namespace {
+
+// A dataset may claim at most this many bytes of data per byte stored, plus
+// kPlausibleSlackBytes: deflate packs at most about 1032:1, so a dataset that claims more is
+// damaged (or was never written), and its shape is refused before a reader allocates for it.
+constexpr double kMaxStoredExpansion = 1100.0;
+constexpr double kPlausibleSlackBytes = 1 << 20;
 
 // The largest chunk of a fixed dataset that is chunked only to carry a checksum.
 constexpr int64_t kChecksumChunkBytes = 1 << 20;
@@ -72,6 +77,12 @@ double FileBytes(hid_t obj) {
   if (f < 0 || H5Fget_filesize(f, &size) < 0) size = 0;
   if (f >= 0) H5Fclose(f);
   return static_cast<double>(size);
+}
+
+// The size in bytes of one element of `dataset` as stored (at least 1).
+double ElementBytes(hid_t dataset) {
+  Handle t(H5Dget_type(dataset), H5Tclose);
+  return t.valid() ? std::max<double>(1.0, static_cast<double>(H5Tget_size(t.get()))) : 1.0;
 }
 
 std::string JoinPath(const std::string& parent, const std::string& name) {
@@ -427,9 +438,7 @@ std::vector<hsize_t> Dataset::dims() const {
   if (kind_ == ErrorKind::kInput && H5Sget_simple_extent_type(s.get()) != H5S_NULL) {
     // A shape no file of this size can hold is a damaged dataspace (or data never written):
     // refused here, before a reader sizes a matrix from it.
-    Handle t(H5Dget_type(id()), H5Tclose);
-    double bytes =
-        t.valid() ? std::max<double>(1.0, static_cast<double>(H5Tget_size(t.get()))) : 1.0;
+    double bytes = ElementBytes(id());
     for (hsize_t n : d) bytes *= static_cast<double>(n);
     const double file_bytes = FileBytes(id());
     if (bytes > kMaxStoredExpansion * file_bytes + kPlausibleSlackBytes) {
@@ -532,14 +541,11 @@ Eigen::MatrixXd Dataset::ReadMatrix() const {
   if (!IsNumeric()) Fail("expected numbers, found " + TypeName(), false);
   const double rows = d.empty() ? 1.0 : static_cast<double>(d[0]);
   const double cols = d.size() < 2 ? 1.0 : static_cast<double>(d[1]);
-  // A damaged file can declare any shape; the values must come from what the file stores
-  // (deflate expands at most 1032:1, a float32 dataset doubles as doubles), so a shape beyond
-  // that is refused before anything is allocated (found by fuzz/hdf5_fuzz.cc: 51 GB).
-  constexpr double kMaxValuesPerStoredByte = 1032.0;
-  constexpr double kSmallDatasetValues = 65536.0;  // compact or fill-value datasets
+  // dims() bounds the shape by the file's size; the values must also come from what this
+  // dataset stores, so a shape beyond that is refused before anything is allocated (found by
+  // fuzz/hdf5_fuzz.cc: 51 GB).
   const double stored = static_cast<double>(H5Dget_storage_size(id()));
-  const double bound = kMaxValuesPerStoredByte * stored + kSmallDatasetValues;
-  if (rows > bound || cols > bound || rows * cols > bound) {
+  if (rows * cols * ElementBytes(id()) > kMaxStoredExpansion * stored + kPlausibleSlackBytes) {
     Fail(fmt::format("declares {:.0f} x {:.0f} values but stores {:.0f} bytes (a damaged file)",
                      rows, cols, stored),
          false);

@@ -5,8 +5,8 @@
 // reference, a v1 B-tree node or an object-header message that points elsewhere can send it past
 // the end of a buffer (SIGSEGV, SIGABRT) or round a cycle (no end); vibiso cannot patch Debian's
 // libraries, and no signal handler can recover from either. So every reader of a whole file
-// (ReadLog, ReadModelFile, ReadFeedforwardFile, ReadReplayFile, DescribeFile, the report's and
-// export's readers, the .mat reader) is run first in a forked child (core/child_process.h): the
+// (ReadLog, ReadModelFile, ReadFeedforwardFile, DescribeFile, the report's and export's
+// readers, the .mat reader) is run first in a forked child (core/child_process.h): the
 // child is a copy of this process at that instant, so it executes exactly the reading this
 // process is about to do, and meets any crash or hang first. Then:
 //   - the child was killed by a signal, or a sanitizer stopped it: InputError
@@ -16,7 +16,8 @@
 //     it did not finish in 5.1 s (a loop in its structure?); ..." (exit 3);
 //   - the child finished, with or without a vibiso error: the reader runs here, and meets the
 //     same error (if any) and reports it as usual.
-// Readers called inside a reader (ReadStateSpace, a replay file's log) are not checked again.
+// Readers called inside a checked reader (the report's ReadHeader inside ReadModelInput, say)
+// are not checked again.
 //
 // Time limit: 5 s plus 1 s per 20 MB of file (vibiso reads its files at several hundred MB/s
 // here), or VIBISO_READ_CHECK_TIMEOUT_S seconds when that environment variable is a positive
@@ -30,13 +31,6 @@
 #include <string>
 
 namespace vibiso {
-
-// A dataset may claim at most this many bytes of data per byte of its file, plus
-// kPlausibleSlackBytes: deflate packs at most about 1032:1, so a dataset that claims more is
-// damaged (or was never written), and h5::Dataset refuses its shape before a reader allocates
-// for it (hdf5_util.cc).
-constexpr double kMaxStoredExpansion = 1100.0;
-constexpr double kPlausibleSlackBytes = 1 << 20;
 
 // The name of the library in the messages of HDF5 readers.
 inline constexpr const char* kHdf5Library = "the HDF5 library";

@@ -220,6 +220,9 @@ ReplayInput ReadReplayInput(const std::string& path, bool series) {
 // The model is read by the same reader as synthesize and replay use (files/model_file.h), which
 // checks every group it reads; the report keeps what it shows.
 ModelInput ReadModelInput(const std::string& path) {
+  // One checked read of the whole input (its header and body), not one per part.
+  if (!InCheckedRead())
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadModelInput(path); });
   ModelInput r;
   r.file = ReadHeader(path, kModelSchema);
   const ModelFile mf = ReadModelFile(path);
@@ -324,6 +327,9 @@ PredictionInput PredictionInputOf(const std::vector<ConvergencePrediction>& pred
 // The design is read by the same reader as replay and synthesize use (files/feedforward_file.h),
 // which checks every group of the schema; the report keeps what it shows.
 FeedforwardInput ReadFeedforwardInput(const std::string& path) {
+  // One checked read of the whole input (its header and body), not one per part.
+  if (!InCheckedRead())
+    return ReadIsolated(path, kHdf5Library, [&] { return ReadFeedforwardInput(path); });
   FeedforwardInput r;
   r.file = ReadHeader(path, kFeedforwardSchema);
   const FeedforwardDesign d = ReadFeedforwardFile(path);
