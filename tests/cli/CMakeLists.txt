@@ -29,3 +29,10 @@ add_test(NAME cli_damaged_files
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_files_test.py $<TARGET_FILE:vibiso>
           ${PROJECT_SOURCE_DIR} --copies ${damaged_copies})
 set_tests_properties(cli_damaged_files PROPERTIES TIMEOUT 1500 COST 100)
+
+# docs/hdf5-schema.md against the files: every documented name read from a file of its kind and
+# method, every dataset of those files documented, the page's Python snippets run (issue 19).
+add_test(NAME cli_schema_doc_matches_files
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/files/schema_doc_test.py
+          $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/schema_doc_work)
+set_tests_properties(cli_schema_doc_matches_files PROPERTIES TIMEOUT 600)

@@ -178,6 +178,44 @@ TEST(DescribeFile, ListsGroupsAndOtherDatasetsWithShapes) {
   EXPECT_TRUE(found_b);
 }
 
+TEST(DescribeFile, TableWithNamedColumnsIsNotATimeSeries) {
+  // docs/hdf5-schema.md section 1: channel_names without the dataset's own sample_rate_hz names
+  // a table's columns (FIR taps, a frequency response); it is listed by shape, not as a series.
+  ScratchDir dir;
+  const std::string path = WriteSample(dir);
+  {
+    h5::File f(path, h5::File::Mode::kModify);
+    h5::Dataset taps = f.WriteMatrix("taps", Eigen::MatrixXd::Ones(5, 2));
+    taps.SetStrings("channel_names", {"acc_top<-shaker", "acc_base<-shaker"});
+  }
+  const FileInfo info = DescribeFile(path);
+  EXPECT_EQ(Find(info, "/taps"), nullptr);
+  bool listed = false;
+  for (const auto& d : info.datasets) listed = listed || d.path == "/taps";
+  EXPECT_TRUE(listed);
+  EXPECT_THAT(info.notes, ::testing::Not(::testing::Contains(HasSubstr("/taps"))));
+}
+
+TEST(DescribeFile, FileWithoutTimeAxisShowsNoSampleCount) {
+  // A feedforward file has a sample rate but no n_samples: no "samples 0 = 0 s", JSON null.
+  ScratchDir dir;
+  const std::string path = dir.File("ff.h5");
+  {
+    h5::File f(path, h5::File::Mode::kCreate);
+    f.SetString("schema", "vibiso.ff");
+    f.SetInt("schema_version", 1);
+    f.SetDouble("sample_rate_hz", kInfoFs);
+    f.WriteMatrix("gains", Eigen::MatrixXd::Ones(2, 2));
+  }
+  const FileInfo info = DescribeFile(path);
+  EXPECT_FALSE(info.has_time_axis);
+  EXPECT_TRUE(info.notes.empty()) << info.notes.front();
+  EXPECT_THAT(info.ToText(), ::testing::Not(HasSubstr("samples")));
+  EXPECT_THAT(info.ToText(), HasSubstr("rate       1000 Hz (no time axis)"));
+  EXPECT_TRUE(info.ToJson()["n_samples"].is_null());
+  EXPECT_TRUE(info.ToJson()["duration_s"].is_null());
+}
+
 TEST(DescribeFile, ReportsProvenance) {
   ScratchDir dir;
   const FileInfo info = DescribeFile(WriteSample(dir));

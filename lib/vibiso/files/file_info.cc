@@ -116,6 +116,7 @@ SeriesInfo DescribeSeries(const h5::Dataset& d, std::vector<std::string>* notes)
   s.description = TextAttr(d, "description");
   s.samples = d.rows();
   s.columns = d.cols();
+  s.partial = d.HasAttribute("first_sample");
   if (d.HasAttribute("sample_rate_hz") &&
       (d.AttributeKind("sample_rate_hz") == h5::AttrKind::kFloat ||
        d.AttributeKind("sample_rate_hz") == h5::AttrKind::kInteger)) {
@@ -179,18 +180,28 @@ void ComputeStatistics(const h5::File& f, const FileInfoOptions& options, FileIn
   progress.Finish();
 }
 
-void Walk(const h5::Location& loc, FileInfo* info) {
+// Section 1 of docs/hdf5-schema.md: a time series names its channels and carries its own sample
+// rate; a table with named columns (FIR taps, a frequency response, controller snapshots) does
+// not. A file made by hand without the series' rate is still described when the rows match the
+// root's n_samples.
+bool IsTimeSeries(const h5::Dataset& d, int64_t root_samples) {
+  if (d.rank() != 2 || !d.IsNumeric() || !d.HasAttribute("channel_names")) return false;
+  if (d.HasAttribute("sample_rate_hz")) return true;
+  return root_samples > 0 && d.rows() == root_samples;
+}
+
+void Walk(const h5::Location& loc, int64_t root_samples, FileInfo* info) {
   for (const std::string& name : loc.Children()) {
     if (loc.HasGroup(name)) {
       h5::Group g = loc.OpenGroup(name);
       info->groups.push_back({g.path(), TextAttr(g, "description")});
-      Walk(g, info);
+      Walk(g, root_samples, info);
     } else if (loc.HasDataset(name)) {
       h5::Dataset d = loc.OpenDataset(name);
       // A model file's /evidence (identify's measured-vs-model traces and spectra, many channel
       // pairs each) is listed by shape with the other datasets, not channel by channel.
       const bool evidence = d.path().rfind("/evidence/", 0) == 0;
-      if (d.rank() == 2 && d.IsNumeric() && d.HasAttribute("channel_names") && !evidence) {
+      if (IsTimeSeries(d, root_samples) && !evidence) {
         info->series.push_back(DescribeSeries(d, &info->notes));
       } else {
         DatasetInfo di;
@@ -274,7 +285,9 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
     }
   }
   info.provenance = h5::ReadProvenance(f);
-  Walk(f, &info);
+  info.has_time_axis = f.HasAttribute("n_samples");
+  const int64_t root_samples = info.has_time_axis ? IntOr(f, "n_samples", 0, &info.notes) : 0;
+  Walk(f, root_samples, &info);
 
   // The log's own series first, in the order people think of them (u, y, x), then the rest by
   // depth and name.
@@ -294,11 +307,15 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
 
   int64_t longest = 0;
   for (const auto& s : info.series) longest = std::max(longest, s.samples);
-  info.n_samples = info.series.empty() && !f.HasAttribute("n_samples")
-                       ? 0
-                       : IntOr(f, "n_samples", longest, &info.notes);
+  if (!info.has_time_axis && !info.series.empty()) {
+    // Time series but no root count: a damaged or hand-made file; the longest series stands in.
+    info.notes.push_back(f.WhereAttr("n_samples") + " is missing");
+    info.has_time_axis = true;
+  }
+  info.n_samples = root_samples > 0 ? root_samples : longest;
   for (const auto& s : info.series) {
-    if (s.samples != info.n_samples) {
+    // A series that covers part of the record (a model's eta) says where it starts.
+    if (s.samples != info.n_samples && !s.partial) {
       info.notes.push_back(path + ":" + s.path + ": " + std::to_string(s.samples) +
                            " samples, the file says " + std::to_string(info.n_samples));
     }
@@ -308,7 +325,7 @@ FileInfo DescribeFile(const std::string& path, const FileInfoOptions& options) {
                            " Hz, the file says " + ShortNumber(info.sample_rate_hz) + " Hz");
     }
   }
-  if (info.sample_rate_hz > 0) {
+  if (info.sample_rate_hz > 0 && info.has_time_axis) {
     info.duration_s = static_cast<double>(info.n_samples) / info.sample_rate_hz;
   }
   return info;
@@ -322,7 +339,9 @@ std::string FileInfo::ToText() const {
   };
   row("schema", schema + " version " + std::to_string(schema_version) +
                     (schema_known ? "" : "  (not fully known to this vibiso)"));
-  if (sample_rate_hz > 0) {
+  if (!has_time_axis) {
+    if (sample_rate_hz > 0) row("rate", ShortNumber(sample_rate_hz) + " Hz (no time axis)");
+  } else if (sample_rate_hz > 0) {
     row("samples", fmt::format("{} at {} Hz = {} s", n_samples, ShortNumber(sample_rate_hz),
                                ShortNumber(duration_s)));
   } else {
@@ -407,8 +426,8 @@ nlohmann::json FileInfo::ToJson() const {
   j["schema_version"] = schema_version;
   j["schema_known"] = schema_known;
   j["sample_rate_hz"] = sample_rate_hz;
-  j["n_samples"] = n_samples;
-  j["duration_s"] = duration_s;
+  j["n_samples"] = has_time_axis ? json(n_samples) : json(nullptr);
+  j["duration_s"] = has_time_axis ? json(duration_s) : json(nullptr);
   json series_j = json::array();
   for (const SeriesInfo& s : series) {
     json ch = json::array();

@@ -3,10 +3,12 @@
 //
 // The description is generic, driven by the shared conventions rather than by one schema: the
 // root attributes (schema, schema_version, sample_rate_hz, n_samples, provenance), every
-// time-series dataset (a 2-D numeric dataset with a `channel_names` attribute) with its channel
-// names, units and per-channel statistics, every other dataset by shape and type, and every
-// group. Statistics are computed streaming, `block_rows` rows at a time, so a multi-gigabyte log
-// is described in bounded memory:
+// time-series dataset (a 2-D numeric dataset with `channel_names` and its own `sample_rate_hz`,
+// or, in a file written without the latter, as many rows as the root's `n_samples`) with its
+// channel names, units and per-channel statistics, every other dataset (matrices, tables with
+// named columns such as FIR taps or frequency responses) by shape and type, and every group.
+// Statistics are computed streaming, `block_rows` rows at a time, so a multi-gigabyte log is
+// described in bounded memory:
 //
 //   rms_c  = sqrt( (1/N_c) sum_k y(k, c)^2 )   over the N_c finite samples of channel c
 //   peak_c = max_k |y(k, c)|                   over the finite samples
@@ -50,6 +52,7 @@ struct SeriesInfo {
   int64_t samples = 0;                // rows
   int64_t columns = 0;                // channels
   double sample_rate_hz = 0.0;        // the dataset's own attribute, 0 when absent
+  bool partial = false;               // covers part of the record (attribute first_sample)
   int64_t chunk_rows = 0;             // 0 = contiguous
   std::vector<std::string> filters;   // "shuffle", "deflate", ...
   std::vector<ChannelInfo> channels;  // one per column (names "column N" if unnamed)
@@ -73,8 +76,11 @@ struct FileInfo {
   int schema_version = 0;
   bool schema_known = false;    // this vibiso knows the schema and version
   double sample_rate_hz = 0.0;  // root attribute, 0 when absent
-  int64_t n_samples = 0;        // root attribute (or the longest series when absent)
-  double duration_s = 0.0;      // n_samples / sample_rate_hz, 0 when either is unknown
+  // A file with a time axis (log, replay, model) has a root `n_samples`; a feedforward file has
+  // none, and then n_samples and duration_s are 0 and printed as absent (JSON null).
+  bool has_time_axis = false;
+  int64_t n_samples = 0;    // root attribute (or the longest series when it is absent)
+  double duration_s = 0.0;  // n_samples / sample_rate_hz, 0 when either is unknown
   std::vector<SeriesInfo> series;
   std::vector<DatasetInfo> datasets;
   std::vector<GroupInfo> groups;

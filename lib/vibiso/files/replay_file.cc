@@ -134,8 +134,10 @@ void WriteReplayFile(const ReplayRecord& r, const std::string& path, const Prove
     }
     {
       h5::Group m = f.CreateGroup("metrics");
-      m.SetString("json", s.metrics.ToJson().dump(-1, ' ', false,
-                                                  nlohmann::json::error_handler_t::replace));
+      // The whole summary, as `vibiso replay --json` prints it, so that a reader of the file
+      // (the report, a user's script) has the method, status, notes and repetitions with it.
+      m.SetString("json",
+                  s.ToJson().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
       h5::WriteFields(m, s.metrics_options);
       m.SetString("description",
                   "attenuation metrics (docs/algorithms.md, 'Attenuation metrics'); json holds the "
