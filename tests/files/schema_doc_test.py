@@ -109,7 +109,7 @@ def strip_parens(s):
 
 def expand(cell):
     """The names a first-column cell documents: `a/b`, `c` -> a/b, a/c; `m/{A,B}` -> m/A, m/B;
-    `x` (+ `_se`) -> x, x_se; `Kf_0` ... `Kf_R` -> Kf_*; `<k>` -> *."""
+    `Kf_0` ... `Kf_R` -> Kf_*; `<k>` -> *."""
     cell = cell.replace("\\|", "|")
     names = re.findall(r"`([^`]+)`", strip_parens(cell))
     if re.search(r"`\s*\.\.\.\s*`", cell):
@@ -205,6 +205,8 @@ def entries(kind, heading, body):
                 out.append((group, n, w, optional, rcond))
             # "attr `dt`", "attributes `a`, `b` (...)" in a row's meaning: attributes of its
             # member (or, for a row of several members, of their group).
+            if header[0] == "attribute":
+                continue
             for lst in re.findall(r"\battr(?:ibute)?s?\s+((?:`[^`]+`(?:\s*\([^)]*\))?"
                                   r"(?:,\s*|\s+and\s+)?)+)", r[-1]):
                 for n in re.findall(r"`([^`]+)`", strip_parens(lst)):
@@ -219,19 +221,24 @@ def join(group, name):
 
 
 def documented(doc):
-    """{kind: [(path, what, optional, cond)]}."""
+    """{kind: [(group or path, attribute name or None, what, optional, cond, origin)]}; origin
+    is the kind whose section documents the name, or "common" for section 1."""
     secs = split_sections(doc)
+    # Section 1's root attributes and /provenance belong to every kind.
+    common = [(h, b) for h, b in secs["common"]
+              if h.startswith("Root attributes") or h.startswith("`/provenance`")]
     out = {}
     for kind in ["log", "model", "ff", "replay"]:
         items = []
-        for heading, body in secs[kind]:
+        sections = [("common", h, b) for h, b in common] + [(kind, h, b) for h, b in secs[kind]]
+        for origin, heading, body in sections:
             if heading.startswith("Reading") or heading.startswith("What `ReadLog`"):
                 continue
             for group, name, what, optional, cond in entries(kind, heading, body):
                 if what in ("attr", "attr_or_parent"):
-                    items.append((group, name, what, optional, cond))
+                    items.append((group, name, what, optional, cond, origin))
                 else:
-                    items.append((join(group, name), None, what, optional, cond))
+                    items.append((join(group, name), None, what, optional, cond, origin))
         out[kind] = items
     return out
 
@@ -258,15 +265,11 @@ def find(f, pattern):
     return found
 
 
-# The datasets a file may hold that no table lists by name: /provenance's, per section 1.
-ALWAYS_DOCUMENTED = {"provenance/input_paths", "provenance/input_sha256"}
-
-
 def check_file(path, kind, method, items, seen):
     with h5py.File(os.path.join(WORK, path), "r") as f:
         doc_paths = set()
-        for group, name, what, optional, cond in items:
-            key = (kind, group, name)
+        for group, name, what, optional, cond, origin in items:
+            key = (origin, group, name)
             if not applies(cond, method, path):
                 continue
             if what in ("attr", "attr_or_parent"):
@@ -308,7 +311,7 @@ def check_file(path, kind, method, items, seen):
         # Every dataset of the file is documented (by its path, or under a documented group
         # that the page describes as a whole, such as a state-space group).
         def undocumented(p, obj):
-            if not isinstance(obj, h5py.Dataset) or p in ALWAYS_DOCUMENTED:
+            if not isinstance(obj, h5py.Dataset):
                 return
             for d in doc_paths:
                 if fnmatch.fnmatchcase(p, d) or (d and fnmatch.fnmatchcase(p, d + "/*")):
@@ -327,7 +330,7 @@ def check_file(path, kind, method, items, seen):
                 fail("%s:/%s: channel_names has %d entries for shape %s" %
                      (path, p, len(names), obj.shape))
             if "sample_rate_hz" in obj.attrs:
-                for a in ("units", "description"):
+                for a in SERIES_ATTRIBUTES:
                     if a not in obj.attrs:
                         fail("%s:/%s: a time series (sample_rate_hz) without '%s'" % (path, p, a))
         f.visititems(series)
@@ -335,20 +338,26 @@ def check_file(path, kind, method, items, seen):
 
 doc = open(DOC, encoding="utf-8").read()
 items = documented(doc)
+# The attributes section 1 requires of every time series.
+_series = dict(split_sections(doc)["common"])["Time-series datasets"]
+SERIES_ATTRIBUTES = [n for group, n, what, optional, cond in entries("common", "", _series)
+                     if what == "attr" and not optional]
+if sorted(SERIES_ATTRIBUTES) != ["channel_names", "description", "sample_rate_hz", "units"]:
+    fail("section 1's time-series table parsed as %s" % SERIES_ATTRIBUTES)
 seen = set()
 for path, kind, method in FILES:
     check_file(path, kind, method, items[kind], seen)
 
 # Every documented name was found in at least one file, so that no stale name hides behind an
 # "optional" mark.
-checked = 0
-for kind, its in items.items():
-    for group, name, what, optional, cond in its:
-        checked += 1
-        if (kind, group, name) not in seen:
-            fail("docs/hdf5-schema.md (%s): '%s' of %s is in no file of this test (stale name?)"
-                 % (kind, name if name else group, group))
-print("schema_doc_test: %d documented names, every one found, in %d files" % (checked, len(FILES)))
+names = {(origin, group, name) for its in items.values()
+         for group, name, what, optional, cond, origin in its}
+checked = len(names)
+for origin, group, name in sorted(names, key=str):
+    if (origin, group, name) not in seen:
+        fail("docs/hdf5-schema.md (%s): '%s' of %s is in no file of this test (stale name?)"
+             % (origin, name if name else group, group))
+print("schema_doc_test: %d documented names checked in %d files" % (checked, len(FILES)))
 
 # --- what the page says of particular members -------------------------------------------------
 # /metrics' json is "the whole report, with the keys of `vibiso replay --json`".
