@@ -97,6 +97,21 @@ PYEOF
 expect_exit 0 "simulate naval-mount-60hz" -- "$VIBISO" -q simulate --scenario naval-mount-60hz --duration 12 -o "$WORK/naval.h5"
 expect_exit 0 "identify the naval mount" -- \
   "$VIBISO" -q identify "$WORK/naval.h5" --order 30 --damping-threshold auto -o "$WORK/naval_model.h5"
+# The default period fs / f0 = 40 samples (J = 40 taps) cuts the 60 Hz resonance's ringing: the
+# FIR's response there is 64 % off the true plant's, which needs 332 taps to come within 2 %.
+expect_exit 0 "synthesize adjoint at the default period" -- \
+  "$VIBISO" --json synthesize "$WORK/naval_model.h5" --method adjoint --frequencies 60 -o "$WORK/adjoint40.h5"
+cp "$WORK/out" "$WORK/adj40.json"
+expect_exit 0 "the cut-short note: 50-75 % off at 60 Hz, a period of whole 40-sample periods near 332 taps" -- $PY -c "
+import json, re
+notes = json.load(open('$WORK/adj40.json'))['notes']
+cut = [n for n in notes if n.startswith('plant FIR cut short: at 60 Hz its 40 taps')]
+assert cut, notes
+m = re.search(r'response (\d+) % off.*--period (\d+) --plant-taps (\d+) it comes within 2 %', cut[0])
+off, period, taps = (int(x) for x in m.groups())
+assert 50 <= off <= 75 and period % 40 == 0 and taps <= period < taps + 40, cut[0]
+assert 0.95 * 332 <= taps <= 1.05 * 332, cut[0]  # the model gives 331
+"
 expect_exit 0 "synthesize adjoint --json" -- \
   "$VIBISO" --json synthesize "$WORK/naval_model.h5" --method adjoint --frequencies 60,120,180 \
   --period 400 --adjoint-gain 8e-5 -o "$WORK/adjoint.h5"
@@ -105,6 +120,7 @@ expect_exit 0 "adjoint: eigenvalues of G G^H at 60 Hz spread over five decades (
 import json
 j = json.load(open('$WORK/adj_syn.json'))
 assert j['period'] == 400 and j['taps'] == 400 and j['proposition1']['gain_bound'] > 8e-5, j
+assert not [n for n in j['notes'] if 'cut short' in n], j['notes']
 lam = sorted(j['prediction'][0]['plant_eigenvalues'])
 assert lam[-1] / lam[0] > 1e4 and 100 < lam[-1] < 2000, lam
 r20 = j['prediction'][0]['repetitions_to_20db']

@@ -24,6 +24,16 @@ before=$(sha256sum "$WORK/log.h5" "$WORK/model.h5")
 expect_exit 0 "synthesize melms" -- \
   "$VIBISO" synthesize "$WORK/model.h5" --method melms --log "$WORK/log.h5" -o "$WORK/lms.h5"
 grep -q "1/lambda_max" "$WORK/err" && pass || fail "melms summary lacks the step bound: $(head -c 300 "$WORK/err")"
+# The UQP's lightest mode rings for ~0.8 s: at 120 Hz the default 64-tap FIR's response is 53 %
+# off the true plant's, which needs 2509 taps to come within 2 % (docs/algorithms.md).
+cut=$(grep -o 'plant FIR cut short: at 120 Hz .* taps .* give a response [0-9]* % off.*--plant-taps [0-9]* it comes within 2 %' "$WORK/err")
+off=$(grep -o 'response [0-9]* % off' <<<"$cut" | grep -o '[0-9]*')
+taps=$(grep -o -- '--plant-taps [0-9]*' <<<"$cut" | grep -o '[0-9]*$')
+[[ -n $taps && -n $off ]] && ((taps >= 2434 && taps <= 2584 && off >= 45 && off <= 60)) && pass ||
+  fail "melms: no cut-short note with 45-60 % off and J' within 3 % of 2509: $(grep -i 'cut short' "$WORK/err")"
+expect_exit 0 "synthesize melms with the J' the note gave" -- \
+  "$VIBISO" synthesize "$WORK/model.h5" --method melms --log "$WORK/log.h5" --plant-taps "${taps:-2509}" -o "$WORK/lms_long.h5"
+grep -q "cut short" "$WORK/err" && fail "still cut short at --plant-taps $taps: $(grep 'cut short' "$WORK/err")" || pass
 expect_exit 0 "synthesize sincos --json" -- \
   "$VIBISO" --json synthesize "$WORK/model.h5" --method sincos -o "$WORK/sincos.h5"
 cp "$WORK/out" "$WORK/sincos.json"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <string>
 #include <utility>
 
@@ -157,6 +158,114 @@ FirModel FirFromArx(const ArxModel& model, int taps) {
   }
   fir.truncation_error = energy.Fraction();
   return fir;
+}
+
+FirEnergyCover CoverOfFirstTaps(const FirModel& long_fir, int taps, double keep) {
+  const int length = static_cast<int>(long_fir.taps.size());
+  if (taps < 1 || taps > length) {
+    throw UsageError("CoverOfFirstTaps: expected 1 <= J <= " + std::to_string(length) +
+                     " (the long FIR's length), got " + std::to_string(taps));
+  }
+  if (!(keep > 0.0 && keep <= 1.0)) {
+    throw UsageError("CoverOfFirstTaps: keep must be in (0, 1], got " + std::to_string(keep));
+  }
+  const Eigen::Index q = long_fir.taps[0].rows(), m = long_fir.taps[0].cols();
+  Eigen::MatrixXd head = Eigen::MatrixXd::Zero(q, m), kept = Eigen::MatrixXd::Zero(q, m);
+  std::vector<double> cumulative(static_cast<size_t>(length));  // sum_ab E_ab(n <= j)
+  double running = 0.0;
+  for (int j = 0; j < length; ++j) {
+    const Eigen::MatrixXd& g = long_fir.taps[static_cast<size_t>(j)];
+    kept.array() += g.array().square();
+    if (j < taps) head.array() += g.array().square();
+    running += g.squaredNorm();
+    cumulative[static_cast<size_t>(j)] = running;
+  }
+  // The tail beyond the long FIR, from its own estimate: E_ab = kept_ab / (1 - e_ab).
+  // e_ab = 1 (all of the estimate beyond the long FIR: a growing, unstable response) is an
+  // unbounded total: nothing short holds it.
+  Eigen::MatrixXd total = kept;
+  const Eigen::MatrixXd& e = long_fir.truncation_error;
+  FirEnergyCover c;
+  if (e.rows() == q && e.cols() == m) {
+    for (Eigen::Index b = 0; b < m; ++b) {
+      for (Eigen::Index a = 0; a < q; ++a) {
+        if (e(a, b) >= 1.0 && kept(a, b) > 0.0) {
+          c.lost_fraction = c.worst_pair_lost = 1.0;
+          c.worst_output = a;
+          c.worst_input = b;
+          return c;
+        }
+        if (e(a, b) > 0.0) total(a, b) = kept(a, b) / (1.0 - e(a, b));
+      }
+    }
+  }
+  const double all = total.sum();
+  if (!(all > 0.0)) return c;
+  c.lost_fraction = std::clamp((all - head.sum()) / all, 0.0, 1.0);
+  for (Eigen::Index b = 0; b < m; ++b) {
+    for (Eigen::Index a = 0; a < q; ++a) {
+      if (!(total(a, b) > 0.0)) continue;
+      const double lost = std::clamp((total(a, b) - head(a, b)) / total(a, b), 0.0, 1.0);
+      if (lost > c.worst_pair_lost) {
+        c.worst_pair_lost = lost;
+        c.worst_output = a;
+        c.worst_input = b;
+      }
+    }
+  }
+  const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), keep * all);
+  const int holding = static_cast<int>(it - cumulative.begin()) + 1;
+  if (it != cumulative.end() && holding <= length / 2) c.taps_holding = holding;
+  return c;
+}
+
+FirResponseCover ResponseCoverOfFirstTaps(const FirModel& long_fir, int taps,
+                                          const std::vector<double>& frequencies_hz,
+                                          double tolerance) {
+  const int length = static_cast<int>(long_fir.taps.size());
+  if (taps < 1 || taps > length) {
+    throw UsageError("ResponseCoverOfFirstTaps: expected 1 <= J <= " + std::to_string(length) +
+                     " (the long FIR's length), got " + std::to_string(taps));
+  }
+  if (!(long_fir.dt > 0.0)) {
+    throw UsageError("ResponseCoverOfFirstTaps: the FIR's sample time must be > 0");
+  }
+  FirResponseCover c;
+  // last_bad: the largest J'' (over every frequency) whose error exceeds the tolerance.
+  int last_bad = 0;
+  bool counted = false;
+  const double pi = std::acos(-1.0);
+  for (double f : frequencies_hz) {
+    const std::complex<double> step = std::polar(1.0, -2.0 * pi * f * long_fir.dt);
+    // Tail sums T_J = sum_{n>=J} G_n z^n, built from the end: T_length = 0.
+    Eigen::MatrixXcd tail =
+        Eigen::MatrixXcd::Zero(long_fir.taps[0].rows(), long_fir.taps[0].cols());
+    std::vector<double> tail_norm(static_cast<size_t>(length) + 1, 0.0);
+    std::complex<double> zn = std::pow(step, length - 1);
+    const std::complex<double> back = std::conj(step);  // |step| = 1
+    for (int n = length - 1; n >= 0; --n) {
+      tail += zn * long_fir.taps[static_cast<size_t>(n)].cast<std::complex<double>>();
+      tail_norm[static_cast<size_t>(n)] = tail.norm();
+      zn *= back;
+    }
+    const double full = tail_norm[0];
+    if (!(full > 0.0)) continue;
+    const double err = tail_norm[static_cast<size_t>(taps)] / full;
+    if (!counted || err > c.worst_error) {
+      c.worst_error = err;
+      c.worst_frequency_hz = f;
+    }
+    counted = true;
+    for (int j = length; j >= 1; --j) {
+      if (tail_norm[static_cast<size_t>(j)] > tolerance * full) {
+        last_bad = std::max(last_bad, j);
+        break;
+      }
+    }
+  }
+  const int within = last_bad + 1;
+  c.taps_within = within <= length / 2 ? within : 0;
+  return c;
 }
 
 void PerturbFir(FirModel* model, double scale, int delay_samples) {

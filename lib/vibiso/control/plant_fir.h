@@ -19,6 +19,8 @@
 // Details and test figures: docs/algorithms.md, "Plant FIR for filtered-x LMS".
 #pragma once
 
+#include <vector>
+
 #include "vibiso/core/state_space.h"
 #include "vibiso/dsp/fir.h"
 #include "vibiso/ident/arx.h"
@@ -34,6 +36,43 @@ FirModel FirFromStateSpace(const StateSpace& discrete, int taps);
 // model (m = 0: no input to respond to), blocks of inconsistent shapes or non-finite entries.
 // FirModel::dt = model.dt (0 when the ARX sample time is unknown).
 FirModel FirFromArx(const ArxModel& model, int taps);
+
+// How much of a plant's impulse-response energy the first J taps hold, read from a longer FIR
+// of the same plant (long.length() >= J; UsageError otherwise). The total per channel pair is the
+// long FIR's energy plus the tail its truncation_error estimates beyond it:
+//   lost_fraction   = sum_ab E_ab(n >= J) / sum_ab E_ab,  in [0, 1] (0 for a plant with no
+//                     response), the energy of all pairs together, so a weak cross-coupling does
+//                     not dominate it;
+//   worst_pair_lost = max_ab E_ab(n >= J) / E_ab, with its output and input index;
+//   taps_holding    = the smallest J' with sum_ab E_ab(n < J') >= keep sum_ab E_ab, keep in (0, 1]
+//                     (UsageError otherwise); 0 when half the long FIR does not hold that much
+//                     (its own tail may then matter).
+// A pair whose estimated tail is all of its energy (truncation_error 1) makes lost_fraction and
+// worst_pair_lost 1 and taps_holding 0; a growing response comes close to that.
+struct FirEnergyCover {
+  double lost_fraction = 0.0;
+  double worst_pair_lost = 0.0;
+  Eigen::Index worst_output = 0, worst_input = 0;
+  int taps_holding = 0;
+};
+FirEnergyCover CoverOfFirstTaps(const FirModel& long_fir, int taps, double keep);
+
+// How close the first J taps come to the frequency response of a longer FIR of the same plant,
+// at each of `frequencies_hz` (long.length() >= J, long.dt > 0; UsageError otherwise):
+//   error(f, J) = ||sum_{n>=J} G_n e^{-i w n}||_F / ||sum_n G_n e^{-i w n}||_F,  w = 2 pi f dt,
+// over the long FIR's taps (a frequency where its response is zero is skipped).
+//   worst_error   = max_f error(f, J), at worst_frequency_hz (0 when no frequency counts);
+//   taps_within   = the smallest J' from which error(f, J'') <= tolerance for every f and every
+//                   J'' >= J' (the error of a truncated sum need not fall monotonically), or 0
+//                   when J' exceeds half the long FIR (its own tail may then matter).
+struct FirResponseCover {
+  double worst_error = 0.0;
+  double worst_frequency_hz = 0.0;
+  int taps_within = 0;
+};
+FirResponseCover ResponseCoverOfFirstTaps(const FirModel& long_fir, int taps,
+                                          const std::vector<double>& frequencies_hz,
+                                          double tolerance);
 
 // Deliberate model error: every tap times `scale` (finite; negative flips the sign), then the
 // impulse response shifted by delay_samples: > 0 prepends that many zero taps and drops as many

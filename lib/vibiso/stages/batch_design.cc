@@ -237,8 +237,9 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
                      " (the causal law uses y(t - N + i) for i < J), got " +
                      std::to_string(o.taps));
   }
+  // The base period (fs / f0, or --period) is what a longer period must be a multiple of.
   FirModel fir = PlantFirWithModelError(mf, q.plant, o.taps, q.model_scale, q.model_delay,
-                                        &m.plant_fir_source, notes);
+                                        &m.plant_fir_source, notes, freqs, o.period);
   m.model_scale = q.model_scale;
   m.model_delay = q.model_delay;
   const Proposition1Check unit = CheckProposition1(fir, 1.0);

@@ -1,5 +1,7 @@
 #include "vibiso/stages/model_plant.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "vibiso/control/plant_fir.h"
@@ -89,12 +91,79 @@ FirModel PlantFirFromModel(const ModelFile& mf, PlantModelChoice which, int taps
   return fir;
 }
 
+namespace {
+
+// The one-line note of PlantFirWithModelError when J taps cut the plant's response short.
+void NoteTruncation(const ModelFile& mf, PlantModelChoice which, int taps, int period,
+                    const std::vector<double>& frequencies_hz,
+                    const std::vector<PlantModelChoice>& preference,
+                    std::vector<std::string>* notes) {
+  // A model's own FIR (method frf) holds only its taps: nothing to continue.
+  if (Resolve(mf, which, preference) == PlantModelChoice::kFir) return;
+  // Long enough to find J' for a plant that rings for seconds at a few kHz; the tail beyond it
+  // comes from the long FIR's own estimate (16 times further).
+  constexpr int kMinLongTaps = 8192;
+  const int long_taps = std::max(16 * taps, kMinLongTaps);
+  std::string unused;
+  const FirModel long_fir = PlantFirFromModel(mf, which, long_taps, preference, &unused);
+  const FirEnergyCover energy = CoverOfFirstTaps(long_fir, taps, kFirTruncationKeepFraction);
+  const FirResponseCover response =
+      ResponseCoverOfFirstTaps(long_fir, taps, frequencies_hz, kFirResponseKeepTolerance);
+  const bool by_response = response.worst_error > kFirResponseNoteFraction;
+  if (!by_response && energy.lost_fraction <= kFirTruncationNoteFraction) return;
+
+  const int needed = by_response ? response.taps_within : energy.taps_holding;
+  const std::string target =
+      by_response ? ShortNumber(100 * kFirResponseKeepTolerance, 3) +
+                        " % of the model's response at every controlled frequency"
+                  : ShortNumber(100 * kFirTruncationKeepFraction, 3) + " % of the energy";
+  const std::string verb = by_response ? "comes within " : "holds ";
+  std::string advice;
+  if (needed == 0) {
+    advice = "even a " + std::to_string(long_fir.length() / 2) + "-tap FIR falls short of " +
+             target + " (a mode on or near the unit circle)";
+  } else if (period > 0 && needed > period) {
+    const int n = (needed + period - 1) / period * period;
+    advice = "with --period " + std::to_string(n) + " --plant-taps " + std::to_string(needed) +
+             " it " + verb + target;
+  } else {
+    advice = "with --plant-taps " + std::to_string(needed) + " it " + verb + target;
+  }
+  const std::string what =
+      std::to_string(taps) + " taps (" + ShortNumber(1e3 * taps / mf.fs, 3) + " ms)";
+  const std::string lost = fmt::format("{:.0f}", 100 * energy.lost_fraction) +
+                           " % of the plant model's impulse-response energy";
+  if (by_response) {
+    notes->push_back("plant FIR cut short: at " + ShortNumber(response.worst_frequency_hz) +
+                     " Hz its " + what + " give a response " +
+                     fmt::format("{:.0f}", 100 * response.worst_error) +
+                     " % off the plant model's (they leave out " + lost + "); " + advice);
+    return;
+  }
+  auto name = [](const std::vector<std::string>& names, Eigen::Index i) {
+    return i < static_cast<Eigen::Index>(names.size()) ? names[static_cast<size_t>(i)]
+                                                       : std::to_string(i + 1);
+  };
+  notes->push_back("plant FIR cut short: its " + what + " leave out " + lost + " (pair " +
+                   name(mf.output_names, energy.worst_output) + "<-" +
+                   name(mf.input_names, energy.worst_input) + ": " +
+                   fmt::format("{:.0f}", 100 * energy.worst_pair_lost) +
+                   " %), which understates its gain near lightly damped modes; " + advice);
+}
+
+}  // namespace
+
 FirModel PlantFirWithModelError(const ModelFile& mf, PlantModelChoice which, int taps, double scale,
-                                int delay, std::string* source, std::vector<std::string>* notes) {
-  FirModel fir = PlantFirFromModel(
-      mf, which, taps,
-      {PlantModelChoice::kOkid, PlantModelChoice::kClearBox, PlantModelChoice::kFir}, source);
+                                int delay, std::string* source, std::vector<std::string>* notes,
+                                const std::vector<double>& frequencies_hz, int period) {
+  const std::vector<PlantModelChoice> preference = {
+      PlantModelChoice::kOkid, PlantModelChoice::kClearBox, PlantModelChoice::kFir};
+  FirModel fir = PlantFirFromModel(mf, which, taps, preference, source);
   if (fir.dt <= 0) fir.dt = 1.0 / mf.fs;
+  if (fir.truncation_error.size() > 0 &&
+      fir.truncation_error.maxCoeff() > kFirTruncationPrecheckFraction) {
+    NoteTruncation(mf, which, taps, period, frequencies_hz, preference, notes);
+  }
   if (scale != 1.0 || delay != 0) {
     PerturbFir(&fir, scale, delay);
     notes->push_back("deliberate model error: plant FIR times " + ShortNumber(scale) +

@@ -34,9 +34,29 @@ FirModel PlantFirFromModel(const ModelFile& model, PlantModelChoice which, int t
 // PlantFirFromModel by preference okid, clearbox, fir, dt set from the model's fs when unknown,
 // with a deliberate model error for robustness studies (control/plant_fir.h PerturbFir: taps
 // times scale, delayed `delay` samples), noted in *notes when there is one.
+//
+// A plant whose impulse response rings on past the J taps is noted too (one line), found on
+// the model's response continued to max(16 J, 8192) taps (control/plant_fir.h):
+//  - at the controlled `frequencies_hz` (the adjoint's, the model's tones for melms), when the
+//    J-tap response is more than kFirResponseNoteFraction off the model's at one of them: the
+//    worst frequency, the error, and the J' that brings every one within
+//    kFirResponseKeepTolerance;
+//  - otherwise when more than kFirTruncationNoteFraction of the impulse-response energy (all
+//    channel pairs together) lies beyond tap J: the fraction, the worst pair, and the J' that
+//    holds kFirTruncationKeepFraction of it.
+// J' is advised as `--plant-taps J'`, or, with `period` > 0 (the adjoint law, whose J may not
+// exceed its period N), as `--period N' --plant-taps J'` with N' the smallest multiple of
+// `period` >= J'. Only checked when some pair's truncation_error exceeds
+// kFirTruncationPrecheckFraction (the continuation costs up to 16 x 8192 model steps).
+inline constexpr double kFirResponseNoteFraction = 0.10;
+inline constexpr double kFirResponseKeepTolerance = 0.02;
+inline constexpr double kFirTruncationNoteFraction = 0.05;
+inline constexpr double kFirTruncationKeepFraction = 0.99;
+inline constexpr double kFirTruncationPrecheckFraction = 0.01;
 FirModel PlantFirWithModelError(const ModelFile& model, PlantModelChoice which, int taps,
                                 double scale, int delay, std::string* source,
-                                std::vector<std::string>* notes);
+                                std::vector<std::string>* notes,
+                                const std::vector<double>& frequencies_hz = {}, int period = 0);
 
 // G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects.
 std::vector<Eigen::MatrixXcd> PlantResponseFromModel(

@@ -55,8 +55,11 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
                      std::to_string(plant_taps) + ", got " + std::to_string(q.model_delay));
   }
   // By preference OKID's state space (the paper's route), the clear box's ARX, the frf FIR.
+  // The disturbance the LMS is to cancel: the model's tones, where the plant model must be right.
+  std::vector<double> tones;
+  for (const auto& t : mf.tones) tones.push_back(t.frequency_hz);
   FirModel fir = PlantFirWithModelError(mf, q.plant, plant_taps, q.model_scale, q.model_delay,
-                                        &m.plant_fir_source, notes);
+                                        &m.plant_fir_source, notes, tones);
   m.model_scale = q.model_scale;
   m.model_delay = q.model_delay;
 
