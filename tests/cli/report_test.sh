@@ -145,7 +145,9 @@ def same(cell, value):
 rows = list(csv.DictReader(open(os.path.join(root, "tables", "attenuation.csv"), newline="")))
 if len(rows) != 3: errors.append("attenuation rows %d" % len(rows))
 for row in rows:
-    with h5py.File(row["file"], "r") as f:
+    # Paths are relative to the report's folder.
+    if os.path.isabs(row["file"]): errors.append("absolute path in the table: %s" % row["file"])
+    with h5py.File(os.path.join(root, row["file"]), "r") as f:
         m = json.loads(f["metrics"].attrs["json"])
         unit = list(f["u"].attrs["units"])[0]
     if row["method"] != m.get("method", row["method"]): errors.append("method")

@@ -90,7 +90,7 @@ TEST(ModelSection, ModesTableGivesThePoleRadiusAndTheResidueApart) {
   const ReportContent c = ContentOf(w.input);
   const Table* t = FindTable(c, "uqp-modes");
   ASSERT_NE(t, nullptr);
-  const std::size_t z = Column(*t, "|z|"), res = Column(*t, "residue"),
+  const std::size_t z = Column(*t, "|z|"), res = Column(*t, "mode magnitude |Omega||Gamma|"),
                     fr = Column(*t, "frequency");
   // Every mode of the file with Im z >= 0, in the table's frequency order.
   std::vector<const Mode*> modes;

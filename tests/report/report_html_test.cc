@@ -109,5 +109,51 @@ TEST(RenderMarkdown, LinksFiguresAndTables) {
       << md;
 }
 
+ReportDocument DocWithTable() {
+  ReportDocument d;
+  d.title = "t";
+  ReportBlock b;
+  b.kind = ReportBlock::Kind::kTable;
+  b.table.name = "attenuation";
+  b.table.caption = "c";
+  b.table.columns = {{"run", "", 0}, {"file", "", 0}, {"attenuation", "dB", 3}};
+  b.table.columns[1].csv_only = true;
+  b.table.rows = {
+      {TableCell::Text("run-a"), TableCell::Text("/tmp/abs/run-a.h5"), TableCell::Number(48.3)},
+      {TableCell::Text("9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08"),
+       TableCell::Text("x"), TableCell::Number(1.0)}};
+  b.table.notes = {"Status: every run ok."};
+  d.blocks.push_back(b);
+  return d;
+}
+
+TEST(RenderHtml, TablesLeaveOutCsvOnlyColumnsAndShowTheirNotes) {
+  const std::string html = RenderHtml(DocWithTable(), {}, false);
+  EXPECT_EQ(html.find("/tmp/abs"), std::string::npos);
+  EXPECT_EQ(html.find("<th>file</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th class=\"num\">attenuation [dB]</th>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<p class=\"table-note\">Status: every run ok.</p>"), std::string::npos);
+  // A 64-character hash may break anywhere; a short name keeps the default.
+  EXPECT_NE(html.find("<td class=\"long\">9f86d081"), std::string::npos);
+  EXPECT_NE(html.find("<td>run-a</td>"), std::string::npos);
+  const std::string md = RenderMarkdown(DocWithTable(), true, false);
+  EXPECT_EQ(md.find("/tmp/abs"), std::string::npos);
+  EXPECT_NE(md.find("Status: every run ok."), std::string::npos);
+}
+
+// The stylesheet's rules the headless-browser test (tests/cli/browser_test.sh) relies on.
+TEST(RenderHtml, StylesheetWrapsLongTokensAndHasAPrintStylesheet) {
+  const std::string html = RenderHtml(DocWithTable(), {}, false);
+  const std::size_t print = html.find("@media print");
+  ASSERT_NE(print, std::string::npos);
+  const std::string p = html.substr(print);
+  EXPECT_NE(p.find("break-inside: avoid"), std::string::npos);
+  EXPECT_NE(p.find("display: table-header-group"), std::string::npos);
+  EXPECT_NE(p.find("nav"), std::string::npos);
+  EXPECT_NE(p.find("pre { white-space: pre-wrap"), std::string::npos);
+  EXPECT_NE(html.find("overflow-wrap: anywhere"), std::string::npos);
+  EXPECT_NE(html.find("div.scroll { overflow-x: auto"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace vibiso

@@ -1,5 +1,7 @@
 // The report sections of model and feedforward files (docs/report.md), and Table I of Hampton
 // et al. 1992.
+#include <filesystem>
+
 #include "vibiso/control/lq/lq_table1.h"
 #include "vibiso/dsp/welch.h"
 #include "vibiso/report/section_builder.h"
@@ -216,8 +218,10 @@ void ModelEvidenceFigures(const std::string& name, const ModelInput& in, Builder
 }
 
 void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
-  b.Heading("Identified model " + name);
-  std::string text = "File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
+  // The heading names the file, not its stem: the usual stem "model" made "Identified model
+  // model".
+  b.Heading("Identified model: " + std::filesystem::path(in.file.path).filename().string());
+  std::string text = "File " + b.Path(in.file.path) + ": method " + Or(in.file.method, "?") + ", " +
                      std::to_string(in.output_names.size()) + " outputs, " +
                      std::to_string(in.input_names.size()) + " inputs, sampled at " +
                      ShortNumber(in.fs, 6) + " Hz";
@@ -236,14 +240,16 @@ void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
   Table t;
   t.name = name + "-modes";
   t.caption = classified ? "Modes of the identified ARX model, one per conjugate pair "
-                           "(clearbox/modes): frequency, damping ratio, pole radius |z|, the "
-                           "mode's residue magnitude and the class; modes damped less than the "
-                           "threshold are disturbance modes."
+                           "(clearbox/modes): frequency, damping ratio, pole radius |z| of the "
+                           "discrete-time pole, the mode magnitude |Omega_i| |Gamma_i| (the "
+                           "size of its contribution, output units per input unit; "
+                           "clearbox/modes/magnitude) and the class; modes damped less than "
+                           "the threshold are disturbance modes."
                          : "Modes of the identified state-space model (eigenvalues of A), one "
                            "per conjugate pair, with the pole radius |z|.";
   t.columns = {{"mode", "", 0}, {"frequency", "Hz", 6}, {"damping ratio", "1", 4}, {"|z|", "1", 6}};
   if (classified) {
-    t.columns.push_back({"residue", "1", 4});
+    t.columns.push_back({"mode magnitude |Omega||Gamma|", "", 4});
     t.columns.push_back({"class", "", 0});
   }
   for (std::size_t i = 0; i < in.modes.size(); ++i) {
@@ -312,8 +318,8 @@ std::string GainUnit(const std::string& input_unit, const std::string& state_uni
 }
 
 void FeedforwardSection(const std::string& name, const FeedforwardInput& in, Builder& b) {
-  b.Heading("Feedforward design " + name);
-  b.Para("File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
+  b.Heading("Feedforward design: " + std::filesystem::path(in.file.path).filename().string());
+  b.Para("File " + b.Path(in.file.path) + ": method " + Or(in.file.method, "?") + ", " +
          std::to_string(in.sensor_names.size()) + " sensors, " +
          std::to_string(in.actuator_names.size()) + " actuators, " + ShortNumber(in.fs, 6) +
          " Hz.");

@@ -74,18 +74,40 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
         " Broadband figures of a run with a band are over that band (recorded logs: "
         "above DC, drift and the identified model's error on the excitation).";
   }
+  // Largest per-channel figures on both sides (metrics actuator_rms and actuator_peak are the
+  // largest over the actuators of each one's RMS and peak), so the two compare: RMS <= peak.
+  t.caption +=
+      " Actuator RMS (over the whole record) and peak are each the largest over the "
+      "actuators, per channel; the saturated fraction is the mean over the actuators.";
+  // The file and status go to the CSV only (the overview names the files; the statuses are
+  // the note under the table); the method is left out of TeX, where the run names it.
   t.columns = {{"run", "", 0},    {"file", "", 0},          {"method", "", 0},
                {"status", "", 0}, {"attenuation", "dB", 3}, {"residual over noise", "dB", 3}};
+  t.columns[1].csv_only = true;
+  t.columns[2].tex = false;
+  t.columns[3].csv_only = true;
   if (banded) t.columns.push_back({"band", "Hz", 0});
   for (const std::string& f : tones) t.columns.push_back({"tone " + f + " Hz reduction", "dB", 3});
   t.columns.push_back({"convergence", "s", 3});
   t.columns.push_back({"largest actuator RMS", au, 3});
   t.columns.push_back({"largest actuator peak", au, 3});
   t.columns.push_back({"saturated fraction", "1", 3});
+  std::vector<std::string> not_ok;
+  for (const Run& r : runs)
+    if (r.in.status != "ok") not_ok.push_back(r.name + " " + Or(r.in.status, "unknown"));
+  if (not_ok.empty()) {
+    t.notes.push_back(runs.size() == 1 ? "Status: ok (the loop ran to the end of the record)."
+                                       : "Status: every run ok (each loop ran to the end of "
+                                         "its record).");
+  } else {
+    std::string text = "Status other than ok: ";
+    for (std::size_t i = 0; i < not_ok.size(); ++i) text += (i ? "; " : "") + not_ok[i];
+    t.notes.push_back(text + " (see the run's section).");
+  }
   for (const Run& r : runs) {
     const json& m = r.in.metrics;
     std::vector<TableCell> row = {TableCell::Text(r.name),
-                                  TableCell::Text(r.in.file.path),
+                                  TableCell::Text(b.Path(r.in.file.path)),
                                   TableCell::Text(r.in.file.method),
                                   TableCell::Text(r.in.status),
                                   TableCell::Number(Get(m, "attenuation_db")),

@@ -1,5 +1,6 @@
 #include "vibiso/report/report_html.h"
 
+#include <algorithm>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -10,49 +11,109 @@
 namespace vibiso {
 namespace {
 
-// One stylesheet for every report: readable on screen and printed, no web fonts.
+// One stylesheet for every report, no web fonts, three media:
+// - screen, any width: the text column at most 1100 px; figures scale with it but never below
+//   a width at which their text gets too small (figure min-width, inside a box that scrolls);
+//   long tokens (hashes, paths) break anywhere rather than widen the page; a table wider than
+//   the screen scrolls inside its own box; command lines wrap;
+// - narrow screens (phones): less padding, the contents list in one column;
+// - print: no navigation, no table or figure split across pages, table headers repeated on
+//   every page, code wrapped instead of clipped, links' files not spelled out.
 constexpr const char* kCss = R"css(
+html { -webkit-text-size-adjust: 100%; text-size-adjust: 100%; }
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; color: #222;
-       max-width: 1100px; margin: 0 auto; padding: 1.5em 2em 4em; line-height: 1.45; }
+       max-width: 1100px; margin: 0 auto; padding: 1.5em 2em 4em; line-height: 1.45;
+       font-size: 16px; overflow-wrap: anywhere; }
 h1 { font-size: 1.7em; margin-bottom: 0.2em; }
 h2 { font-size: 1.35em; border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 2em; }
 h3 { font-size: 1.1em; margin-top: 1.6em; }
+h1, h2, h3 { break-after: avoid; page-break-after: avoid; }
 p.meta { color: #666; margin-top: 0; }
 nav ul { columns: 2; padding-left: 1.2em; }
-figure { margin: 1.2em 0; }
-figure svg { max-width: 100%; height: auto; display: block; }
+figure { margin: 1.2em 0; max-width: 100%; }
+div.figure-box { overflow-x: auto; }
+figure svg, figure img { width: 100%; min-width: 360px; max-width: 100%; height: auto;
+                         display: block; }
 figcaption { font-size: 0.92em; color: #333; max-width: 760px; }
-table { border-collapse: collapse; margin: 0.6em 0 0.3em; font-size: 0.88em; }
-caption { caption-side: top; text-align: left; font-size: 0.95em; padding-bottom: 0.3em; }
-thead th { border-top: 2px solid #222; border-bottom: 1px solid #222; }
+table { border-collapse: collapse; margin: 0.6em 0 0.3em; font-size: 0.88em;
+        overflow-wrap: normal; }
+caption { caption-side: top; text-align: left; font-size: 0.95em; padding-bottom: 0.3em;
+          overflow-wrap: anywhere; }
+thead th { border-top: 2px solid #222; border-bottom: 1px solid #222; vertical-align: bottom; }
 tbody tr:last-child td { border-bottom: 2px solid #222; }
 th, td { padding: 0.2em 0.6em; text-align: left; vertical-align: top; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; }
-div.scroll { overflow-x: auto; }
-p.files { font-size: 0.85em; color: #555; margin-top: 0.1em; }
-pre { background: #f5f5f5; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
-code { font-size: 0.9em; }
+td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.long { overflow-wrap: anywhere; word-break: break-all; min-width: 12ch; }
+div.scroll { overflow-x: auto; max-width: 100%; }
+p.files, p.table-note { font-size: 0.85em; color: #555; margin-top: 0.1em; }
+pre { background: #f5f5f5; padding: 0.6em; font-size: 0.85em; white-space: pre-wrap;
+      overflow-wrap: anywhere; }
+code { font-size: 0.9em; overflow-wrap: anywhere; }
+@media (max-width: 600px) {
+  body { padding: 0.8em 0.8em 3em; }
+  nav ul { columns: 1; }
+  h1 { font-size: 1.4em; }
+  figure svg, figure img { min-width: 300px; }
+}
+@media print {
+  @page { margin: 15mm 14mm; }
+  body { max-width: none; padding: 0; font-size: 10pt; line-height: 1.3; }
+  nav, p.files, span.files { display: none; }
+  h2 { margin-top: 1.2em; }
+  figure, table, pre, tr, div.table-block { break-inside: avoid; page-break-inside: avoid; }
+  figure svg, figure img { width: auto; max-width: 100%; min-width: 0; max-height: 11cm;
+                           margin: 0 auto; }
+  div.scroll, div.figure-box { overflow: visible; }
+  table { font-size: 8pt; width: 100%; }
+  thead { display: table-header-group; }
+  td.num, th.num { white-space: normal; }
+  th, td { padding: 0.1em 0.35em; overflow-wrap: anywhere; }
+  pre { white-space: pre-wrap; overflow: visible; background: none; border: 1px solid #ccc; }
+  a { color: inherit; text-decoration: none; }
+}
 )css";
 
+// Cells whose text is one long token (a hash, a path) may break anywhere; others wrap at
+// spaces.
+bool LongToken(const std::string& text) {
+  std::size_t run = 0, longest = 0;
+  for (char c : text) {
+    run = c == ' ' ? 0 : run + 1;
+    longest = std::max(longest, run);
+  }
+  return longest > 24;
+}
+
 void HtmlTable(const Table& t, int number, std::ostringstream& s) {
-  s << "<div class=\"scroll\"><table id=\"table-" << t.name << "\">\n<caption>Table " << number
-    << ". " << HtmlEscape(t.caption) << "</caption>\n<thead><tr>";
-  for (const TableColumn& c : t.columns) s << "<th>" << HtmlEscape(ColumnTitle(c)) << "</th>";
+  const std::vector<std::size_t> cols = ShownColumns(t);
+  auto numeric = [&](std::size_t c) {
+    return std::any_of(t.rows.begin(), t.rows.end(),
+                       [c](const std::vector<TableCell>& r) { return r[c].is_number; });
+  };
+  s << "<div class=\"table-block\"><div class=\"scroll\"><table id=\"table-" << t.name
+    << "\">\n<caption>Table " << number << ". " << HtmlEscape(t.caption)
+    << "</caption>\n<thead><tr>";
+  for (std::size_t c : cols)
+    s << (numeric(c) ? "<th class=\"num\">" : "<th>") << HtmlEscape(ColumnTitle(t.columns[c]))
+      << "</th>";
   s << "</tr></thead>\n<tbody>\n";
   for (const auto& row : t.rows) {
     s << "<tr>";
-    for (std::size_t c = 0; c < row.size(); ++c) {
+    for (std::size_t c : cols) {
       if (row[c].is_number)
         s << "<td class=\"num\">" << HtmlEscape(HumanNumber(row[c].number, t.columns[c].digits))
           << "</td>";
       else
-        s << "<td>" << HtmlEscape(row[c].text) << "</td>";
+        s << (LongToken(row[c].text) ? "<td class=\"long\">" : "<td>") << HtmlEscape(row[c].text)
+          << "</td>";
     }
     s << "</tr>\n";
   }
-  s << "</tbody>\n</table></div>\n<p class=\"files\">Files: <a href=\"tables/" << t.name
-    << ".csv\">tables/" << t.name << ".csv</a>, <a href=\"tables/" << t.name << ".tex\">tables/"
-    << t.name << ".tex</a></p>\n";
+  s << "</tbody>\n</table></div>\n";
+  for (const std::string& n : t.notes) s << "<p class=\"table-note\">" << HtmlEscape(n) << "</p>\n";
+  s << "<p class=\"files\">Files: <a href=\"tables/" << t.name << ".csv\">tables/" << t.name
+    << ".csv</a>, <a href=\"tables/" << t.name << ".tex\">tables/" << t.name
+    << ".tex</a></p></div>\n";
 }
 
 // Table cells: as MarkdownEscape, but brackets stay as they are ("attenuation [dB]" cannot form
@@ -232,18 +293,19 @@ std::string RenderMarkdown(const ReportDocument& doc, bool svg, bool pdf) {
         break;
       case ReportBlock::Kind::kTable: {
         const Table& t = b.table;
+        const std::vector<std::size_t> cols = ShownColumns(t);
         s << "*Table " << ++table << ".* " << MarkdownEscape(t.caption) << " ([CSV](tables/"
           << t.name << ".csv), [TeX](tables/" << t.name << ".tex))\n\n|";
-        for (const TableColumn& c : t.columns) s << " " << MarkdownCell(ColumnTitle(c)) << " |";
+        for (std::size_t c : cols) s << " " << MarkdownCell(ColumnTitle(t.columns[c])) << " |";
         s << "\n|";
-        for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        for (std::size_t c : cols) {
           const bool number = !t.rows.empty() && t.rows.front()[c].is_number;
           s << (number ? " ---: |" : " --- |");
         }
         s << "\n";
         for (const auto& row : t.rows) {
           s << "|";
-          for (std::size_t c = 0; c < row.size(); ++c) {
+          for (std::size_t c : cols) {
             s << " "
               << (row[c].is_number ? HumanNumber(row[c].number, t.columns[c].digits)
                                    : MarkdownCell(row[c].text))
@@ -252,6 +314,7 @@ std::string RenderMarkdown(const ReportDocument& doc, bool svg, bool pdf) {
           s << "\n";
         }
         s << "\n";
+        for (const std::string& n : t.notes) s << MarkdownEscape(n) << "\n\n";
         break;
       }
     }

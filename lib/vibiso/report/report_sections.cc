@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <set>
 #include <string>
@@ -42,8 +43,12 @@ void ProvenanceSection(const std::vector<InputProvenance>& inputs, const ReportC
       "the vibiso that wrote each one.";
   t.columns = {{"file", "", 0},    {"schema", "", 0},         {"method", "", 0},
                {"SHA-256", "", 0}, {"vibiso version", "", 0}, {"created (UTC)", "", 0}};
+  // The hash is 64 characters: a paper column takes it in CSV only.
+  t.columns[3].tex = false;
+  t.tex_key_columns = 1;
+  if (!q.report_dir.empty()) t.notes.push_back("Paths are relative to the report's folder.");
   for (const InputProvenance& p : inputs) {
-    t.rows.push_back({TableCell::Text(p.path),
+    t.rows.push_back({TableCell::Text(b.Path(p.path)),
                       TableCell::Text(p.schema + " v" + std::to_string(p.schema_version)),
                       TableCell::Text(p.method), TableCell::Text(p.sha256),
                       TableCell::Text(Or(p.provenance.vibiso_version, "unknown")),
@@ -51,11 +56,13 @@ void ProvenanceSection(const std::vector<InputProvenance>& inputs, const ReportC
   }
   if (!t.rows.empty()) b.Add(std::move(t));
   for (const InputProvenance& p : inputs) {
-    b.Heading(p.path, 3);
+    b.Heading(b.Path(p.path), 3);
     b.Code(Or(p.provenance.command_line, "(no command line recorded)"));
     std::vector<std::string> items;
     for (const auto& i : p.provenance.inputs)
-      items.push_back("input " + i.path + "  sha256 " + i.sha256);
+      items.push_back("input " +
+                      (std::filesystem::path(i.path).is_absolute() ? b.Path(i.path) : i.path) +
+                      "  sha256 " + i.sha256);
     if (items.empty()) items.push_back("no inputs recorded");
     b.List(items);
   }
@@ -66,11 +73,24 @@ void ProvenanceSection(const std::vector<InputProvenance>& inputs, const ReportC
 
 }  // namespace
 
+std::string ShownPath(const std::string& path, const std::string& report_dir) {
+  namespace fs = std::filesystem;
+  if (report_dir.empty() || path.empty()) return path;
+  std::error_code ec;
+  const fs::path file = fs::absolute(path, ec).lexically_normal();
+  if (ec) return path;
+  const fs::path dir = fs::absolute(report_dir, ec).lexically_normal();
+  if (ec) return path;
+  const fs::path rel = file.lexically_relative(dir);
+  return rel.empty() ? path : rel.generic_string();
+}
+
 ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOptions& q) {
   const int replays = static_cast<int>(in.runs.size());
   int detailed = 0;
   for (const Run& r : in.runs) detailed += r.in.series.has_value();
   Builder b;
+  b.report_dir = q.report_dir;
   b.doc.title = q.title.empty() ? "vibiso report" : q.title;
   b.doc.generated = "Generated " + q.created_utc + " by vibiso " + kVersion + " from " +
                     std::to_string(in.provenance.size()) + " input file(s).";
@@ -78,13 +98,15 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
     b.Heading("Overview");
     std::vector<std::string> items;
     for (const Run& r : in.runs)
-      items.push_back("run " + r.name + ": " + r.in.file.path + " (replay, method " +
+      items.push_back("run " + r.name + ": " + b.Path(r.in.file.path) + " (replay, method " +
                       r.in.file.method + ", status " + r.in.status + ", attenuation " +
                       ShortNumber(Get(r.in.metrics, "attenuation_db"), 4) + " dB)");
     for (const auto& [name, m] : in.models)
-      items.push_back("model " + name + ": " + m.file.path + " (method " + m.file.method + ")");
+      items.push_back("model " + name + ": " + b.Path(m.file.path) + " (method " + m.file.method +
+                      ")");
     for (const auto& [name, f] : in.designs)
-      items.push_back("design " + name + ": " + f.file.path + " (method " + f.file.method + ")");
+      items.push_back("design " + name + ": " + b.Path(f.file.path) + " (method " + f.file.method +
+                      ")");
     if (q.table1) items.push_back("Table I of Hampton et al. 1992 (--table1)");
     b.List(items);
     if (replays > detailed) {
@@ -102,10 +124,13 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
   for (const Run& r : in.runs) {
     if (!r.in.series) continue;
     b.Heading("Run " + r.name);
-    b.Para("File " + r.in.file.path + ": method " + r.in.file.method + ", plant " + r.in.plant +
-           ", status " + r.in.status + ", " + std::to_string(r.in.samples) + " samples at " +
+    // The plant string says what it is ("true plant (log.h5 /truth/plant)", "identified
+    // (okid, model.h5)"): it follows a colon, not the word "plant" again.
+    b.Para("File " + b.Path(r.in.file.path) + ": method " + r.in.file.method + ", status " +
+           r.in.status + ", " + std::to_string(r.in.samples) + " samples at " +
            ShortNumber(r.in.fs, 6) + " Hz (" +
-           ShortNumber(static_cast<double>(r.in.samples) / r.in.fs, 4) + " s).");
+           ShortNumber(static_cast<double>(r.in.samples) / r.in.fs, 4) +
+           " s); plant in the loop: " + Or(r.in.plant, "not recorded") + ".");
     if (!r.in.controller.empty()) b.Code(r.in.controller);
     std::vector<std::string> notes;
     for (const std::string& n : r.in.notes) notes.push_back("note: " + n);

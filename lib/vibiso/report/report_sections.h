@@ -52,7 +52,14 @@ struct ReportContentOptions {
   int max_run_figures = 6;   // as ReportRequest (for the overview's note)
   int max_points = 4000;     // points per plotted time history, >= 16
   int max_psd_sensors = 6;   // PSD figures per run
+  // The report's folder: input paths are shown relative to it ("../demo-work/model.h5"), so
+  // the report names its files the same wherever it is copied with them; "" = as given.
+  std::string report_dir;
 };
+
+// `path` as the report shows it: relative to `report_dir` when both can be made absolute,
+// else as given.
+std::string ShownPath(const std::string& path, const std::string& report_dir);
 
 struct ReportContent {
   ReportDocument doc;

@@ -84,6 +84,7 @@ inline std::vector<double> Indices(Eigen::Index n, double first = 0.0) {
 
 // Collects blocks, figures and tables in report order.
 struct Builder {
+  std::string report_dir;  // ReportContentOptions::report_dir
   ReportDocument doc;
   std::vector<Figure> figures;
   std::vector<Table> tables;
@@ -115,6 +116,8 @@ struct Builder {
     b.text = text;
     doc.blocks.push_back(std::move(b));
   }
+  // An input's path as the report shows it (ShownPath).
+  std::string Path(const std::string& path) const { return ShownPath(path, report_dir); }
   // Names are file stems: a clash (an input called like another's figure) gets a suffix.
   std::string Fresh(const std::string& name) {
     std::string n = name;

@@ -95,18 +95,13 @@ double ActuatorLimitOfScenario(const LogTruth& truth) {
 
 // The loop's options: the actuator limits (--saturation, else the simulated plant's limit;
 // --rate-limit) for m actuators, snapshots, divergence test and adaptation start.
-ClosedLoopOptions LoopOptions(const ReplayRequest& q, const Log& log, Eigen::Index m,
-                              std::vector<std::string>* notes) {
+ClosedLoopOptions LoopOptions(const ReplayRequest& q, const Log& log, Eigen::Index m) {
   ClosedLoopOptions lo;
   if (q.saturation) {
     lo.limits.saturation = ParsePerChannel(*q.saturation, m, "--saturation", true, false);
   } else {
     const double limit = log.truth ? ActuatorLimitOfScenario(*log.truth) : 0.0;
     lo.limits.saturation = Eigen::VectorXd::Constant(m, limit);
-    if (limit > 0) {
-      notes->push_back("actuators saturate at +-" + ShortNumber(limit) +
-                       " (the simulated plant's actuator limit; --saturation to change)");
-    }
   }
   if (q.rate_limit) lo.limits.rate = ParsePerChannel(*q.rate_limit, m, "--rate-limit", true, false);
   lo.snapshot_interval_s = q.snapshot_interval_s;
@@ -441,7 +436,7 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   std::tie(ao.band_lo_hz, ao.band_hi_hz) = ChooseBand(q, log, recorded_u, y0, fs, in, &s.notes);
 
   // Actuator limits.
-  const ClosedLoopOptions lo = LoopOptions(q, log, m, &s.notes);
+  const ClosedLoopOptions lo = LoopOptions(q, log, m);
   s.saturation = lo.limits.saturation;
   s.rate_limit = lo.limits.rate;
 
@@ -471,6 +466,25 @@ ReplaySummary RunReplay(const ReplayRequest& q) {
   s.controller = controller->Describe();
 
   const ClosedLoopResult loop = RunClosedLoop(plant, y0, reference, fs, *controller, lo);
+  // A note on the limits only when one was reached: a note on every run ("actuators saturate
+  // at +-10") reads as a warning the run does not deserve. The largest fraction is named.
+  if (loop.saturated_fraction.size() > 0 && loop.saturated_fraction.maxCoeff() > 0) {
+    Eigen::Index worst = 0;
+    const double fraction = loop.saturated_fraction.maxCoeff(&worst);
+    const double limit = worst < lo.limits.saturation.size() ? lo.limits.saturation(worst) : 0.0;
+    const std::string name = static_cast<std::size_t>(worst) < design.actuator_names.size()
+                                 ? design.actuator_names[static_cast<std::size_t>(worst)]
+                                 : "u" + std::to_string(worst + 1);
+    const std::string source = q.saturation ? std::string("--saturation")
+                                            : std::string(
+                                                  "the simulated plant's actuator limit; "
+                                                  "--saturation to change");
+    s.notes.push_back("actuator " + name + " was limited in " + ShortNumber(100.0 * fraction, 3) +
+                      " % of the samples, the largest saturated fraction (" +
+                      (limit > 0 ? "limit +-" + ShortNumber(limit) + ": " + source
+                                 : std::string("--rate-limit")) +
+                      ")");
+  }
   s.status = loop.diverged ? "diverged" : "ok";
   s.divergence = loop.divergence;
   s.diverged_at_s = loop.diverged_at_s;

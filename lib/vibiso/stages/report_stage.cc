@@ -218,6 +218,7 @@ ReportSummary RunReport(const ReportRequest& q) {
   co.max_run_figures = q.max_run_figures;
   co.max_points = q.max_points;
   co.max_psd_sensors = q.max_psd_sensors;
+  co.report_dir = out;
   const ReportContent b = BuildReportContent(in, co);
 
   // Write everything into the temporary folder, then swap it into place.
