@@ -2,6 +2,11 @@
 # Installs the Debian 12 packages vibiso builds, tests and benchmarks with.
 # Called by `make demo`, `make test` and .ci/run; does nothing when all are present.
 # Uses sudo only when not root. Set VIBISO_SKIP_DEPS=1 to skip entirely.
+# Options (any combination):
+#   --peers    also the peer tools of the cross-checks (SciPy, Octave with its control package)
+#   --browser  also chromium and poppler-utils, for the report's headless-browser test
+#              (tests/cli/browser_test.sh: screenshots, overflow check, print to PDF); without
+#              them that test is skipped
 set -euo pipefail
 [[ "${VIBISO_SKIP_DEPS:-0}" == 1 ]] && exit 0
 
@@ -12,9 +17,13 @@ packages=(
   libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
   python3 python3-numpy python3-h5py time gnuplot-nox ccache clang libclang-rt-14-dev
 )
-if [[ "${1:-}" == "--peers" ]]; then
-  packages+=(python3-scipy octave octave-control)
-fi
+for option in "$@"; do
+  case "$option" in
+    --peers) packages+=(python3-scipy octave octave-control) ;;
+    --browser) packages+=(chromium poppler-utils) ;;
+    *) echo "install-deps: unknown option $option (expected --peers or --browser)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -29,3 +29,15 @@ add_test(NAME cli_damaged_files
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_files_test.py $<TARGET_FILE:vibiso>
           ${PROJECT_SOURCE_DIR} --copies ${damaged_copies})
 set_tests_properties(cli_damaged_files PROPERTIES TIMEOUT 1500 COST 100)
+
+# The report's page in headless Chromium (issue 19): the demo and one study per paper, each
+# screenshot at 1280 and 400 px, checked for overflow at 400 px, printed to PDF and read back
+# with pdftotext, and the demo page's weight budget. Exit 77 = skipped (no chromium, pdftotext
+# or gnuplot: scripts/install-deps.sh --browser). Release tree only: it checks the page, which
+# the sanitizers do not change, and takes about two minutes.
+if(NOT VIBISO_SANITIZE)
+  add_test(NAME cli_browser
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:vibiso>
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_browser PROPERTIES TIMEOUT 600 COST 60 SKIP_RETURN_CODE 77)
+endif()

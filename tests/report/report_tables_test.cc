@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -156,7 +157,7 @@ TEST(Booktabs, LeavesOutCsvOnlyAndNonTexColumnsAndKeepsThemInCsv) {
 // What the demo-sized comparison with several tones has: more columns than a paper column
 // takes at \small. The TeX is split into parts that each fit, each repeating the run column.
 TEST(Booktabs, SplitsAWideTableIntoPartsThatFitAPaperColumn) {
-  Table t = Attenuations(3, 5);
+  Table t = Attenuations(3, 4);  // 7 columns beside the run: 3 + 2 + 2, not 3 + 3 + 1
   t.notes = {"Status: every run ok."};
   ASSERT_GT(TexWidthPt(t, TexColumns(t)), TexColumnWidthPt()) << "the sample must be too wide";
   const std::string tex = ToBooktabs(t);
@@ -164,9 +165,21 @@ TEST(Booktabs, SplitsAWideTableIntoPartsThatFitAPaperColumn) {
   EXPECT_EQ(Count(tex, "\\begin{tabular}"), Count(tex, "\\end{tabular}"));
   // Every run name once per part, every other TeX column's header exactly once.
   EXPECT_EQ(Count(tex, "replay-run0"), Count(tex, "\\begin{tabular}"));
-  for (int k = 0; k < 5; ++k) EXPECT_EQ(Count(tex, "tone " + std::to_string(100 + k)), 1) << tex;
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(Count(tex, "tone " + std::to_string(100 + k)), 1) << tex;
   EXPECT_EQ(Count(tex, "saturated"), 1);
   EXPECT_NE(tex.find("{\\footnotesize Status: every run ok.\\par}"), std::string::npos) << tex;
+  // The columns shared out evenly: no part holds more than one column more than another.
+  std::vector<int> sizes;
+  for (std::size_t at = tex.find("\\begin{tabular}{"); at != std::string::npos;
+       at = tex.find("\\begin{tabular}{", at + 1)) {
+    const std::string spec = tex.substr(at, tex.find("}\n", at) - at);
+    sizes.push_back(Count(spec, " r") + Count(spec, "{r"));
+  }
+  ASSERT_FALSE(sizes.empty());
+  EXPECT_LE(
+      *std::max_element(sizes.begin(), sizes.end()) - *std::min_element(sizes.begin(), sizes.end()),
+      1)
+      << tex;
 }
 
 TEST(Booktabs, EstimatesEveryPartWithinThePaperColumn) {

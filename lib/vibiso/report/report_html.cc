@@ -18,7 +18,8 @@ namespace {
 //   the screen scrolls inside its own box; command lines wrap;
 // - narrow screens (phones): less padding, the contents list in one column;
 // - print: no navigation, no table or figure split across pages, table headers repeated on
-//   every page, code wrapped instead of clipped, links' files not spelled out.
+//   every page, code wrapped instead of clipped, the file links left out, figures two abreast
+//   at about a paper column's width each.
 constexpr const char* kCss = R"css(
 html { -webkit-text-size-adjust: 100%; text-size-adjust: 100%; }
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; color: #222;
@@ -37,8 +38,7 @@ figure svg, figure img { width: 100%; min-width: 360px; max-width: 100%; height:
 figcaption { font-size: 0.92em; color: #333; max-width: 760px; }
 table { border-collapse: collapse; margin: 0.6em 0 0.3em; font-size: 0.88em;
         overflow-wrap: normal; }
-caption { caption-side: top; text-align: left; font-size: 0.95em; padding-bottom: 0.3em;
-          overflow-wrap: anywhere; }
+p.table-caption { font-size: 0.95em; margin: 1.2em 0 0.3em; }
 thead th { border-top: 2px solid #222; border-bottom: 1px solid #222; vertical-align: bottom; }
 tbody tr:last-child td { border-bottom: 2px solid #222; }
 th, td { padding: 0.2em 0.6em; text-align: left; vertical-align: top; }
@@ -61,13 +61,17 @@ code { font-size: 0.9em; overflow-wrap: anywhere; }
   nav, p.files, span.files { display: none; }
   h2 { margin-top: 1.2em; }
   figure, table, pre, tr, div.table-block { break-inside: avoid; page-break-inside: avoid; }
-  figure svg, figure img { width: auto; max-width: 100%; min-width: 0; max-height: 11cm;
-                           margin: 0 auto; }
+  p.table-caption { break-after: avoid; page-break-after: avoid; }
+  /* Figures two abreast, each about a paper column wide (8.9 cm), as in a two-column paper. */
+  /* 2 x 48 % + margins + the space between two inline blocks < 100 %. */
+  figure { display: inline-block; vertical-align: top; width: 48%; margin: 0.5em 0.5%; }
+  figure svg, figure img { width: 100%; max-width: 100%; min-width: 0; }
+  figcaption { font-size: 8pt; }
   div.scroll, div.figure-box { overflow: visible; }
   table { font-size: 8pt; width: 100%; }
   thead { display: table-header-group; }
   td.num, th.num { white-space: normal; }
-  th, td { padding: 0.1em 0.35em; overflow-wrap: anywhere; }
+  th, td { padding: 0.1em 0.35em; }
   pre { white-space: pre-wrap; overflow: visible; background: none; border: 1px solid #ccc; }
   a { color: inherit; text-decoration: none; }
 }
@@ -90,9 +94,12 @@ void HtmlTable(const Table& t, int number, std::ostringstream& s) {
     return std::any_of(t.rows.begin(), t.rows.end(),
                        [c](const std::vector<TableCell>& r) { return r[c].is_number; });
   };
-  s << "<div class=\"table-block\"><div class=\"scroll\"><table id=\"table-" << t.name
-    << "\">\n<caption>Table " << number << ". " << HtmlEscape(t.caption)
-    << "</caption>\n<thead><tr>";
+  // The caption sits above the scrolling box, not in it: a <caption> is as wide as its table,
+  // so on a phone it would scroll out of view with the table's right half.
+  s << "<div class=\"table-block\"><p class=\"table-caption\" id=\"caption-" << t.name
+    << "\">Table " << number << ". " << HtmlEscape(t.caption)
+    << "</p>\n<div class=\"scroll\"><table id=\"table-" << t.name << "\" aria-labelledby=\"caption-"
+    << t.name << "\">\n<thead><tr>";
   for (std::size_t c : cols)
     s << (numeric(c) ? "<th class=\"num\">" : "<th>") << HtmlEscape(ColumnTitle(t.columns[c]))
       << "</th>";

@@ -130,7 +130,7 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
            r.in.status + ", " + std::to_string(r.in.samples) + " samples at " +
            ShortNumber(r.in.fs, 6) + " Hz (" +
            ShortNumber(static_cast<double>(r.in.samples) / r.in.fs, 4) +
-           " s); plant in the loop: " + Or(r.in.plant, "not recorded") + ".");
+           " s); plant in the loop: " + b.Paths(Or(r.in.plant, "not recorded")) + ".");
     if (!r.in.controller.empty()) b.Code(r.in.controller);
     std::vector<std::string> notes;
     for (const std::string& n : r.in.notes) notes.push_back("note: " + n);

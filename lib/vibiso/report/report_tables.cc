@@ -286,6 +286,21 @@ std::string ToBooktabs(const Table& t) {
     }
   }
   parts.push_back(part);
+  // The same number of parts with the columns shared out evenly, when each still fits: three
+  // parts of 3, 2 and 2 columns rather than 3, 3 and 1.
+  if (parts.size() > 1) {
+    const std::size_t data = shown.size() - keys, n = parts.size();
+    std::vector<std::vector<std::size_t>> even;
+    bool fits = true;
+    for (std::size_t p = 0, next = keys; p < n; ++p) {
+      std::vector<std::size_t> e(shown.begin(), shown.begin() + static_cast<std::ptrdiff_t>(keys));
+      const std::size_t count = data / n + (p < data % n ? 1 : 0);
+      for (std::size_t k = 0; k < count; ++k) e.push_back(shown[next++]);
+      fits = fits && (e.size() == keys + 1 || TexWidthPt(t, e) <= TexColumnWidthPt());
+      even.push_back(std::move(e));
+    }
+    if (fits) parts = std::move(even);
+  }
   std::vector<std::vector<std::string>> cells(t.columns.size());
   for (std::size_t c : shown) cells[c] = TexColumnCells(t, c);
   for (std::size_t p = 0; p < parts.size(); ++p) {

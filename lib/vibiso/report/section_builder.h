@@ -118,6 +118,28 @@ struct Builder {
   }
   // An input's path as the report shows it (ShownPath).
   std::string Path(const std::string& path) const { return ShownPath(path, report_dir); }
+  // A sentence with the absolute paths in it (words starting with '/', up to a blank, ')' or
+  // ',') shown as Path shows them: "true plant (/tmp/x/log.h5 /truth/plant)" names the log
+  // relative to the report. A word that is an HDF5 object path inside a file ("/truth/plant",
+  // after another path) is left as it is.
+  std::string Paths(const std::string& text) const {
+    std::string out;
+    bool after_path = false;
+    for (std::size_t i = 0; i < text.size();) {
+      const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '(';
+      if (text[i] == '/' && word_start && !after_path) {
+        const std::size_t end = text.find_first_of(" ),", i);
+        const std::size_t n = (end == std::string::npos ? text.size() : end) - i;
+        out += Path(text.substr(i, n));
+        i += n;
+        after_path = true;
+        continue;
+      }
+      if (text[i] == ')' || text[i] == ',') after_path = false;
+      out += text[i++];
+    }
+    return out;
+  }
   // Names are file stems: a clash (an input called like another's figure) gets a suffix.
   std::string Fresh(const std::string& name) {
     std::string n = name;
