@@ -101,6 +101,22 @@ with h5py.File(sys.argv[1], "r") as f:
 PYEOF
 expect_exit 0 "info describes a replay file" -- "$VIBISO" info "$WORK/rep_basis.h5"
 grep -q "vibiso.replay" "$WORK/out" && pass || fail "info does not name the replay schema: $(head -c 300 "$WORK/out")"
+# The actuator limit is a note only when it was reached, with the saturated fraction.
+expect_exit 0 "replay sincos with a limit it reaches" -- "$VIBISO" --json replay \
+  --model "$WORK/model.h5" --ff "$WORK/sincos.h5" --log "$WORK/log.h5" --saturation 0.05 \
+  -o "$WORK/rep_sat.h5"
+cp "$WORK/out" "$WORK/rep_sat.json"
+expect_exit 0 "a limit note only when a limit was reached" -- $PY - "$WORK" <<'PYEOF'
+import json, sys
+quiet = json.load(open(f"{sys.argv[1]}/rep_sincos.json"))
+assert max(a["saturated_fraction"] for a in quiet["actuators"].values()) == 0, quiet["actuators"]
+assert not any("limit" in n for n in quiet["notes"]), quiet["notes"]
+sat = json.load(open(f"{sys.argv[1]}/rep_sat.json"))
+worst = max(a["saturated_fraction"] for a in sat["actuators"].values())
+assert worst > 0, sat["actuators"]
+notes = [n for n in sat["notes"] if "was limited in" in n]
+assert len(notes) == 1 and ("%.3g %%" % (100 * worst)) in notes[0], (notes, worst)
+PYEOF
 expect_exit 0 "replay --quiet prints nothing" -- "$VIBISO" -q replay --model "$WORK/model.h5" \
   --ff "$WORK/sincos.h5" --log "$WORK/log.h5" --window 2:6 --eval-window early=0:1 -o "$WORK/rep_q.h5"
 [[ ! -s "$WORK/err" && ! -s "$WORK/out" ]] && pass || fail "--quiet replay printed something"
