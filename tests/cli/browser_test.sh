@@ -32,7 +32,7 @@ done
 DEMO_HTML_BUDGET=500000
 # Printed pages per study: the demo printed 24 pages before the print stylesheet; the
 # budgets leave room for a figure more, not for a page per table again.
-declare -A PAGE_BUDGET=([demo]=15 [five-tones]=26 [naval]=21 [hampton]=13)
+declare -A PAGE_BUDGET=([demo]=15 [five-tones]=23 [naval]=19 [hampton]=13)
 
 browser() {
   # A fresh profile per call: no state shared between runs or with a user's browser.

@@ -42,7 +42,9 @@ p.table-caption { font-size: 0.95em; margin: 1.2em 0 0.3em; }
 thead th { border-top: 2px solid #222; border-bottom: 1px solid #222; vertical-align: bottom; }
 tbody tr:last-child td { border-bottom: 2px solid #222; }
 th, td { padding: 0.2em 0.6em; text-align: left; vertical-align: top; }
-td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+/* Numbers and the row's name (the first column: a run, a sensor) keep one line; headers wrap. */
+td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; }
+td.num, tbody td:first-child { white-space: nowrap; }
 td.long { overflow-wrap: anywhere; word-break: break-all; min-width: 12ch; }
 div.scroll { overflow-x: auto; max-width: 100%; }
 p.files, p.table-note { font-size: 0.85em; color: #555; margin-top: 0.1em; }
@@ -70,7 +72,6 @@ code { font-size: 0.9em; overflow-wrap: anywhere; }
   div.scroll, div.figure-box { overflow: visible; }
   table { font-size: 8pt; width: 100%; }
   thead { display: table-header-group; }
-  td.num, th.num { white-space: normal; }
   th, td { padding: 0.1em 0.35em; }
   pre { white-space: pre-wrap; overflow: visible; background: none; border: 1px solid #ccc; }
   a { color: inherit; text-decoration: none; }
