@@ -84,6 +84,7 @@ inline std::vector<double> Indices(Eigen::Index n, double first = 0.0) {
 
 // Collects blocks, figures and tables in report order.
 struct Builder {
+  std::string report_dir;  // ReportContentOptions::report_dir
   ReportDocument doc;
   std::vector<Figure> figures;
   std::vector<Table> tables;
@@ -114,6 +115,30 @@ struct Builder {
     b.kind = ReportBlock::Kind::kCode;
     b.text = text;
     doc.blocks.push_back(std::move(b));
+  }
+  // An input's path as the report shows it (ShownPath).
+  std::string Path(const std::string& path) const { return ShownPath(path, report_dir); }
+  // A sentence with the absolute paths in it (words starting with '/', up to a blank, ')' or
+  // ',') shown as Path shows them: "true plant (/tmp/x/log.h5 /truth/plant)" names the log
+  // relative to the report. A word that is an HDF5 object path inside a file ("/truth/plant",
+  // after another path) is left as it is.
+  std::string Paths(const std::string& text) const {
+    std::string out;
+    bool after_path = false;
+    for (std::size_t i = 0; i < text.size();) {
+      const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '(';
+      if (text[i] == '/' && word_start && !after_path) {
+        const std::size_t end = text.find_first_of(" ),", i);
+        const std::size_t n = (end == std::string::npos ? text.size() : end) - i;
+        out += Path(text.substr(i, n));
+        i += n;
+        after_path = true;
+        continue;
+      }
+      if (text[i] == ')' || text[i] == ',') after_path = false;
+      out += text[i++];
+    }
+    return out;
   }
   // Names are file stems: a clash (an input called like another's figure) gets a suffix.
   std::string Fresh(const std::string& name) {
