@@ -1,6 +1,7 @@
 // vibiso report: a report folder (HTML, Markdown, SVG/PDF figures, CSV/TeX tables) from replay,
 // model and feedforward files.
-//   vibiso report FILE.h5 [FILE.h5 ...] [--title T] [--no-pdf] [--table1] -o DIR
+//   vibiso report FILE.h5 [FILE.h5 ...] [--title T] [--figures summary|all] [--figure-width IN]
+//                 [--font-size PT] [--no-pdf] [--table1] -o DIR
 // Binds flags to ReportRequest and calls RunReport (lib/vibiso/stages/report_stage.h).
 #include <memory>
 #include <string>
@@ -14,11 +15,13 @@ namespace {
 struct ReportFlags {
   ReportRequest request;
   bool no_pdf = false;
+  std::string figures = "summary";
 };
 
 void Run(ReportFlags& f, const GlobalFlags& g) {
   ReportRequest& q = f.request;
   q.pdf = !f.no_pdf;
+  q.figures = FigureSetFromString(f.figures);
   q.command_line = g.command_line;
   q.progress = !g.quiet && !g.json;
   PrintSummary(RunReport(q), g, q.output);
@@ -39,13 +42,24 @@ void RegisterReport(CLI::App& app, GlobalFlags& flags) {
   sub->add_flag("--no-pdf", f->no_pdf, "Write SVG figures only (no PDF)");
   sub->add_flag("--table1", f->request.table1,
                 "Add Table I of Hampton et al. 1992 reproduced beside the paper's values");
+  sub->add_option("--figures", f->figures,
+                  "Which figures: summary (PSD panels and time history per run, model "
+                  "evidence, comparison; about a dozen for four runs) or all (adds RMS "
+                  "envelopes, actuator signals, one figure per model channel pair); default "
+                  "summary");
+  sub->add_option("--figure-width", f->request.gnuplot.width_in,
+                  "Figure width in inches, 1 to 20 (default 3.5 = one paper column; 7.16 spans "
+                  "two)");
+  sub->add_option("--font-size", f->request.gnuplot.font_pt,
+                  "Figure text size in points at that width, 5 to 24 (default 8)");
   sub->add_option("--max-run-figures", f->request.max_run_figures,
                   "Per-run figures and tables for at most this many replay files (default 6); "
                   "the comparison table always has every run");
   sub->add_option("--max-points", f->request.max_points,
-                  "Points per plotted time history after min/max decimation (default 4000)");
+                  "Points per plotted time-history curve after min/max decimation (default "
+                  "1000)");
   sub->add_option("--max-psd-sensors", f->request.max_psd_sensors,
-                  "PSD figures per run for the first N sensors (default 6)");
+                  "PSD panels per run, for the first N sensors (default 12)");
   sub->add_option("-o,--output", f->request.output,
                   "Report folder to write (replaced atomically if it holds an earlier report)")
       ->required();

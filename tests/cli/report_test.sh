@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end test of `vibiso report`: small real inputs made by vibiso itself (a 3 s uqp-120hz
 # log, a clear-box model, sincos / fdcb / adjoint replays, an lqff design), the report folder
-# they give (every linked file exists, every figure inlined as SVG, valid HTML with no external
+# they give (every linked file exists, every figure linked as an SVG <img>, valid HTML with no external
 # URL, the attenuation table equal to the replay files' metrics read by h5py), the many-runs
 # rule, replacing an earlier report, and bad input (documented exit codes, one-line errors, no
 # folder left behind, inputs untouched). Renders the page in a headless chromium when present.
@@ -62,7 +62,7 @@ for name in summary["tables"]:
         if not os.path.exists(os.path.join(root, "tables", name + "." + ext)):
             errors.append("missing table file %s.%s" % (name, ext))
 expected_figures = {"attenuation-per-run", "model-damping", "lqff-bode", "table1",
-                    "run-sincos-time", "run-sincos-envelope", "run-sincos-actuator",
+                    "run-sincos-time", "run-sincos-psd",
                     "run-fdcb-repetitions", "run-adjoint-directions"}
 missing = expected_figures - set(summary["figures"])
 if missing: errors.append("figures missing: %s" % missing)
@@ -86,7 +86,7 @@ class Checker(html.parser.HTMLParser):
     def __init__(self):
         super().__init__(convert_charrefs=True)
         self.stack, self.ids, self.links, self.doctype = [], set(), [], False
-        self.figure, self.inline = None, {}
+        self.figure, self.linked = None, {}
     def handle_decl(self, decl):
         self.doctype = self.doctype or decl.lower() == "doctype html"
     def attrs(self, tag, attrs):
@@ -105,7 +105,9 @@ class Checker(html.parser.HTMLParser):
         self.attrs(tag, attrs)
         a = dict(attrs)
         if tag == "figure": self.figure = a.get("id", "")
-        if tag == "svg" and self.figure: self.inline[self.figure] = True
+        if tag == "img" and self.figure and a.get("src", "").endswith(".svg") and \
+                a.get("width") and a.get("height") and a.get("alt"):
+            self.linked[self.figure] = a["src"]
         if tag not in VOID: self.stack.append((tag, self.getpos()))
     def handle_startendtag(self, tag, attrs):
         self.attrs(tag, attrs)
@@ -127,9 +129,12 @@ if re.search(r"https?:", text): errors.append("index.html mentions http(s):")
 for link in c.links:
     if not os.path.exists(os.path.join(root, link)): errors.append("index.html links missing %s" % link)
 for name in summary["figures"]:
-    if not c.inline.get("figure-" + name): errors.append("figure %s not inlined as <svg>" % name)
-if text.count("<svg") != len(summary["figures"]):
-    errors.append("%d <svg> for %d figures" % (text.count("<svg"), len(summary["figures"])))
+    if c.linked.get("figure-" + name) != "figures/%s.svg" % name:
+        errors.append("figure %s not linked as <img> with size and alt text" % name)
+    svg = open(os.path.join(root, "figures", name + ".svg"), encoding="utf-8").read()
+    if "<title>Gnuplot</title>" in svg: errors.append("figure %s: tooltip 'Gnuplot'" % name)
+    if re.search(r">-?[0-9.]+e[-+]?[0-9]+<", svg): errors.append("figure %s: exponent tick" % name)
+if "<svg" in text: errors.append("index.html inlines <svg>")
 if "CLI test &lt;report&gt;" not in text: errors.append("title not escaped")
 
 md = open(os.path.join(root, "report.md"), encoding="utf-8").read()
@@ -171,6 +176,21 @@ for e in errors: print(e, file=sys.stderr)
 sys.exit(1 if errors else 0)
 PYEOF
 [[ "$(sha256sum "${INPUTS[@]}" log.h5)" == "$before" ]] && pass || fail "the report changed an input"
+
+# --- --figures all: the per-run envelope and actuator figures too ------------------------------
+expect_exit 0 "report --figures all" -- \
+  "$VIBISO" --json report run-sincos.h5 --figures all --figure-width 7.16 --font-size 9 --no-pdf -o all
+cp out all.json
+expect_exit 0 "all figures" -- $PY -c "
+import json
+s = json.load(open('$WORK/all.json'))
+assert {'run-sincos-psd', 'run-sincos-time', 'run-sincos-envelope', 'run-sincos-actuator'} <= set(s['figures']), s['figures']
+svg = open('$WORK/all/figures/run-sincos-psd.svg').read()
+assert 'viewBox=\"0 0 687 ' in svg, svg[:300]  # 7.16 in at 96 px per inch
+"
+expect_exit 2 "report --figures bad" -- "$VIBISO" report run-sincos.h5 --figures some -o bad
+expect_err_line "summary or all" "--figures names the choices"
+expect_no_file bad "no folder for a bad --figures"
 
 # --- SVG only, and replacing an earlier report --------------------------------------------------
 expect_exit 0 "report --no-pdf replaces the earlier report" -- \

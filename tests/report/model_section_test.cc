@@ -59,11 +59,13 @@ const WrittenModel& ClearBoxModel() {
   return model;
 }
 
-ReportContent ContentOf(const ModelInput& in) {
+ReportContent ContentOf(const ModelInput& in, FigureSet set = FigureSet::kAll) {
   ReportInputs inputs;
   inputs.models.push_back({"uqp", in});
   inputs.provenance.push_back(in.file);
-  return BuildReportContent(inputs, {});
+  ReportContentOptions o;
+  o.figure_set = set;
+  return BuildReportContent(inputs, o);
 }
 
 const Figure* FindFigure(const ReportContent& c, const std::string& name) {
@@ -149,6 +151,29 @@ TEST(ModelSection, ShowsFrfCoherenceFreeRunOrdersAndWhiteness) {
   for (const Figure& f : c.figures) EXPECT_NO_THROW(f.Check()) << f.name;
 }
 
+TEST(ModelSection, SummaryDrawsFrfAndFreeRunAsOnePanelPerChannel) {
+  const WrittenModel& w = ClearBoxModel();
+  const ReportContent c = ContentOf(w.input, FigureSet::kSummary);
+  const Figure* frf = FindFigure(c, "uqp-frf");
+  ASSERT_NE(frf, nullptr);
+  const std::size_t pairs =
+      std::min<std::size_t>(4, w.input.output_names.size() * w.input.input_names.size());
+  ASSERT_EQ(frf->panels.size(), pairs);
+  EXPECT_EQ(frf->panels[0].title, w.input.output_names[0] + "<-" + w.input.input_names[0]);
+  EXPECT_TRUE(frf->series.empty());
+  // Thinned for a log axis: fewer points than bins, the first bin above 0 Hz kept.
+  EXPECT_LT(frf->panels[0].series[0].x.size(),
+            static_cast<std::size_t>(w.file.evidence->frf->frequency_hz.size()));
+  EXPECT_GT(frf->panels[0].series[0].x.front(), 0.0);
+  const Figure* run = FindFigure(c, "uqp-free-run");
+  ASSERT_NE(run, nullptr);
+  EXPECT_EQ(run->panels.size(), std::min<std::size_t>(4, w.input.output_names.size()));
+  for (const Figure& f : c.figures) {
+    EXPECT_EQ(f.name.find("uqp-frf-"), std::string::npos) << f.name;
+    EXPECT_NO_THROW(f.Check()) << f.name;
+  }
+}
+
 TEST(ModelSection, AFileWithoutEvidenceKeepsTheModesAlone) {
   ModelInput in = ClearBoxModel().input;
   in.evidence.reset();
@@ -177,7 +202,7 @@ TEST(ModelSection, SaysWhyWhenTheMeasuredFrfIsUndefined) {
 
 TEST(ModelSection, GnuplotDrawsEveryModelFigure) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
-  const ReportContent c = ContentOf(ClearBoxModel().input);
+  const ReportContent c = ContentOf(ClearBoxModel().input, FigureSet::kSummary);
   ScratchDir dir;
   RenderFigures(c.figures, dir.path().string(), dir.path().string(), {});
   for (const Figure& f : c.figures)

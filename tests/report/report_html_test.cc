@@ -80,11 +80,15 @@ ReportDocument Doc() {
   return d;
 }
 
-TEST(RenderHtml, InlinesFiguresAndLinksFiles) {
-  const std::string html = RenderHtml(Doc(), {{"psd", kSvg}}, true);
+TEST(RenderHtml, LinksFiguresInsteadOfInliningThem) {
+  const std::string html = RenderHtml(Doc(), {{"psd", {336, 208}}}, true);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("<title>A &lt;study&gt;</title>"), std::string::npos);
-  EXPECT_EQ(Count(html, "<svg"), 1);
+  EXPECT_EQ(Count(html, "<svg"), 0);
+  EXPECT_NE(html.find("<img src=\"figures/psd.svg\" width=\"336\" height=\"208\" "
+                      "alt=\"PSD of y_1\">"),
+            std::string::npos)
+      << html;
   EXPECT_NE(html.find("href=\"figures/psd.svg\""), std::string::npos);
   EXPECT_NE(html.find("href=\"figures/psd.pdf\""), std::string::npos);
   EXPECT_NE(html.find("href=\"tables/att.csv\""), std::string::npos);
@@ -95,7 +99,7 @@ TEST(RenderHtml, InlinesFiguresAndLinksFiles) {
 }
 
 TEST(RenderHtml, LeavesOutPdfLinksWithoutPdf) {
-  const std::string html = RenderHtml(Doc(), {{"psd", kSvg}}, false);
+  const std::string html = RenderHtml(Doc(), {{"psd", {336, 208}}}, false);
   EXPECT_EQ(html.find(".pdf"), std::string::npos);
 }
 

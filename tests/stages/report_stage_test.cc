@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "report/report_test_util.h"
@@ -310,7 +311,8 @@ TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
   ASSERT_EQ(a["tones"].size(), 1u);
   EXPECT_EQ(std::stod(rows[1][col("tone 50 Hz reduction [dB]")]),
             Rounded6(a["tones"][0]["tone_reduction_db"].get<double>()));
-  EXPECT_EQ(std::stod(rows[1][col("largest actuator RMS [V]")]), Rounded6(a["actuator_rms"].get<double>()));
+  EXPECT_EQ(std::stod(rows[1][col("largest actuator RMS [V]")]),
+            Rounded6(a["actuator_rms"].get<double>()));
   EXPECT_NEAR(std::stod(rows[1][col("largest actuator RMS [V]")]), 1.5 / std::sqrt(2.0), 1e-3);
   // No sensor noise record, so the residual over noise is undefined: null, an empty cell.
   EXPECT_TRUE(a["residual_over_noise_db"].is_null());
@@ -319,16 +321,17 @@ TEST_F(RunReportWithGnuplot, AttenuationTableEqualsTheReplayMetrics) {
   EXPECT_EQ(s.runs_with_figures, 2);
 }
 
-TEST_F(RunReportWithGnuplot, InlinesEveryFigureAndListsEveryFile) {
+TEST_F(RunReportWithGnuplot, LinksEveryFigureAndListsEveryFile) {
   ScratchDir dir;
   WriteFakeReplay(dir.File("a.h5"), 20.0);
   const ReportSummary s = RunReport(Request(dir, {dir.File("a.h5")}));
   const std::string html = Slurp(dir.File("report/index.html"));
-  int svgs = 0;
-  for (std::size_t p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1))
-    ++svgs;
-  EXPECT_EQ(svgs, static_cast<int>(s.figures.size()));
-  EXPECT_GE(s.figures.size(), 4u);  // 2 PSD, time, envelope, actuator
+  // Linked, never inlined: the page carries no SVG of its own.
+  EXPECT_EQ(html.find("<svg"), std::string::npos);
+  for (const std::string& f : s.figures)
+    EXPECT_NE(html.find("<img src=\"figures/" + f + ".svg\" width=\""), std::string::npos) << f;
+  // Summary set: the PSD panels (one figure) and the time history.
+  EXPECT_EQ(s.figures, (std::vector<std::string>{"a-psd", "a-time"}));
   for (const std::string& f : s.files) EXPECT_TRUE(fs::exists(dir.File("report/" + f))) << f;
   for (const std::string& f : s.figures) {
     EXPECT_TRUE(fs::exists(dir.File("report/figures/" + f + ".svg"))) << f;
@@ -339,6 +342,22 @@ TEST_F(RunReportWithGnuplot, InlinesEveryFigureAndListsEveryFile) {
     EXPECT_TRUE(fs::exists(dir.File("report/tables/" + t + ".tex"))) << t;
   }
   EXPECT_TRUE(fs::exists(dir.File("report/report.md")));
+}
+
+TEST_F(RunReportWithGnuplot, AllFiguresAddEnvelopeAndActuator) {
+  ScratchDir dir;
+  WriteFakeReplay(dir.File("a.h5"), 20.0);
+  ReportRequest q = Request(dir, {dir.File("a.h5")});
+  q.figures = FigureSet::kAll;
+  const ReportSummary s = RunReport(q);
+  EXPECT_EQ(s.figures, (std::vector<std::string>{"a-psd", "a-time", "a-envelope", "a-actuator"}));
+  // Each SVG's tooltip is its caption, and no tick is labelled in exponent notation.
+  for (const std::string& f : s.figures) {
+    const std::string svg = Slurp(dir.File("report/figures/" + f + ".svg"));
+    EXPECT_EQ(svg.find("<title>Gnuplot</title>"), std::string::npos) << f;
+    static const std::regex kExponentText(">[-0-9.]+e[-+]?[0-9]+<");
+    EXPECT_FALSE(std::regex_search(svg, kExponentText)) << f;
+  }
 }
 
 TEST_F(RunReportWithGnuplot, ReplacesAnEarlierReport) {

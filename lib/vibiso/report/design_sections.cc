@@ -14,6 +14,12 @@ namespace vibiso::report_internal {
 constexpr std::size_t kMaxFrfPairs = 4;
 constexpr std::size_t kMaxFreeRunOutputs = 4;
 constexpr std::size_t kMaxWhitenessOutputs = 6;
+// Log-frequency buckets per decade of a drawn FRF (ThinLogX), as for the runs' PSDs.
+constexpr int kFrfBucketsPerDecade = 40;
+// The free-run panels of the summary show the start of the validation part, where the
+// waveforms can be compared, with at most this many points per curve.
+constexpr double kFreeRunZoomS = 2.0;
+constexpr Eigen::Index kFreeRunPoints = 1000;
 
 std::string PercentText(double v) { return std::isfinite(v) ? ShortNumber(v, 4) + " %" : "n/a"; }
 
@@ -35,7 +41,10 @@ bool AnyFiniteAbove0Hz(const std::vector<double>& f, const std::vector<double>& 
 }
 
 // Magnitude of one channel pair: measured H1 behind the model's response.
-void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence& e, Builder& b) {
+void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence& e, bool all,
+                Builder& b) {
+  std::vector<Figure> parts;
+  std::vector<std::string> pairs;
   const std::size_t q = in.output_names.size(), m = in.input_names.size();
   const std::vector<double> f = Std(e.frequency_hz);
   std::size_t shown = 0, drawn = 0;
@@ -53,11 +62,17 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
       fg.y = Axis("|H|", unit, true);
       const std::vector<double> measured = Std(e.measured.col(c).cwiseAbs());
       if (!AnyDrawableOnLogLog(f, measured)) continue;
-      fg.series.push_back(Series(f, measured, "measured H1", SeriesStyle::kLine, 5));
+      // Thinned per log-frequency bucket as the report's PSDs (all = every bin, as stored).
+      auto thin = [&](const std::vector<double>& v) {
+        return all ? std::make_pair(f, v) : ThinLogX(f, v, kFrfBucketsPerDecade);
+      };
+      auto [fm, hm] = thin(measured);
+      fg.series.push_back(Series(fm, hm, "measured H1", SeriesStyle::kLine, 5));
       for (std::size_t k = 0; k < e.model.size(); ++k) {
         const std::vector<double> model = Std(e.model[k].col(c).cwiseAbs());
+        auto [fk, hk] = thin(model);
         if (AnyDrawableOnLogLog(f, model))
-          fg.series.push_back(Series(f, model, e.model_names[k],
+          fg.series.push_back(Series(fk, hk, e.model_names[k],
                                      k == 0 ? SeriesStyle::kLine : SeriesStyle::kDashedLine,
                                      static_cast<int>(k == 0 ? 1 : 2)));
       }
@@ -66,9 +81,22 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
                    std::to_string(e.segments) + " segments of " + std::to_string(e.segment_length) +
                    " samples) behind the identified model's response at the same frequencies; "
                    "where they part, read the coherence below.";
-      b.Add(std::move(fg));
+      pairs.push_back(pair);
+      parts.push_back(std::move(fg));
       ++drawn;
     }
+  }
+  if (all) {
+    for (Figure& fg : parts) b.Add(std::move(fg));
+  } else if (!parts.empty()) {
+    b.Add(GridOf(
+        std::move(parts), pairs, name + "-frf", Or(in.file.method, name) + ": frequency responses",
+        "Frequency responses of " + std::to_string(drawn) +
+            " channel pairs (output<-input, one panel each): the measured H1 estimate "
+            "of the estimation part (evidence/frf, Welch, " +
+            std::to_string(e.segments) + " segments of " + std::to_string(e.segment_length) +
+            " samples) behind the identified model's response at the same "
+            "frequencies; where they part, read the coherence below."));
   }
   if (drawn == 0) {
     b.Para(
@@ -101,8 +129,11 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
 }
 
 void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRunEvidence& e,
-                    Builder& b) {
+                    bool all, Builder& b) {
   const std::vector<double> t = Std(e.t_s);
+  std::vector<Figure> parts;
+  std::vector<std::string> outputs;
+  std::string fits;
   for (Eigen::Index c = 0;
        c < e.measured.cols() && static_cast<std::size_t>(c) < kMaxFreeRunOutputs; ++c) {
     const std::size_t ci = static_cast<std::size_t>(c);
@@ -111,12 +142,36 @@ void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRun
     fg.name = name + "-free-run-" + Slug(output);
     fg.title = name + ": free run, " + output;
     fg.x = Axis("Time", "s");
-    fg.y = Axis(output, UnitOr1(ci < in.output_units.size() ? in.output_units[ci] : ""));
-    fg.series.push_back(Series(t, Std(e.measured.col(c)), "measured", SeriesStyle::kLine, 7));
-    const std::vector<double> predicted = Std(e.predicted.col(c));
-    if (std::any_of(predicted.begin(), predicted.end(), [](double v) { return std::isfinite(v); }))
-      fg.series.push_back(Series(t, predicted, "model, free run", SeriesStyle::kLine, 1));
+    const std::string unit = UnitOr1(ci < in.output_units.size() ? in.output_units[ci] : "");
     fg.legend_position = "below";
+    if (all) {
+      fg.y = Axis(output, unit);
+      fg.series.push_back(Series(t, Std(e.measured.col(c)), "measured", SeriesStyle::kLine, 7));
+      const std::vector<double> predicted = Std(e.predicted.col(c));
+      if (std::any_of(predicted.begin(), predicted.end(),
+                      [](double v) { return std::isfinite(v); }))
+        fg.series.push_back(Series(t, predicted, "model, free run", SeriesStyle::kLine, 1));
+    } else {
+      // One quantity on shared axes; the measured curve wide and light under the model's.
+      fg.y = Axis("Output", unit);
+      Eigen::Index len = 0;
+      while (len < e.t_s.size() && e.t_s(len) - e.t_s(0) <= kFreeRunZoomS) ++len;
+      len = std::max<Eigen::Index>(len, std::min<Eigen::Index>(2, e.t_s.size()));
+      auto meas = DecimateMinMax(e.t_s.head(len), e.measured.col(c).head(len), kFreeRunPoints);
+      FigureSeries ms = Series(meas.first, meas.second, "measured", SeriesStyle::kLine, 5);
+      ms.width = 3.0;
+      fg.series.push_back(std::move(ms));
+      if (len >= 2) {
+        fg.x.min = e.t_s(0);
+        fg.x.max = e.t_s(len - 1);
+      }
+      const Eigen::VectorXd pc = e.predicted.col(c).head(len);
+      if (pc.array().isFinite().any()) {
+        auto pred = DecimateMinMax(e.t_s.head(len), pc, kFreeRunPoints);
+        fg.series.push_back(
+            Series(pred.first, pred.second, "model, free run", SeriesStyle::kLine, 1));
+      }
+    }
     const double fit = c < e.fit_pct.size() ? e.fit_pct(c) : kNaN;
     std::string caption = "Measured " + output +
                           " on the validation part and the model's free-run prediction "
@@ -127,8 +182,29 @@ void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRun
                  " (t = " + ShortNumber(static_cast<double>(e.diverged_at) / in.fs, 6) + " s)";
     if (e.stride > 1) caption += "; one sample in " + std::to_string(e.stride) + " stored";
     fg.caption = caption + ".";
-    b.Add(std::move(fg));
+    fits += (fits.empty() ? "" : ", ") + output + " " + PercentText(fit);
+    outputs.push_back(output);
+    parts.push_back(std::move(fg));
   }
+  if (all) {
+    for (Figure& fg : parts) b.Add(std::move(fg));
+    return;
+  }
+  if (parts.empty()) return;
+  std::string caption =
+      "Measured outputs (wide, light) and the model's free-run prediction "
+      "from the inputs alone (evidence/free_run), one panel per output, over "
+      "the first " +
+      ShortNumber(kFreeRunZoomS, 3) +
+      " s of the validation part; fit over the whole part (100 % = exact, "
+      "0 % = no better than the mean): " +
+      fits;
+  if (e.diverged_at >= 0)
+    caption += "; the free run diverged at record sample " + std::to_string(e.diverged_at) +
+               " (t = " + ShortNumber(static_cast<double>(e.diverged_at) / in.fs, 6) + " s)";
+  if (e.stride > 1) caption += "; one sample in " + std::to_string(e.stride) + " stored";
+  b.Add(GridOf(std::move(parts), outputs, name + "-free-run",
+               Or(in.file.method, name) + ": free run on the validation part", caption + "."));
 }
 
 void OrderSelectionItems(const std::string& name, const OrderSelection& sel, Builder& b) {
@@ -206,16 +282,16 @@ void WhitenessFigure(const std::string& name, const ModelInput& in, const Whiten
 }
 
 // What a user needs to judge the model: FRF with coherence, free run, order table, whiteness.
-void ModelEvidenceFigures(const std::string& name, const ModelInput& in, Builder& b) {
+void ModelEvidenceFigures(const std::string& name, const ModelInput& in, bool all, Builder& b) {
   if (in.evidence) {
-    if (in.evidence->frf) FrfFigures(name, in, *in.evidence->frf, b);
-    FreeRunFigures(name, in, in.evidence->free_run, b);
+    if (in.evidence->frf) FrfFigures(name, in, *in.evidence->frf, all, b);
+    FreeRunFigures(name, in, in.evidence->free_run, all, b);
   }
   if (in.order_selection) OrderSelectionItems(name, *in.order_selection, b);
   if (in.evidence) WhitenessFigure(name, in, in.evidence->whiteness, b);
 }
 
-void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
+void ModelSection(const std::string& name, const ModelInput& in, bool all, Builder& b) {
   b.Heading("Identified model " + name);
   std::string text = "File " + in.file.path + ": method " + Or(in.file.method, "?") + ", " +
                      std::to_string(in.output_names.size()) + " outputs, " +
@@ -227,7 +303,7 @@ void ModelSection(const std::string& name, const ModelInput& in, Builder& b) {
   if (std::isfinite(in.suggested_threshold))
     text += " (largest-gap suggestion " + ShortNumber(in.suggested_threshold, 4) + ")";
   b.Para(text + ".");
-  ModelEvidenceFigures(name, in, b);
+  ModelEvidenceFigures(name, in, all, b);
   if (in.modes.empty()) {
     b.Para("This model has no mode list (method " + Or(in.file.method, "?") + ").");
     return;

@@ -1,6 +1,7 @@
 // The report sections of replay files (docs/report.md): the comparison of several runs, and
 // each run's tables and figures.
 #include <algorithm>
+#include <array>
 
 #include "vibiso/dsp/welch.h"
 #include "vibiso/report/section_builder.h"
@@ -39,6 +40,12 @@ double ToneReduction(const json& metrics, const std::string& label) {
   return kNaN;
 }
 
+// How a run is named in figure titles: by its method, which says what was run; the file stem only
+// when the file names no method.
+std::string RunLabel(const Run& run) {
+  return run.in.file.method.empty() ? run.name : run.in.file.method;
+}
+
 std::string ActuatorUnit(const std::vector<Run>& runs) {
   std::set<std::string> units;
   for (const Run& r : runs)
@@ -57,7 +64,7 @@ std::string BandText(const json& m) {
   return ShortNumber(lo, 3) + "-" + ShortNumber(hi, 4);
 }
 
-void Comparison(const std::vector<Run>& runs, Builder& b) {
+void Comparison(const std::vector<Run>& runs, const std::string& study_title, Builder& b) {
   const std::vector<std::string> tones = ToneFrequencies(runs);
   const std::string au = ActuatorUnit(runs);
   Table t;
@@ -106,7 +113,10 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
 
   Figure f;
   f.name = "attenuation-per-run";
-  f.title = "Attenuation per run";
+  // The study's short name (its title up to a colon) fits a column-wide heading.
+  const std::string study = study_title.substr(0, study_title.find(':'));
+  f.title = study.empty() || study.size() > 32 ? std::string("Attenuation per run")
+                                               : study + ": attenuation per run";
   f.x = Axis("Run (row of the attenuation table)", "1");
   f.y = Axis("Reduction", "dB");
   std::vector<double> x = Indices(static_cast<Eigen::Index>(runs.size()), 1.0), att;
@@ -123,8 +133,13 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
   f.x.min = 0.4;
   f.x.max = static_cast<double>(runs.size()) + 0.6;
   if (runs.size() <= 20) {
+    // Runs by method when that tells them apart, else by file stem.
+    std::set<std::string> methods;
+    for (const Run& r : runs) methods.insert(RunLabel(r));
+    const bool by_method = methods.size() == runs.size();
     for (std::size_t i = 0; i < runs.size(); ++i)
-      f.x.tics.push_back({static_cast<double>(i + 1), runs[i].name});
+      f.x.tics.push_back(
+          {static_cast<double>(i + 1), by_method ? RunLabel(runs[i]) : runs[i].name});
     f.x.rotate_tics = runs.size() > 4;
   }
   f.markers.push_back(Horizontal(0.0, ""));
@@ -137,6 +152,64 @@ void Comparison(const std::vector<Run>& runs, Builder& b) {
 
 // ---------------------------------------------------------------------------------------------
 // One run in detail.
+
+// Log-frequency buckets per decade of a PSD curve (ThinLogX): 40 keep a 1 Hz-bin tone line's
+// peak (each bucket keeps its maximum) while cutting the 1000-bin curves of a 2 kHz run to
+// under 200 points, which is what a panel 1.5 in wide resolves.
+constexpr int kPsdBucketsPerDecade = 40;
+
+// The end of the zoomed time panel: past the convergence time (twice it, and a tenth of a
+// second more so a fast convergence still shows some steady state), else the start of the
+// steady window, else a tenth of the record; never past the record.
+double ZoomEnd(double convergence_s, double steady_start_s, double duration_s) {
+  double end = std::isfinite(convergence_s) && convergence_s > 0 ? 2.0 * convergence_s + 0.1
+               : steady_start_s > 0                              ? 1.2 * steady_start_s
+                                                                 : 0.1 * duration_s;
+  return std::clamp(end, std::min(duration_s, 0.05), duration_s);
+}
+
+// "120 Hz", "120 Hz, 240 Hz" or "none" from the tone markers.
+std::string ToneList(const std::vector<MarkerLine>& tones) {
+  std::string out;
+  for (const MarkerLine& t : tones) out += (out.empty() ? "" : ", ") + t.label;
+  return out.empty() ? "none" : out;
+}
+
+// Two panels of one signal pair over time: the first `zoom_end_s` seconds with every sample
+// (decimated only past max_points), and the whole record as its min/max envelope.
+std::vector<FigurePanel> TimePanels(const Eigen::Ref<const Eigen::VectorXd>& a,
+                                    const Eigen::Ref<const Eigen::VectorXd>& b, double fs,
+                                    double zoom_end_s, int max_points, const FigureAxis& y,
+                                    const std::array<std::string, 2>& labels,
+                                    const std::array<int, 2>& colors,
+                                    const std::array<double, 2>& widths) {
+  const Eigen::Index n = a.size();
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1) / fs);
+  const Eigen::Index nz =
+      std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::ceil(zoom_end_s * fs)) + 1, 2, n);
+  std::vector<FigurePanel> out;
+  for (int which = 0; which < 2; ++which) {
+    const Eigen::Index len = which == 0 ? nz : n;
+    FigurePanel p;
+    p.title = which == 0 ? "first " + ShortNumber(zoom_end_s, 3) + " s" : "whole record";
+    p.x = Axis("Time", "s");
+    p.y = y;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Ref<const Eigen::VectorXd>& v = k == 0 ? a : b;
+      auto d = DecimateMinMax(t.head(len), v.head(len), max_points);
+      FigureSeries ser =
+          Series(std::move(d.first), std::move(d.second), labels[k], SeriesStyle::kLine, colors[k]);
+      ser.width = widths[k];
+      p.series.push_back(std::move(ser));
+    }
+    if (which == 0) {
+      p.x.min = 0.0;
+      p.x.max = t(len - 1);
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
 
 Eigen::Index SampleAt(double t, double fs, Eigen::Index n) {
   const double k = std::ceil(t * fs - 1e-9);
@@ -243,70 +316,100 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
   };
   const std::vector<MarkerLine> tone_lines = ToneMarkers(m);
 
-  // PSD before / after per sensor over the steady window.
+  const bool all = q.figure_set == FigureSet::kAll;
+  const std::string who = RunLabel(run);
+
+  // PSD before / after over the steady window: one panel per sensor (small multiples sharing
+  // both axes, so levels compare across sensors), on a log frequency axis from the first bin
+  // to Nyquist with the tone lines marked. Curves are thinned per log-frequency bucket.
   const json& sw = Sub(m, "steady_window");
   double t0 = Get(sw, "start_s"), t1 = Get(sw, "end_s");
   if (!std::isfinite(t0)) t0 = 0.0;
   if (!std::isfinite(t1)) t1 = static_cast<double>(n) / fs;
   const Eigen::Index k0 = SampleAt(t0, fs, n), k1 = std::max(k0, SampleAt(t1, fs, n));
   const Eigen::Index shown = std::min<Eigen::Index>(qn, q.max_psd_sensors);
-  if (k1 - k0 >= 16) {
+  if (k1 - k0 >= 16 && shown > 0) {
+    Figure fig;
+    fig.name = Slug(run.name + "-psd");
+    fig.title = who + ": PSD per sensor";
+    fig.columns = shown > 1 ? 2 : 1;
+    fig.shared_axes = true;
+    std::set<std::string> units;
     for (Eigen::Index i = 0; i < shown; ++i) {
       auto [f, before] = Psd(s.uncontrolled.block(k0, i, k1 - k0, 1), fs);
       auto after = Psd(s.y.block(k0, i, k1 - k0, 1), fs).second;
-      Figure fig;
-      fig.name = Slug(run.name + "-psd-" + sensor_name(i));
-      fig.title = run.name + ": " + sensor_name(i);
-      fig.x = Axis("Frequency", "Hz");
-      fig.x.min = 0.0;
-      fig.x.max = fs / 2;
-      fig.y = Axis("PSD", UnitOr1(sensor_unit(i)) + "^2/Hz", true);
       if (!AnyPositive(before) && !AnyPositive(after)) continue;
-      if (AnyPositive(before))
-        fig.series.push_back(Series(f, before, "uncontrolled", SeriesStyle::kLine, 1));
-      if (AnyPositive(after))
-        fig.series.push_back(Series(f, std::move(after), "controlled", SeriesStyle::kLine, 0));
-      fig.markers = tone_lines;
-      fig.caption = "Power spectral density of sensor " + sensor_name(i) +
-                    " before (uncontrolled) and after control over the steady window " +
-                    ShortNumber(t0, 4) + " to " + ShortNumber(t1, 4) +
-                    " s (Welch, Hann, 50 % overlap); dashed lines mark the disturbance tones of "
-                    "the metrics.";
-      b.Add(std::move(fig));
+      FigurePanel panel;
+      panel.title = sensor_name(i);
+      panel.x = Axis("Frequency", "Hz", true);
+      panel.x.max = fs / 2;
+      panel.x.min = f.size() > 1 ? f[1] : fs / 2 / 100;  // the first bin above 0 Hz
+      panel.y = Axis("PSD", UnitOr1(sensor_unit(i)) + "^2/Hz", true);
+      units.insert(panel.y.unit);
+      auto thin_before = ThinLogX(f, before, kPsdBucketsPerDecade);
+      auto thin_after = ThinLogX(f, after, kPsdBucketsPerDecade);
+      if (AnyPositive(thin_before.second))
+        panel.series.push_back(Series(std::move(thin_before.first), std::move(thin_before.second),
+                                      "uncontrolled", SeriesStyle::kLine, 1));
+      if (AnyPositive(thin_after.second))
+        panel.series.push_back(Series(std::move(thin_after.first), std::move(thin_after.second),
+                                      "controlled", SeriesStyle::kLine, 0));
+      panel.markers = tone_lines;
+      fig.panels.push_back(std::move(panel));
     }
+    // Sensors of different units cannot share a level axis: one column, each its own.
+    if (units.size() > 1) {
+      fig.shared_axes = false;
+      fig.columns = 1;
+    }
+    fig.caption = "Power spectral density of " +
+                  (fig.panels.size() == 1 ? "sensor " + fig.panels[0].title
+                                          : std::to_string(fig.panels.size()) + " sensors") +
+                  " before (uncontrolled) and after control over the steady window " +
+                  ShortNumber(t0, 4) + " to " + ShortNumber(t1, 4) +
+                  " s (Welch, Hann, 50 % overlap), one panel per sensor on common axes; dashed "
+                  "lines mark the disturbance tones of the metrics (" +
+                  ToneList(tone_lines) + ").";
+    if (!fig.panels.empty()) b.Add(std::move(fig));
   }
   if (qn > shown) {
-    b.Para("PSD figures are drawn for the first " + std::to_string(shown) + " of " +
+    b.Para("PSD panels are drawn for the first " + std::to_string(shown) + " of " +
            std::to_string(qn) + " sensors (--max-psd-sensors); the tables cover all of them.");
   }
 
-  // Time history of the sensor with the largest uncontrolled RMS.
+  // Time history of the sensor with the largest uncontrolled RMS: zoomed on the convergence
+  // (where the waveform can be read), above the whole record as its min/max envelope.
+  const double tc = Get(m, "convergence_time_s");
+  const double duration = static_cast<double>(n - 1) / fs;
+  const double zoom_end = ZoomEnd(tc, t0, duration);
   if (qn > 0 && n >= 2) {
     Eigen::Index best = 0;
     for (Eigen::Index i = 1; i < qn; ++i)
       if (s.uncontrolled.col(i).squaredNorm() > s.uncontrolled.col(best).squaredNorm()) best = i;
-    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1) / fs);
-    auto before = DecimateMinMax(t, s.uncontrolled.col(best), q.max_points);
-    auto after = DecimateMinMax(t, s.y.col(best), q.max_points);
+    const std::string unit = UnitOr1(sensor_unit(best));
     Figure fig;
     fig.name = Slug(run.name + "-time");
-    fig.title = run.name + ": " + sensor_name(best);
-    fig.x = Axis("Time", "s");
-    fig.y = Axis(sensor_name(best), UnitOr1(sensor_unit(best)));
-    fig.series.push_back(
-        Series(before.first, before.second, "uncontrolled", SeriesStyle::kLine, 1));
-    fig.series.push_back(Series(after.first, after.second, "controlled", SeriesStyle::kLine, 0));
-    fig.markers.push_back(Vertical(t0, "steady window"));
-    fig.legend_position = "below";
+    fig.title = who + ": " + sensor_name(best);
+    fig.panels = TimePanels(s.uncontrolled.col(best), s.y.col(best), fs, zoom_end, q.max_points,
+                            Axis(sensor_name(best), unit), {"uncontrolled", "controlled"}, {1, 0},
+                            {0.0, 0.0});
+    for (FigurePanel& p : fig.panels) {
+      if (std::isfinite(tc)) p.markers.push_back(Vertical(tc, "converged"));
+      p.markers.push_back(Vertical(t0, "steady"));
+    }
     fig.caption = "Time history of sensor " + sensor_name(best) +
-                  " (the largest uncontrolled RMS), uncontrolled and controlled; long records "
-                  "are drawn as their min/max envelope (at most " +
-                  std::to_string(q.max_points) + " points per curve).";
+                  " (the largest uncontrolled RMS), uncontrolled and controlled: the first " +
+                  ShortNumber(zoom_end, 3) + " s, where control converges" +
+                  (std::isfinite(tc) ? " (at " + ShortNumber(tc, 3) + " s)" : "") +
+                  ", above the whole " + ShortNumber(duration, 3) +
+                  " s record drawn as its min/max envelope (at most " +
+                  std::to_string(q.max_points) +
+                  " points per curve); the steady window starts at " + ShortNumber(t0, 4) + " s.";
     b.Add(std::move(fig));
   }
 
   // The overall RMS envelope: convergence of the error norm over time.
-  if (in.envelope_time_s.size() > 0) {
+  if (all && in.envelope_time_s.size() > 0) {
     std::string unit = in.envelope_unit;
     if (unit.size() > 2 && unit.compare(unit.size() - 2, 2, "^2") == 0)
       unit.resize(unit.size() - 2);
@@ -457,19 +560,14 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
     const std::string au = best < static_cast<Eigen::Index>(in.actuator_units.size())
                                ? UnitOr1(in.actuator_units[static_cast<std::size_t>(best)])
                                : "1";
-    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1) / fs);
-    auto cmd = DecimateMinMax(t, s.u_command.col(best), q.max_points);
-    auto applied = DecimateMinMax(t, s.u.col(best), q.max_points);
     Figure fig;
     fig.name = Slug(run.name + "-actuator");
-    fig.title = run.name + ": " + an;
-    fig.x = Axis("Time", "s");
-    fig.y = Axis(an, au);
-    fig.legend_position = "below";
-    fig.series.push_back(
-        Series(cmd.first, cmd.second, "commanded (u_command)", SeriesStyle::kLine, 1));
-    fig.series.push_back(
-        Series(applied.first, applied.second, "applied (u)", SeriesStyle::kLine, 0));
+    fig.title = who + ": actuator " + an;
+    // The applied signal wide and light underneath, the command thin on top: where no limit
+    // acts they coincide and both stay visible.
+    fig.panels =
+        TimePanels(s.u.col(best), s.u_command.col(best), fs, zoom_end, q.max_points, Axis(an, au),
+                   {"applied (u)", "commanded (u_command)"}, {5, 0}, {3.0, 0.0});
     // 0 = the replay applied no limit.
     const double limit =
         best < in.saturation.size() && in.saturation(best) > 0 ? in.saturation(best) : kNaN;
@@ -477,13 +575,16 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
     // The limit lines are drawn when the commands come within a factor 10 of them; otherwise
     // they would flatten the curves to a line.
     if (std::isfinite(limit) && limit > 0 && peak >= 0.1 * limit) {
-      fig.markers.push_back(Horizontal(limit, "limit +" + ShortNumber(limit, 4) + " " + au));
-      fig.markers.push_back(Horizontal(-limit, "limit -" + ShortNumber(limit, 4) + " " + au));
+      for (FigurePanel& p : fig.panels) {
+        p.markers.push_back(Horizontal(limit, "limit +" + ShortNumber(limit, 4) + " " + au));
+        p.markers.push_back(Horizontal(-limit, "limit -" + ShortNumber(limit, 4) + " " + au));
+      }
     }
     const json& act = Sub(Sub(m, "actuators"), an.c_str());
     fig.caption = "Actuator " + an +
-                  " (the largest commanded peak): as commanded and as applied "
-                  "after the actuator limits; saturated fraction " +
+                  " (the largest commanded peak): as commanded (thin) and as applied after "
+                  "the actuator limits (wide, light), the first " +
+                  ShortNumber(zoom_end, 3) + " s above the whole record; saturated fraction " +
                   ShortNumber(Get(act, "saturated_fraction"), 3) +
                   (std::isfinite(limit)
                        ? ", limit +-" + ShortNumber(limit, 4) + " " + au +
@@ -492,7 +593,7 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
                                   : "")
                        : ", no limit known") +
                   ".";
-    b.Add(std::move(fig));
+    if (all) b.Add(std::move(fig));
 
     Table ta;
     ta.name = run.name + "-actuators";

@@ -20,7 +20,7 @@ h3 { font-size: 1.1em; margin-top: 1.6em; }
 p.meta { color: #666; margin-top: 0; }
 nav ul { columns: 2; padding-left: 1.2em; }
 figure { margin: 1.2em 0; }
-figure svg { max-width: 100%; height: auto; display: block; }
+figure svg, figure img { max-width: 100%; height: auto; display: block; }
 figcaption { font-size: 0.92em; color: #333; max-width: 760px; }
 table { border-collapse: collapse; margin: 0.6em 0 0.3em; font-size: 0.88em; }
 caption { caption-side: top; text-align: left; font-size: 0.95em; padding-bottom: 0.3em; }
@@ -138,7 +138,7 @@ std::string PrepareInlineSvg(const std::string& svg, const std::string& prefix,
   return body;
 }
 
-std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, std::string>& svgs,
+std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, FigureImage>& images,
                        bool pdf) {
   std::ostringstream s;
   s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
@@ -180,9 +180,13 @@ std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, st
       case ReportBlock::Kind::kFigure: {
         ++figure;
         s << "<figure id=\"figure-" << b.figure_name << "\">\n";
-        auto it = svgs.find(b.figure_name);
-        if (it != svgs.end()) {
-          s << PrepareInlineSvg(it->second, b.figure_name, b.figure_caption) << "\n";
+        auto it = images.find(b.figure_name);
+        if (it != images.end()) {
+          // Linked, not inlined: the page stays light and the browser loads figures as it
+          // needs them; width and height reserve the space before the file arrives.
+          s << "<img src=\"figures/" << b.figure_name << ".svg\" width=\"" << it->second.width_px
+            << "\" height=\"" << it->second.height_px << "\" alt=\"" << HtmlEscape(b.figure_caption)
+            << "\">\n";
         }
         s << "<figcaption><strong>Figure " << figure << ".</strong> "
           << HtmlEscape(b.figure_caption) << " <span class=\"files\">(<a href=\"figures/"

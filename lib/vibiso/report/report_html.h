@@ -1,11 +1,13 @@
-// Assembly of the report's two documents from one list of blocks: DIR/index.html (self-contained
-// HTML5: CSS inline, every figure inlined as SVG, no script, no network) and DIR/report.md
-// (Markdown beside it, linking figures/<name>.svg and tables/<name>.csv).
+// Assembly of the report's two documents from one list of blocks: DIR/index.html (HTML5: CSS
+// inline, figures linked as <img src="figures/<name>.svg"> with their size and the caption as
+// alt text, no script, no network) and DIR/report.md (Markdown beside it, linking
+// figures/<name>.svg and tables/<name>.csv). Linking keeps the page light (inlined, the demo's
+// figures made 98 % of a 2 MB page) and lets a browser cache and load each figure on its own.
 //
-// The SVG files gnuplot writes are inlined after PrepareInlineSvg: the XML declaration and
-// DOCTYPE are dropped (not allowed inside HTML) and every id (and every reference to one:
-// href="#id", url(#id)) is prefixed with the figure's name, because gnuplot uses the same ids
-// (gnuplot_canvas, gpPt0, ...) in every file and an HTML document needs them unique.
+// PrepareInlineSvg remains for a caller that wants one figure inside an HTML document: the XML
+// declaration and DOCTYPE are dropped (not allowed inside HTML) and every id (and every
+// reference to one: href="#id", url(#id)) is prefixed with the figure's name, because gnuplot
+// uses the same ids (gnuplot_canvas, gpPt0, ...) in every file and a document needs them unique.
 #pragma once
 
 #include <map>
@@ -53,9 +55,14 @@ std::string HtmlId(const std::string& text);
 std::string PrepareInlineSvg(const std::string& svg, const std::string& id_prefix,
                              const std::string& label);
 
-// The HTML document. `svgs` maps figure names to their SVG file text (as gnuplot wrote it); a
-// figure without one (e.g. --no-svg) is shown as a link to its PDF.
-std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, std::string>& svgs,
+// The displayed size of a figure's SVG (report/gnuplot.h FigureSize, CSS pixels).
+struct FigureImage {
+  int width_px = 0, height_px = 0;
+};
+
+// The HTML document. `images` maps figure names to the size of figures/<name>.svg; a figure
+// without one is shown by its caption and links only.
+std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, FigureImage>& images,
                        bool pdf);
 // The Markdown document; `svg` and `pdf` say which figure files exist.
 std::string RenderMarkdown(const ReportDocument& doc, bool svg, bool pdf);

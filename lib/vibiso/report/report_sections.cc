@@ -66,6 +66,14 @@ void ProvenanceSection(const std::vector<InputProvenance>& inputs, const ReportC
 
 }  // namespace
 
+std::string ToString(FigureSet set) { return set == FigureSet::kAll ? "all" : "summary"; }
+
+FigureSet FigureSetFromString(const std::string& text) {
+  if (text == "summary") return FigureSet::kSummary;
+  if (text == "all") return FigureSet::kAll;
+  throw UsageError("--figures '" + text + "': expected summary or all");
+}
+
 ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOptions& q) {
   const int replays = static_cast<int>(in.runs.size());
   int detailed = 0;
@@ -97,7 +105,7 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
   }
   if (!in.runs.empty()) {
     b.Heading(in.runs.size() == 1 ? "Attenuation" : "Comparison of runs");
-    Comparison(in.runs, b);
+    Comparison(in.runs, q.title, b);
   }
   for (const Run& r : in.runs) {
     if (!r.in.series) continue;
@@ -113,7 +121,7 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
     RunTables(r, b);
     RunFigures(r, q, b);
   }
-  for (const auto& [name, m] : in.models) ModelSection(name, m, b);
+  for (const auto& [name, m] : in.models) ModelSection(name, m, q.figure_set == FigureSet::kAll, b);
   for (const auto& [name, f] : in.designs) FeedforwardSection(name, f, b);
   if (q.table1) Table1Section(b);
   ProvenanceSection(in.provenance, q, b);

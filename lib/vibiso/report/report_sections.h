@@ -44,14 +44,25 @@ struct ReportInputs {
   std::vector<InputProvenance> provenance;  // every input, in command-line order
 };
 
+// Which figures a report draws. kSummary: per run the PSD panels (one figure) and the time
+// history (zoom on convergence above the whole record), per batch run its repetition and
+// direction plots, per model its FRF and free-run panels, coherence, order fit, damping and
+// whiteness, and the comparison of runs: about a dozen for a study of four runs. kAll adds per
+// run the RMS envelope and the actuator signals, and per model one figure per channel pair.
+enum class FigureSet { kSummary, kAll };
+// "summary" / "all"; FromString throws UsageError naming --figures and the choices.
+std::string ToString(FigureSet set);
+FigureSet FigureSetFromString(const std::string& text);
+
 struct ReportContentOptions {
   std::string title;         // "" = "vibiso report"
   std::string command_line;  // the report's own, for the provenance section
   std::string created_utc;   // ISO 8601
   bool table1 = false;       // add Hampton et al. 1992 Table I
   int max_run_figures = 6;   // as ReportRequest (for the overview's note)
-  int max_points = 4000;     // points per plotted time history, >= 16
-  int max_psd_sensors = 6;   // PSD figures per run
+  FigureSet figure_set = FigureSet::kSummary;
+  int max_points = 1000;     // points per plotted time-history curve, >= 16
+  int max_psd_sensors = 12;  // PSD panels per run (the first sensors)
 };
 
 struct ReportContent {

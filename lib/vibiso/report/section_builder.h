@@ -172,13 +172,34 @@ inline bool AnyPositive(const std::vector<double>& v) {
   return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
 }
 
+// Single-panel figures as one grid (small multiples): panel i is parts[i]'s own panel titled
+// panel_titles[i]; the panels share their axes when all of them have the same axis labels
+// (quantity and unit), else each keeps its own (and the grid is one column).
+inline Figure GridOf(std::vector<Figure> parts, const std::vector<std::string>& panel_titles,
+                     std::string name, std::string title, std::string caption) {
+  Figure g;
+  g.name = std::move(name);
+  g.title = std::move(title);
+  g.caption = std::move(caption);
+  bool same = true;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    FigurePanel p = static_cast<FigurePanel&>(parts[i]);
+    p.title = i < panel_titles.size() ? panel_titles[i] : "";
+    same = same && p.x.Label() == parts[0].x.Label() && p.y.Label() == parts[0].y.Label();
+    g.panels.push_back(std::move(p));
+  }
+  g.shared_axes = same;
+  g.columns = same && g.panels.size() > 1 ? 2 : 1;
+  return g;
+}
+
 // Sections (replay_sections.cc): the comparison of several runs, and one run's tables and
 // figures.
-void Comparison(const std::vector<Run>& runs, Builder& b);
+void Comparison(const std::vector<Run>& runs, const std::string& study_title, Builder& b);
 void RunTables(const Run& run, Builder& b);
 void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b);
 // Sections (design_sections.cc): a model file, a feedforward file, Hampton et al.'s Table I.
-void ModelSection(const std::string& name, const ModelInput& in, Builder& b);
+void ModelSection(const std::string& name, const ModelInput& in, bool all_figures, Builder& b);
 void FeedforwardSection(const std::string& name, const FeedforwardInput& in, Builder& b);
 void Table1Section(Builder& b);
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 #include "vibiso/core/progress.h"
 #include "vibiso/core/version.h"
 #include "vibiso/files/atomic_output.h"
@@ -32,14 +33,6 @@ void WriteText(const fs::path& path, const std::string& text) {
   out << text;
   out.close();
   if (!out) throw OutputError(path.string() + ": cannot write");
-}
-
-std::string ReadReportText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (!in && !in.eof()) throw OutputError(path.string() + ": cannot read back");
-  return s.str();
 }
 
 // Unique file stems for the inputs and the things made from them.
@@ -167,6 +160,12 @@ ReportSummary RunReport(const ReportRequest& q) {
   if (q.max_run_figures < 0) throw UsageError("--max-run-figures: expected a count >= 0");
   if (q.max_points < 16) throw UsageError("--max-points: expected at least 16 points per curve");
   if (q.max_psd_sensors < 0) throw UsageError("--max-psd-sensors: expected a count >= 0");
+  if (!(q.gnuplot.width_in >= 1.0 && q.gnuplot.width_in <= 20.0))
+    throw UsageError("--figure-width " + ShortNumber(q.gnuplot.width_in, 4) +
+                     ": expected 1 to 20 inches (3.5 = one paper column, 7.16 = two)");
+  if (!(q.gnuplot.font_pt >= 5.0 && q.gnuplot.font_pt <= 24.0))
+    throw UsageError("--font-size " + ShortNumber(q.gnuplot.font_pt, 4) +
+                     ": expected 5 to 24 points");
   const std::string out = StripSlashes(q.output);
   // What a killed earlier report to the same folder left: its earlier report moved aside
   // (restored when the folder itself is missing, so it is never lost) and its temporary folder.
@@ -218,6 +217,7 @@ ReportSummary RunReport(const ReportRequest& q) {
   co.max_run_figures = q.max_run_figures;
   co.max_points = q.max_points;
   co.max_psd_sensors = q.max_psd_sensors;
+  co.figure_set = q.figures;
   const ReportContent b = BuildReportContent(in, co);
 
   // Write everything into the temporary folder, then swap it into place.
@@ -234,10 +234,12 @@ ReportSummary RunReport(const ReportRequest& q) {
   go.pdf = q.pdf;
   Say(q, "drawing " + std::to_string(b.figures.size()) + " figure(s) with gnuplot");
   RenderFigures(b.figures, (root / "figures").string(), root.string(), go);
-  std::map<std::string, std::string> svgs;
-  for (const Figure& f : b.figures)
-    svgs[f.name] = ReadReportText(root / "figures" / (f.name + ".svg"));
-  WriteText(root / "index.html", RenderHtml(b.doc, svgs, q.pdf));
+  std::map<std::string, FigureImage> images;
+  for (const Figure& f : b.figures) {
+    const FigureSize z = FigureSizeOf(f, go);
+    images[f.name] = {z.WidthPx(), z.HeightPx()};
+  }
+  WriteText(root / "index.html", RenderHtml(b.doc, images, q.pdf));
   WriteText(root / "report.md", RenderMarkdown(b.doc, true, q.pdf));
 
   ReportSummary s;

@@ -3,7 +3,7 @@
 // every figure with one gnuplot process (report/gnuplot.h), and write the report folder
 // atomically (docs/report.md has the layout and where every figure and table comes from):
 //
-//   DIR/index.html     self-contained HTML5 (inline CSS and SVG, no script, no network)
+//   DIR/index.html     HTML5 (inline CSS, figures linked from figures/, no script, no network)
 //   DIR/report.md      the same in Markdown, linking figures/*.svg and tables/*.csv
 //   DIR/figures/       <name>.svg and (unless --no-pdf) <name>.pdf
 //   DIR/tables/        <name>.csv and <name>.tex (booktabs)
@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "vibiso/report/gnuplot.h"
+#include "vibiso/report/report_sections.h"
 
 namespace vibiso {
 
@@ -34,10 +35,14 @@ struct ReportRequest {
   bool pdf = true;                  // --no-pdf clears it: SVG only
   bool table1 = false;              // --table1: Hampton et al. 1992 Table I beside the paper
   int max_run_figures = 6;          // per-run figures for at most this many replays, >= 0
-  int max_points = 4000;            // points per plotted time history, >= 16
-  int max_psd_sensors = 6;          // PSD figures per run (the first sensors), >= 0
-  std::string command_line;         // for the provenance section
-  bool progress = true;             // phase lines on stderr
+  // --figures: the summary set (about a dozen for four runs) or all (report_sections.h).
+  FigureSet figures = FigureSet::kSummary;
+  int max_points = 1000;     // points per plotted time-history curve, >= 16
+  int max_psd_sensors = 12;  // PSD panels per run (the first sensors), >= 0
+  std::string command_line;  // for the provenance section
+  bool progress = true;      // phase lines on stderr
+  // Figure size and text: gnuplot.width_in (--figure-width, 1 to 20 in, default one paper
+  // column, 3.5 in) and gnuplot.font_pt (--font-size, 5 to 24 pt, default 8).
   GnuplotOptions gnuplot;
 };
 
