@@ -130,8 +130,10 @@ AxisScale AxisTicks(double lo, double hi, bool log) {
   AxisScale s;
   if (log) {
     assert(lo > 0.0 && hi >= lo);
-    int d0 = static_cast<int>(std::floor(std::log10(lo) + 1e-9));
-    int d1 = static_cast<int>(std::ceil(std::log10(hi) - 1e-9));
+    // Data within 5 % of a decade (a first bin at 0.98 Hz) do not open a whole empty decade.
+    constexpr double kDecadeSlack = 0.02;  // log10(1.047)
+    int d0 = static_cast<int>(std::floor(std::log10(lo) + kDecadeSlack));
+    int d1 = static_cast<int>(std::ceil(std::log10(hi) - kDecadeSlack));
     if (d1 <= d0) d1 = d0 + 1;
     const int decades = d1 - d0;
     const int every = decades > 12 ? 3 : decades > 6 ? 2 : 1;

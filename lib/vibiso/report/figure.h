@@ -104,7 +104,8 @@ struct Figure : FigurePanel {
 };
 
 // Ticks for an axis holding data in [lo, hi] (lo <= hi, finite; on a log axis lo > 0): the range
-// drawn, which includes the data and ends on ticks, and the ticks with their labels.
+// drawn, which includes the data (but for a thousandth of a step or 5 % of a decade at an end)
+// and ends on ticks, and the ticks with their labels.
 // Linear: 3 to 7 ticks at steps of 1, 2 or 5 x 10^k. Log: the decades (every second or third
 // when there are many), minor ticks left to gnuplot. Labels are EngineeringNumber()s.
 struct AxisScale {

@@ -181,52 +181,67 @@ const std::vector<std::string>& FigurePalette() {
 }
 
 // The legend of a grid: each labelled series of the first panel as a short sample of its line
-// (or a point) followed by its label, in one row centred under the title. Text widths are
-// estimated at 0.55 em per character, Helvetica's average.
-std::string GridLegend(const Figure& f, const FigurePanel& p, const FigureSize& z,
-                       const GnuplotOptions& o) {
-  const double em = o.font_pt / 72.0, sample = 2.2 * em, gap = 0.5 * em, between = 1.6 * em;
-  const std::vector<std::string>& palette = FigurePalette();
-  struct Entry {
-    const FigureSeries* s;
-    int color;
-    double width;
-  };
-  std::vector<Entry> entries;
-  double total = 0.0;
+// (or a point) followed by its label, in rows centred under the title (as many entries per row
+// as fit the figure's width). Text widths are estimated at 0.6 em per character: Helvetica's
+// average is 0.5, the DejaVu Sans a browser may draw instead is wider.
+struct LegendEntry {
+  const FigureSeries* series;
+  int color;
+  double width_in;
+};
+std::vector<std::vector<LegendEntry>> GridLegendRows(const Figure& f, const GnuplotOptions& o) {
+  std::vector<std::vector<LegendEntry>> rows;
+  const std::vector<const FigurePanel*> drawn = f.Drawn();
+  if (f.panels.empty() || !drawn.front()->legend) return rows;
+  const double em = o.font_pt / 72.0, sample = 2.2 * em, gap = 0.5 * em, between = 1.4 * em;
+  const int colors = static_cast<int>(FigurePalette().size());
   int next_color = 0;
-  for (const FigureSeries& ser : p.series) {
+  double used = 0.0;
+  for (const FigureSeries& ser : drawn.front()->series) {
     const int color = ser.color >= 0 ? ser.color : next_color++;
     if (ser.label.empty()) continue;
-    const double w = sample + gap + 0.55 * em * static_cast<double>(ser.label.size());
-    total += (entries.empty() ? 0.0 : between) + w;
-    entries.push_back({&ser, color % static_cast<int>(palette.size()), w});
+    const double w = sample + gap + 0.6 * em * static_cast<double>(ser.label.size());
+    if (rows.empty() || used + between + w > o.width_in - 2 * em) {
+      rows.emplace_back();
+      used = 0.0;
+    } else {
+      used += between;
+    }
+    used += w;
+    rows.back().push_back({&ser, color % colors, w});
   }
-  if (entries.empty()) return "";
-  const double y = z.height_in - (0.35 * em + (f.title.empty() ? 0.0 : 1.5 * em) + 0.7 * em);
-  double x = std::max(0.05, 0.5 * (z.width_in - total));
+  return rows;
+}
+
+std::string GridLegend(const Figure& f, const FigureSize& z, const GnuplotOptions& o) {
+  const double em = o.font_pt / 72.0, sample = 2.2 * em, gap = 0.5 * em, between = 1.4 * em;
+  const std::vector<std::string>& palette = FigurePalette();
   std::ostringstream c;
   int tag = 80;
   auto sx = [&](double in) { return Num(in / z.width_in); };
-  const std::string sy = Num(y / z.height_in);
-  for (const Entry& e : entries) {
-    const std::string rgb = "'" + palette[static_cast<std::size_t>(e.color)] + "'";
-    const bool points =
-        e.s->style == SeriesStyle::kPoints || e.s->style == SeriesStyle::kOpenPoints;
-    if (points) {
-      c << "set label " << tag++ << " '' at screen " << sx(x + 0.5 * sample) << ", screen " << sy
-        << " point pt " << (e.s->style == SeriesStyle::kOpenPoints ? 6 : 7) << " lc rgb " << rgb
-        << "\n";
-    } else {
-      const double lw = 1.2 * (e.s->width > 0 ? e.s->width : 1.0);
-      c << "set arrow " << tag++ << " from screen " << sx(x) << ", screen " << sy << " to screen "
-        << sx(x + sample) << ", screen " << sy << " nohead front lc rgb " << rgb << " lw "
-        << ShortNumber(lw, 3) << (e.s->style == SeriesStyle::kDashedLine ? " dt 2" : " dt 1")
-        << "\n";
+  double y = z.height_in - (0.35 * em + (f.title.empty() ? 0.0 : 1.6 * em) + 0.9 * em);
+  for (const std::vector<LegendEntry>& row : GridLegendRows(f, o)) {
+    double total = 0.0;
+    for (const LegendEntry& e : row) total += (total > 0 ? between : 0.0) + e.width_in;
+    double x = std::max(0.05, 0.5 * (z.width_in - total));
+    const std::string sy = Num(y / z.height_in);
+    for (const LegendEntry& e : row) {
+      const std::string rgb = "'" + palette[static_cast<std::size_t>(e.color)] + "'";
+      const SeriesStyle st = e.series->style;
+      if (st == SeriesStyle::kPoints || st == SeriesStyle::kOpenPoints) {
+        c << "set label " << tag++ << " '' at screen " << sx(x + 0.5 * sample) << ", screen " << sy
+          << " point pt " << (st == SeriesStyle::kOpenPoints ? 6 : 7) << " lc rgb " << rgb << "\n";
+      } else {
+        const double lw = 1.2 * (e.series->width > 0 ? e.series->width : 1.0);
+        c << "set arrow " << tag++ << " from screen " << sx(x) << ", screen " << sy << " to screen "
+          << sx(x + sample) << ", screen " << sy << " nohead front lc rgb " << rgb << " lw "
+          << ShortNumber(lw, 3) << (st == SeriesStyle::kDashedLine ? " dt 2" : " dt 1") << "\n";
+      }
+      c << "set label " << tag++ << " " << Quote(e.series->label) << " at screen "
+        << sx(x + sample + gap) << ", screen " << sy << " left\n";
+      x += e.width_in + between;
     }
-    c << "set label " << tag++ << " " << Quote(e.s->label) << " at screen " << sx(x + sample + gap)
-      << ", screen " << sy << " left\n";
-    x += e.width + between;
+    y -= 1.3 * em;
   }
   return c.str();
 }
@@ -241,14 +256,19 @@ FigureSize FigureSizeOf(const Figure& f, const GnuplotOptions& o) {
     return z;
   }
   const int rows = f.Rows();
-  const bool legend = drawn.front()->legend && !drawn.front()->series.empty();
-  z.top_in = 0.35 * c + (f.title.empty() ? 0.0 : 1.5 * c) + (legend ? 1.4 * c : 0.0);
-  z.bottom_in = 3.1 * c;
-  z.left_in = 5.2 * c;
+  const std::size_t legend_rows = GridLegendRows(f, o).size();
+  // Room is estimated, not measured, and a browser may draw the SVG's text in a wider font
+  // than gnuplot assumed (DejaVu Sans for Helvetica): margins err on the generous side.
+  z.top_in = 0.35 * c + (f.title.empty() ? 0.0 : 1.6 * c) +
+             (legend_rows > 0 ? 0.5 * c + 1.3 * c * static_cast<double>(legend_rows) : 0.0);
+  // gnuplot's svg terminal leaves out an axis label that it reckons falls off the canvas, and
+  // it reckons text wider than the PDF's: own axis labels (not shared) need the wider margins.
+  z.bottom_in = (f.shared_axes ? 3.6 : 5.0) * c;
+  z.left_in = (f.shared_axes ? 5.2 : 7.4) * c;
   z.right_in = 1.0 * c;
   // Shared axes: room for half of two neighbouring tick labels ("1000" beside "1").
-  z.spacing_x_in = f.shared_axes ? 1.8 * c : 5.5 * c;
-  z.spacing_y_in = f.shared_axes ? 1.1 * c : 3.4 * c;
+  z.spacing_x_in = f.shared_axes ? 2.6 * c : 5.5 * c;
+  z.spacing_y_in = f.shared_axes ? 1.3 * c : 4.4 * c;
   const double panel_h =
       o.width_in * (f.panel_aspect > 0 ? f.panel_aspect : (f.shared_axes ? 0.3 : 0.36));
   z.height_in = z.top_in + z.bottom_in + rows * panel_h + (rows - 1) * z.spacing_y_in;
@@ -355,7 +375,7 @@ std::string GnuplotScript(const std::vector<Figure>& figures, const std::string&
         const double cy = (z.bottom_in + 0.5 * (h - z.bottom_in - z.top_in)) / h;
         const double ch = o.font_pt / 72.0;
         c << "set label 97 " << Quote(p.x.Label()) << " at screen " << Num(cx) << ", screen "
-          << Num(0.45 * ch / h) << " center\n";
+          << Num(0.8 * ch / h) << " center\n";
         c << "set label 98 " << Quote(p.y.Label()) << " at screen " << Num(0.75 * ch / w)
           << ", screen " << Num(cy) << " center rotate by 90\n";
       }
@@ -363,7 +383,7 @@ std::string GnuplotScript(const std::vector<Figure>& figures, const std::string&
         // One legend for the grid, in the margin above it and drawn by hand: gnuplot sizes a
         // key to one panel's width and would stack the entries.
         c << "unset key\n";
-        if (pi == 0 && p.legend) c << GridLegend(f, p, z, o);
+        if (pi == 0) c << GridLegend(f, z, o);
       } else if (p.legend && (p.series.size() > 3 || p.legend_position == "below")) {
         // Many entries would hide the curves: the legend goes below the plot.
         c << "set key below horizontal samplen 2 spacing 1 maxrows 3\n";
@@ -385,7 +405,8 @@ std::string GnuplotScript(const std::vector<Figure>& figures, const std::string&
             << Num(m.value) << ", graph 1 nohead back lc rgb '#666666' lw 0.8 dt 2\n";
           if (!m.label.empty() && (!grid || pi == 0)) {
             c << "set label " << tag << " " << Quote(m.label) << " at first " << Num(m.value)
-              << ", graph 0.97 left offset character 0.3,0 textcolor rgb '#444444'\n";
+              << ", graph " << (grid ? "0.72" : "0.97")
+              << " left offset character 0.3,0 textcolor rgb '#444444'\n";
           }
         } else {
           if (p.y.log && !(m.value > 0.0)) continue;

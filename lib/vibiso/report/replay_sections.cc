@@ -143,6 +143,8 @@ void Comparison(const std::vector<Run>& runs, const std::string& study_title, Bu
     f.x.rotate_tics = runs.size() > 4;
   }
   f.markers.push_back(Horizontal(0.0, ""));
+  // Bars start at 0 and the line reductions sit above them: a key inside would cover either.
+  f.legend_position = "below";
   f.caption =
       "Overall attenuation over the steady window (bars) and the line reduction of the "
       "first tones (points) of every run, in the order of the attenuation table; "
@@ -357,6 +359,8 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b) {
       panel.markers = tone_lines;
       fig.panels.push_back(std::move(panel));
     }
+    for (const FigurePanel& p : fig.panels)
+      if (p.title.size() > kHalfColumnTitleChars) fig.columns = 1;
     // Sensors of different units cannot share a level axis: one column, each its own.
     if (units.size() > 1) {
       fig.shared_axes = false;

@@ -172,9 +172,13 @@ inline bool AnyPositive(const std::vector<double>& v) {
   return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
 }
 
+// Characters of a panel title that fit half a column-wide figure at 8 pt.
+inline constexpr std::size_t kHalfColumnTitleChars = 22;
+
 // Single-panel figures as one grid (small multiples): panel i is parts[i]'s own panel titled
 // panel_titles[i]; the panels share their axes when all of them have the same axis labels
 // (quantity and unit), else each keeps its own (and the grid is one column).
+// The grid has two columns when the panels share their axes and the titles are short.
 inline Figure GridOf(std::vector<Figure> parts, const std::vector<std::string>& panel_titles,
                      std::string name, std::string title, std::string caption) {
   Figure g;
@@ -189,7 +193,11 @@ inline Figure GridOf(std::vector<Figure> parts, const std::vector<std::string>& 
     g.panels.push_back(std::move(p));
   }
   g.shared_axes = same;
-  g.columns = same && g.panels.size() > 1 ? 2 : 1;
+  // Two columns of shared panels, unless a panel title would run past half a column's width
+  // at the report's text size (e.g. "strut1_geophone<-strut1_piezo").
+  std::size_t longest = 0;
+  for (const std::string& t : panel_titles) longest = std::max(longest, t.size());
+  g.columns = same && g.panels.size() > 1 && longest <= kHalfColumnTitleChars ? 2 : 1;
   return g;
 }
 
