@@ -133,7 +133,10 @@ TEST(ModelSection, ShowsFrfCoherenceFreeRunOrdersAndWhiteness) {
   const FreeRunEvidence& fr = w.file.evidence->free_run;
   EXPECT_NE(run->caption.find("fit " + ShortNumber(fr.fit_pct(0), 4) + " %"), std::string::npos)
       << run->caption;
-  EXPECT_EQ(run->series[1].y.size(), static_cast<std::size_t>(fr.predicted.rows()));
+  // The whole part as its min/max envelope: at most 1000 points, the extremes kept.
+  EXPECT_LE(run->series[1].y.size(), 1000u);
+  EXPECT_EQ(*std::max_element(run->series[1].y.begin(), run->series[1].y.end()),
+            fr.predicted.col(0).maxCoeff());
 
   const Table* orders = FindTable(c, "uqp-orders");
   ASSERT_NE(orders, nullptr);

@@ -130,7 +130,6 @@ void FrfFigures(const std::string& name, const ModelInput& in, const FrfEvidence
 
 void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRunEvidence& e,
                     bool all, Builder& b) {
-  const std::vector<double> t = Std(e.t_s);
   std::vector<Figure> parts;
   std::vector<std::string> outputs;
   std::string fits;
@@ -145,12 +144,15 @@ void FreeRunFigures(const std::string& name, const ModelInput& in, const FreeRun
     const std::string unit = UnitOr1(ci < in.output_units.size() ? in.output_units[ci] : "");
     fg.legend_position = "below";
     if (all) {
+      // The whole part, as its min/max envelope.
       fg.y = Axis(output, unit);
-      fg.series.push_back(Series(t, Std(e.measured.col(c)), "measured", SeriesStyle::kLine, 7));
-      const std::vector<double> predicted = Std(e.predicted.col(c));
-      if (std::any_of(predicted.begin(), predicted.end(),
-                      [](double v) { return std::isfinite(v); }))
-        fg.series.push_back(Series(t, predicted, "model, free run", SeriesStyle::kLine, 1));
+      auto meas = DecimateMinMax(e.t_s, e.measured.col(c), kFreeRunPoints);
+      fg.series.push_back(Series(meas.first, meas.second, "measured", SeriesStyle::kLine, 7));
+      if (e.predicted.col(c).array().isFinite().any()) {
+        auto pred = DecimateMinMax(e.t_s, e.predicted.col(c), kFreeRunPoints);
+        fg.series.push_back(
+            Series(pred.first, pred.second, "model, free run", SeriesStyle::kLine, 1));
+      }
     } else {
       // One quantity on shared axes; the measured curve wide and light under the model's.
       fg.y = Axis("Output", unit);

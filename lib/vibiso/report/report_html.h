@@ -55,7 +55,8 @@ std::string HtmlId(const std::string& text);
 std::string PrepareInlineSvg(const std::string& svg, const std::string& id_prefix,
                              const std::string& label);
 
-// The displayed size of a figure's SVG (report/gnuplot.h FigureSize, CSS pixels).
+// The size a figure is shown at in the page, in CSS pixels (the stage gives its SVG's size,
+// report/gnuplot.h FigureSize, times 1.25); the stylesheet scales it down on narrow screens.
 struct FigureImage {
   int width_px = 0, height_px = 0;
 };

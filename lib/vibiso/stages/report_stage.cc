@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -234,10 +235,14 @@ ReportSummary RunReport(const ReportRequest& q) {
   go.pdf = q.pdf;
   Say(q, "drawing " + std::to_string(b.figures.size()) + " figure(s) with gnuplot");
   RenderFigures(b.figures, (root / "figures").string(), root.string(), go);
+  // On screen a figure is shown 1.25 times its paper size: its 8 pt text then reads at 0.8 of
+  // the page's body text, as it does beside a paper's 10 pt; narrower screens scale it down.
+  constexpr double kScreenScale = 1.25;
   std::map<std::string, FigureImage> images;
   for (const Figure& f : b.figures) {
     const FigureSize z = FigureSizeOf(f, go);
-    images[f.name] = {z.WidthPx(), z.HeightPx()};
+    images[f.name] = {static_cast<int>(std::lround(kScreenScale * z.WidthPx())),
+                      static_cast<int>(std::lround(kScreenScale * z.HeightPx()))};
   }
   WriteText(root / "index.html", RenderHtml(b.doc, images, q.pdf));
   WriteText(root / "report.md", RenderMarkdown(b.doc, true, q.pdf));
