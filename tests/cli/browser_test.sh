@@ -28,11 +28,15 @@ for tool in "$CHROMIUM" pdftotext pdfinfo gnuplot; do
   fi
 done
 
-# The demo page's budget, bytes: figures linked rather than inlined keep it far below.
+# The demo page's budget, bytes: figures linked rather than inlined keep it far below (48 kB
+# measured; 2.0 MB when 29 SVGs were inlined). The figures the page loads have their own budget
+# (0.8 MB measured, 12 SVGs).
 DEMO_HTML_BUDGET=500000
-# Printed pages per study: the demo printed 24 pages before the print stylesheet; the
-# budgets leave room for a figure more, not for a page per table again.
-declare -A PAGE_BUDGET=([demo]=15 [five-tones]=23 [naval]=19 [hampton]=13)
+DEMO_FIGURES_BUDGET=1500000
+# Printed pages per study: the demo printed 24 pages before the print stylesheet, 12 with it and
+# figures two abreast (five-tones 20, naval 16, hampton 11); the budgets leave room for a figure
+# more, not for a page per table again.
+declare -A PAGE_BUDGET=([demo]=13 [five-tones]=21 [naval]=17 [hampton]=12)
 
 browser() {
   # A fresh profile per call: no state shared between runs or with a user's browser.
@@ -229,5 +233,13 @@ done
 size=$(stat -c %s "$WORK/demo/index.html" 2>/dev/null || echo 0)
 [[ $size -gt 0 && $size -le $DEMO_HTML_BUDGET ]] && pass ||
   fail "demo: index.html is $size bytes, budget $DEMO_HTML_BUDGET (figures linked, not inlined)"
+# Every image the page links, once: what a reader's browser loads.
+figures=0
+while read -r src; do
+  figures=$((figures + $(stat -c %s "$WORK/demo/$src" 2>/dev/null || echo 0)))
+done < <(grep -o '<img [^>]*src="[^"]*"' "$WORK/demo/index.html" | sed 's/.*src="//; s/"$//' | sort -u)
+echo "demo: the page loads $figures bytes of figures" >&2
+[[ $figures -gt 0 && $figures -le $DEMO_FIGURES_BUDGET ]] && pass ||
+  fail "demo: the page's figures are $figures bytes, budget $DEMO_FIGURES_BUDGET"
 
 finish

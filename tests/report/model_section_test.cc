@@ -59,11 +59,13 @@ const WrittenModel& ClearBoxModel() {
   return model;
 }
 
-ReportContent ContentOf(const ModelInput& in) {
+ReportContent ContentOf(const ModelInput& in, FigureSet set = FigureSet::kAll) {
   ReportInputs inputs;
   inputs.models.push_back({"uqp", in});
   inputs.provenance.push_back(in.file);
-  return BuildReportContent(inputs, {});
+  ReportContentOptions o;
+  o.figure_set = set;
+  return BuildReportContent(inputs, o);
 }
 
 const Figure* FindFigure(const ReportContent& c, const std::string& name) {
@@ -131,7 +133,10 @@ TEST(ModelSection, ShowsFrfCoherenceFreeRunOrdersAndWhiteness) {
   const FreeRunEvidence& fr = w.file.evidence->free_run;
   EXPECT_NE(run->caption.find("fit " + ShortNumber(fr.fit_pct(0), 4) + " %"), std::string::npos)
       << run->caption;
-  EXPECT_EQ(run->series[1].y.size(), static_cast<std::size_t>(fr.predicted.rows()));
+  // The whole part as its min/max envelope: at most 1000 points, the extremes kept.
+  EXPECT_LE(run->series[1].y.size(), 1000u);
+  EXPECT_EQ(*std::max_element(run->series[1].y.begin(), run->series[1].y.end()),
+            fr.predicted.col(0).maxCoeff());
 
   const Table* orders = FindTable(c, "uqp-orders");
   ASSERT_NE(orders, nullptr);
@@ -147,6 +152,29 @@ TEST(ModelSection, ShowsFrfCoherenceFreeRunOrdersAndWhiteness) {
             w.input.output_names.size() < 6 ? w.input.output_names.size() : 6u);
   EXPECT_EQ(white->markers[0].value, w.file.evidence->whiteness.band);
   for (const Figure& f : c.figures) EXPECT_NO_THROW(f.Check()) << f.name;
+}
+
+TEST(ModelSection, SummaryDrawsFrfAndFreeRunAsOnePanelPerChannel) {
+  const WrittenModel& w = ClearBoxModel();
+  const ReportContent c = ContentOf(w.input, FigureSet::kSummary);
+  const Figure* frf = FindFigure(c, "uqp-frf");
+  ASSERT_NE(frf, nullptr);
+  const std::size_t pairs =
+      std::min<std::size_t>(4, w.input.output_names.size() * w.input.input_names.size());
+  ASSERT_EQ(frf->panels.size(), pairs);
+  EXPECT_EQ(frf->panels[0].title, w.input.output_names[0] + "<-" + w.input.input_names[0]);
+  EXPECT_TRUE(frf->series.empty());
+  // Thinned for a log axis: fewer points than bins, the first bin above 0 Hz kept.
+  EXPECT_LT(frf->panels[0].series[0].x.size(),
+            static_cast<std::size_t>(w.file.evidence->frf->frequency_hz.size()));
+  EXPECT_GT(frf->panels[0].series[0].x.front(), 0.0);
+  const Figure* run = FindFigure(c, "uqp-free-run");
+  ASSERT_NE(run, nullptr);
+  EXPECT_EQ(run->panels.size(), std::min<std::size_t>(4, w.input.output_names.size()));
+  for (const Figure& f : c.figures) {
+    EXPECT_EQ(f.name.find("uqp-frf-"), std::string::npos) << f.name;
+    EXPECT_NO_THROW(f.Check()) << f.name;
+  }
 }
 
 TEST(ModelSection, AFileWithoutEvidenceKeepsTheModesAlone) {
@@ -177,7 +205,7 @@ TEST(ModelSection, SaysWhyWhenTheMeasuredFrfIsUndefined) {
 
 TEST(ModelSection, GnuplotDrawsEveryModelFigure) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
-  const ReportContent c = ContentOf(ClearBoxModel().input);
+  const ReportContent c = ContentOf(ClearBoxModel().input, FigureSet::kSummary);
   ScratchDir dir;
   RenderFigures(c.figures, dir.path().string(), dir.path().string(), {});
   for (const Figure& f : c.figures)

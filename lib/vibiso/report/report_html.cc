@@ -33,8 +33,7 @@ p.meta { color: #666; margin-top: 0; }
 nav ul { columns: 2; padding-left: 1.2em; }
 figure { margin: 1.2em 0; max-width: 100%; }
 div.figure-box { overflow-x: auto; }
-figure svg, figure img { width: 100%; min-width: 360px; max-width: 100%; height: auto;
-                         display: block; }
+figure svg, figure img { max-width: 100%; height: auto; display: block; }
 figcaption { font-size: 0.92em; color: #333; max-width: 760px; }
 table { border-collapse: collapse; margin: 0.6em 0 0.3em; font-size: 0.88em;
         overflow-wrap: normal; }
@@ -55,7 +54,6 @@ code { font-size: 0.9em; overflow-wrap: anywhere; }
   body { padding: 0.8em 0.8em 3em; }
   nav ul { columns: 1; }
   h1 { font-size: 1.4em; }
-  figure svg, figure img { min-width: 300px; }
 }
 @media print {
   @page { margin: 15mm 14mm; }
@@ -207,7 +205,7 @@ std::string PrepareInlineSvg(const std::string& svg, const std::string& prefix,
   return body;
 }
 
-std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, std::string>& svgs,
+std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, FigureImage>& images,
                        bool pdf) {
   std::ostringstream s;
   s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
@@ -249,9 +247,13 @@ std::string RenderHtml(const ReportDocument& doc, const std::map<std::string, st
       case ReportBlock::Kind::kFigure: {
         ++figure;
         s << "<figure id=\"figure-" << b.figure_name << "\">\n";
-        auto it = svgs.find(b.figure_name);
-        if (it != svgs.end()) {
-          s << PrepareInlineSvg(it->second, b.figure_name, b.figure_caption) << "\n";
+        auto it = images.find(b.figure_name);
+        if (it != images.end()) {
+          // Linked, not inlined: the page stays light and the browser loads figures as it
+          // needs them; width and height reserve the space before the file arrives.
+          s << "<img src=\"figures/" << b.figure_name << ".svg\" width=\"" << it->second.width_px
+            << "\" height=\"" << it->second.height_px << "\" alt=\"" << HtmlEscape(b.figure_caption)
+            << "\">\n";
         }
         s << "<figcaption><strong>Figure " << figure << ".</strong> "
           << HtmlEscape(b.figure_caption) << " <span class=\"files\">(<a href=\"figures/"
