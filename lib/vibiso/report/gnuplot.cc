@@ -265,10 +265,10 @@ FigureSize FigureSizeOf(const Figure& f, const GnuplotOptions& o) {
   // it reckons text wider than the PDF's: own axis labels (not shared) need the wider margins.
   z.bottom_in = (f.shared_axes ? 3.6 : 5.0) * c;
   z.left_in = (f.shared_axes ? 5.2 : 7.4) * c;
-  z.right_in = 1.0 * c;
+  z.right_in = 1.8 * c;  // half of a last tick label ("1000") centred on the right edge
   // Shared axes: room for half of two neighbouring tick labels ("1000" beside "1").
   z.spacing_x_in = f.shared_axes ? 2.6 * c : 5.5 * c;
-  z.spacing_y_in = f.shared_axes ? 1.3 * c : 4.4 * c;
+  z.spacing_y_in = f.shared_axes ? 1.3 * c : 5.6 * c;  // tick labels, the x label, half a tick label
   const double panel_h =
       o.width_in * (f.panel_aspect > 0 ? f.panel_aspect : (f.shared_axes ? 0.3 : 0.36));
   z.height_in = z.top_in + z.bottom_in + rows * panel_h + (rows - 1) * z.spacing_y_in;
