@@ -9,6 +9,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "vibiso/core/error.h"
+#include "vibiso/core/format.h"
 
 namespace vibiso::cli {
 
@@ -50,6 +54,21 @@ Subcommand<F> AddSubcommand(CLI::App& app, const GlobalFlags& global, const std:
   return {sub, f};
 }
 
+// --compression's check, the same in every command writing a log: a deflate level 0..9.
+inline CLI::Validator DeflateLevel() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          size_t used = 0;
+          const int level = std::stoi(text, &used);
+          if (used == text.size() && level >= 0 && level <= 9) return "";
+        } catch (const std::exception&) {
+        }
+        return "expected a deflate level 0 (off) .. 9, got '" + text + "'";
+      },
+      "");
+}
+
 // The flags every subcommand ends with: -q/--quiet (`quiet_help` says what it silences) and
 // --json.
 inline void AddQuietAndJson(
@@ -83,6 +102,59 @@ void SetProvenance(Request& q, const GlobalFlags& flags) {
   q.command_line = flags.command_line;
   q.progress = !flags.quiet;
 }
+
+// Help, errors and "did you mean" (cli_help.cc).
+
+// Help is wrapped to this width when stdout is not a terminal (a pipe, a file, a test).
+constexpr size_t kHelpWidthNotTerminal = 100;
+// The width help is wrapped to: the terminal's (within 60..120 columns), else
+// kHelpWidthNotTerminal.
+size_t HelpWidth();
+// vibiso's help layout: descriptions wrapped to `width` beside a fixed option column, the type
+// and "(required)" after each option's name, and the default, when there is one, once at the
+// end of the description as "[default: X]" (from CLI11's default_str: capture_default_str,
+// default_val or default_str; descriptions do not spell defaults out themselves).
+std::shared_ptr<CLI::FormatterBase> MakeHelpFormatter(size_t width);
+// The help footer of `sub`: its example command lines.
+void SetExamples(CLI::App* sub, const std::vector<std::string>& examples);
+// The name in `names` closest to `word` by edit distance when it is close enough to be a
+// likely typo ("" otherwise).
+std::string ClosestName(const std::string& word, const std::vector<std::string>& names);
+// Throws UsageError unless `word` names a subcommand of `app`, with the closest name as a
+// suggestion ("unknown command 'simulat'; did you mean 'simulate'? (commands: ...)").
+void CheckSubcommandName(const CLI::App& app, const std::string& word);
+// CLI11's parse error as vibiso's one line (the text after "vibiso: usage error: "): the
+// subcommand, and for an unknown option the closest known one.
+std::string UsageErrorMessage(const CLI::ParseError& e, const CLI::App& app);
+
+// A flag's old name, accepted for one release: `old_name` is hidden from help, completion and
+// the man page, and when given prints one warning line on stderr (also under --quiet: it is about
+// the command line, which a script running quietly is the one to fix) and calls `set` with the
+// value, as `new_name` would.
+template <typename T, typename Set>
+CLI::Option* AddDeprecatedName(CLI::App* sub, const std::string& old_name,
+                               const std::string& new_name, Set set) {
+  const std::string command = sub->get_name();
+  return sub
+      ->add_option_function<T>(
+          old_name,
+          [command, old_name, new_name, set](const T& v) {
+            std::fprintf(stderr,
+                         "vibiso: warning: %s %s is deprecated and will be removed in the next "
+                         "release; use %s\n",
+                         command.c_str(), old_name.c_str(), new_name.c_str());
+            set(v);
+          },
+          "Deprecated name of " + new_name)
+      ->group("");
+}
+
+// Hidden generators (cli_generate.cc): `vibiso completion bash|zsh` prints a completion script and
+// `vibiso man` a man page (roff), both from the option lists registered on `app`.
+void RegisterGenerators(CLI::App& app);
+std::string BashCompletion(const CLI::App& app);
+std::string ZshCompletion(const CLI::App& app);
+std::string ManPage(const CLI::App& app);
 
 // Each registers one subcommand on `app`; its callback does the work and may throw vibiso::Error.
 void RegisterSimulate(CLI::App& app, GlobalFlags& flags);

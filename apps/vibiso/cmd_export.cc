@@ -76,6 +76,8 @@ void RegisterExport(CLI::App& app, GlobalFlags& flags) {
   CLI::App* export_app = app.add_subcommand(
       "export", "Export signals or controllers out of vibiso (CSV, WAV, .mat, ...)");
   export_app->require_subcommand(1);
+  SetExamples(export_app, {"vibiso export signals replay.h5 -o drive.wav",
+                           "vibiso export controller ff.h5 --format c -o controller"});
 
   const auto [sub, f] = AddSubcommand<ExportSignalsFlags>(
       *export_app, flags, "signals",
@@ -85,28 +87,45 @@ void RegisterExport(CLI::App& app, GlobalFlags& flags) {
       &Run);
   SignalsOptions& o = f->options;
   sub->add_option("file", o.input, "Replay file (vibiso replay) or log (never modified)")
-      ->required();
+      ->required()
+      ->type_name("FILE");
   sub->add_option("-o,--output", o.output, "File to write: OUT.csv, OUT.wav or OUT.mat")
-      ->required();
-  sub->add_option("--format", f->format, "csv, wav or mat (default: from the extension of -o)");
+      ->required()
+      ->type_name("FILE");
+  sub->add_option("--format", f->format, "The file format")
+      ->type_name("{csv,wav,mat}")
+      ->default_str("from the extension of -o");
   sub->add_option("--signals", f->signals,
                   "drive, sensors, uncontrolled, command, reference; a comma list for csv and "
                   "mat")
+      ->type_name("SIGNAL,...")
       ->capture_default_str();
   sub->add_option("--channels", o.channels,
                   "Channels by name, 1-based index or range (1,3 / strut1_piezo / 2-4), applied "
-                  "to each signal (default all)");
-  sub->add_option("--range", o.range, "Time span T0:T1 in s (k / fs in [T0, T1); '2:' to the end)");
-  sub->add_option("--samples", o.samples, "Sample span K0:K1, 0-based, K1 excluded");
+                  "to each signal")
+      ->type_name("CHANNELS")
+      ->default_str("all");
+  sub->add_option("--range", o.range, "Time span T0:T1 in s (k / fs in [T0, T1); '2:' to the end)")
+      ->type_name("T0:T1");
+  sub->add_option("--samples", o.samples, "Sample span K0:K1, 0-based, K1 excluded")
+      ->type_name("K0:K1");
   sub->add_flag("--period", o.period,
                 "fdcb, adjoint: only the last complete repetition, with its phase reference");
-  sub->add_option("--wav-subtype", f->wav_subtype, "WAV samples: float (default), pcm24, pcm16");
+  sub->add_option("--wav-subtype", f->wav_subtype, "WAV samples")
+      ->type_name("{float,pcm24,pcm16}")
+      ->default_str(ToString(kDefaultWavSubtype));
   sub->add_option("--full-scale", f->full_scale,
-                  "WAV: the signal's unit per full scale 1.0, one value or one per channel "
-                  "(default: peak |value| rounded up to 1-2-5)");
+                  "WAV: the signal's unit per full scale 1.0, one value or one per channel, "
+                  "comma-separated")
+      ->type_name("V[,V...]")
+      ->default_str("peak |value| rounded up to 1-2-5");
   sub->add_flag("--allow-diverged", o.allow_diverged, "Export a diverged replay too");
   AddQuietAndJson(sub, flags, "No summary on stderr",
                   "Print a JSON summary (files written, rows, channels, scale) on stdout");
+  SetExamples(sub, {"vibiso export signals replay.h5 -o drive.wav",
+                    "vibiso export signals replay.h5 --signals drive,sensors --range 10:20 "
+                    "-o run.csv",
+                    "vibiso export signals replay.h5 --period -o period.mat"});
 
   RegisterExportController(*export_app, flags);
 }

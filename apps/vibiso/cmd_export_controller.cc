@@ -32,16 +32,24 @@ void RegisterExportController(CLI::App& export_app, GlobalFlags& flags) {
       "(PREFIX.h, PREFIX.c: math.h only, no allocation)",
       &Run);
   sub->add_option("design", f->request.design, "The design file (vibiso synthesize output)")
-      ->required();
-  sub->add_option("--format", f->request.format, "json (default) or c");
+      ->required()
+      ->type_name("FILE");
+  sub->add_option("--format", f->request.format, "The document to write")
+      ->type_name("{json,c}")
+      ->capture_default_str();
   sub->add_option("-o,--output", f->request.output,
                   "json: the .json file; c: the prefix path OUT, writing OUT.h and OUT.c")
-      ->required();
-  sub->add_option("--precision", f->request.precision,
-                  "c: the generated code's floating type, double (default) or float");
-  AddOptional(sub, "--name", f->request.name,
-              "c: the C identifier prefixing every generated name (default: OUT's base name)");
+      ->required()
+      ->type_name("FILE");
+  sub->add_option("--precision", f->request.precision, "c: the generated code's floating type")
+      ->type_name("{double,float}")
+      ->capture_default_str();
+  AddOptional(sub, "--name", f->request.name, "c: the C identifier prefixing every generated name")
+      ->type_name("PREFIX")
+      ->default_str("OUT's base name");
   AddQuietAndJson(sub, flags);
+  SetExamples(sub, {"vibiso export controller ff.h5 -o controller.json",
+                    "vibiso export controller ff.h5 --format c --precision float -o ctrl"});
 }
 
 }  // namespace vibiso::cli

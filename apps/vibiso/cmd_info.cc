@@ -15,9 +15,10 @@ void RegisterInfo(CLI::App& app, GlobalFlags& flags) {
       "info",
       "Describe a vibiso HDF5 file (log, model, ...): schema, duration, sample rate, every "
       "time series with channel names, units and per-channel RMS, groups and provenance.");
-  sub->add_option("file", *path, "The .h5 file to describe")->required();
+  sub->add_option("file", *path, "The .h5 file to describe")->required()->type_name("FILE");
   sub->add_flag("--json", flags.json, "Print the description as JSON on stdout");
   sub->add_flag("-q,--quiet", flags.quiet, "No progress line on stderr");
+  SetExamples(sub, {"vibiso info log.h5", "vibiso info model.h5 --json"});
   sub->callback([path, options, &flags] {
     options->progress = !flags.quiet;
     const FileInfo info = DescribeFile(*path, *options);

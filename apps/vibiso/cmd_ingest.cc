@@ -101,16 +101,21 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
       "variable names or VAR:COL.",
       &Run);
   IngestOptions& o = f->options;
-  sub->add_option("input", o.input, "Recorded file (never modified)")->required();
+  sub->add_option("input", o.input, "Recorded file (never modified)")
+      ->required()
+      ->type_name("FILE");
   sub->add_option("-o,--output", o.output, "Log file to write (HDF5, schema vibiso.log)")
-      ->required();
+      ->required()
+      ->type_name("FILE");
   sub->add_option("--fs", o.fs,
                   "Sample rate in Hz (required for text without --time-column and for .mat; for "
                   ".mat also the name of a scalar variable; WAV: taken from the file, must agree "
-                  "if given)");
+                  "if given)")
+      ->type_name("HZ|VAR");
   sub->add_option("--time-column", o.time_column,
                   "Text: column of sample times (s, or ms/us/ns from a 'time [ms]' header); "
-                  "fs = 1 / median step, jitter and gaps reported");
+                  "fs = 1 / median step, jitter and gaps reported")
+      ->type_name("COLUMN");
   sub->add_option("--max-gap", o.max_gap,
                   "A time step above this many median steps is a gap (an error without "
                   "--allow-gaps); > 1")
@@ -121,22 +126,31 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
       "Put the record on a uniform grid at fs by linear interpolation of the time column");
   sub->add_option("--inputs", o.inputs,
                   "Actuator-command columns u, or 'none' for an output-only record")
-      ->required();
-  sub->add_option("--outputs", o.outputs, "Sensor-output columns y (at least one)")->required();
+      ->required()
+      ->type_name("COLUMNS");
+  sub->add_option("--outputs", o.outputs, "Sensor-output columns y (at least one)")
+      ->required()
+      ->type_name("COLUMNS");
   sub->add_option("--reference", o.reference,
-                  "Disturbance-correlated reference columns x (e.g. shaker drive, tachometer)");
-  sub->add_option("--units", o.units,
-                  "Unit of every channel, e.g. V or m/s^2 (default: empty = unknown)");
+                  "Disturbance-correlated reference columns x (e.g. shaker drive, tachometer)")
+      ->type_name("COLUMNS");
+  sub->add_option("--units", o.units, "Unit of every channel, e.g. V or m/s^2 (empty = unknown)")
+      ->type_name("UNIT");
   sub->add_option("--input-units", f->input_units,
-                  "Units of the u channels: one for all, or one per channel, comma-separated");
-  sub->add_option("--output-units", f->output_units, "Units of the y channels (as --input-units)");
+                  "Units of the u channels: one for all, or one per channel, comma-separated")
+      ->type_name("UNIT,...");
+  sub->add_option("--output-units", f->output_units, "Units of the y channels (as --input-units)")
+      ->type_name("UNIT,...");
   sub->add_option("--reference-units", f->reference_units,
-                  "Units of the x channels (as --input-units)");
+                  "Units of the x channels (as --input-units)")
+      ->type_name("UNIT,...");
   sub->add_option("--delimiter", f->delimiter,
                   "Text field separator: auto, comma, semicolon, tab, whitespace")
+      ->type_name("{auto,comma,semicolon,tab,whitespace}")
       ->capture_default_str();
   sub->add_option("--header", f->header,
                   "Text header line: auto (if the first row is not numeric), yes, no")
+      ->type_name("{auto,yes,no}")
       ->capture_default_str();
   sub->add_option("--skip-rows", o.table.skip_rows,
                   "Text: lines skipped before anything else is read (a preamble)")
@@ -144,15 +158,21 @@ void RegisterIngest(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--comment", f->comment,
                   "Text: lines whose first non-blank character is this are skipped; 'none' "
                   "disables")
+      ->type_name("CHAR|none")
       ->capture_default_str();
   sub->add_flag("--decimal-comma", o.table.decimal_comma,
                 "Text: numbers use ',' as the decimal mark (0,125); needs a delimiter other "
                 "than comma (auto picks ';', tab or whitespace)");
-  sub->add_option("--compression", o.write.compression, "Deflate level of the log, 0 (off)..9")
+  sub->add_option("--compression", o.write.compression, "Deflate level of the log, 0 (off) .. 9")
+      ->check(DeflateLevel())
       ->capture_default_str();
   sub->add_option("--chunk-rows", o.write.chunk_rows, "Rows per HDF5 chunk and per streaming block")
       ->capture_default_str();
   AddQuietAndJson(sub, flags, "No progress or summary on stderr", "Print a JSON summary on stdout");
+  SetExamples(sub,
+              {"vibiso ingest daq.csv --time-column 1 --inputs 2,3 --outputs 4-9 -o log.h5",
+               "vibiso ingest run.mat --fs fs --inputs u --outputs y -o log.h5",
+               "vibiso ingest shaker.wav --inputs none --outputs 1,2 --units m/s^2 -o log.h5"});
 }
 
 }  // namespace vibiso::cli

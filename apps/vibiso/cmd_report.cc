@@ -34,22 +34,30 @@ void RegisterReport(CLI::App& app, GlobalFlags& flags) {
       &Run);
   sub->add_option("inputs", f->request.inputs,
                   "Replay, model and ff files (vibiso replay / identify / synthesize / lqff "
-                  "outputs), shown in this order");
-  sub->add_option("--title", f->request.title, "Report title (default 'vibiso report')");
+                  "outputs), shown in this order")
+      ->type_name("FILE");
+  sub->add_option("--title", f->request.title, "Report title")->capture_default_str();
   sub->add_flag("--no-pdf", f->no_pdf, "Write SVG figures only (no PDF)");
   sub->add_flag("--table1", f->request.table1,
                 "Add Table I of Hampton et al. 1992 reproduced beside the paper's values");
   sub->add_option("--max-run-figures", f->request.max_run_figures,
-                  "Per-run figures and tables for at most this many replay files (default 6); "
-                  "the comparison table always has every run");
+                  "Per-run figures and tables for at most this many replay files; the "
+                  "comparison table always has every run")
+      ->capture_default_str();
   sub->add_option("--max-points", f->request.max_points,
-                  "Points per plotted time history after min/max decimation (default 4000)");
+                  "Points per plotted time history after min/max decimation")
+      ->capture_default_str();
   sub->add_option("--max-psd-sensors", f->request.max_psd_sensors,
-                  "PSD figures per run for the first N sensors (default 6)");
+                  "PSD figures per run for the first N sensors")
+      ->capture_default_str();
   sub->add_option("-o,--output", f->request.output,
                   "Report folder to write (replaced atomically if it holds an earlier report)")
-      ->required();
+      ->required()
+      ->type_name("DIR");
   AddQuietAndJson(sub, flags);
+  SetExamples(sub,
+              {"vibiso report replay.h5 model.h5 ff.h5 -o report",
+               "vibiso report run1.h5 run2.h5 --title 'Payload isolation' --no-pdf -o report"});
 }
 
 }  // namespace vibiso::cli

@@ -102,19 +102,32 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
       app, flags, "simulate",
       "Simulate a built-in or TOML scenario on a built-in plant and write a log", &Run);
   sub->add_option("--scenario", f->scenario,
-                  "Built-in scenario name (see --list) or a scenario .toml file");
-  sub->add_option("--duration", f->duration, "Record length in seconds (sets duration_s)");
-  sub->add_option("--seed", f->seed, "Random seed, a non-negative integer (sets seed)");
+                  "Built-in scenario name (see --list) or a scenario .toml file")
+      ->type_name("NAME|FILE");
+  // Text, not numbers, here: the stage reads them as it reads `--set duration_s=...`, with the
+  // same checks and messages.
+  sub->add_option("--duration", f->duration, "Record length in seconds (sets duration_s)")
+      ->type_name("FLOAT")
+      ->default_str("the scenario's");
+  sub->add_option("--seed", f->seed, "Random seed, a non-negative integer (sets seed)")
+      ->type_name("INT")
+      ->default_str("the scenario's");
   sub->add_option("--set", f->sets,
                   "Override a scenario key: key.path=value, e.g. "
                   "disturbance.tones.0.frequency_hz=130 (repeatable; docs/scenarios.md)")
       ->expected(1)
-      ->take_all();
-  sub->add_option("-o,--output", f->output, "Log file to write (HDF5)");
-  sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off)..9")
-      ->check(CLI::Range(0, 9));
+      ->allow_extra_args(false)
+      ->take_all()
+      ->type_name("KEY=VALUE");
+  sub->add_option("-o,--output", f->output, "Log file to write (HDF5)")->type_name("FILE");
+  sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off) .. 9")
+      ->check(DeflateLevel())
+      ->capture_default_str();
   sub->add_flag("--list", f->list, "List the built-in scenarios, one per line, and exit");
   AddQuietAndJson(sub, flags);
+  SetExamples(sub, {"vibiso simulate --list", "vibiso simulate --scenario uqp-120hz -o log.h5",
+                    "vibiso simulate --scenario uqp-120hz --duration 10 --seed 3 "
+                    "--set disturbance.tones.0.frequency_hz=130 -o log.h5"});
 }
 
 }  // namespace vibiso::cli

@@ -9,6 +9,11 @@
 #include <string>
 
 #include "cli.h"
+#include "vibiso/control/adaptive/frequency_tracker.h"
+#include "vibiso/control/adaptive/me_lms.h"
+#include "vibiso/control/batch/adjoint_rc.h"
+#include "vibiso/control/batch/frequency_domain_clear_box.h"
+#include "vibiso/control/batch/learning_gain.h"
 #include "vibiso/core/error.h"
 #include "vibiso/core/option_values.h"
 #include "vibiso/stages/synthesize_stage.h"
@@ -47,99 +52,136 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   const auto [sub, f] = AddSubcommand<SynthesizeFlags>(
       app, flags, "synthesize",
       "Set a cancellation controller up from a model file (feedforward file out)", &Run);
+  // The defaults shown are the library's own (the options structs the stage fills).
+  const MeLmsOptions lms;
+  const LearningGainOptions learning;
+  const FrequencyDomainClearBoxOptions fdcb;
+  const AdjointRcOptions adjoint;
+  const FrequencyTrackerOptions tracker;
   sub->add_option("model", f->request.model, "The model file (vibiso identify's output)")
-      ->required();
+      ->required()
+      ->type_name("FILE");
   sub->add_option("--method", f->method,
                   "melms (multiple-error LMS, needs a reference), sincos (clear box, sine/cosine "
                   "basis), basis (clear box, adaptive basis of delayed eta), fdcb (batch "
                   "frequency-domain clear box) or adjoint (adjoint repetitive control)")
-      ->required();
+      ->required()
+      ->type_name("{melms,sincos,basis,fdcb,adjoint}");
   sub->add_option("--log", f->request.log,
-                  "melms: the log whose reference sets the step-size bound of eq. (7)");
-  AddOptional(sub, "--taps", f->request.taps,
-              "melms: controller taps I per actuator and "
-              "reference (default 64)");
-  AddOptional(sub, "--plant-taps", f->request.plant_taps,
-              "melms / adjoint: plant FIR taps J (default 64 / the period N)");
+                  "melms: the log whose reference sets the step-size bound of eq. (7)")
+      ->type_name("FILE");
+  AddOptional(sub, "--taps", f->request.taps, "melms: controller taps I per actuator and reference")
+      ->default_str(std::to_string(lms.taps));
+  AddOptional(sub, "--plant-taps", f->request.plant_taps, "melms / adjoint: plant FIR taps J")
+      ->default_str("melms " + std::to_string(kDefaultMeLmsPlantTaps) + ", adjoint the period N");
   sub->add_option("--plant", f->plant,
                   "melms / fdcb / adjoint: the model the controller's plant comes from: auto "
-                  "(okid, else clearbox, else fir), okid, clearbox or fir");
-  AddOptional(sub, "--mu", f->request.mu,
-              "melms: adaptation rate mu of eq. (6) (default: "
-              "--mu-fraction of 1/lambda_max)");
+                  "(okid, else clearbox, else fir), okid, clearbox or fir")
+      ->type_name("{auto,okid,clearbox,fir}")
+      ->capture_default_str();
+  AddOptional(sub, "--mu", f->request.mu, "melms: adaptation rate mu of eq. (6)")
+      ->default_str("--mu-fraction of 1/lambda_max");
   AddOptional(sub, "--mu-fraction", f->request.mu_fraction,
-              "melms: mu as a fraction of 1/lambda_max, (0, 1) (default 0.1)");
-  AddOptional(sub, "--leakage", f->request.leakage, "melms: leakage gamma >= 0 (default 0)");
+              "melms: mu as a fraction of 1/lambda_max, (0, 1)")
+      ->default_str(FormatNumber(lms.mu_fraction));
+  AddOptional(sub, "--leakage", f->request.leakage, "melms: leakage gamma >= 0")
+      ->default_str(FormatNumber(lms.leakage));
   sub->add_flag("--normalized", f->request.normalized, "melms: normalized LMS step");
   f->o_error_band = sub->add_option("--error-band", f->error_band,
-                                    "melms: adapt on the band-passed error, LO:HI in Hz "
-                                    "(default off: eq. 6 as written)");
+                                    "melms: adapt on the band-passed error, LO:HI in Hz")
+                        ->type_name("LO:HI")
+                        ->default_str("off: eq. 6 as written");
   AddOptional(sub, "--error-band-sections", f->request.error_band_sections,
-              "melms: second-order sections of the error band-pass "
-              "(default 2)");
+              "melms: second-order sections of the error band-pass")
+      ->default_str(std::to_string(lms.error_band_sections));
   AddOptional(sub, "--normalized-mu", f->request.normalized_mu,
-              "melms: normalized step mu_n, (0, 2) (default 0.5)");
+              "melms: normalized step mu_n, (0, 2)")
+      ->default_str(FormatNumber(lms.normalized_mu));
   sub->add_flag("--force-mu", f->request.force_mu,
                 "melms: accept mu at or above 1/lambda_max (to study divergence)");
   sub->add_option("--model-scale", f->request.model_scale,
-                  "Deliberate model error: plant FIR times this factor (-1 flips its sign)");
+                  "Deliberate model error: plant FIR times this factor (-1 flips its sign)")
+      ->capture_default_str();
   sub->add_option("--model-delay", f->request.model_delay,
-                  "Deliberate model error: plant FIR delayed by this many samples");
+                  "Deliberate model error: plant FIR delayed by this many samples")
+      ->capture_default_str();
   sub->add_option("--frequencies", f->request.frequencies_hz,
                   "sincos: start frequencies; fdcb: the controlled frequencies; adjoint: the "
-                  "disturbance frequencies of the prediction; Hz, comma-separated (default: the "
-                  "model's tones)")
-      ->delimiter(',');
+                  "disturbance frequencies of the prediction; Hz, comma-separated or repeated")
+      ->delimiter(',')
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all()
+      ->type_name("HZ,...")
+      ->default_str("the model's tones");
   AddOptional(sub, "--forgetting", f->request.forgetting,
               "sincos/basis: RLS forgetting factor lambda_f, (0, 1]");
   AddOptional(sub, "--initial-covariance", f->request.initial_covariance,
-              "sincos/basis: RLS initial covariance (default automatic)");
+              "sincos/basis: RLS initial covariance")
+      ->default_str("automatic");
   AddOptional(sub, "--update-interval", f->request.update_interval_s,
-              "sincos: seconds between batch frequency re-estimates (default 1)");
+              "sincos: seconds between batch frequency re-estimates")
+      ->default_str(FormatNumber(tracker.update_interval_s));
   sub->add_flag("--no-tracking", f->request.no_tracking,
                 "sincos: keep the start frequencies (no re-estimation)");
   sub->add_option("--delays", f->request.delays,
-                  "basis: delays Delta_i in samples, comma-separated (default: generated)")
-      ->delimiter(',');
-  AddOptional(sub, "--basis-count", f->request.basis_count,
-              "basis: number N of delayed copies (default 2 f + 1)");
-  AddOptional(sub, "--batch", f->request.batch,
-              "fdcb: measured samples per repetition (default: the shortest "
-              "holding whole periods of every frequency, 0.1-2 s)");
-  AddOptional(sub, "--settle", f->request.settle,
-              "fdcb: unmeasured samples after each update (default batch / 2)");
-  sub->add_option("--law", f->law,
-                  "fdcb: learning law phase (eqs. 32-34, default), svd, reginv or adjoint");
+                  "basis: delays Delta_i in samples, comma-separated or repeated")
+      ->delimiter(',')
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all()
+      ->type_name("INT,...")
+      ->default_str("generated");
+  AddOptional(sub, "--basis-count", f->request.basis_count, "basis: number N of delayed copies")
+      ->default_str("2 f + 1");
+  AddOptional(sub, "--batch", f->request.batch, "fdcb: measured samples per repetition")
+      ->default_str("the shortest holding whole periods of every frequency, 0.1-2 s");
+  AddOptional(sub, "--settle", f->request.settle, "fdcb: unmeasured samples after each update")
+      ->default_str("batch / 2");
+  sub->add_option("--law", f->law, "fdcb: learning law: phase (eqs. 32-34), svd, reginv or adjoint")
+      ->type_name("{phase,svd,reginv,adjoint}")
+      ->default_str(ToString(learning.law));
   AddOptional(sub, "--learning-gain", f->request.learning_gain,
-              "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma] "
-              "(default 0.5)");
+              "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma]")
+      ->default_str(FormatNumber(learning.gain));
   AddOptional(sub, "--magnitude-floor", f->request.magnitude_floor,
-              "fdcb: eq. (32)'s threshold g0 in plant units, below "
-              "which |G| is not normalised (default 0; the paper: 1)");
+              "fdcb: eq. (32)'s threshold g0 in plant units, below which |G| is not normalised "
+              "(the paper: 1)")
+      ->default_str(FormatNumber(learning.magnitude_floor));
   AddOptional(sub, "--regularization", f->request.regularization,
-              "fdcb --law reginv: eps relative to sigma_max^2 "
-              "(default 1e-3)");
+              "fdcb --law reginv: eps relative to sigma_max^2")
+      ->default_str(FormatNumber(learning.regularization));
   sub->add_option("--allocation", f->allocation,
-                  "fdcb: limited authority: none (default), yesno (cancel a frequency fully or "
-                  "not) or qp (partial cancellation, eqs. 35-40)");
+                  "fdcb: limited authority: none, yesno (cancel a frequency fully or not) or qp "
+                  "(partial cancellation, eqs. 35-40)")
+      ->type_name("{none,yesno,qp}")
+      ->default_str(ToString(fdcb.allocation));
   AddOptional(sub, "--u-max", f->request.u_max,
-              "fdcb: actuator limit for --allocation, one value or one per "
-              "actuator, comma-separated (input unit)");
-  AddOptional(sub, "--period", f->request.period,
-              "adjoint: period N in samples (default fs / f0, the lowest "
-              "disturbance frequency)");
+              "fdcb: actuator limit for --allocation, one value or one per actuator, "
+              "comma-separated (input unit)")
+      ->type_name("V[,V...]");
+  AddOptional(sub, "--period", f->request.period, "adjoint: period N in samples")
+      ->default_str("fs / f0, the lowest disturbance frequency");
   AddOptional(sub, "--adjoint-gain", f->request.adjoint_gain,
-              "adjoint (and fdcb --law adjoint): learning gain b > 0");
+              "adjoint (and fdcb --law adjoint): learning gain b > 0")
+      ->default_str("--gain-fraction of eq. (8)'s bound");
   AddOptional(sub, "--gain-fraction", f->request.gain_fraction,
-              "adjoint: b as this fraction of eq. (8)'s bound 1 / sup "
-              "sigma_max(G)^2 (default 0.5)");
+              "adjoint: b as this fraction of eq. (8)'s bound 1 / sup sigma_max(G)^2")
+      ->default_str(FormatNumber(kDefaultAdjointGainFraction));
   sub->add_option("--form", f->form,
-                  "adjoint: causal (eq. 6 sample by sample, default) or batch (once per period "
-                  "by FFT)");
+                  "adjoint: causal (eq. 6 sample by sample) or batch (once per period by FFT)")
+      ->type_name("{causal,batch}")
+      ->default_str(ToString(adjoint.form));
   sub->add_flag("--force-gain", f->request.force_gain,
                 "fdcb / adjoint: accept a gain the prediction says diverges");
-  sub->add_option("-o,--output", f->request.output, "Feedforward file to write (HDF5)")->required();
+  sub->add_option("-o,--output", f->request.output, "Feedforward file to write (HDF5)")
+      ->required()
+      ->type_name("FILE");
   AddQuietAndJson(sub, flags);
+  SetExamples(sub, {"vibiso synthesize model.h5 --method sincos -o ff.h5",
+                    "vibiso synthesize model.h5 --method melms --log log.h5 --mu-fraction 0.01 "
+                    "-o ff.h5",
+                    "vibiso synthesize model.h5 --method fdcb --frequencies 120,240 -o ff.h5"});
 }
 
 }  // namespace vibiso::cli

@@ -49,12 +49,22 @@ int main(int argc, char** argv) {
 
   CLI::App app{
       "vibiso: identify plants and periodic disturbances, synthesise cancellation, "
-      "replay and report, for active vibration isolation studies."};
+      "replay and report, for active vibration isolation studies.",
+      "vibiso"};
+  // Set before the subcommands are added: each copies its parent's formatter.
+  app.formatter(vibiso::cli::MakeHelpFormatter(vibiso::cli::HelpWidth()));
   app.set_version_flag("--version", std::string("vibiso ") + vibiso::kVersion);
   app.add_flag("-q,--quiet", flags.quiet, "No progress or informational messages on stderr");
   app.add_flag("--json", flags.json, "Print a machine-readable summary on stdout");
   app.require_subcommand(1);
   app.fallthrough();
+  vibiso::cli::SetExamples(
+      &app, {"vibiso simulate --scenario uqp-120hz -o log.h5",
+             "vibiso identify log.h5 --method clearbox -o model.h5",
+             "vibiso synthesize model.h5 --method sincos -o ff.h5",
+             "vibiso replay --model model.h5 --ff ff.h5 --log log.h5 -o replay.h5",
+             "vibiso report replay.h5 model.h5 ff.h5 -o report",
+             "vibiso COMMAND --help    (the options of one command; `man vibiso` for all)"});
 
   vibiso::cli::RegisterSimulate(app, flags);
   vibiso::cli::RegisterIngest(app, flags);
@@ -66,22 +76,21 @@ int main(int argc, char** argv) {
   vibiso::cli::RegisterInfo(app, flags);
   vibiso::cli::RegisterLines(app, flags);
   vibiso::cli::RegisterExport(app, flags);
+  vibiso::cli::RegisterGenerators(app);
 
   try {
-    // An unknown first word is named (CLI11 would only say that a subcommand is required).
+    // An unknown first word is named, with the closest command (CLI11 would only say that a
+    // subcommand is required); so is an unknown second word of a command with subcommands.
+    const CLI::App* at = &app;
     for (int i = 1; i < argc; ++i) {
       const std::string word = argv[i];
-      if (!word.empty() && word[0] == '-') continue;  // a global flag
-      bool known = false;
-      std::string names;
-      for (const CLI::App* sub : app.get_subcommands({})) {
-        known = known || sub->get_name() == word;
-        names += (names.empty() ? "" : ", ") + sub->get_name();
+      if (!word.empty() && word[0] == '-') {
+        if (at == &app) continue;  // a global flag
+        break;                     // the command's own options
       }
-      if (!known) {
-        throw vibiso::UsageError("unknown command '" + word + "' (commands: " + names + ")");
-      }
-      break;
+      vibiso::cli::CheckSubcommandName(*at, word);
+      at = at->get_subcommand(word);
+      if (at->get_subcommands({}).empty()) break;
     }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -91,7 +100,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "vibiso: usage: %s (see vibiso --help)\n", OneLine(e.what()).c_str());
+    // The same format as vibiso's own usage errors below.
+    std::fprintf(stderr, "vibiso: %s error: %s\n", vibiso::ToString(vibiso::ErrorKind::kUsage),
+                 OneLine(vibiso::cli::UsageErrorMessage(e, app).c_str()).c_str());
     return vibiso::ExitCode(vibiso::ErrorKind::kUsage);
   } catch (const vibiso::Error& e) {
     std::fprintf(stderr, "vibiso: %s error: %s\n", vibiso::ToString(e.kind()),

@@ -245,7 +245,7 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
   if (q.adjoint_gain) {
     o.gain = *q.adjoint_gain;
   } else {
-    const double fraction = q.gain_fraction.value_or(0.5);
+    const double fraction = q.gain_fraction.value_or(kDefaultAdjointGainFraction);
     if (!(fraction > 0) || !std::isfinite(fraction)) {
       throw UsageError("--gain-fraction: expected a fraction > 0 of eq. (8)'s bound, got " +
                        ShortNumber(fraction));

@@ -19,9 +19,6 @@
 namespace vibiso {
 namespace {
 
-constexpr double kDefaultFs = 50.0;  // Hz: the sdof-microgravity scenario's rate
-constexpr double kDefaultSensorNoise = 1e-6;
-
 void CheckPositive(double v, const std::string& option) {
   if (!(v > 0) || !std::isfinite(v)) {
     throw UsageError(option + ": expected a positive number, got " + ShortNumber(v));
@@ -116,15 +113,15 @@ void CheckDesignRequest(const LqffRequest& q) {
 struct Sensors {
   std::vector<std::string> names = {"experiment acceleration", "relative position"};
   std::vector<std::string> units = {"m/s^2", "m"};
-  Eigen::VectorXd noise = Eigen::VectorXd::Constant(2, kDefaultSensorNoise);  // rms per sensor
-  double fs = kDefaultFs;                                                     // Hz
+  Eigen::VectorXd noise = Eigen::VectorXd::Constant(2, kLqffDefaultSensorNoise);  // rms per sensor
+  double fs = kLqffDefaultFs;                                                     // Hz
 };
 
 // Defaults, then the log's (its rate, sensor names and units, its truth's noise RMS), then the
 // options (--fs, --sensor-noise).
 Sensors ReadSensors(const LqffRequest& q) {
   Sensors r;
-  r.fs = q.fs.value_or(kDefaultFs);
+  r.fs = q.fs.value_or(kLqffDefaultFs);
   if (!q.log.empty()) {
     const Log log = ReadLog(q.log);
     if (!q.fs) r.fs = log.fs();

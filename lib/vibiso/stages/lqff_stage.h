@@ -24,6 +24,11 @@
 
 namespace vibiso {
 
+// The digital controller's rate without --fs or --log, Hz: the sdof-microgravity scenario's.
+inline constexpr double kLqffDefaultFs = 50.0;
+// Sensor noise RMS for the state predictor without --sensor-noise or a log's truth.
+inline constexpr double kLqffDefaultSensorNoise = 1e-6;
+
 struct LqffRequest {
   std::string model = "sdof";  // a HamptonLqModelNames() entry
   ParamMap parameters;         // model parameter overrides (SI)

@@ -43,7 +43,7 @@ void DesignLms(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesig
     throw UsageError("--error-band: the upper edge must be below fs/2 = " + ShortNumber(mf.fs / 2) +
                      " Hz, got " + ShortNumber(o.error_band_high_hz));
   }
-  const int plant_taps = q.plant_taps.value_or(64);
+  const int plant_taps = q.plant_taps.value_or(kDefaultMeLmsPlantTaps);
   if (plant_taps < 1)
     throw UsageError("--plant-taps: expected J >= 1, got " + std::to_string(plant_taps));
   if (!std::isfinite(q.model_scale) || q.model_scale == 0.0) {
@@ -256,7 +256,7 @@ void CheckSynthesizeMemory(const SynthesizeRequest& q, double m, double p) {
   switch (q.method) {
     case FeedforwardMethod::kMeLms:
       if (!q.taps && !q.plant_taps) return;
-      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) + p * m * q.plant_taps.value_or(64));
+      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) + p * m * q.plant_taps.value_or(kDefaultMeLmsPlantTaps));
       what = "synthesize: --method melms with " +
              (q.taps ? "--taps " + std::to_string(*q.taps) : std::string()) +
              (q.taps && q.plant_taps ? " and " : "") +

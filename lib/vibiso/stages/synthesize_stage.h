@@ -26,6 +26,12 @@
 
 namespace vibiso {
 
+// adjoint: b as this fraction of eq. (8)'s bound 1 / sup sigma_max(G)^2 when neither --adjoint-gain
+// nor --gain-fraction is given.
+inline constexpr double kDefaultAdjointGainFraction = 0.5;
+// melms: plant FIR taps J when --plant-taps is not given.
+inline constexpr int kDefaultMeLmsPlantTaps = 64;
+
 struct SynthesizeRequest {
   std::string model;                                     // MODEL.h5
   FeedforwardMethod method = FeedforwardMethod::kMeLms;  // --method (lqff is refused)

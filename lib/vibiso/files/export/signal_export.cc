@@ -262,7 +262,7 @@ std::string WavComment(const SignalsResult& r) {
 void WriteWav(const std::string& temp, const std::string& target, const SignalsResult& r,
               ExportRows& rows) {
   const ExportedSignal& s = r.signals[0];
-  const WavSubtype sub = r.wav_subtype.value_or(WavSubtype::kFloat);
+  const WavSubtype sub = r.wav_subtype.value_or(kDefaultWavSubtype);
   const auto c = static_cast<Eigen::Index>(s.channel_names.size());
   // RIFF sizes are 32-bit: data of 4 GB or more goes into RF64 (EBU Tech 3306), which
   // libsndfile and vibiso ingest read the same way.
@@ -629,7 +629,7 @@ nlohmann::json SidecarJson(const SignalsResult& r, const std::string& command_li
       {"version", 1},
       {"wav", r.outputs.at(0)},
       {"fs_hz", r.fs},
-      {"subtype", ToString(r.wav_subtype.value_or(WavSubtype::kFloat))},
+      {"subtype", ToString(r.wav_subtype.value_or(kDefaultWavSubtype))},
       {"sample_meaning",
        "value = sample x full_scale (in the channel's unit); a WAV sample of 1.0 is full scale"},
       {"signal", s.name},
@@ -666,7 +666,7 @@ SignalsResult Run(const SignalsOptions& o) {
   if (!wav && !o.full_scale.empty())
     throw UsageError("--full-scale applies to WAV output only (the format is " +
                      std::string(ToString(r.format)) + ")");
-  if (wav) r.wav_subtype = o.wav_subtype.value_or(WavSubtype::kFloat);
+  if (wav) r.wav_subtype = o.wav_subtype.value_or(kDefaultWavSubtype);
   if (o.signals.empty()) throw UsageError("--signals: empty; name at least one signal");
   if (o.block_rows < 1) throw UsageError("block_rows must be >= 1");
   for (size_t i = 0; i < o.signals.size(); ++i) {

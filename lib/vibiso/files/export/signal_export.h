@@ -67,6 +67,9 @@ const char* ToString(WavSubtype s);
 // all-zero channel still gets a usable, non-zero scale). x must be finite.
 double CeilTo125(double x);
 
+// WAV samples without --wav-subtype.
+inline constexpr WavSubtype kDefaultWavSubtype = WavSubtype::kFloat;
+
 struct SignalsOptions {
   std::string input;                   // replay file or log (.h5); never modified
   std::string output;                  // OUT.csv / OUT.wav / OUT.mat
