@@ -60,7 +60,7 @@ PYEOF
   V ingest "$scratch/daq.csv" --fs 2000 --inputs 1-6 --outputs 7-12 --reference 13 \
     -o "$scratch/daq.h5"
   V info "$scratch/daq.h5"
-  V identify "$scratch/daq.h5" --plant-order 38 --tones 1 -o "$scratch/daq-model.h5"
+  V identify "$scratch/daq.h5" --plant-order 38 --max-tones 1 -o "$scratch/daq-model.h5"
   V synthesize "$scratch/daq-model.h5" --method sincos -o "$scratch/daq-ff.h5"
   V replay --model "$scratch/daq-model.h5" --ff "$scratch/daq-ff.h5" --log "$scratch/daq.h5" \
     -o "$scratch/daq-replay.h5"

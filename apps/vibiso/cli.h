@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -52,6 +53,14 @@ Subcommand<F> AddSubcommand(CLI::App& app, const GlobalFlags& global, const std:
   CLI::App* sub = app.add_subcommand(name, description);
   sub->callback([f, &global, run] { run(*f, global); });
   return {sub, f};
+}
+
+// A number as help shows a default: the shortest form that reads back to it ("0.001", "50",
+// "1e-06").
+inline std::string DefaultNumber(double v) {
+  char text[32];
+  const auto r = std::to_chars(text, text + sizeof(text), v);
+  return std::string(text, r.ptr);
 }
 
 // --compression's check, the same in every command writing a log: a deflate level 0..9.

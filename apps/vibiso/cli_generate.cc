@@ -42,7 +42,10 @@ std::vector<std::string> Names(const CLI::Option* opt) {
   return names;
 }
 
-bool TakesValue(const CLI::Option* opt) { return opt->get_type_size() != 0; }
+// A flag has no type name (CLI11 gives every value-taking option one).
+bool TakesValue(const CLI::Option* opt) {
+  return !opt->get_type_name().empty() && opt->get_expected_max() != 0;
+}
 
 // The choices of an option whose type name is "{a,b,c}" (empty otherwise).
 std::vector<std::string> Choices(const CLI::Option* opt) {

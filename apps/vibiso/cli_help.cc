@@ -135,9 +135,10 @@ const CLI::App* SelectedApp(const CLI::App& app) {
   }
 }
 
+// "export signals": the subcommand names from the top, without the program's.
 std::string CommandPath(const CLI::App* app) {
   std::string path;
-  for (const CLI::App* a = app; a != nullptr; a = a->get_parent()) {
+  for (const CLI::App* a = app; a != nullptr && a->get_parent() != nullptr; a = a->get_parent()) {
     path = a->get_name() + (path.empty() ? "" : " ") + path;
   }
   return path;
@@ -198,7 +199,7 @@ void CheckSubcommandName(const CLI::App& app, const std::string& word) {
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
   const std::string close = ClosestName(word, names);
-  const std::string prefix = app.get_parent() ? CommandPath(&app) + ": " : "";
+  const std::string prefix = app.get_parent() ? CommandPath(&app) + ": " : "";  // "export: "
   if (!close.empty()) {
     throw UsageError(prefix + "unknown command '" + word + "'; did you mean '" + close +
                      "'? (commands: " + list + ")");
@@ -208,7 +209,7 @@ void CheckSubcommandName(const CLI::App& app, const std::string& word) {
 
 std::string UsageErrorMessage(const CLI::ParseError& e, const CLI::App& app) {
   const CLI::App* at = SelectedApp(app);
-  const std::string where = at == &app ? "" : CommandPath(at).substr(app.get_name().size() + 1);
+  const std::string where = CommandPath(at);
   if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
     const std::vector<std::string> extra = app.remaining(true);
     for (const std::string& word : extra) {

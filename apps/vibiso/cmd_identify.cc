@@ -96,7 +96,7 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
               "Modes less damped than this ratio are disturbances, (0, 1], or 'auto' for the "
               "largest-gap rule")
       ->type_name("FLOAT|auto")
-      ->default_str(FormatNumber(defaults.damping_threshold));
+      ->default_str(DefaultNumber(defaults.damping_threshold));
   AddOptional(sub, "--solver", f->solver,
               "Least squares: auto (Cholesky, QR when ill-conditioned), cholesky or qr")
       ->type_name("{auto,cholesky,qr}")
@@ -113,7 +113,7 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
               "frf: Welch segment length in samples")
       ->default_str("N/8 rounded down to a power of two");
   AddOptional(sub, "--overlap", f->request.overlap, "frf: segment overlap fraction, [0, 1)")
-      ->default_str(FormatNumber(defaults.welch.overlap));
+      ->default_str(DefaultNumber(defaults.welch.overlap));
   AddOptional(sub, "--welch-window", f->welch_window, "frf: the Welch segments' window")
       ->type_name("{hann,hamming,rectangular,blackman-harris}")
       ->default_str(ToString(defaults.welch.window));

@@ -59,7 +59,7 @@ void RegisterLines(CLI::App& app, GlobalFlags& flags) {
       ->default_str(std::to_string(defaults.max_peaks));
   AddOptional(sub, "--threshold-db", f->request.threshold_db,
               "Peak height above the running-median noise floor, dB")
-      ->default_str(FormatNumber(defaults.threshold_db));
+      ->default_str(DefaultNumber(defaults.threshold_db));
   AddOptional(sub, "--segment-length", f->request.segment_length, "Welch segment length in samples")
       ->default_str("N/8 rounded down to a power of two");
   AddQuietAndJson(sub, flags, "No progress on stderr, no table",

@@ -109,24 +109,24 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
   sub->add_flag("--feedback-only", f->request.feedback_only,
                 "Run the LQR feedback alone in the digital controller (for comparison)");
   AddOptional(sub, "--fs", f->request.fs, "Sample rate of the digital controller, Hz")
-      ->default_str("the log's, else " + FormatNumber(kLqffDefaultFs));
+      ->default_str("the log's, else " + DefaultNumber(kLqffDefaultFs));
   sub->add_option("--log", f->request.log,
                   "A log to take the rate, the sensor names and the sensor noise from")
       ->type_name("FILE");
   AddOptional(sub, "--sensor-noise", f->request.sensor_noise,
               "Sensor noise RMS for the state predictor")
-      ->default_str("the log's truth, else " + FormatNumber(kLqffDefaultSensorNoise));
+      ->default_str("the log's truth, else " + DefaultNumber(kLqffDefaultSensorNoise));
   sub->add_option("--process-noise", f->request.process_noise,
                   "RMS of what the measured disturbance w misses, in w's unit")
-      ->default_str(FormatNumber(defaults.process_noise));
+      ->default_str(DefaultNumber(defaults.process_noise));
   sub->add_option("--input-noise", f->request.input_noise,
                   "RMS of the actuator's input uncertainty for the predictor")
-      ->default_str(FormatNumber(defaults.input_noise));
+      ->default_str(DefaultNumber(defaults.input_noise));
   f->o_bode = sub->add_option("--bode", f->bode,
                               "Frequency range of the transmissibility curves, LO:HI in Hz")
                   ->type_name("LO:HI")
-                  ->default_str(FormatNumber(defaults.bode_lo_hz) + ":" +
-                                FormatNumber(defaults.bode_hi_hz));
+                  ->default_str(DefaultNumber(defaults.bode_lo_hz) + ":" +
+                                DefaultNumber(defaults.bode_hi_hz));
   sub->add_option("--bode-points", f->request.bode_points, "Points of those curves")
       ->capture_default_str();
   sub->add_flag("--table1", f->request.table1,

@@ -37,7 +37,7 @@ void PrintList(bool json) {
     for (const auto& s : list) {
       j.push_back({{"name", s.name},
                    {"plant", s.plant},
-                   {"fs_hz", s.fs_hz},
+                   {"sample_rate_hz", s.fs_hz},
                    {"duration_s", s.duration_s},
                    {"summary", s.summary}});
     }
@@ -83,7 +83,7 @@ void Run(SimulateFlags& f, const GlobalFlags& g) {
     }
     nlohmann::json j = {{"scenario", s.scenario},
                         {"plant", s.plant},
-                        {"fs_hz", s.fs_hz},
+                        {"sample_rate_hz", s.fs_hz},
                         {"samples", s.samples},
                         {"duration_s", static_cast<double>(s.samples) / s.fs_hz},
                         {"channels", {{"u", s.actuators}, {"y", s.sensors}, {"x", s.references}}},

@@ -83,9 +83,9 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str("--mu-fraction of 1/lambda_max");
   AddOptional(sub, "--mu-fraction", f->request.mu_fraction,
               "melms: mu as a fraction of 1/lambda_max, (0, 1)")
-      ->default_str(FormatNumber(lms.mu_fraction));
+      ->default_str(DefaultNumber(lms.mu_fraction));
   AddOptional(sub, "--leakage", f->request.leakage, "melms: leakage gamma >= 0")
-      ->default_str(FormatNumber(lms.leakage));
+      ->default_str(DefaultNumber(lms.leakage));
   sub->add_flag("--normalized", f->request.normalized, "melms: normalized LMS step");
   f->o_error_band = sub->add_option("--error-band", f->error_band,
                                     "melms: adapt on the band-passed error, LO:HI in Hz")
@@ -96,7 +96,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str(std::to_string(lms.error_band_sections));
   AddOptional(sub, "--normalized-mu", f->request.normalized_mu,
               "melms: normalized step mu_n, (0, 2)")
-      ->default_str(FormatNumber(lms.normalized_mu));
+      ->default_str(DefaultNumber(lms.normalized_mu));
   sub->add_flag("--force-mu", f->request.force_mu,
                 "melms: accept mu at or above 1/lambda_max (to study divergence)");
   sub->add_option("--model-scale", f->request.model_scale,
@@ -121,7 +121,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str("automatic");
   AddOptional(sub, "--update-interval", f->request.update_interval_s,
               "sincos: seconds between batch frequency re-estimates")
-      ->default_str(FormatNumber(tracker.update_interval_s));
+      ->default_str(DefaultNumber(tracker.update_interval_s));
   sub->add_flag("--no-tracking", f->request.no_tracking,
                 "sincos: keep the start frequencies (no re-estimation)");
   sub->add_option("--delays", f->request.delays,
@@ -143,14 +143,14 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str(ToString(learning.law));
   AddOptional(sub, "--learning-gain", f->request.learning_gain,
               "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma]")
-      ->default_str(FormatNumber(learning.gain));
+      ->default_str(DefaultNumber(learning.gain));
   AddOptional(sub, "--magnitude-floor", f->request.magnitude_floor,
               "fdcb: eq. (32)'s threshold g0 in plant units, below which |G| is not normalised "
               "(the paper: 1)")
-      ->default_str(FormatNumber(learning.magnitude_floor));
+      ->default_str(DefaultNumber(learning.magnitude_floor));
   AddOptional(sub, "--regularization", f->request.regularization,
               "fdcb --law reginv: eps relative to sigma_max^2")
-      ->default_str(FormatNumber(learning.regularization));
+      ->default_str(DefaultNumber(learning.regularization));
   sub->add_option("--allocation", f->allocation,
                   "fdcb: limited authority: none, yesno (cancel a frequency fully or not) or qp "
                   "(partial cancellation, eqs. 35-40)")
@@ -167,7 +167,7 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str("--gain-fraction of eq. (8)'s bound");
   AddOptional(sub, "--gain-fraction", f->request.gain_fraction,
               "adjoint: b as this fraction of eq. (8)'s bound 1 / sup sigma_max(G)^2")
-      ->default_str(FormatNumber(kDefaultAdjointGainFraction));
+      ->default_str(DefaultNumber(kDefaultAdjointGainFraction));
   sub->add_option("--form", f->form,
                   "adjoint: causal (eq. 6 sample by sample) or batch (once per period by FFT)")
       ->type_name("{causal,batch}")

@@ -44,13 +44,13 @@ $(TABLE1): $(VIBISO) | $(WORK)
 	$(VB) lqff --table1 -o $@
 
 $(SDOF): $(VIBISO) | $(WORK)
-	$(VB) lqff --model sdof $(TABLE1_WEIGHTS) -o $@
+	$(VB) lqff --plant-model sdof $(TABLE1_WEIGHTS) -o $@
 
 $(eval $(value LOG_RULE))
 
 # The implementation runs at the log's rate.
 $(DESIGN_FILES): $(WORK)/design-%.h5: $(LOG) $(VIBISO)
-	$(VB) lqff --model $(REPLAY_MODEL) --log $(LOG) $(REPLAY_WEIGHTS) $(LQFF_$*) -o $@
+	$(VB) lqff --plant-model $(REPLAY_MODEL) --log $(LOG) $(REPLAY_WEIGHTS) $(LQFF_$*) -o $@
 
 # No model file: the plant is the log's truth.
 $(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/design-%.h5 $(LOG) $(VIBISO)

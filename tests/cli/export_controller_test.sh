@@ -22,7 +22,7 @@ expect_exit 0 "synthesize melms --error-band" -- "$VIBISO" -q synthesize "$WORK/
   --error-band 80:180 --log "$WORK/log.h5" -o "$WORK/melms_band.h5"
 expect_exit 0 "synthesize fdcb" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method fdcb -o "$WORK/fdcb.h5"
 expect_exit 0 "synthesize adjoint" -- "$VIBISO" -q synthesize "$WORK/model.h5" --method adjoint --period 50 -o "$WORK/adjoint.h5"
-expect_exit 0 "lqff sdof" -- "$VIBISO" -q lqff --model sdof --paper-units --w11 1 --w22 1 --w3 1 \
+expect_exit 0 "lqff sdof" -- "$VIBISO" -q lqff --plant-model sdof --paper-units --w11 1 --w22 1 --w3 1 \
   --derivatives 2 -o "$WORK/lqff.h5"
 before=$(sha256sum "$WORK"/*.h5)
 
@@ -38,11 +38,11 @@ for m in ["sincos", "basis", "melms", "fdcb", "adjoint", "lqff"]:
     method = m
     j = json.load(open(f"{w}/{m}.json"))
     assert j["method"] == method, j["method"]
-    for k in ["schema", "fs_hz", "actuators", "sensors", "references", "design", "predictions",
+    for k in ["schema", "sample_rate_hz", "actuators", "sensors", "references", "design", "predictions",
               "provenance", "cost"]:
         assert k in j, (m, k)
     assert j["schema"]["design_schema"] == "vibiso.ff"
-    assert j["fs_hz"] > 0
+    assert j["sample_rate_hz"] > 0
     assert all("unit" in c for c in j["actuators"] + j["sensors"])
     sha = hashlib.sha256(open(f"{w}/{m}.h5", "rb").read()).hexdigest()
     assert j["provenance"]["source_sha256"] == sha

@@ -66,7 +66,7 @@ assert np.array_equal(rows[:, 1:], u), "CSV values differ from /u"
 assert np.array_equal(rows[:, 0], np.arange(u.shape[0]) / fs)
 j = json.load(open(sys.argv[3]))
 for k in ["command", "input", "input_sha256", "schema", "method", "status", "format", "outputs",
-          "fs_hz", "record_samples", "first_sample", "rows", "start_s", "end_s", "signals", "wav",
+          "sample_rate_hz", "record_samples", "first_sample", "rows", "start_s", "end_s", "signals", "wav",
           "mat_version", "period", "notes"]:
     assert k in j, k
 assert j["format"] == "csv" and j["rows"] == u.shape[0] and j["period"] is None, j
@@ -117,7 +117,7 @@ peak = np.abs(u).max(axis=0)
 assert np.all(full >= peak) and np.all(full <= 2.5 * peak), (full, peak)
 # float32 rounding of value / full scale (< 1): 2^-24 of full scale
 assert np.all(np.abs(x * full - u) <= 2.0 ** -24 * full), np.abs(x * full - u).max(axis=0)
-for k in ["format", "version", "wav", "fs_hz", "subtype", "sample_meaning", "signal", "dataset",
+for k in ["format", "version", "wav", "sample_rate_hz", "subtype", "sample_meaning", "signal", "dataset",
           "channels", "source", "range", "phase_reference", "command_line", "vibiso_version"]:
     assert k in side, k
 assert side["subtype"] == "float" and side["dataset"] == "/u" and side["phase_reference"] is None

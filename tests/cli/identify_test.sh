@@ -16,14 +16,14 @@ before=$(sha256sum "$WORK/log.h5")
 
 # --- clearbox ---------------------------------------------------------------------------------
 expect_exit 0 "clearbox on uqp-120hz" -- \
-  "$VIBISO" identify "$WORK/log.h5" --plant-order 38 --tones 1 -o "$WORK/model.h5"
+  "$VIBISO" identify "$WORK/log.h5" --plant-order 38 --max-tones 1 -o "$WORK/model.h5"
 grep -q "mode" "$WORK/err" && pass || fail "clearbox summary has no mode table: $(head -c 300 "$WORK/err")"
 grep -Eq "one-step" "$WORK/err" && pass || fail "clearbox summary has no fit figures"
 [[ ! -s "$WORK/out" ]] && pass || fail "clearbox wrote to stdout without --json"
 [[ "$(sha256sum "$WORK/log.h5")" == "$before" ]] && pass || fail "identify altered its input log"
 
 expect_exit 0 "clearbox --json" -- \
-  "$VIBISO" --json identify "$WORK/log.h5" --plant-order 38 --tones 1 -o "$WORK/model2.h5"
+  "$VIBISO" --json identify "$WORK/log.h5" --plant-order 38 --max-tones 1 -o "$WORK/model2.h5"
 cp "$WORK/out" "$WORK/clearbox.json"
 expect_exit 0 "clearbox JSON has the documented keys" -- $PY - "$WORK/clearbox.json" <<'PYEOF'
 import json, sys

@@ -124,6 +124,6 @@ else
 fi
 
 expect_exit 2 "no file argument" -- "$VIBISO" info
-expect_err_line "^vibiso: usage:" "usage message"
+expect_err_line "^vibiso: usage error:" "usage message"
 expect_exit 2 "unknown option" -- "$VIBISO" info "$WORK/sample.h5" --frobnicate
 finish

@@ -17,7 +17,7 @@ check_eq() { if [[ "$1" == "$2" ]]; then pass; else fail "$3: got '$1', expected
 # ---- real recordings ------------------------------------------------------------------------
 expect_exit 0 "cd-player arm" -- "$VIBISO" --json ingest "$CD" --fs 1 --inputs 1,2 --outputs 3-4 -o "$WORK/cd.h5"
 cp "$WORK/out" "$WORK/cd.json"
-check_eq "$(json_get "$WORK/cd.json" "j['rows'], len(j['channels']['u']), len(j['channels']['y']), j['fs_hz']")" \
+check_eq "$(json_get "$WORK/cd.json" "j['rows'], len(j['channels']['u']), len(j['channels']['y']), j['sample_rate_hz']")" \
   "2048 2 2 1.0" "cd-player arm summary"
 check_eq "$(json_get "$WORK/cd.json" "j['bytes_read'], j['input_sha256'][:12]")" "141312 a2ef4bf51c31" "cd-player arm bytes and sha256"
 check_eq "$(h5_get "$WORK/cd.h5" "f['u'].shape, f['y'].shape, list(f['y'].attrs['channel_names'])")" \
@@ -108,14 +108,14 @@ EOF
 expect_exit 0 "DAQ export with a time column" -- "$VIBISO" --json ingest "$WORK/daq.csv" --time-column time --inputs none \
   --outputs geo1,piezo1 -o "$WORK/daq.h5"
 cp "$WORK/out" "$WORK/daq.json"
-check_eq "$(json_get "$WORK/daq.json" "j['fs_hz'], j['rows'], j['time']['column'], j['time']['gaps']['count'], j['time']['resampled']")" \
+check_eq "$(json_get "$WORK/daq.json" "j['sample_rate_hz'], j['rows'], j['time']['column'], j['time']['gaps']['count'], j['time']['resampled']")" \
   "2000.0 4000 1 ('time [s]') 0 False" "DAQ export summary"
 "$VIBISO" --json info "$WORK/daq.h5" >"$WORK/daq_info.json" 2>"$WORK/err" || fail "info on the DAQ log: $(cat "$WORK/err")"
 check_eq "$(json_get "$WORK/daq_info.json" "j['sample_rate_hz'], j['n_samples'], [(c['name'], c['unit']) for s in j['series'] if s['path'] == '/y' for c in s['channels']]")" \
   "2000.0 4000 [('geo1', 'mV'), ('piezo1', 'V')]" "DAQ log: rate, names, units in vibiso info"
 expect_exit 0 "decimal-comma DAQ export" -- "$VIBISO" --json ingest "$WORK/daq_dc.csv" --decimal-comma --time-column "time [s]" \
   --inputs none --outputs "geo1 [mV],piezo1" --resample -o "$WORK/daq_dc.h5"
-check_eq "$(json_get "$WORK/out" "j['fs_hz'], j['rows'], j['time']['resampled']")" "2000.0 4000 True" "decimal-comma DAQ export summary"
+check_eq "$(json_get "$WORK/out" "j['sample_rate_hz'], j['rows'], j['time']['resampled']")" "2000.0 4000 True" "decimal-comma DAQ export summary"
 check_eq "$(h5_get "$WORK/daq_dc.h5" "bool((abs(f['y'][:] - h5py.File('$WORK/daq.h5','r')['y'][:]) < 1e-12).all())")" \
   "True" "decimal-comma export, resampled on its own grid, equals the dotted one"
 
@@ -137,7 +137,7 @@ expect_exit 0 "--fs agreeing with the time column" -- "$VIBISO" ingest "$WORK/da
 printf 'Logger v2 banner line\ntime [ms]\tdrive end [g]\tfan end [g]\n0\t1\t2\n0,5\t3\t4\n1\t5\t6\n' >"$WORK/tab.txt"
 expect_exit 0 "tab file, spaced names, skipped banner, ms time" -- "$VIBISO" --json ingest "$WORK/tab.txt" --skip-rows 1 \
   --decimal-comma --time-column time --inputs "drive end" --outputs "fan end [g]" -o "$WORK/tab.h5"
-check_eq "$(json_get "$WORK/out" "j['fs_hz'], j['channels']['u'][0]['name'], j['channels']['y'][0]['unit'], j['format_detail']")" \
+check_eq "$(json_get "$WORK/out" "j['sample_rate_hz'], j['channels']['u'][0]['name'], j['channels']['y'][0]['unit'], j['format_detail']")" \
   "2000.0 drive end g tab-separated text, header, 3 columns" "tab file summary"
 expect_exit 2 "time column with a non-time unit" -- "$VIBISO" ingest "$WORK/daq.csv" --time-column geo1 --inputs none \
   --outputs piezo1 -o "$WORK/daq_u.h5"
@@ -160,7 +160,7 @@ expect_exit 0 "--resample of a jittered record with a gap" -- "$VIBISO" --json i
   --resample --chunk-rows 7 --inputs a --outputs b -o "$WORK/jit.h5"
 check_eq "$("$PY" -c "
 import h5py, json, numpy as np, sys
-d = np.loadtxt(sys.argv[1], delimiter=';', skiprows=2); fs = json.load(open(sys.argv[3]))['fs_hz']
+d = np.loadtxt(sys.argv[1], delimiter=';', skiprows=2); fs = json.load(open(sys.argv[3]))['sample_rate_hz']
 f = h5py.File(sys.argv[2], 'r'); t = d[:, 0]
 tg = t[0] + np.arange(f['y'].shape[0]) / fs
 n_want = int(np.floor((t[-1] - t[0]) * fs + 1e-9)) + 1
@@ -210,7 +210,7 @@ expect_no_file "$WORK/dc.h5" "duplicate column"
 expect_exit 2 "same column twice" -- "$VIBISO" ingest "$CD" --fs 1 --inputs none --outputs 3,3 -o "$WORK/d2.h5"
 expect_err_line "usage error: .*column 3 is selected twice \(in --outputs\)" "same column twice message"
 expect_exit 2 "missing --outputs" -- "$VIBISO" ingest "$CD" --fs 1 --inputs 1 -o "$WORK/mo.h5"
-expect_err_line "usage: --outputs is required" "missing --outputs message"
+expect_err_line "usage error: ingest: --outputs is required" "missing --outputs message"
 expect_exit 2 "units count" -- "$VIBISO" ingest "$CD" --fs 1 --inputs 1,2 --outputs 3,4 --output-units V,V,V -o "$WORK/un.h5"
 expect_err_line "usage error: --output-units: 3 units given for 2 channels" "units count message"
 

@@ -28,7 +28,7 @@ PYEOF
 
 # --- the Table I model ------------------------------------------------------------------------
 expect_exit 0 "lqff sdof (paper units, W11 = W22 = W3 = 1)" -- \
-  "$VIBISO" --json lqff --model sdof --paper-units --w11 1 --w22 1 --w3 1 -o "$WORK/sdof.h5"
+  "$VIBISO" --json lqff --plant-model sdof --paper-units --w11 1 --w22 1 --w3 1 -o "$WORK/sdof.h5"
 cp "$WORK/out" "$WORK/sdof.json"
 expect_exit 0 "sdof design: Table I's 5.989229e-2, residual, stable poles; the file by h5py" -- $PY - "$WORK/sdof.json" "$WORK/sdof.h5" <<'PYEOF'
 import sys, json, h5py, numpy as np
@@ -58,10 +58,10 @@ assert set(g.attrs["state_names"]) and g["implementation/L"].shape == (2, 2)
 PYEOF
 
 for m in sdof sdof-relative sdof-accel two-mass-accel two-mass-loadcell; do
-  expect_exit 0 "lqff --model $m (default weights)" -- "$VIBISO" -q lqff --model "$m" -o "$WORK/m-$m.h5"
+  expect_exit 0 "lqff --plant-model $m (default weights)" -- "$VIBISO" -q lqff --plant-model "$m" -o "$WORK/m-$m.h5"
 done
 expect_exit 0 "lqff --derivatives 2 writes Kf_0..Kf_2" -- \
-  "$VIBISO" -q lqff --model sdof --derivatives 2 -o "$WORK/r2.h5"
+  "$VIBISO" -q lqff --plant-model sdof --derivatives 2 -o "$WORK/r2.h5"
 expect_exit 0 "the R = 2 file holds three feedforward gains" -- $PY -c "
 import h5py
 g = h5py.File('$WORK/r2.h5', 'r')['lqff']
@@ -75,11 +75,11 @@ expect_exit 0 "simulate sdof-microgravity (600 s)" -- \
 before=$(sha256sum "$WORK/micro.h5")
 W=(--rho 1e3 --w11 1e-3 --w22 0)
 expect_exit 0 "lqff sdof-accel, LQR alone" -- \
-  "$VIBISO" -q lqff --model sdof-accel --log "$WORK/micro.h5" "${W[@]}" --feedback-only -o "$WORK/lqr.h5"
+  "$VIBISO" -q lqff --plant-model sdof-accel --log "$WORK/micro.h5" "${W[@]}" --feedback-only -o "$WORK/lqr.h5"
 expect_exit 0 "lqff sdof-accel, LQR + feedforward" -- \
-  "$VIBISO" -q lqff --model sdof-accel --log "$WORK/micro.h5" "${W[@]}" -o "$WORK/lqff.h5"
+  "$VIBISO" -q lqff --plant-model sdof-accel --log "$WORK/micro.h5" "${W[@]}" -o "$WORK/lqff.h5"
 expect_exit 0 "lqff sdof-accel --discrete, LQR alone" -- \
-  "$VIBISO" -q lqff --model sdof-accel --log "$WORK/micro.h5" "${W[@]}" --discrete --feedback-only -o "$WORK/dlqr.h5"
+  "$VIBISO" -q lqff --plant-model sdof-accel --log "$WORK/micro.h5" "${W[@]}" --discrete --feedback-only -o "$WORK/dlqr.h5"
 # With the feedforward the acceleration rises ~40 dB above the passive mount's at once: the
 # divergence margin is widened so that the run is measured rather than stopped.
 for d in lqr lqff dlqr; do
@@ -112,22 +112,22 @@ PYEOF
 expect_exit 0 "the log is unchanged" -- bash -c "[[ \"\$(sha256sum '$WORK/micro.h5')\" == '$before' ]]"
 
 # --- bad input --------------------------------------------------------------------------------
-expect_exit 2 "unknown --model" -- "$VIBISO" lqff --model nosuch -o "$WORK/bad.h5"
+expect_exit 2 "unknown --plant-model" -- "$VIBISO" lqff --plant-model nosuch -o "$WORK/bad.h5"
 expect_err_line "sdof-accel" "one line naming sdof-accel"
-expect_exit 2 "--w3 0" -- "$VIBISO" lqff --model sdof --w3 0 -o "$WORK/bad.h5"
+expect_exit 2 "--w3 0" -- "$VIBISO" lqff --plant-model sdof --w3 0 -o "$WORK/bad.h5"
 expect_err_line "--w3" "one line naming --w3"
-expect_exit 2 "--derivatives -1" -- "$VIBISO" lqff --model sdof --derivatives -1 -o "$WORK/bad.h5"
+expect_exit 2 "--derivatives -1" -- "$VIBISO" lqff --plant-model sdof --derivatives -1 -o "$WORK/bad.h5"
 expect_err_line "--derivatives" "one line naming --derivatives"
-expect_exit 2 "--discrete --derivatives 1" -- "$VIBISO" lqff --model sdof --discrete --derivatives 1 -o "$WORK/bad.h5"
+expect_exit 2 "--discrete --derivatives 1" -- "$VIBISO" lqff --plant-model sdof --discrete --derivatives 1 -o "$WORK/bad.h5"
 expect_err_line "--derivatives" "one line naming --derivatives"
-expect_exit 2 "--w1 with the wrong count" -- "$VIBISO" lqff --model sdof-accel --w1 1,2 -o "$WORK/bad.h5"
+expect_exit 2 "--w1 with the wrong count" -- "$VIBISO" lqff --plant-model sdof-accel --w1 1,2 -o "$WORK/bad.h5"
 expect_err_line "--w1" "one line naming --w1"
-expect_exit 2 "unknown --param" -- "$VIBISO" lqff --model sdof --param nosuch=1 -o "$WORK/bad.h5"
+expect_exit 2 "unknown --param" -- "$VIBISO" lqff --plant-model sdof --param nosuch=1 -o "$WORK/bad.h5"
 expect_err_line "nosuch" "one line naming nosuch"
-expect_exit 2 "no -o" -- "$VIBISO" lqff --model sdof
+expect_exit 2 "no -o" -- "$VIBISO" lqff --plant-model sdof
 expect_err_line "-o" "one line naming -o"
 expect_exit 4 "a continuous design too fast for 50 Hz" -- \
-  "$VIBISO" lqff --model sdof-accel --rho 1e6 --w11 1e-6 --w22 0 --fs 50 -o "$WORK/bad.h5"
+  "$VIBISO" lqff --plant-model sdof-accel --rho 1e6 --w11 1e-6 --w22 0 --fs 50 -o "$WORK/bad.h5"
 expect_err_line "--discrete" "one line naming --discrete"
 expect_exit 0 "simulate without the wall accelerometer" -- \
   "$VIBISO" -q simulate --scenario sdof-microgravity --duration 20 --set reference.type=none -o "$WORK/nox.h5"
@@ -135,7 +135,7 @@ expect_exit 3 "replay lqff on a log without /x" -- \
   "$VIBISO" replay --ff "$WORK/lqr.h5" --log "$WORK/nox.h5" -o "$WORK/bad.h5"
 expect_err_line "reference" "one line naming reference"
 expect_exit 5 "-o names the --log" -- \
-  "$VIBISO" lqff --model sdof-accel --log "$WORK/micro.h5" -o "$WORK/micro.h5"
+  "$VIBISO" lqff --plant-model sdof-accel --log "$WORK/micro.h5" -o "$WORK/micro.h5"
 expect_no_file "$WORK/bad.h5" "no partial design or replay file"
 expect_exit 0 "the log is still unchanged" -- bash -c "[[ \"\$(sha256sum '$WORK/micro.h5')\" == '$before' ]]"
 

@@ -25,7 +25,7 @@ cp "$WORK/out" "$WORK/ingest.json"
 expect_exit 0 "ingest: fs from the time column, names and units from the header, notes" -- $PY -c "
 import json
 j = json.load(open('$WORK/ingest.json'))
-assert abs(j['fs_hz'] - 2000) < 1e-6, j['fs_hz']
+assert abs(j['sample_rate_hz'] - 2000) < 1e-6, j['sample_rate_hz']
 assert [c['unit'] for c in j['channels']['y']] == ['mV'] * 6, j['channels']['y']
 assert j['channels']['y'][0]['name'] == 'geo1' and j['channels']['u'][0]['unit'] == 'V'
 notes = ' '.join(j['notes'])

@@ -22,7 +22,7 @@ for m in sincos fdcb adjoint; do
   expect_exit 0 "replay $m" -- "$VIBISO" -q replay --model model.h5 --ff $m.h5 --log log.h5 -o run-$m.h5
 done
 expect_exit 0 "lqff design" -- \
-  "$VIBISO" -q lqff --model sdof --paper-units --w11 1 --w22 1 --w3 1 -o lqff.h5
+  "$VIBISO" -q lqff --plant-model sdof --paper-units --w11 1 --w22 1 --w3 1 -o lqff.h5
 INPUTS=(run-sincos.h5 run-fdcb.h5 run-adjoint.h5 model.h5 adjoint.h5 fdcb.h5 lqff.h5)
 before=$(sha256sum "${INPUTS[@]}" log.h5)
 

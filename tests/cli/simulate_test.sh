@@ -14,7 +14,7 @@ for n in uqp-120hz uqp-varying uqp-five-tones naval-mount-60hz sdof-microgravity
   grep -Eq "^$n +[a-z-]+ +[0-9.]+ Hz +[0-9.]+ s +.+" "$WORK/list" && pass || fail "--list: no line for $n"
 done
 expect_exit 0 "--json --list" -- "$VIBISO" --json simulate --list
-$PY -c "import json,sys; d=json.load(open('$WORK/out')); assert len(d) >= 6 and all('fs_hz' in s for s in d)" \
+$PY -c "import json,sys; d=json.load(open('$WORK/out')); assert len(d) >= 6 and all('sample_rate_hz' in s for s in d)" \
   && pass || fail "--json --list is not a JSON array of scenarios"
 
 # --- every built-in scenario simulates a short record ------------------------------------------

@@ -317,7 +317,7 @@ TEST(ExportSignalsTest, FloatWavRoundTripsWithinFloatRoundingAndHasItsSidecar) {
   EXPECT_THAT(WavString(dir.File("d.wav"), SF_STR_TITLE), HasSubstr("drive (/u)"));
 
   const nlohmann::json j = nlohmann::json::parse(testing::ReadText(dir.File("d.wav.json")));
-  EXPECT_EQ(j["fs_hz"], 1000.0);
+  EXPECT_EQ(j["sample_rate_hz"], 1000.0);
   EXPECT_EQ(j["subtype"], "float");
   EXPECT_EQ(j["channels"][1]["name"], "piezo2");
   EXPECT_EQ(j["channels"][1]["unit"], "V");

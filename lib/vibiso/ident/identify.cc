@@ -1106,7 +1106,7 @@ std::string IdentifyResult::BriefReport() const {
 nlohmann::json IdentifyResult::ToJson() const {
   nlohmann::json j;
   j["method"] = ToString(method);
-  j["fs_hz"] = fs;
+  j["sample_rate_hz"] = fs;
   j["samples"] = samples;
   j["inputs"] = input_names;
   j["outputs"] = output_names;

@@ -641,7 +641,7 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
 
 nlohmann::json AttenuationReport::ToJson() const {
   nlohmann::json j;
-  j["fs_hz"] = fs;
+  j["sample_rate_hz"] = fs;
   j["samples"] = samples;
   j["duration_s"] = duration_s;
   WindowJson(steady, &j);  // the steady window's metrics are the top level

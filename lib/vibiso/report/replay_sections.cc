@@ -52,7 +52,8 @@ std::string ActuatorUnit(const std::vector<Run>& runs) {
 std::string BandText(const json& m) {
   if (!m.contains("band") || !m["band"].is_object()) return "";
   const double lo = m["band"].value("lo_hz", 0.0), hi = m["band"].value("hi_hz", 0.0);
-  const double nyquist = 0.5 * m.value("fs_hz", 0.0);
+  // "fs_hz" in replay files written before the key was made the HDF5 attribute's name.
+  const double nyquist = 0.5 * m.value("sample_rate_hz", m.value("fs_hz", 0.0));
   if (!(lo > 0.0) && !(hi > 0.0 && hi < nyquist)) return "";
   return ShortNumber(lo, 3) + "-" + ShortNumber(hi, 4);
 }

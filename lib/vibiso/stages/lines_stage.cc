@@ -128,7 +128,7 @@ LinesSummary RunLines(const LinesRequest& q) {
 json LinesSummary::ToJson() const {
   json j;
   j["log"] = log;
-  j["fs_hz"] = fs_hz;
+  j["sample_rate_hz"] = fs_hz;
   j["samples"] = samples;
   j["envelope"] =
       envelope ? json{{"lo_hz", envelope->first}, {"hi_hz", envelope->second}} : json(nullptr);

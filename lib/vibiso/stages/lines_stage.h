@@ -36,7 +36,7 @@ struct LinesSummary {
   std::vector<Channel> channels;
 
   std::string BriefReport() const;  // one table of peaks per channel, then the families
-  // {"log", "fs_hz", "samples", "envelope": {"lo_hz", "hi_hz"} | null, "threshold_db",
+  // {"log", "sample_rate_hz", "samples", "envelope": {"lo_hz", "hi_hz"} | null, "threshold_db",
   //  "window", "channels": [{"name", "unit", "segment_length", "segments", "resolution_hz",
   //  "window_width_hz", "floor_halfwidth_bins"}], "lines": [...], "families": [...]}; docs/cli.md.
   nlohmann::json ToJson() const;

@@ -370,7 +370,7 @@ nlohmann::json LqffSummary::ToJson() const {
   j["model"] = model;
   j["output"] = output;
   j["discrete"] = discrete;
-  j["fs_hz"] = fs;
+  j["sample_rate_hz"] = fs;
   j["states"] = state_names;
   j["K"] = std::vector<double>(K.data(), K.data() + K.size());
   j["feedforward"] = nlohmann::json::array();

@@ -507,7 +507,7 @@ TEST(ControllerJson, HoldsTheCoefficientsUnitsAndProvenance) {
   c.design.provenance.command_line = "vibiso synthesize ...";
   const nlohmann::json j = ControllerToJson(c.design, {"design.h5", "abc123"});
   EXPECT_EQ(j["method"], "melms");
-  EXPECT_EQ(j["fs_hz"], 1000.0);
+  EXPECT_EQ(j["sample_rate_hz"], 1000.0);
   EXPECT_EQ(j["schema"]["design_schema"], "vibiso.ff");
   EXPECT_EQ(j["actuators"][1]["name"], "u2");
   EXPECT_EQ(j["sensors"][0]["unit"], "m/s^2");

@@ -227,7 +227,7 @@ json ControllerToJson(const FeedforwardDesign& d, const ControllerSource& source
                  {"design_schema", kFeedforwardSchema.name},
                  {"design_schema_version", kFeedforwardSchema.version}};
   j["method"] = ToString(d.method());
-  j["fs_hz"] = d.fs;
+  j["sample_rate_hz"] = d.fs;
   j["model_method"] = d.model_method;
   j["actuators"] = ExportChannels(d.actuator_names, d.actuator_units);
   j["sensors"] = ExportChannels(d.sensor_names, d.sensor_units);
