@@ -49,7 +49,7 @@ def main():
             if code != 0:
                 print(f"| {name} | ingest failed | | | | {err} |")
                 continue
-            n = j["rows"]
+            n = j["n_samples"]
             split = ["--estimate", f"0:{2 * n // 3}", "--validate-on", f"{2 * n // 3}:"]
             for method, extra in methods:
                 model = os.path.join(tmp, "model.h5")

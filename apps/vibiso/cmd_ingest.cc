@@ -72,7 +72,7 @@ void Run(IngestFlags& f, const GlobalFlags& g) {
         {"format", r.format},
         {"format_detail", r.format_detail},
         {"output", r.output},
-        {"rows", r.rows},
+        {"n_samples", r.rows},
         {"sample_rate_hz", r.fs},
         {"duration_s", r.duration_s},
         {"channels", {{"u", ChannelsJson(r.u)}, {"y", ChannelsJson(r.y)}}},

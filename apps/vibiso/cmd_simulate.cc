@@ -84,7 +84,7 @@ void Run(SimulateFlags& f, const GlobalFlags& g) {
     nlohmann::json j = {{"scenario", s.scenario},
                         {"plant", s.plant},
                         {"sample_rate_hz", s.fs_hz},
-                        {"samples", s.samples},
+                        {"n_samples", s.samples},
                         {"duration_s", static_cast<double>(s.samples) / s.fs_hz},
                         {"channels", {{"u", s.actuators}, {"y", s.sensors}, {"x", s.references}}},
                         {"sensors", rms},

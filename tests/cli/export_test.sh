@@ -66,7 +66,7 @@ assert np.array_equal(rows[:, 1:], u), "CSV values differ from /u"
 assert np.array_equal(rows[:, 0], np.arange(u.shape[0]) / fs)
 j = json.load(open(sys.argv[3]))
 for k in ["command", "input", "input_sha256", "schema", "method", "status", "format", "outputs",
-          "sample_rate_hz", "record_samples", "first_sample", "rows", "start_s", "end_s", "signals", "wav",
+          "sample_rate_hz", "n_samples", "first_sample", "rows", "start_s", "end_s", "signals", "wav",
           "mat_version", "period", "notes"]:
     assert k in j, k
 assert j["format"] == "csv" and j["rows"] == u.shape[0] and j["period"] is None, j

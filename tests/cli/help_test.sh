@@ -242,7 +242,7 @@ cp "$WORK/out" "$WORK/lines.json"
 $PY -c "import json,sys; j=json.load(open(sys.argv[1])); assert len(j['channels']) == 2, j['channels']" \
   "$WORK/lines.json" && pass || fail "lines --channels 1 --channels 2: not two channels"
 
-# --- JSON: one key for the sample rate -----------------------------------------------------------
+# --- JSON: one key for the sample rate and one for the record length -----------------------------------------------------------
 expect_exit 0 "replay" -- "$VIBISO" -q --json replay --model "$WORK/model.h5" --ff "$WORK/ff-rep.h5" \
   --log "$WORK/log.h5" --tones 120 --tones 240 -o "$WORK/replay.h5"
 cp "$WORK/out" "$WORK/replay.json"
@@ -272,6 +272,16 @@ for name in ["simulate", "identify", "synthesize", "lines", "replay", "info", "l
         bad.append(f"{name}: no sample_rate_hz")
     elif name not in ("lqff", "list") and any(abs(v - found[0]) > 0 for v in found if v):
         bad.append(f"{name}: sample rates {found}")
+    # The record's length: n_samples, not samples / rows / record_samples.
+    if name in ("simulate", "identify", "lines", "replay", "info"):
+        if not isinstance(j.get("n_samples"), int) or j["n_samples"] <= 0:
+            bad.append(f"{name}: no n_samples")
+        for k in ("rows", "record_samples"):
+            if k in j:
+                bad.append(f"{name}: key {k}")
+j = json.load(open(f"{w}/replay.json"))
+if j["n_samples"] != json.load(open(f"{w}/simulate.json"))["n_samples"]:
+    bad.append(f"replay n_samples {j['n_samples']} is not the log's")
 for b in bad:
     print("FAIL:", b, file=sys.stderr)
 sys.exit(1 if bad else 0)

@@ -182,7 +182,7 @@ assert [c["order"] for c in sel["candidates"]][:3] == [1, 2, 3], sel["candidates
 assert sum(c["chosen"] for c in sel["candidates"]) == 1
 assert j["clearbox"]["order"] == sel["chosen"]
 assert j["preprocessing"]["detrend"] == "mean"
-assert j["preprocessing"]["validate_first_sample"] == 2 * j["samples"] // 3
+assert j["preprocessing"]["validate_first_sample"] == 2 * j["n_samples"] // 3
 fit = j["validation"]["outputs"][0]["free_run_fit_pct"]
 assert fit > 80, fit  # out of sample, the last third
 assert any("offset" in n and "removed (--detrend mean)" in n for n in j["notes"]), j["notes"]

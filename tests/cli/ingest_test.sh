@@ -17,7 +17,7 @@ check_eq() { if [[ "$1" == "$2" ]]; then pass; else fail "$3: got '$1', expected
 # ---- real recordings ------------------------------------------------------------------------
 expect_exit 0 "cd-player arm" -- "$VIBISO" --json ingest "$CD" --fs 1 --inputs 1,2 --outputs 3-4 -o "$WORK/cd.h5"
 cp "$WORK/out" "$WORK/cd.json"
-check_eq "$(json_get "$WORK/cd.json" "j['rows'], len(j['channels']['u']), len(j['channels']['y']), j['sample_rate_hz']")" \
+check_eq "$(json_get "$WORK/cd.json" "j['n_samples'], len(j['channels']['u']), len(j['channels']['y']), j['sample_rate_hz']")" \
   "2048 2 2 1.0" "cd-player arm summary"
 check_eq "$(json_get "$WORK/cd.json" "j['bytes_read'], j['input_sha256'][:12]")" "141312 a2ef4bf51c31" "cd-player arm bytes and sha256"
 check_eq "$(h5_get "$WORK/cd.h5" "f['u'].shape, f['y'].shape, list(f['y'].attrs['channel_names'])")" \
@@ -108,14 +108,14 @@ EOF
 expect_exit 0 "DAQ export with a time column" -- "$VIBISO" --json ingest "$WORK/daq.csv" --time-column time --inputs none \
   --outputs geo1,piezo1 -o "$WORK/daq.h5"
 cp "$WORK/out" "$WORK/daq.json"
-check_eq "$(json_get "$WORK/daq.json" "j['sample_rate_hz'], j['rows'], j['time']['column'], j['time']['gaps']['count'], j['time']['resampled']")" \
+check_eq "$(json_get "$WORK/daq.json" "j['sample_rate_hz'], j['n_samples'], j['time']['column'], j['time']['gaps']['count'], j['time']['resampled']")" \
   "2000.0 4000 1 ('time [s]') 0 False" "DAQ export summary"
 "$VIBISO" --json info "$WORK/daq.h5" >"$WORK/daq_info.json" 2>"$WORK/err" || fail "info on the DAQ log: $(cat "$WORK/err")"
 check_eq "$(json_get "$WORK/daq_info.json" "j['sample_rate_hz'], j['n_samples'], [(c['name'], c['unit']) for s in j['series'] if s['path'] == '/y' for c in s['channels']]")" \
   "2000.0 4000 [('geo1', 'mV'), ('piezo1', 'V')]" "DAQ log: rate, names, units in vibiso info"
 expect_exit 0 "decimal-comma DAQ export" -- "$VIBISO" --json ingest "$WORK/daq_dc.csv" --decimal-comma --time-column "time [s]" \
   --inputs none --outputs "geo1 [mV],piezo1" --resample -o "$WORK/daq_dc.h5"
-check_eq "$(json_get "$WORK/out" "j['sample_rate_hz'], j['rows'], j['time']['resampled']")" "2000.0 4000 True" "decimal-comma DAQ export summary"
+check_eq "$(json_get "$WORK/out" "j['sample_rate_hz'], j['n_samples'], j['time']['resampled']")" "2000.0 4000 True" "decimal-comma DAQ export summary"
 check_eq "$(h5_get "$WORK/daq_dc.h5" "bool((abs(f['y'][:] - h5py.File('$WORK/daq.h5','r')['y'][:]) < 1e-12).all())")" \
   "True" "decimal-comma export, resampled on its own grid, equals the dotted one"
 
@@ -125,7 +125,7 @@ expect_err_line "^vibiso: input error: .*daq_gap.csv: time column 1 \('time \[s\
 expect_no_file "$WORK/daq_gap.h5" "gap"
 expect_exit 0 "DAQ export with a gap, --allow-gaps" -- "$VIBISO" --json ingest "$WORK/daq_gap.csv" --time-column time --allow-gaps \
   --inputs none --outputs geo1,piezo1 -o "$WORK/daq_gap.h5"
-check_eq "$(json_get "$WORK/out" "j['time']['gaps']['count'], j['time']['gaps']['first_line'], j['rows']")" "1 1004 4000" "--allow-gaps summary"
+check_eq "$(json_get "$WORK/out" "j['time']['gaps']['count'], j['time']['gaps']['first_line'], j['n_samples']")" "1 1004 4000" "--allow-gaps summary"
 
 expect_exit 2 "--fs disagreeing with the time column" -- "$VIBISO" ingest "$WORK/daq.csv" --fs 2048 --time-column time \
   --inputs none --outputs geo1 -o "$WORK/daq_fs.h5"

@@ -27,7 +27,7 @@ expect_exit 0 "lines --json" -- "$VIBISO" lines "$WORK/rec.h5" --json
 cp "$WORK/out" "$WORK/lines.json"
 [[ -s "$WORK/err" ]] && fail "lines --json wrote to stderr: $(cat "$WORK/err")" || pass
 check_eq "$(json_get "$WORK/lines.json" "sorted(j.keys())")" \
-  "['channels', 'envelope', 'families', 'line_width_ratio', 'lines', 'log', 'sample_rate_hz', 'samples', 'threshold_db', 'vibiso_version', 'window']" \
+  "['channels', 'envelope', 'families', 'line_width_ratio', 'lines', 'log', 'n_samples', 'sample_rate_hz', 'threshold_db', 'vibiso_version', 'window']" \
   "top-level keys"
 check_eq "$(json_get "$WORK/lines.json" "sorted(j['lines'][0].keys())")" \
   "['amplitude', 'amplitude_se', 'band_rms', 'channel', 'damping', 'family', 'frequency_hz', 'frequency_se_hz', 'harmonic', 'kind', 'phase_rad', 'phase_se_rad', 'refined', 'snr_db', 'width_hz', 'width_ratio']" \

@@ -62,7 +62,7 @@ $PY - "$WORK" <<'EOF' && pass || fail "custom scenario: summary or resolved scen
 import sys, json, h5py
 w = sys.argv[1]
 s = json.load(open(f"{w}/out"))
-assert s["scenario"] == "uqp-multisine-id" and s["plant"] == "uqp" and s["samples"] == 2000, s
+assert s["scenario"] == "uqp-multisine-id" and s["plant"] == "uqp" and s["n_samples"] == 2000, s
 assert s["channels"] == {"u": 6, "y": 6, "x": 1}, s["channels"]
 assert len(s["sensors"]) == 6 and s["sensors"][0]["y_rms"] > 0, s["sensors"]
 with h5py.File(f"{w}/study.h5", "r") as f:

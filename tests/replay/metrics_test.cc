@@ -344,6 +344,7 @@ TEST(AttenuationJson, HasTheDocumentedKeys) {
   o.windows.push_back({"late", 8.0, 16.0});
   const nlohmann::json j = ComputeAttenuation(b2, a2, MatrixXd::Ones(16384, 1), in, o).ToJson();
   for (const char* key : {"sample_rate_hz",
+                          "n_samples",
                           "samples",
                           "duration_s",
                           "start_s",

@@ -427,7 +427,7 @@ nlohmann::json FileInfo::ToJson() const {
     }
     series_j.push_back({{"path", s.path},
                         {"description", s.description},
-                        {"samples", s.samples},
+                        {"n_samples", s.samples},
                         {"columns", s.columns},
                         {"sample_rate_hz", s.sample_rate_hz},
                         {"chunk_rows", s.chunk_rows},

@@ -1107,7 +1107,7 @@ nlohmann::json IdentifyResult::ToJson() const {
   nlohmann::json j;
   j["method"] = ToString(method);
   j["sample_rate_hz"] = fs;
-  j["samples"] = samples;
+  j["n_samples"] = samples;
   j["inputs"] = input_names;
   j["outputs"] = output_names;
   if (clearbox) {

@@ -642,7 +642,7 @@ AttenuationReport ComputeAttenuation(const Eigen::Ref<const Eigen::MatrixXd>& be
 nlohmann::json AttenuationReport::ToJson() const {
   nlohmann::json j;
   j["sample_rate_hz"] = fs;
-  j["samples"] = samples;
+  j["n_samples"] = samples;
   j["duration_s"] = duration_s;
   WindowJson(steady, &j);  // the steady window's metrics are the top level
   j["steady_window"] = {{"start_s", steady.start_s},

@@ -129,7 +129,7 @@ json LinesSummary::ToJson() const {
   json j;
   j["log"] = log;
   j["sample_rate_hz"] = fs_hz;
-  j["samples"] = samples;
+  j["n_samples"] = samples;
   j["envelope"] =
       envelope ? json{{"lo_hz", envelope->first}, {"hi_hz", envelope->second}} : json(nullptr);
   j["threshold_db"] = options.threshold_db;

@@ -590,7 +590,7 @@ nlohmann::json SignalsResult::ToJson() const {
                       {"format", ToString(format)},
                       {"outputs", outputs},
                       {"sample_rate_hz", fs},
-                      {"record_samples", record_samples},
+                      {"n_samples", record_samples},
                       {"first_sample", first_sample},
                       {"rows", rows},
                       {"start_s", static_cast<double>(first_sample) / fs},

@@ -136,16 +136,17 @@ struct SignalsResult {
   // full scales, the phase reference and notes, one line each.
   std::string BriefReport() const;
   // {"command", "input", "input_sha256", "schema", "method", "status", "format", "outputs",
-  //  "sample_rate_hz", "record_samples", "first_sample", "rows", "start_s", "end_s", "signals": [{"name",
-  //  "dataset", "channels": [{"name", "unit", "column", "peak", "full_scale"}]}], "wav":
-  //  {"subtype"} | null, "mat_version", "period": {...} | null, "notes"}; docs/cli.md.
+  //  "sample_rate_hz", "n_samples" (the input's), "first_sample", "rows", "start_s", "end_s",
+  //  "signals": [{"name", "dataset", "channels": [{"name", "unit", "column", "peak",
+  //  "full_scale"}]}], "wav": {"subtype"} | null, "mat_version", "period": {...} | null,
+  //  "notes"}; docs/cli.md.
   nlohmann::json ToJson() const;
 };
 
-// The WAV sidecar (OUT.wav.json): {"format": "vibiso.export.wav", "version": 1, "wav", "sample_rate_hz",
-// "subtype", "sample_meaning", "signal", "dataset", "channels": [{"wav_channel" (1-based),
-// "name", "unit", "full_scale", "peak"}], "source": {"path", "sha256", "schema", "method",
-// "status"}, "range": {"first_sample", "samples", "start_s", "end_s"}, "phase_reference":
+// The WAV sidecar (OUT.wav.json): {"format": "vibiso.export.wav", "version": 1, "wav",
+// "sample_rate_hz", "subtype", "sample_meaning", "signal", "dataset", "channels": [{"wav_channel"
+// (1-based), "name", "unit", "full_scale", "peak"}], "source": {"path", "sha256", "schema",
+// "method", "status"}, "range": {"first_sample", "samples", "start_s", "end_s"}, "phase_reference":
 // {...} | null, "command_line", "vibiso_version"}.
 nlohmann::json SidecarJson(const SignalsResult& r, const std::string& command_line);
 
