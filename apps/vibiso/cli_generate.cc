@@ -118,8 +118,9 @@ std::string Roff(const std::string& text) {
   return out;
 }
 
-std::string BashFunctionName(const std::string& path) {
-  std::string out = "_vibiso";
+// The zsh function completing one command: "_vibiso_export_signals".
+std::string ZshFunctionName(const std::string& path) {
+  std::string out = "_vibiso_";
   for (const char c : path) out += (c == ' ' || c == '-') ? '_' : c;
   return out;
 }
@@ -261,18 +262,21 @@ std::string ZshCompletion(const CLI::App& app) {
                            "'");
       }
     }
-    s += BashFunctionName(c.path) + "() {\n";
+    s += ZshFunctionName(c.path) + "() {\n";
     if (children.empty()) {
-      s += "  _arguments -s \\\n" + option_specs(c.app) + "    '(- *)--help[Show help]'\n";
+      std::string specs = option_specs(c.app);
+      specs.resize(specs.size() - 3);  // the last line's " \\\n"
+      s += "  _arguments -s \\\n" + specs + "\n";
     } else {
       s += "  local -a commands=(" + Join(children, " ") + ")\n";
+      s += "  local curcontext=\"$curcontext\" state line\n";
       s += "  _arguments -C \\\n" + option_specs(c.app) + "    '1:command:->cmd' '*::arg:->args'\n";
       s += "  case $state in\n    cmd) _describe command commands ;;\n    args)\n";
       s += "      case $words[1] in\n";
       for (const CLI::App* sub : c.app->get_subcommands({})) {
         if (sub->get_group().empty()) continue;
-        s += "        " + sub->get_name() + ") " +
-             BashFunctionName(c.path + " " + sub->get_name()) + " ;;\n";
+        s += "        " + sub->get_name() + ") " + ZshFunctionName(c.path + " " + sub->get_name()) +
+             " ;;\n";
       }
       s += "      esac ;;\n  esac\n";
     }
@@ -286,13 +290,12 @@ std::string ZshCompletion(const CLI::App& app) {
   }
   s += "_vibiso() {\n  local -a commands=(" + Join(top, " ") + ")\n";
   s += "  local curcontext=\"$curcontext\" state line\n";
-  s += "  _arguments -C \\\n" + option_specs(&app) + "    '(- *)--help[Show help]' \\\n" +
-       "    '1:command:->cmd' '*::arg:->args'\n";
+  s += "  _arguments -C \\\n" + option_specs(&app) + "    '1:command:->cmd' '*::arg:->args'\n";
   s += "  case $state in\n    cmd) _describe command commands ;;\n    args)\n";
   s += "      case $words[1] in\n";
   for (const CLI::App* sub : app.get_subcommands({})) {
     if (sub->get_group().empty()) continue;
-    s += "        " + sub->get_name() + ") " + BashFunctionName(sub->get_name()) + " ;;\n";
+    s += "        " + sub->get_name() + ") " + ZshFunctionName(sub->get_name()) + " ;;\n";
   }
   s += "      esac ;;\n  esac\n}\n\n";
   s += "if [[ $zsh_eval_context[-1] == loadautofunc ]]; then\n  _vibiso \"$@\"\nelse\n"

@@ -311,7 +311,7 @@ complete_words() {  # the words offered after "vibiso ARGS... CUR"
 top=$(complete_words "")
 for c in simulate ingest identify synthesize replay lqff report info lines export; do
   grep -qx "$c" <<<"$top" && pass || fail "bash completion does not offer '$c'"
-  grep -q "$c()\|_vibiso_$c()" "$WORK/_vibiso" && pass || fail "zsh completion has no function for $c"
+  grep -q "^_vibiso_$c() {" "$WORK/_vibiso" && pass || fail "zsh completion has no function for $c"
   grep -q "^\.SS \"vibiso $c\"" "$WORK/vibiso.1" && pass || fail "man page has no section for $c"
 done
 grep -qx completion <<<"$top" && fail "bash completion offers the hidden 'completion' command"
