@@ -37,7 +37,7 @@ void PrintList(bool json) {
     for (const auto& s : list) {
       j.push_back({{"name", s.name},
                    {"plant", s.plant},
-                   {"fs_hz", s.fs_hz},
+                   {"sample_rate_hz", s.fs_hz},
                    {"duration_s", s.duration_s},
                    {"summary", s.summary}});
     }
@@ -83,8 +83,8 @@ void Run(SimulateFlags& f, const GlobalFlags& g) {
     }
     nlohmann::json j = {{"scenario", s.scenario},
                         {"plant", s.plant},
-                        {"fs_hz", s.fs_hz},
-                        {"samples", s.samples},
+                        {"sample_rate_hz", s.fs_hz},
+                        {"n_samples", s.samples},
                         {"duration_s", static_cast<double>(s.samples) / s.fs_hz},
                         {"channels", {{"u", s.actuators}, {"y", s.sensors}, {"x", s.references}}},
                         {"sensors", rms},
@@ -102,19 +102,32 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
       app, flags, "simulate",
       "Simulate a built-in or TOML scenario on a built-in plant and write a log", &Run);
   sub->add_option("--scenario", f->scenario,
-                  "Built-in scenario name (see --list) or a scenario .toml file");
-  sub->add_option("--duration", f->duration, "Record length in seconds (sets duration_s)");
-  sub->add_option("--seed", f->seed, "Random seed, a non-negative integer (sets seed)");
+                  "Built-in scenario name (see --list) or a scenario .toml file")
+      ->type_name("NAME|FILE");
+  // Text, not numbers, here: the stage reads them as it reads `--set duration_s=...`, with the
+  // same checks and messages.
+  sub->add_option("--duration", f->duration, "Record length in seconds (sets duration_s)")
+      ->type_name("FLOAT")
+      ->default_str("the scenario's");
+  sub->add_option("--seed", f->seed, "Random seed, a non-negative integer (sets seed)")
+      ->type_name("INT")
+      ->default_str("the scenario's");
   sub->add_option("--set", f->sets,
                   "Override a scenario key: key.path=value, e.g. "
                   "disturbance.tones.0.frequency_hz=130 (repeatable; docs/scenarios.md)")
       ->expected(1)
-      ->take_all();
-  sub->add_option("-o,--output", f->output, "Log file to write (HDF5)");
-  sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off)..9")
-      ->check(CLI::Range(0, 9));
+      ->allow_extra_args(false)
+      ->take_all()
+      ->type_name("KEY=VALUE");
+  sub->add_option("-o,--output", f->output, "Log file to write (HDF5)")->type_name("FILE");
+  sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off) .. 9")
+      ->check(DeflateLevel())
+      ->capture_default_str();
   sub->add_flag("--list", f->list, "List the built-in scenarios, one per line, and exit");
   AddQuietAndJson(sub, flags);
+  SetExamples(sub, {"vibiso simulate --list", "vibiso simulate --scenario uqp-120hz -o log.h5",
+                    "vibiso simulate --scenario uqp-120hz --duration 10 --seed 3 "
+                    "--set disturbance.tones.0.frequency_hz=130 -o log.h5"});
 }
 
 }  // namespace vibiso::cli

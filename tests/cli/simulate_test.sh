@@ -14,7 +14,7 @@ for n in uqp-120hz uqp-varying uqp-five-tones naval-mount-60hz sdof-microgravity
   grep -Eq "^$n +[a-z-]+ +[0-9.]+ Hz +[0-9.]+ s +.+" "$WORK/list" && pass || fail "--list: no line for $n"
 done
 expect_exit 0 "--json --list" -- "$VIBISO" --json simulate --list
-$PY -c "import json,sys; d=json.load(open('$WORK/out')); assert len(d) >= 6 and all('fs_hz' in s for s in d)" \
+$PY -c "import json,sys; d=json.load(open('$WORK/out')); assert len(d) >= 6 and all('sample_rate_hz' in s for s in d)" \
   && pass || fail "--json --list is not a JSON array of scenarios"
 
 # --- every built-in scenario simulates a short record ------------------------------------------
@@ -62,7 +62,7 @@ $PY - "$WORK" <<'EOF' && pass || fail "custom scenario: summary or resolved scen
 import sys, json, h5py
 w = sys.argv[1]
 s = json.load(open(f"{w}/out"))
-assert s["scenario"] == "uqp-multisine-id" and s["plant"] == "uqp" and s["samples"] == 2000, s
+assert s["scenario"] == "uqp-multisine-id" and s["plant"] == "uqp" and s["n_samples"] == 2000, s
 assert s["channels"] == {"u": 6, "y": 6, "x": 1}, s["channels"]
 assert len(s["sensors"]) == 6 and s["sensors"][0]["y_rms"] > 0, s["sensors"]
 with h5py.File(f"{w}/study.h5", "r") as f:
