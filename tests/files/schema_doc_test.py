@@ -61,7 +61,7 @@ run("synthesize", "clearbox.h5", "--method", "fdcb", "--allocation", "qp", "--u-
 run("synthesize", "clearbox.h5", "--method", "adjoint", "--frequencies", "120", "--period", "50",
     "-o", "ff-adjoint.h5")
 run("simulate", "--scenario", "sdof-microgravity", "--duration", "60", "-o", "micro.h5")
-run("lqff", "--model", "sdof-accel", "--log", "micro.h5", "--rho", "1e3", "--w11", "1e-3",
+run("lqff", "--plant-model", "sdof-accel", "--log", "micro.h5", "--rho", "1e3", "--w11", "1e-3",
     "--w22", "0", "-o", "ff-lqff.h5")
 for m in ["melms", "sincos", "basis", "fdcb", "adjoint"]:
     run("replay", "--model", "clearbox.h5", "--ff", "ff-%s.h5" % m, "--log", "log.h5",
