@@ -38,6 +38,18 @@ CLI::Option* AddOptional(CLI::App* sub, const std::string& name, std::optional<T
       name, [&target](const T& v) { target = v; }, help);
 }
 
+// A list option: each occurrence takes exactly one value, so a positional after it is never
+// taken for a list entry; repeat the flag for more values, or (List::kCommas) give them
+// comma-separated (--frequencies 120,240 or --frequencies 120 --frequencies 240).
+enum class List { kRepeated, kCommas };
+template <typename T>
+CLI::Option* AddList(CLI::App* sub, const std::string& name, std::vector<T>& values,
+                     const std::string& help, List form) {
+  CLI::Option* o = sub->add_option(name, values, help);
+  if (form == List::kCommas) o->delimiter(',');
+  return o->expected(1)->allow_extra_args(false)->take_all();
+}
+
 // A subcommand whose flags live in one F, shared with the callback, which calls run(*f, global)
 // after CLI11 has parsed the command line. The caller binds the options to `f` on `sub`.
 template <typename F>

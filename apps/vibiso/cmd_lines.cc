@@ -41,13 +41,10 @@ void RegisterLines(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("log", f->request.log, "The log to search (vibiso.log HDF5)")
       ->required()
       ->type_name("FILE");
-  sub->add_option("--channels", f->request.channels,
-                  "Sensors to search: y channel names or 1-based numbers, comma-separated or "
-                  "repeated")
-      ->delimiter(',')
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--channels", f->request.channels,
+          "Sensors to search: y channel names or 1-based numbers, comma-separated or "
+          "repeated",
+          List::kCommas)
       ->type_name("CHANNEL,...")
       ->default_str("all");
   f->o_envelope = sub->add_option("--envelope", f->envelope,

@@ -76,12 +76,10 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
       ->capture_default_str();
   AddDeprecatedName<std::string>(sub, "--model", "--plant-model",
                                  [f = f](const std::string& v) { f->request.model = v; });
-  sub->add_option("--param", f->params,
-                  "Model parameter override NAME=VALUE in SI units (repeatable; docs/plants.md "
-                  "lists the names)")
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--param", f->params,
+          "Model parameter override NAME=VALUE in SI units (repeatable; docs/plants.md "
+          "lists the names)",
+          List::kRepeated)
       ->type_name("NAME=VALUE");
   AddOptional(sub, "--w11", f->request.w11, "State weight on the first state (per m^2)")
       ->default_str("the model's");
@@ -91,13 +89,10 @@ void RegisterLqff(CLI::App& app, GlobalFlags& flags) {
   AddOptional(sub, "--rho", f->request.rho,
               "Acceleration weight rho_1 of eq. 7 (sdof-accel, two-mass models)")
       ->default_str("the model's");
-  f->o_w1 = sub->add_option("--w1", f->request.w1_diagonal,
-                            "The whole diagonal of W1, comma-separated (one entry per state)")
-                ->delimiter(',')
-                ->expected(1)
-                ->allow_extra_args(false)
-                ->take_all()
-                ->type_name("W,...");
+  f->o_w1 =
+      AddList(sub, "--w1", f->request.w1_diagonal,
+              "The whole diagonal of W1, comma-separated (one entry per state)", List::kCommas)
+          ->type_name("W,...");
   sub->add_flag("--paper-units", f->request.paper_units,
                 "Weights are per ft^2 and (ft/s)^2, as in the paper's Table I");
   sub->add_option("--derivatives", f->request.derivatives,

@@ -66,18 +66,12 @@ void RegisterReplay(CLI::App& app, GlobalFlags& flags) {
   AddOptional(sub, "--window", f->request.window, "Steady-state window T0:T1 in s")
       ->type_name("T0:T1")
       ->default_str("after convergence");
-  sub->add_option("--eval-window", f->request.eval_windows,
-                  "Further named window NAME=T0:T1 to report (repeatable)")
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--eval-window", f->request.eval_windows,
+          "Further named window NAME=T0:T1 to report (repeatable)", List::kRepeated)
       ->type_name("NAME=T0:T1");
-  sub->add_option("--tones", f->request.tones_hz,
-                  "Tone frequencies in Hz for the line reductions, comma-separated or repeated")
-      ->delimiter(',')
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--tones", f->request.tones_hz,
+          "Tone frequencies in Hz for the line reductions, comma-separated or repeated",
+          List::kCommas)
       ->type_name("HZ,...")
       ->default_str("the model's tones");
   AddOptional(sub, "--band", f->request.band,

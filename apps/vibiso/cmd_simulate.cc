@@ -112,12 +112,10 @@ void RegisterSimulate(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--seed", f->seed, "Random seed, a non-negative integer (sets seed)")
       ->type_name("INT")
       ->default_str("the scenario's");
-  sub->add_option("--set", f->sets,
-                  "Override a scenario key: key.path=value, e.g. "
-                  "disturbance.tones.0.frequency_hz=130 (repeatable; docs/scenarios.md)")
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--set", f->sets,
+          "Override a scenario key: key.path=value, e.g. "
+          "disturbance.tones.0.frequency_hz=130 (repeatable; docs/scenarios.md)",
+          List::kRepeated)
       ->type_name("KEY=VALUE");
   sub->add_option("-o,--output", f->output, "Log file to write (HDF5)")->type_name("FILE");
   sub->add_option("--compression", f->compression, "Deflate level of the log, 0 (off) .. 9")

@@ -105,13 +105,10 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   sub->add_option("--model-delay", f->request.model_delay,
                   "Deliberate model error: plant FIR delayed by this many samples")
       ->capture_default_str();
-  sub->add_option("--frequencies", f->request.frequencies_hz,
-                  "sincos: start frequencies; fdcb: the controlled frequencies; adjoint: the "
-                  "disturbance frequencies of the prediction; Hz, comma-separated or repeated")
-      ->delimiter(',')
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--frequencies", f->request.frequencies_hz,
+          "sincos: start frequencies; fdcb: the controlled frequencies; adjoint: the "
+          "disturbance frequencies of the prediction; Hz, comma-separated or repeated",
+          List::kCommas)
       ->type_name("HZ,...")
       ->default_str("the model's tones");
   AddOptional(sub, "--forgetting", f->request.forgetting,
@@ -124,12 +121,8 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str(DefaultNumber(tracker.update_interval_s));
   sub->add_flag("--no-tracking", f->request.no_tracking,
                 "sincos: keep the start frequencies (no re-estimation)");
-  sub->add_option("--delays", f->request.delays,
-                  "basis: delays Delta_i in samples, comma-separated or repeated")
-      ->delimiter(',')
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->take_all()
+  AddList(sub, "--delays", f->request.delays,
+          "basis: delays Delta_i in samples, comma-separated or repeated", List::kCommas)
       ->type_name("INT,...")
       ->default_str("generated");
   AddOptional(sub, "--basis-count", f->request.basis_count, "basis: number N of delayed copies")
