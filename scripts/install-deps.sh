@@ -16,6 +16,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libmatio-dev zlib1g-dev
   libsndfile1-dev libssl-dev nlohmann-json3-dev libnlopt-dev liblapack-dev libblas-dev
   python3 python3-numpy python3-h5py time gnuplot-nox ccache clang libclang-rt-14-dev
+  # tests/cli/help_test.sh runs the zsh completion through zsh -n and the man page through
+  # groff and man
+  zsh groff-base man-db
 )
 for option in "$@"; do
   case "$option" in

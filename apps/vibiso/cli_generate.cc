@@ -168,7 +168,7 @@ std::string BashCompletion(const CLI::App& app) {
   s += "  local opts words\n";
   s += "  case \"$cmd\" in\n";
   s += "    \"\")\n";
-  s += "      words=\"" + Join(top, " ") + " " + Join(global, " ") + " --help\"\n";
+  s += "      words=\"" + Join(top, " ") + " " + Join(global, " ") + "\"\n";
   s += "      COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n";
   s += "      return ;;\n";
   for (const Command& c : commands) {
