@@ -165,9 +165,7 @@ def entries(kind, heading, body):
         rows = [r.strip().strip("|").split(" | ") for r in table.strip().split("\n")]
         rows = [[c.strip() for c in re.split(r"(?<!\\)\|", "|".join(r))] for r in rows]
         header = [h.lower() for h in rows[0]]
-        if not header or header[0] not in ("attribute", "member", "dataset", "check"):
-            continue
-        if header[0] == "check":
+        if not header or header[0] not in ("attribute", "member", "dataset"):
             continue
         for r in rows[2:]:
             cells = dict(zip(header, r))

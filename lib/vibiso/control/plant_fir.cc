@@ -160,12 +160,22 @@ FirModel FirFromArx(const ArxModel& model, int taps) {
   return fir;
 }
 
-FirEnergyCover CoverOfFirstTaps(const FirModel& long_fir, int taps, double keep) {
+namespace {
+
+// The long FIR's length, after checking that its first J taps exist (both covers' contract).
+int LongFirLength(const char* who, const FirModel& long_fir, int taps) {
   const int length = static_cast<int>(long_fir.taps.size());
   if (taps < 1 || taps > length) {
-    throw UsageError("CoverOfFirstTaps: expected 1 <= J <= " + std::to_string(length) +
+    throw UsageError(std::string(who) + ": expected 1 <= J <= " + std::to_string(length) +
                      " (the long FIR's length), got " + std::to_string(taps));
   }
+  return length;
+}
+
+}  // namespace
+
+FirEnergyCover CoverOfFirstTaps(const FirModel& long_fir, int taps, double keep) {
+  const int length = LongFirLength("CoverOfFirstTaps", long_fir, taps);
   if (!(keep > 0.0 && keep <= 1.0)) {
     throw UsageError("CoverOfFirstTaps: keep must be in (0, 1], got " + std::to_string(keep));
   }
@@ -222,11 +232,7 @@ FirEnergyCover CoverOfFirstTaps(const FirModel& long_fir, int taps, double keep)
 FirResponseCover ResponseCoverOfFirstTaps(const FirModel& long_fir, int taps,
                                           const std::vector<double>& frequencies_hz,
                                           double tolerance) {
-  const int length = static_cast<int>(long_fir.taps.size());
-  if (taps < 1 || taps > length) {
-    throw UsageError("ResponseCoverOfFirstTaps: expected 1 <= J <= " + std::to_string(length) +
-                     " (the long FIR's length), got " + std::to_string(taps));
-  }
+  const int length = LongFirLength("ResponseCoverOfFirstTaps", long_fir, taps);
   if (!(long_fir.dt > 0.0)) {
     throw UsageError("ResponseCoverOfFirstTaps: the FIR's sample time must be > 0");
   }
