@@ -93,6 +93,11 @@ FirModel PlantFirFromModel(const ModelFile& mf, PlantModelChoice which, int taps
 
 namespace {
 
+// "32 ms" below a second, "4 s" from there (a measured record may be sampled at 1 Hz).
+std::string Duration(double seconds) {
+  return seconds < 1.0 ? ShortNumber(1e3 * seconds, 3) + " ms" : ShortNumber(seconds, 3) + " s";
+}
+
 // The one-line note of PlantFirWithModelError when J taps cut the plant's response short.
 void NoteTruncation(const ModelFile& mf, PlantModelChoice which, int taps, int period,
                     const std::vector<double>& frequencies_hz,
@@ -129,8 +134,7 @@ void NoteTruncation(const ModelFile& mf, PlantModelChoice which, int taps, int p
   } else {
     advice = "with --plant-taps " + std::to_string(needed) + " it " + verb + target;
   }
-  const std::string what =
-      std::to_string(taps) + " taps (" + ShortNumber(1e3 * taps / mf.fs, 3) + " ms)";
+  const std::string what = std::to_string(taps) + " taps (" + Duration(taps / mf.fs) + ")";
   const std::string lost = fmt::format("{:.0f}", 100 * energy.lost_fraction) +
                            " % of the plant model's impulse-response energy";
   if (by_response) {
