@@ -25,10 +25,21 @@ if(VIBISO_SANITIZE)
 else()
   set(damaged_copies 2000)
 endif()
-add_test(NAME cli_damaged_files
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_files_test.py $<TARGET_FILE:vibiso>
-          ${PROJECT_SOURCE_DIR} --copies ${damaged_copies})
-set_tests_properties(cli_damaged_files PROPERTIES TIMEOUT 1500 COST 100)
+# One test per kind, so that ctest spreads the 16 000 runs over the cores beside the other tests
+# instead of leaving one long test last; the crashing inputs of tests/files/damaged/ run with
+# the log kind.
+foreach(kind log model ff replay)
+  if(kind STREQUAL "log")
+    set(damaged_regressions --regressions)
+  else()
+    set(damaged_regressions)
+  endif()
+  add_test(NAME cli_damaged_files_${kind}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_files_test.py
+            $<TARGET_FILE:vibiso> ${PROJECT_SOURCE_DIR} --copies ${damaged_copies} --kinds ${kind}
+            ${damaged_regressions})
+  set_tests_properties(cli_damaged_files_${kind} PROPERTIES TIMEOUT 900 COST 100)
+endforeach()
 
 # docs/hdf5-schema.md against the files: every documented name read from a file of its kind and
 # method, every dataset of those files documented, the page's Python snippets run (issue 19).

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Damaged copies of every vibiso file kind through `vibiso info` and the stage that reads it.
 
-    damaged_files_test.py VIBISO SRC [--copies N] [--seed S] [--keep DIR]
+    damaged_files_test.py VIBISO SRC [--copies N] [--seed S] [--keep DIR] [--kinds K,...]
+                          [--[no-]regressions]
 
 Writes one small file of each kind with vibiso itself (log, model, feedforward, replay), then
 makes N damaged copies of each (default 2000, or $VIBISO_DAMAGED_COPIES) and runs each copy
@@ -21,7 +22,9 @@ everything the command reads) or exit 3 with exactly one line on stderr (naming 
 says the file is damaged), and no output left behind when it failed. --keep DIR saves each copy that broke the rule.
 
 First, every file of tests/files/damaged/ (gzipped damaged files that once crashed vibiso, named
-for the command that crashed and the defect) goes through that command and `info`: exit 3.
+for the command that crashed and the defect) goes through that command and `info`: exit 3 (with
+--regressions, the default when all four kinds run; the suite runs one test per kind, the log's
+with the regressions: tests/cli/CMakeLists.txt).
 """
 import argparse
 import collections
@@ -163,10 +166,18 @@ def main():
     ap.add_argument("--keep")
     ap.add_argument("--kinds", default="log,model,ff,replay",
                     help="comma-separated subset of log, model, ff, replay")
+    ap.add_argument("--regressions", action=argparse.BooleanOptionalAction, default=None,
+                    help="run tests/files/damaged/ first (default: when all kinds run)")
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="vibiso-damaged-")
     try:
-        failures = regressions(a.vibiso, a.src, work)
+        kinds = a.kinds.split(",")
+        unknown = [k for k in kinds if k not in ("log", "model", "ff", "replay")]
+        if unknown:
+            sys.exit("--kinds: expected log, model, ff or replay, got %s" % ",".join(unknown))
+        with_regressions = (a.regressions if a.regressions is not None else
+                            len(set(kinds)) == 4)
+        failures = regressions(a.vibiso, a.src, work) if with_regressions else []
         for f in failures:
             print("FAIL: regression " + f)
         sound = make_files(a.vibiso, work)
@@ -176,7 +187,7 @@ def main():
             sound_info[kind] = info_text(r.stdout, path)
         jobs = []
         for kind, path in sound.items():
-            if kind not in a.kinds.split(","):
+            if kind not in kinds:
                 continue
             data = open(path, "rb").read()
             rng = random.Random("%d-%s" % (a.seed, kind))
@@ -207,7 +218,7 @@ def main():
                     if a.keep:
                         os.makedirs(a.keep, exist_ok=True)
                         shutil.copy(d, os.path.join(a.keep, os.path.basename(d)))
-        for kind in a.kinds.split(","):
+        for kind in kinds:
             for which in ("info", "stage"):
                 row = {o: n for (k, w, o), n in tally.items() if k == kind and w == which}
                 print("%-7s %-5s %s" % (kind, which, dict(sorted(row.items()))))
