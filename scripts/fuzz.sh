@@ -5,6 +5,7 @@
 # Environment:
 #   FUZZ_TIME     seconds per harness (default 60)
 #   FUZZ_TARGETS  harnesses to run (default "table mat wav hdf5 study set")
+#   FUZZ_JOBS     harnesses run at the same time (default: the number of cores)
 #   FUZZ_FLAGS    extra libFuzzer flags (e.g. "-jobs=2", "-fork=1 -ignore_crashes=1")
 # Layout under BUILD_DIR/fuzz/: corpus/<harness>/ (seeds, then what the fuzzer adds; kept between
 # runs, not committed), crashes/<harness>/ (libFuzzer's crash-, leak-, timeout- and oom- files),
@@ -129,17 +130,23 @@ for i in 0 1 2 3 4 5; do
 done
 
 # --- runs --------------------------------------------------------------------------------------
+# FUZZ_JOBS harnesses at a time (default: the number of cores), each one process: a harness uses
+# one core, so on a 2-core CI machine the six 30 s smoke runs take 90 s instead of 180 s.
 mkdir -p "$out/logs"
-failed=()
-printf 'fuzz: %s s per harness (FUZZ_TIME), artifacts in %s/crashes/<harness>/\n' \
-  "$fuzz_time" "$out"
-for h in $targets; do
+jobs="${FUZZ_JOBS:-$(nproc)}"
+printf 'fuzz: %s s per harness (FUZZ_TIME), %s at a time (FUZZ_JOBS), artifacts in %s/crashes/<harness>/\n' \
+  "$fuzz_time" "$jobs" "$out"
+# run_harness H: runs harness H, writes its one-line result to logs/H.result, and "ok" or
+# "FAILED" as the result's first word.
+run_harness() {
+  local h=$1 log="$out/logs/$1.log" found_before found rc runs cov result
   mkdir -p "$out/corpus/$h" "$out/crashes/$h"
-  log="$out/logs/$h.log"
   found_before="$(find "$out/crashes/$h" -type f | wc -l)"
   set +e
-  # Run in the scratch folder: ingest writes its logs there, a crash leaves nothing elsewhere.
-  (cd "$work" && "$out/fuzz_$h" -max_total_time="$fuzz_time" -timeout=10 -rss_limit_mb=2048 \
+  # Run in a scratch folder of its own: ingest writes its logs there, a crash leaves nothing
+  # elsewhere, and harnesses running at the same time do not meet.
+  mkdir -p "$work/run-$h"
+  (cd "$work/run-$h" && "$out/fuzz_$h" -max_total_time="$fuzz_time" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$out/crashes/$h/" ${FUZZ_FLAGS:-} \
     "$out/corpus/$h" "$root/tests/fuzz/$h") >"$log" 2>&1
   rc=$?
@@ -154,12 +161,32 @@ for h in $targets; do
     result="ok"
   elif [[ $rc -eq 0 ]]; then
     result="FAILED: $found new inputs in $out/crashes/$h/"
-    failed+=("$h")
   else
     result="FAILED (exit $rc): $(grep -m1 -E 'ERROR: |SUMMARY: |Test unit written' "$log" || true)"
+  fi
+  printf 'fuzz %-6s %9s executions  %-22s %s\n' "$h" "${runs:-?}" "${cov:-cov: ?}" "$result" \
+    >"$out/logs/$h.result"
+}
+running=0
+for h in $targets; do
+  if [[ $running -ge $jobs ]]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  rm -f "$out/logs/$h.result"
+  run_harness "$h" &
+  running=$((running + 1))
+done
+wait || true
+failed=()
+for h in $targets; do
+  if [[ -f $out/logs/$h.result ]]; then
+    cat "$out/logs/$h.result"
+    grep -q '  ok$' "$out/logs/$h.result" || failed+=("$h")
+  else
+    echo "fuzz $h: the harness's run ended without a result (see $out/logs/$h.log)"
     failed+=("$h")
   fi
-  printf 'fuzz %-6s %9s executions  %-22s %s\n' "$h" "${runs:-?}" "${cov:-cov: ?}" "$result"
 done
 if [[ ${#failed[@]} -gt 0 ]]; then
   echo "fuzz: defects found by: ${failed[*]}; inputs in $out/crashes/<harness>/, output in" \
