@@ -62,6 +62,13 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
               "slow drift and low-frequency disturbances; the plant relation is unchanged)")
       ->type_name("HZ")
       ->default_str("off");
+  AddList(sub, "--disturbance-frequencies", f->request.disturbance_frequencies,
+          "okid, n4sid, frf: the periodic disturbance's frequencies in Hz, fitted as tones on the "
+          "estimation part and removed from u and y before identification (a method without a "
+          "disturbance model would take them for plant)",
+          List::kCommas)
+      ->type_name("HZ,...")
+      ->default_str("none");
   AddOptional(sub, "--estimate", f->request.estimate,
               "Estimation part T0:T1 in s (a side may be empty)")
       ->type_name("T0:T1")
@@ -133,6 +140,8 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   AddQuietAndJson(sub, flags);
   SetExamples(sub, {"vibiso identify log.h5 --method clearbox -o model.h5",
                     "vibiso identify log.h5 --method okid --order auto --estimate :20 -o model.h5",
+                    "vibiso identify log.h5 --method okid --plant-order 24 --model-order 30 "
+                    "--disturbance-frequencies 60,120,180 -o model.h5",
                     "vibiso identify log.h5 --method frf --segment-length 4096 -o fir.h5"});
 }
 

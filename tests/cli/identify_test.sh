@@ -232,6 +232,63 @@ assert all(o["free_run_fit_pct"] is None for o in v["outputs"]), v["outputs"]
 assert any("unstable" in n for n in j["notes"]), j["notes"]
 PYEOF
 
+# --- okid on a log with a periodic disturbance: --disturbance-frequencies ---------------------
+# The naval mount's machinery (60, 120, 180 Hz) runs while the shakers' white noise excites the
+# plant. OKID's observer regression predicts the harmonics from past outputs and takes them for
+# plant (nearly cancelling pole-zero pairs on the unit circle), so its response at exactly those
+# frequencies is far off (600-2000 % on a 30 s log); with the tones fitted and removed from u and
+# y first it is within 10 % of the true plant's (measured 3 % at 60 Hz, < 1 % at 120 and 180 Hz
+# for 30 states on 30 s; 20 s here).
+expect_exit 0 "simulate naval-mount-60hz" -- \
+  "$VIBISO" -q simulate --scenario naval-mount-60hz -o "$WORK/naval.h5"
+expect_exit 0 "okid on the naval log without the disturbance's frequencies" -- \
+  "$VIBISO" --json identify "$WORK/naval.h5" --method okid --plant-order 24 --model-order 30 \
+  --allow-unstable -o "$WORK/naval-okid.h5"
+cp "$WORK/out" "$WORK/naval-okid.json"
+grep -q "lightly damped modes.*--disturbance-frequencies" "$WORK/naval-okid.json" && pass ||
+  fail "okid on the naval log does not say its undamped modes may be the disturbance: $(head -c 400 "$WORK/naval-okid.json")"
+expect_exit 0 "okid --disturbance-frequencies 60,120,180 on the naval log" -- \
+  "$VIBISO" --json identify "$WORK/naval.h5" --method okid --plant-order 24 --model-order 30 \
+  --disturbance-frequencies 60,120,180 -o "$WORK/naval-okid-tones.h5"
+cp "$WORK/out" "$WORK/naval-okid-tones.json"
+grep -q "lightly damped" "$WORK/naval-okid-tones.json" &&
+  fail "the lightly-damped note with the tones removed: $(cat "$WORK/naval-okid-tones.json")" || pass
+expect_exit 0 "okid's response at the harmonics: off without, within 10 % with the tones removed" -- \
+  $PY - "$WORK/naval.h5" "$WORK/naval-okid.h5" "$WORK/naval-okid-tones.h5" "$WORK/naval-okid-tones.json" <<'PYEOF'
+import json, sys
+import h5py, numpy as np
+def response(g, f, fs):
+    A, B, C, D = (g[x][...] for x in "ABCD")
+    z = np.exp(2j * np.pi * f / fs)
+    return C @ np.linalg.solve(z * np.eye(A.shape[0]) - A, B) + D
+log = h5py.File(sys.argv[1], "r")
+fs = log["y"].attrs["sample_rate_hz"]
+truth = log["truth/plant"]
+def errors(path):
+    m = h5py.File(path, "r")["okid/model"]
+    return [np.linalg.norm(response(m, f, fs) - response(truth, f, fs)) /
+            np.linalg.norm(response(truth, f, fs)) for f in (60.0, 120.0, 180.0)]
+raw, removed = errors(sys.argv[2]), errors(sys.argv[3])
+print("relative error of G at 60/120/180 Hz: raw", raw, "tones removed", removed)
+assert min(raw) > 0.5, raw
+assert max(removed) < 0.10, removed
+j = json.load(open(sys.argv[4]))
+tones = j["preprocessing"]["disturbance_tones_removed"]
+assert [t["frequency_hz"] for t in tones] == [60.0, 120.0, 180.0], tones
+# The 60 Hz tone is the largest at the sensors (about 1 V, the scenario's design).
+assert max(tones[0]["y_amplitude"]) > max(tones[2]["y_amplitude"]) > 0, tones
+m = h5py.File(sys.argv[3], "r")["preprocessing"]
+assert list(m["removed_tone_frequency_hz"][...]) == [60.0, 120.0, 180.0]
+assert m["y_removed_tone_amplitude"].shape == (3, 6) and m["u_removed_tone_phase_rad"].shape == (3, 6)
+PYEOF
+expect_exit 2 "--disturbance-frequencies with the clear box" -- \
+  "$VIBISO" identify "$WORK/naval.h5" --order 30 --disturbance-frequencies 60 -o "$WORK/bad.h5"
+expect_err_line "disturbance-frequencies.*clear box" "clear box refuses the tones option"
+expect_exit 2 "--disturbance-frequencies above fs/2" -- \
+  "$VIBISO" identify "$WORK/naval.h5" --method okid --plant-order 24 --disturbance-frequencies 60,1300 -o "$WORK/bad.h5"
+expect_err_line "disturbance-frequencies: expected each in \(0, fs / 2\)" "a tone above fs/2"
+expect_no_file "$WORK/bad.h5" "a refused --disturbance-frequencies"
+
 expect_exit 0 "ingest the CWRU bearing excerpt (output only)" -- "$VIBISO" -q ingest \
   "$SRC/data/cwru_130_de_fe_first2000.csv" --fs 12000 --inputs none --outputs de_accel,fe_accel -o "$WORK/cwru.h5"
 expect_exit 0 "clearbox on the output-only bearing record" -- \

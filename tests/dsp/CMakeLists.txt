@@ -1,5 +1,5 @@
 vibiso_test(NAME dsp_test
-  SOURCES window_test.cc welch_test.cc frf_test.cc fir_test.cc tone_phasor_test.cc
+  SOURCES window_test.cc welch_test.cc frf_test.cc fir_test.cc tone_phasor_test.cc known_tones_test.cc
           real_fft_test.cc detrend_test.cc channel_stats_test.cc envelope_test.cc
           highpass_test.cc band_limit_test.cc
   LIBS vibiso::dsp)

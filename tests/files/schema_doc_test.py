@@ -49,6 +49,8 @@ run("identify", "log.h5", "--order", "20", "--validate", "log2.h5", "-o", "clear
 run("identify", "log.h5", "--order", "auto", "-o", "clearbox_auto.h5")
 run("identify", "log.h5", "--method", "okid", "--order", "20", "--plant-order", "38",
     "--allow-unstable", "-o", "okid.h5")
+run("identify", "log.h5", "--method", "okid", "--order", "20", "--plant-order", "38",
+    "--disturbance-frequencies", "120", "--allow-unstable", "-o", "okid_tones.h5")
 run("identify", "log.h5", "--method", "frf", "-o", "frf.h5")
 run("simulate", "--scenario", "random-mimo-small", "-o", "small.h5")
 run("identify", "small.h5", "--method", "n4sid", "--block-rows", "10", "--plant-order", "8",
@@ -72,7 +74,7 @@ run("replay", "--ff", "ff-lqff.h5", "--log", "micro.h5", "--tones", "0.1,1",
 
 FILES = [("log.h5", "log", None), ("micro.h5", "log", None)]
 FILES += [(m + ".h5", "model", m) for m in ["clearbox", "okid", "frf", "n4sid"]]
-FILES += [("clearbox_auto.h5", "model", "clearbox")]
+FILES += [("clearbox_auto.h5", "model", "clearbox"), ("okid_tones.h5", "model", "okid")]
 METHODS = ["melms", "sincos", "basis", "fdcb", "adjoint", "lqff"]
 FILES += [("ff-%s.h5" % m, "ff", m) for m in METHODS]
 FILES += [("replay-%s.h5" % m, "replay", m) for m in METHODS]

@@ -8,6 +8,7 @@ vibiso_module(dsp
   frf.cc
   fir.cc
   tone_phasor.cc
+  known_tones.cc
   real_fft.cc
   detrend.cc
   channel_stats.cc

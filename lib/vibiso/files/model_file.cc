@@ -238,7 +238,8 @@ void WritePreprocessing(const h5::File& f, const IdentifyResult& r) {
               "removed from the whole record before identification: x - offset - slope_per_s t "
               "(t = sample / sample_rate_hz, s), fitted on the estimation part; then, when "
               "highpass_hz > 0, a zero-phase 2nd-order Butterworth high-pass run forward and "
-              "backward");
+              "backward; then, when removed_tone_frequency_hz is present, those disturbance "
+              "tones, fitted on the estimation part (not removed again by later stages)");
   g.SetString("detrend", ToString(pre.detrend));
   g.SetDouble("highpass_hz", pre.highpass_hz);
   g.SetInt("estimate_first_sample", pre.estimate_first);
@@ -255,6 +256,22 @@ void WritePreprocessing(const h5::File& f, const IdentifyResult& r) {
   write("u_slope_per_s", pre.u_trend.slope_per_s, r.input_units, "/s");
   write("y_offset", pre.y_trend.offset, r.output_units, "");
   write("y_slope_per_s", pre.y_trend.slope_per_s, r.output_units, "/s");
+  // --disturbance-frequencies: the tones removed after that (not removed again by later stages:
+  // they are the disturbance a controller is to cancel).
+  if (!pre.y_tones.frequencies_hz.empty()) {
+    const Eigen::Map<const Eigen::VectorXd> f(
+        pre.y_tones.frequencies_hz.data(),
+        static_cast<Eigen::Index>(pre.y_tones.frequencies_hz.size()));
+    g.WriteVector("removed_tone_frequency_hz", f).SetString("units", "Hz");
+    auto tones = [&g](const std::string& prefix, const KnownTones& t,
+                      const std::vector<std::string>& units) {
+      g.WriteMatrix(prefix + "_removed_tone_amplitude", t.phasors.cwiseAbs())
+          .SetStrings("units", units);
+      g.WriteMatrix(prefix + "_removed_tone_phase_rad", t.phasors.cwiseArg());
+    };
+    tones("u", pre.u_tones, r.input_units);
+    tones("y", pre.y_tones, r.output_units);
+  }
 }
 
 // /order_selection: the fit-vs-order table of --order auto, one entry per candidate order.

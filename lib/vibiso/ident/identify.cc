@@ -116,6 +116,35 @@ Log Slice(const Log& log, Part p) {
   return out;
 }
 
+// options.disturbance_frequencies_hz: the tones fitted on the estimation part of the (detrended)
+// u and y and removed from the whole record; recorded in *pre.
+void RemoveDisturbanceTones(const std::vector<double>& frequencies_hz, double fs, Part est,
+                            Log* work, IdentifyPreprocessing* pre) {
+  if (frequencies_hz.empty()) return;
+  for (std::size_t i = 0; i < frequencies_hz.size(); ++i) {
+    const double f = frequencies_hz[i];
+    if (!(f > 0.0 && f < fs / 2.0)) {
+      throw UsageError("--disturbance-frequencies: expected each in (0, fs / 2) = (0, " +
+                       ShortNumber(fs / 2.0) + ") Hz, got " + ShortNumber(f));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (frequencies_hz[j] == f) {
+        throw UsageError("--disturbance-frequencies: " + ShortNumber(f) + " Hz is given twice");
+      }
+    }
+  }
+  const Eigen::Index needed = 2 * static_cast<Eigen::Index>(frequencies_hz.size()) + 1;
+  if (est.count < needed) {
+    throw UsageError("--disturbance-frequencies: " + std::to_string(frequencies_hz.size()) +
+                     " tones need an estimation part of at least " + std::to_string(needed) +
+                     " samples, it holds " + std::to_string(est.count));
+  }
+  pre->u_tones = FitKnownTones(work->u.data, frequencies_hz, fs, est.first, est.count);
+  pre->y_tones = FitKnownTones(work->y.data, frequencies_hz, fs, est.first, est.count);
+  RemoveKnownTones(pre->u_tones, fs, 0, work->u.data);
+  RemoveKnownTones(pre->y_tones, fs, 0, work->y.data);
+}
+
 // A validation made on a part starting at record sample `first`, in record samples.
 void ToRecordSamples(Eigen::Index first, Eigen::Index count, Eigen::Index n, Validation* v) {
   v->first_sample += first;
@@ -189,7 +218,8 @@ void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
   // OKID has no disturbance modes: an undamped tone in the log becomes a plant mode there.
   const std::string method_hint =
       r->method == IdentifyMethod::kOkid || r->method == IdentifyMethod::kN4sid
-          ? "; on a log with periodic disturbances use --method clearbox, which separates them"
+          ? "; on a log with periodic disturbances give their frequencies with "
+            "--disturbance-frequencies or use --method clearbox, which separates them"
           : "";
   if (md == nullptr) return;
   const Mode* m = LargestPlantMode(*md);
@@ -200,8 +230,9 @@ void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
     r->notes.push_back("the identified plant model has an undamped mode (|z| = 1 within " +
                        ShortNumber(kMarginalRadius) + ", at " + ShortNumber(m->frequency_hz) +
                        " Hz): a periodic disturbance taken as part of the plant; a controller "
-                       "designed on it treats the disturbance as plant dynamics (--method "
-                       "clearbox separates the two)");
+                       "designed on it treats the disturbance as plant dynamics "
+                       "(--disturbance-frequencies removes it first; --method clearbox "
+                       "separates the two)");
     return;
   }
   r->unstable = !(r->plant_spectral_radius < 1.0);
@@ -217,6 +248,28 @@ void GuardStability(const ModalDecomposition* md, IdentifyResult* r) {
     throw NumericalError("identify: " + what + " (--allow-unstable writes it anyway)");
   }
   r->notes.push_back(what + " (written because of --allow-unstable)");
+}
+
+// okid / n4sid without --disturbance-frequencies: modes as lightly damped as the clear box's
+// disturbance modes (damping below --damping-threshold) may be a periodic disturbance the
+// method took for plant, and the model's response at them is then unreliable.
+void NoteLightlyDampedModes(const ModalDecomposition& md, IdentifyResult* r) {
+  if (!r->options.disturbance_frequencies_hz.empty()) return;
+  std::string list;
+  int count = 0;
+  for (const Mode& m : md.modes) {
+    // One member of each complex pair (the one with Im z > 0); real modes have no frequency.
+    if (m.frequency_hz <= 0.0 || m.z.imag() <= 0.0) continue;
+    if (!(m.damping_ratio < r->options.damping_threshold)) continue;
+    list += (count++ ? ", " : "") + ShortNumber(m.frequency_hz, 4);
+  }
+  if (count == 0) return;
+  r->notes.push_back(
+      std::to_string(count) + " lightly damped mode" + (count > 1 ? "s" : "") + " (damping below " +
+      ShortNumber(100 * r->options.damping_threshold) + " %) at " + list +
+      " Hz: if a periodic disturbance is there, " + ToString(r->method) +
+      " took it for plant and the model's response there is unreliable; give the "
+      "disturbance's frequencies with --disturbance-frequencies, or use --method clearbox");
 }
 
 void NoteDivergence(const Validation& v, double fs, const std::string& where, IdentifyResult* r) {
@@ -780,6 +833,11 @@ bool IdentifyOptions::IsValid(std::string* why) const {
     return fail("--highpass must be a cut-off > 0 Hz (or 0 = off), got " +
                 ShortNumber(highpass_hz));
   }
+  if (method == IdentifyMethod::kClearBox && !disturbance_frequencies_hz.empty()) {
+    return fail(
+        "--disturbance-frequencies: the clear box identifies the disturbance's tones itself; the "
+        "option is for okid, n4sid and frf");
+  }
   if (input_order < 0) {
     return fail("--input-order must be >= 1 (or 0 = the ARX order), got " +
                 std::to_string(input_order));
@@ -875,6 +933,7 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
     HighPassZeroPhase(options.highpass_hz, log.fs(), work.u.data);
     HighPassZeroPhase(options.highpass_hz, log.fs(), work.y.data);
   }
+  RemoveDisturbanceTones(options.disturbance_frequencies_hz, log.fs(), est, &work, &pre);
   const Log estimation = Slice(work, est);
   const Log validation = Slice(work, val);
 
@@ -929,6 +988,7 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
           r.options.plant_order_bound = chosen.plant_order_bound;
         }
         GuardStability(&r.okid->modes, &r);
+        NoteLightlyDampedModes(r.okid->modes, &r);
         break;
       case IdentifyMethod::kFrf:
         r.frf = RunFrf(estimation, chosen, &r.options);
@@ -940,6 +1000,7 @@ IdentifyResult Identify(const Log& log, const IdentifyOptions& options, bool pro
           r.options.order = 0;
         }
         GuardStability(&r.subspace->modes, &r);
+        NoteLightlyDampedModes(r.subspace->modes, &r);
         break;
     }
     Validation* v = StoredValidation(&r);
@@ -977,10 +1038,29 @@ void CrossValidate(const Log& other, const std::string& path, IdentifyResult* r)
     HighPassZeroPhase(r->preprocessing.highpass_hz, other.fs(), detrended.u.data);
     HighPassZeroPhase(r->preprocessing.highpass_hz, other.fs(), detrended.y.data);
   }
+  // The disturbance's tones at the same frequencies, fitted on this record: its machinery runs
+  // at the same speed, but not in phase with the first record's.
+  IdentifyPreprocessing other_tones;
+  RemoveDisturbanceTones(r->preprocessing.y_tones.frequencies_hz, other.fs(),
+                         Part{0, other.samples()}, &detrended, &other_tones);
   cv.validation = ValidateResult(*r, detrended);
   NoteDivergence(cv.validation, other.fs(), path + ": ", r);
   r->cross_validation = std::move(cv);
 }
+
+namespace {
+
+// ", disturbance tones 60, 120 Hz removed" for the brief report ("" when none).
+std::string DisturbanceTonesText(const KnownTones& tones) {
+  if (tones.frequencies_hz.empty()) return "";
+  std::string list;
+  for (std::size_t i = 0; i < tones.frequencies_hz.size(); ++i) {
+    list += (i ? ", " : "") + ShortNumber(tones.frequencies_hz[i]);
+  }
+  return ", disturbance tones " + list + " Hz removed";
+}
+
+}  // namespace
 
 std::string IdentifyResult::BriefReport() const {
   std::ostringstream s;
@@ -990,8 +1070,8 @@ std::string IdentifyResult::BriefReport() const {
   const IdentifyPreprocessing& pre = preprocessing;
   s << "detrend " << ToString(pre.detrend)
     << (pre.highpass_hz > 0.0 ? ", high-pass " + ShortNumber(pre.highpass_hz) + " Hz" : "")
-    << "; estimation on samples " << pre.estimate_first << " .. "
-    << pre.estimate_first + pre.estimate_count - 1 << ", validation on samples "
+    << DisturbanceTonesText(pre.y_tones) << "; estimation on samples " << pre.estimate_first
+    << " .. " << pre.estimate_first + pre.estimate_count - 1 << ", validation on samples "
     << pre.validate_first << " .. " << pre.validate_first + pre.validate_count - 1
     << (pre.validate_first == pre.estimate_first && pre.validate_count == pre.estimate_count
             ? " (the same: in-sample fits)"
@@ -1236,13 +1316,21 @@ nlohmann::json IdentifyResult::ToJson() const {
   };
   add(input_names, pre.u_stats, pre.u_trend);
   add(output_names, pre.y_stats, pre.y_trend);
-  j["preprocessing"] = {{"detrend", ToString(pre.detrend)},
-                        {"highpass_hz", pre.highpass_hz},
-                        {"estimate_first_sample", pre.estimate_first},
-                        {"estimate_samples", pre.estimate_count},
-                        {"validate_first_sample", pre.validate_first},
-                        {"validate_samples", pre.validate_count},
-                        {"channels", channels}};
+  // The removed tones' amplitudes at the sensors (output unit), tone by tone.
+  nlohmann::json removed = nlohmann::json::array();
+  for (std::size_t i = 0; i < pre.y_tones.frequencies_hz.size(); ++i) {
+    std::vector<double> amplitude;
+    for (Eigen::Index c = 0; c < pre.y_tones.phasors.cols(); ++c) {
+      amplitude.push_back(std::abs(pre.y_tones.phasors(static_cast<Eigen::Index>(i), c)));
+    }
+    removed.push_back(
+        {{"frequency_hz", pre.y_tones.frequencies_hz[i]}, {"y_amplitude", amplitude}});
+  }
+  j["preprocessing"] = {
+      {"detrend", ToString(pre.detrend)},       {"highpass_hz", pre.highpass_hz},
+      {"disturbance_tones_removed", removed},   {"estimate_first_sample", pre.estimate_first},
+      {"estimate_samples", pre.estimate_count}, {"validate_first_sample", pre.validate_first},
+      {"validate_samples", pre.validate_count}, {"channels", channels}};
   j["notes"] = notes;
   return j;
 }

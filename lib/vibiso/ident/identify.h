@@ -30,6 +30,7 @@
 #include "vibiso/dsp/detrend.h"
 #include "vibiso/dsp/fir.h"
 #include "vibiso/dsp/frf.h"
+#include "vibiso/dsp/known_tones.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/disturbance_free.h"
 #include "vibiso/ident/model_evidence.h"
@@ -68,6 +69,15 @@ struct IdentifyOptions {
   // Zero-phase high-pass cut-off applied to every u and y channel after detrending
   // (dsp/highpass.h), Hz, in (0, fs/2); 0 = off.
   double highpass_hz = 0.0;
+  // okid, n4sid, frf: the frequencies of a periodic disturbance (Hz, each in (0, fs/2)), fitted as
+  // tones on the estimation part of u and y after detrending and removed from the whole record
+  // (dsp/known_tones.h) before the method runs. A method without a disturbance model takes an
+  // unmodelled periodic disturbance for part of the plant: OKID's observer regression predicts
+  // it from past outputs, which puts nearly cancelling pole-zero pairs on the unit circle at its
+  // frequencies and leaves the plant's response there, where a cancellation controller needs
+  // it, undetermined (docs/algorithms-okid.md, "Periodic disturbances"). The clear box models
+  // the disturbance itself and refuses this option. Empty = none.
+  std::vector<double> disturbance_frequencies_hz;
   // Write a model whose plant part is unstable (spectral radius >= 1) instead of failing.
   bool allow_unstable = false;
 
@@ -127,6 +137,8 @@ struct IdentifyOptions {
     a->Visit("validate_on", &validate_on, {"s", "validation part T0:T1; empty = estimation part"});
     a->Visit("highpass_hz", &highpass_hz,
              {"Hz", "zero-phase high-pass cut-off after detrending; 0 = off", AtLeast(0)});
+    a->Visit("disturbance_frequencies_hz", &disturbance_frequencies_hz,
+             {"Hz", "okid, n4sid, frf: disturbance tones removed from u and y first", Above(0)});
     a->Visit("allow_unstable", &allow_unstable, {"", "write an unstable plant model anyway"});
     a->Visit(
         "order", IntegerOrAuto{&order, &automatic_order},
@@ -178,6 +190,9 @@ struct IdentifyPreprocessing {
   DetrendKind detrend = DetrendKind::kNone;
   Trend u_trend, y_trend;    // removed from the whole record (time origin at its sample 0)
   double highpass_hz = 0.0;  // the zero-phase high-pass applied after it (0 = none)
+  // The disturbance tones removed after that (options.disturbance_frequencies_hz; none = empty),
+  // fitted on the estimation part, phasors referred to record sample 0.
+  KnownTones u_tones, y_tones;
   // Estimation and validation parts, record samples [first, first + count).
   Eigen::Index estimate_first = 0, estimate_count = 0;
   Eigen::Index validate_first = 0, validate_count = 0;

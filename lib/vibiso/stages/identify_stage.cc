@@ -102,6 +102,7 @@ IdentifyOptions ResolveIdentifyOptions(const IdentifyRequest& q) {
   if (q.refine_tones) o.refine_tones = *q.refine_tones;
   if (q.detrend) o.detrend = *q.detrend;
   if (q.highpass) o.highpass_hz = *q.highpass;
+  if (!q.disturbance_frequencies.empty()) o.disturbance_frequencies_hz = q.disturbance_frequencies;
   if (q.estimate) o.estimate = *q.estimate;
   if (q.validate_on) o.validate_on = *q.validate_on;
   if (q.allow_unstable) o.allow_unstable = *q.allow_unstable;

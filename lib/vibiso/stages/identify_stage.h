@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vibiso/dsp/window.h"
 #include "vibiso/ident/identify.h"
@@ -34,6 +35,7 @@ struct IdentifyRequest {
   std::optional<bool> refine_tones;
   std::optional<DetrendKind> detrend;
   std::optional<double> highpass;                    // --highpass HZ
+  std::vector<double> disturbance_frequencies;       // Hz; empty = from the study file / none
   std::optional<std::string> estimate, validate_on;  // "T0:T1" in s
   std::optional<bool> allow_unstable;
   std::string validate;      // --validate other.h5 ("" = none)
