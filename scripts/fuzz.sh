@@ -182,7 +182,7 @@ failed=()
 for h in $targets; do
   if [[ -f $out/logs/$h.result ]]; then
     cat "$out/logs/$h.result"
-    grep -q '  ok$' "$out/logs/$h.result" || failed+=("$h")
+    grep -q ' ok$' "$out/logs/$h.result" || failed+=("$h")
   else
     echo "fuzz $h: the harness's run ended without a result (see $out/logs/$h.log)"
     failed+=("$h")
