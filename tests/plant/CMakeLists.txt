@@ -9,3 +9,10 @@ if(VIBISO_BUILD_TOOLS)
   target_link_libraries(plant_modes PRIVATE vibiso::plant)
   vibiso_use_pch(plant_modes TEST)
 endif()
+
+# Fits naval-mount's parameters to Hatonen et al. 2007, Table 1 (not a test; run by hand, its
+# output is the defaults in lib/vibiso/plant/naval_mount.h).
+if(VIBISO_BUILD_TOOLS)
+  add_executable(naval_mount_fit naval_mount_fit.cc)
+  target_link_libraries(naval_mount_fit PRIVATE vibiso::plant Ceres::ceres)
+endif()

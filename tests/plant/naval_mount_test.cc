@@ -21,8 +21,12 @@ using testing::MatrixNear;
 // Eigenvalues of a 12 x 12 A vs the symmetric-definite generalized solver.
 constexpr double kNavalEigTol = 1e-9;
 constexpr double kNavalAssemblyTol = 1e-10;
-// "Of the order of Table 1": each eigenvalue within half a decade of the paper's.
-constexpr double kTable1Decades = 0.5;
+// Table 1 of Hatonen et al. 2007, sorted descending (the paper prints l_5 = 0.004 before l_6 =
+// 0.098). The defaults were fitted to it (tests/plant/naval_mount_fit.cc) for the continuous and
+// the ZOH plant at once: each eigenvalue is within 1 % of the paper's after rounding the fitted
+// parameters to 4 digits. The requirement is 5 % each; the hand-tuned plant of earlier
+// sessions was 12-35 % off and fails this.
+constexpr double kTable1RelTol = 0.05;
 constexpr double kTable1[] = {607.455, 56.669, 3.351, 0.600, 0.098, 0.004};  // sorted
 
 Eigen::VectorXd GGStarEigenvalues(const StateSpace& sys, double f) {
@@ -51,7 +55,8 @@ TEST(NavalMount, FundamentalResonanceIsAt60Hz) {
   Eigen::Index lowest = 0;
   eig.cwiseAbs().minCoeff(&lowest);
   EXPECT_NEAR(std::abs(eig(lowest)) / (2 * M_PI), 60.0, kNavalEigTol * 60);
-  EXPECT_NEAR(-eig(lowest).real() / std::abs(eig(lowest)), 0.075, kNavalEigTol);
+  EXPECT_NEAR(-eig(lowest).real() / std::abs(eig(lowest)), NavalMountParams{}.mount_loss_factor / 2,
+              kNavalEigTol);
 }
 
 TEST(NavalMount, OtherModesLieAboveTheFundamental) {
@@ -80,12 +85,40 @@ TEST(NavalMount, GGStarAt60HzSpansMoreThanFourDecadesDiscrete) {
   EXPECT_GE(Decades(e), 4.0);
 }
 
-TEST(NavalMount, GGStarAt60HzIsOfTheOrderOfPaperTable1) {
+TEST(NavalMount, GGStarAt60HzMatchesPaperTable1WithinFivePercentEach) {
   const Eigen::VectorXd e = GGStarEigenvalues(MakeNavalMount().plant, 60.0);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_LT(std::abs(std::log10(e(i) / kTable1[i])), kTable1Decades)
+    EXPECT_NEAR(e(i) / kTable1[i], 1.0, kTable1RelTol)
         << "eigenvalue " << i + 1 << ": " << e(i) << " vs " << kTable1[i];
   }
+}
+
+TEST(NavalMount, GGStarAt60HzOfTheSampledPlantMatchesPaperTable1WithinFivePercentEach) {
+  // What synthesize and replay see: the plant sampled (ZOH) at its 2400 Hz default rate.
+  const PlantModel m = MakeNavalMount();
+  const Eigen::VectorXd e = GGStarEigenvalues(DiscretizeZoh(m.plant, 1.0 / m.default_fs), 60.0);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(e(i) / kTable1[i], 1.0, kTable1RelTol)
+        << "eigenvalue " << i + 1 << ": " << e(i) << " vs " << kTable1[i];
+  }
+}
+
+TEST(NavalMount, FittedParametersArePhysical) {
+  // The fit moved within physical bounds; check the result still describes a flat raft on a
+  // compact mount: positive inertias obeying the triangle inequality, the largest about z, a loss
+  // factor of a rubber, stingers attached under a 1.0 x 0.7 m raft.
+  const NavalMountParams p;
+  EXPECT_GT(p.raft_ixx, 0.0);
+  EXPECT_LT(p.raft_izz, p.raft_ixx + p.raft_iyy);
+  EXPECT_GE(p.raft_izz, std::max(p.raft_ixx, p.raft_iyy));
+  EXPECT_GT(p.mount_loss_factor, 0.05);
+  EXPECT_LT(p.mount_loss_factor, 0.3);
+  // The stingers' raft ends lie under the 1.0 x 0.7 m raft.
+  EXPECT_LT(p.footprint_stretch * p.top_radius, 0.5);
+  EXPECT_LT(p.top_radius, 0.35);
+  const NavalMountStructure s = MakeNavalMountStructure(p);
+  EXPECT_GT(s.vertical_stiffness, 0.0);
+  EXPECT_GT(s.C.diagonal().minCoeff(), 0.0);
 }
 
 TEST(NavalMount, SteeperLegsImproveConditioning) {

@@ -18,7 +18,7 @@
 // each stinger at leg_elevation above horizontal. J (6 x 6): rows [e_i; p_i x e_i]. The
 // elastomer is softer in shear than in compression, so the 60 Hz fundamental is the raft's
 // fore-aft sway (x, coupled with pitch through cg_height); lateral sway, bounce, pitch, yaw and
-// roll follow at 70-305 Hz and are stiffness-controlled at 60 Hz. Shallow stingers (24 deg) give
+// roll follow at 69-161 Hz and are stiffness-controlled at 60 Hz. Shallow stingers (20 deg) give
 // little vertical and rocking authority. Resonant sway, stiffness-controlled rocking and weak
 // vertical authority together spread the eigenvalues of G G* at 60 Hz over five decades, as in the
 // paper's Table 1.
@@ -39,26 +39,33 @@
 
 namespace vibiso {
 
+// The inertias, mount ratios and radii, loss factor, centre-of-mass offsets and stinger geometry
+// below were fitted to Table 1 (the eigenvalues of G G* at 60 Hz, continuous and ZOH at 2400 Hz
+// alike, all six within 1 %) by tests/plant/naval_mount_fit.cc:
+//   cmake --build build --target naval_mount_fit && build/tests/plant/naval_mount_fit
+// starting from the hand-tuned plant of earlier sessions (13-35 % off Table 1) and kept near it
+// within physical bounds (see the tool). The mass, the 60 Hz fundamental, the transducer
+// constants and fs were not fitted.
 struct NavalMountParams {
-  double raft_mass = 150.0;              // kg, > 0 (chosen)
-  double raft_ixx = 6.6;                 // kg m^2, > 0: 150 kg, 1.0 x 0.7 x 0.2 m plate
-  double raft_iyy = 13.0;                // kg m^2, > 0
-  double raft_izz = 18.6;                // kg m^2, > 0
-  double mount_resonance = 60.0;         // Hz, > 0, lowest undamped mode (paper: 60 Hz)
-  double mount_loss_factor = 0.15;       // 1, >= 0, elastomer loss factor at 60 Hz (chosen)
-  double mount_shear_ratio_x = 0.75;     // 1, > 0, lateral / vertical stiffness along x
-  double mount_shear_ratio_y = 0.85;     // 1, > 0, along y
-  double mount_rocking_radius_x = 0.77;  // m, > 0: rocking stiffness about x = k_z r^2
-  double mount_rocking_radius_y = 0.45;  // m, > 0: about y
-  double mount_torsion_radius = 0.74;    // m, > 0: about z
-  double cg_height = 0.25;         // m, >= 0, raft centre of mass above the mount's elastic centre
-  double cg_offset_x = 0.04;       // m, any sign, centre of mass ahead of the elastic centre
-  double top_radius = 0.32;        // m, > 0, raft ends of the stingers
-  double base_radius = 0.47;       // m, > 0, base ends
-  double pair_angle = 15.0;        // deg, (0, 30)
-  double leg_elevation = 24.0;     // deg, (0, 90), stinger angle above horizontal
-  double attach_height = -0.075;   // m, any sign, raft ends' height relative to the CoM
-  double footprint_stretch = 1.3;  // 1, > 0, x scale of the shaker footprint
+  double raft_mass = 150.0;             // kg, > 0 (chosen)
+  double raft_ixx = 8.709;              // kg m^2, > 0 (fitted; a bare 1.0 x 0.7 x 0.2 m plate: 6.6)
+  double raft_iyy = 14.07;              // kg m^2, > 0 (fitted; bare plate 13.0)
+  double raft_izz = 20.88;              // kg m^2, > 0 (fitted; bare plate 18.6)
+  double mount_resonance = 60.0;        // Hz, > 0, lowest undamped mode (paper: 60 Hz)
+  double mount_loss_factor = 0.1353;    // 1, >= 0, elastomer loss factor at 60 Hz (fitted)
+  double mount_shear_ratio_x = 0.7838;  // 1, > 0, lateral / vertical stiffness along x
+  double mount_shear_ratio_y = 0.9531;  // 1, > 0, along y
+  double mount_rocking_radius_x = 0.5096;  // m, > 0: rocking stiffness about x = k_z r^2
+  double mount_rocking_radius_y = 0.3625;  // m, > 0: about y
+  double mount_torsion_radius = 0.6629;    // m, > 0: about z
+  double cg_height = 0.1231;       // m, >= 0, raft centre of mass above the mount's elastic centre
+  double cg_offset_x = 0.01109;    // m, any sign, centre of mass ahead of the elastic centre
+  double top_radius = 0.265;       // m, > 0, raft ends of the stingers
+  double base_radius = 0.4965;     // m, > 0, base ends
+  double pair_angle = 16.06;       // deg, (0, 30)
+  double leg_elevation = 20.45;    // deg, (0, 90), stinger angle above horizontal
+  double attach_height = -0.1025;  // m, any sign, raft ends' height relative to the CoM
+  double footprint_stretch = 1.306;         // 1, > 0, x scale of the shaker footprint
   double shaker_force_constant = 20.0;      // N/V, > 0 (Ling 30 N class with its amplifier)
   double shaker_rated_force = 30.0;         // N, > 0 -> actuator_limit = 1.5 V
   double accelerometer_sensitivity = 10.0;  // V/(m/s^2), > 0 (accelerometer + conditioning)
