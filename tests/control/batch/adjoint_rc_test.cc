@@ -481,15 +481,95 @@ TEST(AdjointRcNavalMount, PapersGainLearnsTheFastDirectionInTensAndTheSlowestBey
   EXPECT_TRUE(a.converges());
 }
 
-TEST(AdjointRcNavalMount, CancellingTheFastestDirectionInOnePeriodLeavesTheSlowestStalled) {
-  // The paper's z_1 = 0 argument: b = 1 / lambda_max puts the fastest pole at the origin, and
-  // the slowest direction still keeps more than 99.9 % of its error per period.
+TEST(AdjointRcNavalMount, GainOneOverLambdaMaxCancelsTheFastestDirectionInOnePeriodOnly) {
+  // vibiso's per-period reading of eq. (9): b = 1 / lambda_max makes the fastest direction's
+  // contraction |1 - b lambda_max| zero (its error cancelled in one period), and the slowest
+  // direction still keeps more than 99.9 % of its error per period. This is not the paper's
+  // "z_1 = 0" of section 4, which is a statement about eq. (20)'s per-sample poles and needs
+  // b = N / lambda_1 (see PapersSection4PolesFollowFromEq20WithN180AtFs400).
   const NavalMountFir& nm = NavalMount();
   const double lambda_max =
       PredictAdjointConvergence(nm.fir, 1.0, 60.0).plant_eigenvalues.maxCoeff();
   const IterationAnalysis a = PredictAdjointConvergence(nm.fir, 1.0 / lambda_max, 60.0).iteration;
   EXPECT_NEAR(a.contraction(a.contraction.size() - 1), 0.0, 1e-9);
   EXPECT_GT(a.contraction(0), 0.999);
+}
+
+// Hatonen et al. 2007, section 4: "if the first pole was located at the origin, z_1 = 0, then b
+// would be required to be b = 0.2963 ... the fifth pole will be z_5 = 0.5878 + 0.8090i, |z_5| = 1",
+// with Table 1 in the paper's order (l_5 = 0.004, l_6 = 0.098). Derivation from eq. (20),
+// z_i = e^{j theta} (1 + b g_n lambda_i) with g_n = -1/N (the residue of 1 / (q^N - 1)):
+// - z_1 = 0 needs 1 - b lambda_1 / N = 0, so N = b lambda_1 = 0.2963 x 607.455 = 179.99: N = 180
+//   (and b = 180 / 607.455 = 0.29632, printed rounded to 0.2963).
+// - z_5 = e^{j theta} (1 - 0.2963 x 0.004 / 180) = 0.9999934 e^{j theta}, so arg z_5 = theta =
+//   atan2(0.8090, 0.5878) = 54.0 deg = 0.3 pi = 2 pi f / fs: f / fs = 0.15, fs = 60 / 0.15 =
+//   400 Hz (the alias 0.85 would put 60 Hz above fs / 2). N = 180 samples at 400 Hz is 0.45 s, 27
+//   periods of 60 Hz, whose 27th harmonic is theta.
+// None of N = 180, fs = 400 Hz is printed in the paper; they are the only values that give its
+// numbers. Table 1's z_6 (0.098) would give 0.5877 + 0.8089i, also |z| = 1 to 1e-3.
+constexpr double kPaperPoleTol = 1e-3;  // the paper prints 4 decimals; the issue asks 1e-3
+constexpr double kTable1PaperOrder[] = {607.455, 56.669, 3.351, 0.600, 0.004, 0.098};
+
+Eigen::VectorXd Table1InPaperOrder() {
+  Eigen::VectorXd l(6);
+  for (int i = 0; i < 6; ++i) l(i) = kTable1PaperOrder[i];
+  return l;
+}
+
+TEST(AdjointRcPaper, PapersSection4PolesFollowFromEq20WithN180AtFs400) {
+  const int n_implied = static_cast<int>(std::lround(0.2963 * kTable1PaperOrder[0]));
+  EXPECT_EQ(n_implied, 180);
+  const double theta = 2 * M_PI * 60.0 / 400.0;
+  const AdjointEq20Poles p = AdjointClosedLoopPolesEq20(Table1InPaperOrder(), 0.2963, 180, theta);
+  EXPECT_NEAR(p.first_order(0).real(), 0.0, kPaperPoleTol);
+  EXPECT_NEAR(p.first_order(0).imag(), 0.0, kPaperPoleTol);
+  EXPECT_NEAR(p.first_order(4).real(), 0.5878, kPaperPoleTol);
+  EXPECT_NEAR(p.first_order(4).imag(), 0.8090, kPaperPoleTol);
+  EXPECT_NEAR(std::abs(p.first_order(4)), 1.0, kPaperPoleTol);
+  std::printf("eq. 20, b = 0.2963, N = 180, fs = 400 Hz: z_1 = %.4f%+.4fi, z_5 = %.4f%+.4fi\n",
+              p.first_order(0).real(), p.first_order(0).imag(), p.first_order(4).real(),
+              p.first_order(4).imag());
+}
+
+TEST(AdjointRcPaper, PapersGainAtZ1ZeroViolatesProposition1) {
+  // Eq. (8) at 60 Hz alone needs |1 - b lambda_i| < 1, i.e. b lambda_1 < 2; the sufficient bound
+  // b < 1 / sup sigma_max(G)^2 is at most 1 / lambda_1 = 1.646e-3. The paper's b = 0.2963 gives
+  // b lambda_1 = 180: 90 times the limit of eq. (8), 180 times the sufficient bound. For a static
+  // plant the exact pole is then at |z_1| = 179^{1/180} = 1.029 (unstable), not 0: eq. (20) is a
+  // first-order expansion in b lambda that does not hold there.
+  const double b_lambda1 = 0.2963 * kTable1PaperOrder[0];
+  EXPECT_NEAR(b_lambda1, 180.0, 0.1);
+  EXPECT_GT(b_lambda1, 2.0 * 50);
+  const AdjointEq20Poles p =
+      AdjointClosedLoopPolesEq20(Table1InPaperOrder(), 0.2963, 180, 2 * M_PI * 60.0 / 400.0);
+  EXPECT_NEAR(p.exact_static_modulus(0), std::pow(b_lambda1 - 1, 1.0 / 180), 1e-12);
+  EXPECT_GT(p.exact_static_modulus(0), 1.02);
+  // The paper's simulation gain b = 8e-5 is inside: b lambda_1 = 0.0486.
+  EXPECT_LT(8e-5 * kTable1PaperOrder[0], 2.0);
+}
+
+TEST(AdjointRcPaper, Eq20MatchesTheStaticPlantsExactPoleToFirstOrder) {
+  // Small b lambda: |z| = |1 - b lambda|^{1/N} = 1 - b lambda / N + O((b lambda)^2 / N).
+  Eigen::VectorXd l(3);
+  l << 1.0, 10.0, 100.0;
+  const int n = 40;
+  const AdjointEq20Poles p = AdjointClosedLoopPolesEq20(l, 1e-4, n, 0.5);
+  for (int i = 0; i < 3; ++i) {
+    const double bl = 1e-4 * l(i);
+    EXPECT_NEAR(std::abs(p.first_order(i)), p.exact_static_modulus(i), bl * bl / n) << i;
+    EXPECT_NEAR(std::arg(p.first_order(i)), 0.5, 1e-15) << i;
+  }
+}
+
+TEST(AdjointRcPaper, Eq20RejectsBadArgumentsNamingThem) {
+  Eigen::VectorXd l(2);
+  l << 1.0, -1.0;
+  testing::ExpectErrorNaming([&] { AdjointClosedLoopPolesEq20(l.head(1), 0.0, 10, 0.1); },
+                             ErrorKind::kUsage, "gain");
+  testing::ExpectErrorNaming([&] { AdjointClosedLoopPolesEq20(l.head(1), 1.0, 0, 0.1); },
+                             ErrorKind::kUsage, "period");
+  testing::ExpectErrorNaming([&] { AdjointClosedLoopPolesEq20(l, 1.0, 10, 0.1); },
+                             ErrorKind::kUsage, "eigenvalue 2");
 }
 
 TEST(AdjointRc, TapsDefaultToTheModelOrThePeriodWhicheverIsShorter) {

@@ -165,6 +165,36 @@ AdjointConvergencePrediction PredictAdjointConvergence(const FirModel& plant, do
   return p;
 }
 
+AdjointEq20Poles AdjointClosedLoopPolesEq20(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                                            double gain, int period, double harmonic_angle_rad) {
+  if (!(gain > 0.0) || !std::isfinite(gain)) {
+    throw UsageError("adjoint eq. (20): gain: expected a finite b > 0, got " + Str(gain));
+  }
+  if (period < 1) {
+    throw UsageError("adjoint eq. (20): period: expected N >= 1 samples, got " +
+                     std::to_string(period));
+  }
+  if (!std::isfinite(harmonic_angle_rad)) {
+    throw UsageError("adjoint eq. (20): harmonic angle: expected a finite n w_0 in rad");
+  }
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (!(eigenvalues(i) >= 0.0) || !std::isfinite(eigenvalues(i))) {
+      throw UsageError("adjoint eq. (20): eigenvalue " + std::to_string(i + 1) +
+                       ": expected a finite lambda >= 0, got " + Str(eigenvalues(i)));
+    }
+  }
+  const double g_n = -1.0 / period;
+  const Complex harmonic = std::polar(1.0, harmonic_angle_rad);
+  AdjointEq20Poles poles;
+  poles.first_order.resize(eigenvalues.size());
+  poles.exact_static_modulus.resize(eigenvalues.size());
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    poles.first_order(i) = harmonic * (1.0 + gain * g_n * eigenvalues(i));
+    poles.exact_static_modulus(i) = std::pow(std::abs(1.0 - gain * eigenvalues(i)), 1.0 / period);
+  }
+  return poles;
+}
+
 struct AdjointRepetitiveController::State {
   int N = 0, J = 0;
   Eigen::Index q = 0, m = 0;

@@ -127,6 +127,26 @@ struct AdjointConvergencePrediction {
 AdjointConvergencePrediction PredictAdjointConvergence(const FirModel& plant, double gain,
                                                        double frequency_hz);
 
+// Eq. (20): the closed-loop pole of direction i near the harmonic e^{j theta} (theta = n w_0 =
+// 2 pi f / fs, rad), to first order in b:
+//   z_i = e^{j theta} [1 + b g_n lambda_i(G G*)],   g_n = -1 / N.
+// g_n follows from the paper's eqs. (11)-(13): the loop gain L(q) = b G G^T / (q^N - 1) has at
+// q = e^{j theta} (a root of q^N = 1) the residue b G G* / (N q^{N-1}) = b e^{j theta} G G* / N,
+// which eq. (13) writes -b g_n e^{j theta} G G*; eq. (14)'s printed product is that 1 / N in
+// another form. For a static plant (J = 1 tap) the poles are exact roots of z^N = 1 - b lambda_i,
+// so the one near e^{j theta} has modulus |1 - b lambda_i|^{1/N}: eq. (20) is its first-order
+// expansion, valid for b lambda_i << 1 (it puts z_i at 0 for b lambda_i = N, where the exact pole
+// has modulus (N - 1)^{1/N} > 1). The paper's section 4 (b = 0.2963 puts z_1 = 0 for
+// lambda_1 = 607.455) is this with N = b lambda_1 = 180 (tests/control/batch/adjoint_rc_test.cc).
+struct AdjointEq20Poles {
+  Eigen::VectorXcd first_order;          // z_i of eq. (20), in the order of the eigenvalues given
+  Eigen::VectorXd exact_static_modulus;  // |1 - b lambda_i|^{1/N}: the static plant's exact |z_i|
+};
+// eigenvalues: lambda_i >= 0 (any order, sensor unit^2 per actuator unit^2); gain b > 0; period
+// N >= 1; harmonic_angle_rad theta, finite. UsageError naming the argument otherwise.
+AdjointEq20Poles AdjointClosedLoopPolesEq20(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                                            double gain, int period, double harmonic_angle_rad);
+
 class AdjointRepetitiveController : public FeedforwardController {
  public:
   // plant.taps[0..J-1] (q x m each), fs = 1 / dt (dt = 0: unknown, taken as 1 / fs). Throws
