@@ -1,7 +1,7 @@
 // vibiso report: a report folder (HTML, Markdown, SVG/PDF figures, CSV/TeX tables) from replay,
 // model and feedforward files.
 //   vibiso report FILE.h5 [FILE.h5 ...] [--title T] [--figures summary|all] [--figure-width IN]
-//                 [--font-size PT] [--no-pdf] [--table1] -o DIR
+//                 [--font-size PT] [--no-pdf] [--table1] [--hatonen2007] -o DIR
 // Binds flags to ReportRequest and calls RunReport (lib/vibiso/stages/report_stage.h).
 #include <memory>
 #include <string>
@@ -43,6 +43,9 @@ void RegisterReport(CLI::App& app, GlobalFlags& flags) {
   sub->add_flag("--no-pdf", f->no_pdf, "Write SVG figures only (no PDF)");
   sub->add_flag("--table1", f->request.table1,
                 "Add Table I of Hampton et al. 1992 reproduced beside the paper's values");
+  sub->add_flag("--hatonen2007", f->request.hatonen2007,
+                "Add Hatonen et al. 2007's printed numbers (eq. 20's z_1, z_5 at b = 0.2963, "
+                "Table 1) beside vibiso's");
   sub->add_option("--figures", f->figures,
                   "Which figures: summary (PSD panels and time history per run, model "
                   "evidence, comparison; about a dozen for four runs) or all (adds RMS "

@@ -7,6 +7,12 @@
 #                  converge in a few periods, the slow ones still need hundreds of thousands
 #   svd            the faster variant: the frequency-domain clear box's svd learning law at the
 #                  same harmonics, which normalises every direction (contraction 1 - gamma)
+# adjoint-paper is also replayed against the identified model itself (replay-adjoint-paper-model,
+# `replay --plant model`): without the model's error every direction whose predicted decay the
+# 20 s record can resolve decays as predicted, which shows that the true-plant replay's slower
+# directions differ from the prediction because the model is not the plant (docs/algorithms.md).
+# The report adds the paper's own numbers (--hatonen2007): eq. 20's z_1, z_5 at b = 0.2963 and
+# Table 1 in the paper's order beside the design's eigenvalues (the plant is fitted to Table 1).
 #
 #   study.toml -> log.h5 -> model.h5 -> ff-<design>.h5 -> replay-<design>.h5 -> OUT/index.html
 # The report also reads ff-adjoint-paper.h5 for the predicted convergence and Table 1.
@@ -32,8 +38,8 @@ SYN_svd ?= --method fdcb --law svd --frequencies $(HARMONICS)
 TITLE ?= naval-mount-adjoint: adjoint repetitive control, its eigenvalue spread, and the svd law (Hatonen et al. 2007)
 
 FFS := $(DESIGNS:%=$(WORK)/ff-%.h5)
-REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5)
 PREDICTION := $(filter $(WORK)/ff-adjoint-paper.h5,$(FFS))
+REPLAYS := $(DESIGNS:%=$(WORK)/replay-%.h5) $(if $(PREDICTION),$(WORK)/replay-adjoint-paper-model.h5)
 
 all: $(REPORT)
 
@@ -44,8 +50,13 @@ $(eval $(value MODEL_RULE))
 $(FFS): $(WORK)/ff-%.h5: $(MODEL) $(VIBISO)
 	$(VB) synthesize $(MODEL) $(SYN_$*) -o $@
 
-$(REPLAYS): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
+$(filter-out %-model.h5,$(REPLAYS)): $(WORK)/replay-%.h5: $(WORK)/ff-%.h5 $(MODEL) $(LOG) $(VIBISO)
 	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) -o $@
+
+$(WORK)/replay-adjoint-paper-model.h5: $(WORK)/ff-adjoint-paper.h5 $(MODEL) $(LOG) $(VIBISO)
+	$(VB) replay --model $(MODEL) --ff $< --log $(LOG) --plant model -o $@
+
+REPORT_FLAGS += --hatonen2007
 
 $(REPORT): $(MODEL) $(PREDICTION) $(REPLAYS) $(VIBISO_REPORT) | $(WORK)
 	$(WRITE_REPORT)

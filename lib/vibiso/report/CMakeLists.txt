@@ -13,4 +13,4 @@ vibiso_module(report
 )
 target_link_libraries(vibiso_report
   PUBLIC vibiso::core vibiso::ident nlohmann_json::nlohmann_json
-  PRIVATE vibiso::files vibiso_hdf5 vibiso::dsp vibiso::control)
+  PRIVATE vibiso::files vibiso_hdf5 vibiso::dsp vibiso::control vibiso::plant)

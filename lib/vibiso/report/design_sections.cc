@@ -1,9 +1,14 @@
-// The report sections of model and feedforward files (docs/report.md), and Table I of Hampton
-// et al. 1992.
+// The report sections of model and feedforward files (docs/report.md), Table I of Hampton et al.
+// 1992, and Hatonen et al. 2007's printed numbers (eq. 20, Table 1) beside vibiso's.
+#include <Eigen/Eigenvalues>
 #include <filesystem>
 
+#include "vibiso/control/batch/adjoint_rc.h"
 #include "vibiso/control/lq/lq_table1.h"
 #include "vibiso/dsp/welch.h"
+#include "vibiso/plant/c2d.h"
+#include "vibiso/plant/frequency_response.h"
+#include "vibiso/plant/naval_mount.h"
 #include "vibiso/report/section_builder.h"
 
 namespace vibiso::report_internal {
@@ -577,6 +582,182 @@ void Table1Section(Builder& b) {
       "the paper's printed values and the closed form of docs/algorithms.md.";
   b.Add(std::move(f));
   b.Add(std::move(t));
+}
+
+void HatonenSection(const std::vector<ReportInputs::Design>& designs,
+                    const std::vector<ReportInputs::Run>& runs, Builder& b) {
+  // The least decay over the fitted repetitions that a direction must show to count as measured:
+  // replayed against its own model on the naval-mount study (20 s, 119 fitted periods of 400
+  // samples), the fit's error in the per-period contraction is up to 2.2e-5 (directions 1-2 at
+  // 60 Hz, 1 at 180 Hz): 0.26 % over the record. Twice that is taken as resolved.
+  constexpr double kResolvedDecay = 0.005;
+  b.Heading("Hatonen et al. 2007: the paper's numbers beside vibiso's");
+  // Section 4 of the paper: b = 0.2963 puts z_1 at 0 and z_5 at 0.5878 + 0.8090i. With eq. (20)
+  // and g_n = -1/N that needs N = b lambda_1 = 180 and arg z_5 = 2 pi 60 / fs = 0.3 pi, fs =
+  // 400 Hz (tests/control/batch/adjoint_rc_test.cc has the derivation).
+  constexpr double kPaperB = 0.2963, kPaperSimB = 8e-5;
+  constexpr int kImpliedN = 180;
+  constexpr double kImpliedFs = 400.0;
+  const double paper_order[] = {607.455, 56.669, 3.351, 0.600, 0.004, 0.098};
+  Eigen::VectorXd table1(6);
+  for (int i = 0; i < 6; ++i) table1(i) = paper_order[i];
+  const AdjointEq20Poles z =
+      AdjointClosedLoopPolesEq20(table1, kPaperB, kImpliedN, 2 * M_PI * 60.0 / kImpliedFs);
+  const double lambda1 = table1.maxCoeff();
+  Table t;
+  t.name = "hatonen-eq20";
+  t.caption =
+      "Eq. (20), z_i = e^{j theta} (1 + b g_n lambda_i) with g_n = -1/N, at the paper's "
+      "b = 0.2963 and Table 1 in the paper's order: the paper states neither N nor fs; "
+      "N = b lambda_1 = 180 and fs = 400 Hz (theta = 2 pi 60 / fs = 0.3 pi) are the only "
+      "values that give its z_1 and z_5. The last rows check that b against Proposition 1.";
+  t.columns = {{"quantity", "", 0}, {"paper", "", 4}, {"vibiso", "", 5}};
+  auto row = [&](const std::string& q, double paper, double ours) {
+    t.rows.push_back({TableCell::Text(q), TableCell::Number(paper), TableCell::Number(ours)});
+  };
+  row("N implied by z_1 = 0 (samples)", kNaN, kPaperB * lambda1);
+  row("Re z_1", 0.0, z.first_order(0).real());
+  row("Im z_1", 0.0, z.first_order(0).imag());
+  row("Re z_5 (lambda_5 = 0.004)", 0.5878, z.first_order(4).real());
+  row("Im z_5", 0.8090, z.first_order(4).imag());
+  row("|z_5|", 1.0, std::abs(z.first_order(4)));
+  row("b lambda_1 (eq. 8 at 60 Hz needs < 2)", kNaN, kPaperB * lambda1);
+  row("sufficient bound 1 / lambda_1 on b (at most)", kNaN, 1.0 / lambda1);
+  row("exact |z_1| of a static plant, |1 - b lambda_1|^(1/N)", kNaN, z.exact_static_modulus(0));
+  row("b lambda_1 at the paper's simulation gain b = 8e-5", kNaN, kPaperSimB * lambda1);
+  b.Para("At b = 0.2963 the paper's own Proposition 1 fails: b lambda_1 = " +
+         ShortNumber(kPaperB * lambda1, 4) + " against the limit 2 of eq. (8) at 60 Hz (b < " +
+         ShortNumber(2.0 / lambda1, 3) +
+         "; the sufficient bound is b < 1 / lambda_1 = " + ShortNumber(1.0 / lambda1, 3) +
+         "). Eq. (20) is a first-order expansion in b lambda; "
+         "for a static plant the exact pole at that b has modulus " +
+         ShortNumber(z.exact_static_modulus(0), 4) +
+         " (unstable), not 0. The simulation's b = 8e-5 (b lambda_1 = " +
+         ShortNumber(kPaperSimB * lambda1, 3) + ") is inside the bound.");
+  b.Add(std::move(t));
+
+  // Table 1 beside the built-in naval-mount plant (fitted to it; sampled by ZOH at its 2400 Hz as
+  // the studies simulate it) and, if there is one, the first adjoint design's eigenvalues at
+  // 60 Hz (from its identified model's FIR). Each sorted descending and matched by rank to the
+  // sorted Table 1, shown in the paper's order.
+  const ReportInputs::Design* adj = nullptr;
+  Eigen::Index k60 = -1;
+  for (const auto& d : designs) {
+    const auto& p = d.in.prediction;
+    if (!p || p->plant_eigenvalues.size() == 0 || p->plant_eigenvalues.cols() != 6) continue;
+    for (Eigen::Index k = 0; k < p->frequencies_hz.size(); ++k)
+      if (std::fabs(p->frequencies_hz(k) - 60.0) < 1e-6) k60 = k;
+    if (k60 >= 0) {
+      adj = &d;
+      break;
+    }
+  }
+  auto sorted_desc = [](Eigen::VectorXd v) {
+    std::sort(v.data(), v.data() + v.size(), std::greater<double>());
+    return v;
+  };
+  const PlantModel nm = MakeNavalMount();
+  const Eigen::MatrixXcd g = FrequencyResponse(DiscretizeZoh(nm.plant, 1.0 / nm.default_fs), 60.0);
+  const Eigen::VectorXd plant_eig =
+      sorted_desc(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(g * g.adjoint()).eigenvalues());
+  Eigen::VectorXd design_eig;
+  if (adj != nullptr)
+    design_eig = sorted_desc(adj->in.prediction->plant_eigenvalues.row(k60).transpose());
+  std::vector<int> rank(6);  // rank of each paper entry in the descending order
+  for (int i = 0; i < 6; ++i) {
+    rank[i] = 0;
+    for (int j = 0; j < 6; ++j) rank[i] += paper_order[j] > paper_order[i] ? 1 : 0;
+  }
+  Table e;
+  e.name = "hatonen-table1";
+  e.caption =
+      "Table 1 of the paper in its printed order (l_5 = 0.004 < l_6 = 0.098) beside the "
+      "eigenvalues of G G* at 60 Hz of the built-in naval-mount plant (fitted to Table 1, ZOH at " +
+      ShortNumber(nm.default_fs, 5) + " Hz)" +
+      (adj != nullptr ? " and of design " + adj->name + " (its identified model's FIR)" : "") +
+      ", each matched by size; relative differences from the paper.";
+  e.columns = {{"paper index", "", 0},
+               {"paper", "1", 4},
+               {"naval-mount plant", "1", 4},
+               {"difference", "1", 2}};
+  if (adj != nullptr) {
+    e.columns.push_back({adj->name, "1", 4});
+    e.columns.push_back({"difference", "1", 2});
+  }
+  double worst_plant = 0.0, worst_design = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const double vp = plant_eig(rank[i]), rp = (vp - paper_order[i]) / paper_order[i];
+    worst_plant = std::max(worst_plant, std::fabs(rp));
+    std::vector<TableCell> r = {TableCell::Text("l_" + std::to_string(i + 1)),
+                                TableCell::Number(paper_order[i]), TableCell::Number(vp),
+                                TableCell::Number(rp)};
+    if (adj != nullptr) {
+      const double vd = design_eig(rank[i]), rd = (vd - paper_order[i]) / paper_order[i];
+      worst_design = std::max(worst_design, std::fabs(rd));
+      r.push_back(TableCell::Number(vd));
+      r.push_back(TableCell::Number(rd));
+    }
+    e.rows.push_back(std::move(r));
+  }
+  b.Para(
+      "The naval-mount plant's parameters were fitted to Table 1 (docs/plants.md): its "
+      "eigenvalues differ from the paper's by at most " +
+      ShortNumber(100 * worst_plant, 2) + " %" +
+      (adj != nullptr ? "; the identified model's, as the design uses them, by at most " +
+                            ShortNumber(100 * worst_design, 2) +
+                            " % (identification error and the FIR's truncation to its taps)"
+                      : "") +
+      ".");
+  b.Add(std::move(e));
+
+  // Per adjoint run: predicted against measured periods to -20 dB per direction, and whether the
+  // record resolves the direction's decay at all.
+  for (const auto& r : runs) {
+    if (r.in.file.method != "adjoint" || r.in.directions.empty()) continue;
+    Table t;
+    t.name = r.name + "-hatonen-directions";
+    t.caption =
+        "Run " + r.name + " (plant in the loop: " + Or(r.in.plant, "not recorded") +
+        "): periods to -20 dB per direction, predicted (eq. 20 on the design's model) and measured "
+        "(the fitted decay along the predicted direction). A direction is resolved when its "
+        "predicted decay over the repetitions fitted is at least " +
+        ShortNumber(100 * kResolvedDecay, 2) +
+        " %: below that the fit's resolution (about 2e-5 per period on 119 periods of the "
+        "naval-mount study, measured against the model itself) exceeds the decay.";
+    t.columns = {{"frequency", "Hz", 6},
+                 {"direction", "", 0},
+                 {"lambda (model)", "1", 4},
+                 {"predicted periods to 20 dB", "1", 4},
+                 {"measured", "1", 4},
+                 {"difference", "1", 2},
+                 {"predicted decay over the record", "1", 2},
+                 {"verdict", "", 0}};
+    for (const DirectionInput& d : r.in.directions) {
+      const double periods = std::max<double>(0.0, static_cast<double>(d.magnitude.rows()) - 1.0);
+      for (Eigen::Index i = 0; i < d.predicted_contraction.size(); ++i) {
+        auto at = [](const Eigen::VectorXd& v, Eigen::Index k) {
+          return k < v.size() ? v(k) : kNaN;
+        };
+        const double pr = at(d.predicted_repetitions_to_20db, i);
+        const double me = at(d.measured_repetitions_to_20db, i);
+        const double decay = 1.0 - std::pow(d.predicted_contraction(i), periods);
+        const bool resolved = decay >= kResolvedDecay && std::isfinite(me);
+        t.rows.push_back({TableCell::Number(d.frequency_hz), TableCell::Text(std::to_string(i + 1)),
+                          TableCell::Number(at(d.plant_eigenvalues, i)), TableCell::Number(pr),
+                          TableCell::Number(me), TableCell::Number((me - pr) / pr),
+                          TableCell::Number(decay),
+                          TableCell::Text(resolved ? "resolved" : "below resolution")});
+      }
+    }
+    b.Add(std::move(t));
+  }
+  b.Para(
+      "On the true plant the slower resolved directions decay faster than predicted (direction "
+      "4 at 60 Hz about a third faster): the prediction uses the identified model's G G*, the "
+      "replay applies b G_model* to the true plant, and the model's directions are not the "
+      "plant's, so each measured coordinate carries part of the faster directions' decay. "
+      "Replayed against the model itself (--plant model) the same design decays as predicted "
+      "in every resolved direction; docs/algorithms.md gives the figures.");
 }
 
 }  // namespace vibiso::report_internal

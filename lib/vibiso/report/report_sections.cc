@@ -116,6 +116,8 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
       items.push_back("design " + name + ": " + b.Path(f.file.path) + " (method " + f.file.method +
                       ")");
     if (q.table1) items.push_back("Table I of Hampton et al. 1992 (--table1)");
+    if (q.hatonen2007)
+      items.push_back("Hatonen et al. 2007: eq. 20's poles and Table 1 (--hatonen2007)");
     b.List(items);
     if (replays > detailed) {
       b.Para("Per-run figures and tables are shown for the first " + std::to_string(detailed) +
@@ -149,6 +151,7 @@ ReportContent BuildReportContent(const ReportInputs& in, const ReportContentOpti
   for (const auto& [name, m] : in.models) ModelSection(name, m, q.figure_set == FigureSet::kAll, b);
   for (const auto& [name, f] : in.designs) FeedforwardSection(name, f, b);
   if (q.table1) Table1Section(b);
+  if (q.hatonen2007) HatonenSection(in.designs, in.runs, b);
   ProvenanceSection(in.provenance, q, b);
   return {std::move(b.doc), std::move(b.figures), std::move(b.tables)};
 }

@@ -59,6 +59,7 @@ struct ReportContentOptions {
   std::string command_line;  // the report's own, for the provenance section
   std::string created_utc;   // ISO 8601
   bool table1 = false;       // add Hampton et al. 1992 Table I
+  bool hatonen2007 = false;  // add Hatonen et al. 2007's eq. 20 poles and Table 1
   int max_run_figures = 6;   // as ReportRequest (for the overview's note)
   FigureSet figure_set = FigureSet::kSummary;
   int max_points = 1000;     // points per plotted time-history curve, >= 16

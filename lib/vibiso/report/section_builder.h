@@ -235,5 +235,11 @@ void RunFigures(const Run& run, const ReportContentOptions& q, Builder& b);
 void ModelSection(const std::string& name, const ModelInput& in, bool all_figures, Builder& b);
 void FeedforwardSection(const std::string& name, const FeedforwardInput& in, Builder& b);
 void Table1Section(Builder& b);
+// Hatonen et al. 2007: eq. (20)'s z_1, z_5 at the paper's b = 0.2963 (with the N = 180 and
+// fs = 400 Hz it implies), Proposition 1's verdict on that b, and Table 1 in the paper's order
+// beside the naval-mount plant's and the first adjoint design's 60 Hz eigenvalues of G G*, and per
+// adjoint run the predicted against measured periods to -20 dB per direction with its verdict.
+void HatonenSection(const std::vector<ReportInputs::Design>& designs,
+                    const std::vector<ReportInputs::Run>& runs, Builder& b);
 
 }  // namespace vibiso::report_internal

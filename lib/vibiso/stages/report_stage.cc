@@ -156,8 +156,9 @@ void Say(const ReportRequest& q, const std::string& line) {
 }  // namespace
 
 ReportSummary RunReport(const ReportRequest& q) {
-  if (q.inputs.empty() && !q.table1)
-    throw UsageError("report: no input files (give replay, model or ff files, or --table1)");
+  if (q.inputs.empty() && !q.table1 && !q.hatonen2007)
+    throw UsageError(
+        "report: no input files (give replay, model or ff files, --table1 or --hatonen2007)");
   if (q.max_run_figures < 0) throw UsageError("--max-run-figures: expected a count >= 0");
   if (q.max_points < 16) throw UsageError("--max-points: expected at least 16 points per curve");
   if (q.max_psd_sensors < 0) throw UsageError("--max-psd-sensors: expected a count >= 0");
@@ -187,7 +188,8 @@ ReportSummary RunReport(const ReportRequest& q) {
 
   NameSet names;
   ReportInputs in;
-  for (const char* reserved : {"attenuation", "attenuation-per-run", "inputs", "table1"})
+  for (const char* reserved :
+       {"attenuation", "attenuation-per-run", "inputs", "table1", "hatonen-eq20", "hatonen-table1"})
     names.Unique(reserved);
   for (std::size_t i = 0; i < q.inputs.size(); ++i) {
     const std::string& path = q.inputs[i];
@@ -215,6 +217,7 @@ ReportSummary RunReport(const ReportRequest& q) {
   co.command_line = q.command_line;
   co.created_utc = h5::NowUtc();
   co.table1 = q.table1;
+  co.hatonen2007 = q.hatonen2007;
   co.max_run_figures = q.max_run_figures;
   co.max_points = q.max_points;
   co.max_psd_sensors = q.max_psd_sensors;

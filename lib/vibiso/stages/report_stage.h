@@ -34,6 +34,7 @@ struct ReportRequest {
   std::string title;                // --title; "" = "vibiso report"
   bool pdf = true;                  // --no-pdf clears it: SVG only
   bool table1 = false;              // --table1: Hampton et al. 1992 Table I beside the paper
+  bool hatonen2007 = false;         // --hatonen2007: Hatonen et al. 2007 eq. 20 and Table 1
   int max_run_figures = 6;          // per-run figures for at most this many replays, >= 0
   // --figures: the summary set (about a dozen for four runs) or all (report_sections.h).
   FigureSet figures = FigureSet::kSummary;
