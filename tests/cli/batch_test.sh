@@ -163,8 +163,9 @@ for f in (60.0, 120.0, 180.0):
     # Measured on this 12 s log: 6.2 %, 1.1 %, 0.5 % (order 36 would give 1.1 % at 60 Hz).
     assert err < 0.10, (f, err)
 PYEOF
-# Every direction, predicted against measured. On the true plant the slower directions at 60 Hz
-# decay faster than predicted (direction 4 by about 2x in 1 - mu): the prediction is the model's
+# Every direction, predicted against measured (directions in the JSON's order, slowest first). On
+# the true plant the slower directions at 60 Hz decay faster than predicted (direction 4, lambda
+# 3.4, by about 2x in 1 - mu): the prediction is the model's
 # G G*, the replay applies b G_model* to the true plant, and the model's directions are not the
 # plant's, so each measured coordinate carries part of the faster directions' decay. Replayed
 # against the model itself (--plant model) that error is gone and every direction the record
@@ -178,7 +179,7 @@ expect_exit 0 "adjoint: every resolved direction decays as predicted without mod
 import json, sys
 model, truth = (json.load(open(a)) for a in sys.argv[1:3])
 # Relative tolerance on 1 - mu for resolved directions: measured worst 3 % (60 Hz direction 4:
-# 2.7 %; 120 Hz direction 5: 2.4 %). One exception: direction 5 at 180 Hz is 32 % slower than
+# 2.7 %; 120 Hz direction 5: 2.4 %). One exception: direction 5 at 180 Hz (lambda 22) is 32 % slower than
 # predicted on the model as on the true plant, so not model error; its coordinate starts at a
 # tenth of direction 6's and does not decay geometrically (not explained yet, issue 20).
 REL_TOL, EXCEPTIONS, RESOLUTION = 0.10, {(180.0, 5): 0.4}, 5e-5
