@@ -293,4 +293,18 @@ else
   echo "skip: $CHROMIUM not installed; the headless-browser rendering check did not run"
 fi
 
+# --- --hatonen2007 without inputs: the paper's eq. 20 poles and Table 1 beside the plant's -----
+expect_exit 0 "report --hatonen2007 alone" -- "$VIBISO" -q report --hatonen2007 --no-pdf -o hat
+expect_exit 0 "hatonen-eq20: z_1 = 0 and z_5 = 0.5878 + 0.8090i at b = 0.2963, b lambda_1 = 180" -- $PY - hat/tables <<'PYEOF'
+import csv, sys
+rows = {r[0]: r[1:] for r in csv.reader(open(sys.argv[1] + "/hatonen-eq20.csv"))}
+v = lambda k: float(rows[k][1])
+assert abs(v("Re z_1")) < 1e-3 and abs(v("Im z_1")) < 1e-3, rows
+assert abs(v("Re z_5 (lambda_5 = 0.004)") - 0.5878) < 1e-3 and abs(v("Im z_5") - 0.8090) < 1e-3, rows
+assert abs(v("b lambda_1 (eq. 8 at 60 Hz needs < 2)") - 180) < 0.1, rows
+t = list(csv.reader(open(sys.argv[1] + "/hatonen-table1.csv")))[1:]
+assert [r[0] for r in t] == ["l_%d" % i for i in range(1, 7)] and float(t[4][1]) == 0.004, t
+assert all(abs(float(r[3])) < 0.05 for r in t), t  # the plant within 5 % of each
+PYEOF
+
 finish
