@@ -35,8 +35,9 @@ DEMO_HTML_BUDGET=500000
 DEMO_FIGURES_BUDGET=1500000
 # Printed pages per study: the demo printed 24 pages before the print stylesheet, 12 with it and
 # figures two abreast (five-tones 20, naval 16, hampton 11); the budgets leave room for a figure
-# more, not for a page per table again.
-declare -A PAGE_BUDGET=([demo]=13 [five-tones]=21 [naval]=17 [hampton]=12)
+# more, not for a page per table again. naval: 18 since its report replays the paper's design
+# against its model too (one run more) and adds the --hatonen2007 section (three tables).
+declare -A PAGE_BUDGET=([demo]=13 [five-tones]=21 [naval]=19 [hampton]=12)
 
 browser() {
   # A fresh profile per call: no state shared between runs or with a user's browser.
