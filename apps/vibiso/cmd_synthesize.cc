@@ -24,7 +24,7 @@ namespace {
 struct SynthesizeFlags {
   SynthesizeRequest request;
   // The choices, parsed in Run ("" for law, allocation and form = the option's default).
-  std::string method, plant = "auto", law, allocation, form;
+  std::string method, plant = "auto", law, allocation, form, tracker;
   std::string error_band;
   CLI::Option* o_error_band;
 };
@@ -38,6 +38,7 @@ void Run(SynthesizeFlags& f, const GlobalFlags& g) {
     q.allocation = CancellationAllocationRuleFromString(f.allocation, "--allocation");
   }
   if (!f.form.empty()) q.form = AdjointFormFromString(f.form, "--form");
+  if (!f.tracker.empty()) q.tracker = FrequencyEstimatorFromString(f.tracker, "--tracker");
   if (f.o_error_band->count() > 0) {
     const auto [lo, hi] = ParseRange(f.error_band, "--error-band", "LO:HI in Hz", false);
     q.error_band = std::make_pair(*lo, *hi);
@@ -119,6 +120,11 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
   AddOptional(sub, "--update-interval", f->request.update_interval_s,
               "sincos: seconds between batch frequency re-estimates")
       ->default_str(DefaultNumber(tracker.update_interval_s));
+  sub->add_option("--tracker", f->tracker,
+                  "sincos: frequency re-estimation: periodogram (peaks refined by a tone fit) or "
+                  "arx-modal (the paper's ARX modal re-identification of the batch)")
+      ->type_name("{periodogram,arx-modal}")
+      ->default_str(ToString(tracker.estimator));
   sub->add_flag("--no-tracking", f->request.no_tracking,
                 "sincos: keep the start frequencies (no re-estimation)");
   AddList(sub, "--delays", f->request.delays,
@@ -131,8 +137,10 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str("the shortest holding whole periods of every frequency, 0.1-2 s");
   AddOptional(sub, "--settle", f->request.settle, "fdcb: unmeasured samples after each update")
       ->default_str("batch / 2");
-  sub->add_option("--law", f->law, "fdcb: learning law: phase (eqs. 32-34), svd, reginv or adjoint")
-      ->type_name("{phase,svd,reginv,adjoint}")
+  sub->add_option("--law", f->law,
+                  "fdcb: learning law: phase (eqs. 32-34, gamma 0.5, g0 0), svd, reginv, adjoint "
+                  "or eq32 (eq. 32 as printed: gamma 1, g0 1 unless given)")
+      ->type_name("{phase,svd,reginv,adjoint,eq32}")
       ->default_str(ToString(learning.law));
   AddOptional(sub, "--learning-gain", f->request.learning_gain,
               "fdcb: gamma in (0, 1], eigenvalues of L G in (0, gamma]")

@@ -10,9 +10,11 @@
 #                worst-case command of about 0.7 V on strut 1)
 #   SYN_FLAGS    `vibiso synthesize` options common to every design (default: the method's
 #                defaults: phase-cancellation law, learning gain 0.5, whole-period batch)
-#   CASES        the replays: full (full authority, the UQP's 10 V amplifiers), clipped (the
-#                full design against actuators saturating at U_MAX), yesno, qp
-#   FF_<case>    the design each case replays (fdcb = no allocation, yesno, qp)
+#   CASES        the replays: full (full authority, the UQP's 10 V amplifiers), eq32 (the
+#                paper's eq. 32 as printed, gamma = 1 and g0 = 1, beside the default law at full
+#                authority), clipped (the full design against actuators saturating at U_MAX),
+#                yesno, qp
+#   FF_<case>    the design each case replays (fdcb = no allocation, eq32, yesno, qp)
 #   SAT_<case>   its `vibiso replay` saturation option
 #   TITLE        the report's title
 # Common variables (VIBISO, RUN, OUT, WORK, DURATION, ...): see ../common.mk.
@@ -21,19 +23,23 @@ include $(dir $(lastword $(MAKEFILE_LIST)))../common.mk
 
 U_MAX ?= 0.35
 SYN_FLAGS ?=
-CASES ?= full clipped yesno qp
+CASES ?= full eq32 clipped yesno qp
 FF_full ?= fdcb
+FF_eq32 ?= eq32
 FF_clipped ?= fdcb
 FF_yesno ?= yesno
 FF_qp ?= qp
 SAT_full ?=
+SAT_eq32 ?=
 SAT_clipped ?= --saturation $(U_MAX)
 SAT_yesno ?= --saturation $(U_MAX)
 SAT_qp ?= --saturation $(U_MAX)
 TITLE ?= uqp-five-tones: frequency-domain clear box (Fig. 10) and partial cancellation at u_max = $(U_MAX) V
 
-# The designs: fdcb (allocation none) and the two allocations at U_MAX.
+# The designs: fdcb (allocation none), eq32 (the literal law, no allocation) and the two
+# allocations at U_MAX.
 ALLOC_fdcb := none
+ALLOC_eq32 := none --law eq32
 ALLOC_yesno := yesno --u-max $(U_MAX)
 ALLOC_qp := qp --u-max $(U_MAX)
 

@@ -196,6 +196,41 @@ rms = 0.1
 [reference]
 type = "drive"
 )"},
+      {"random-mimo-3x2", R"(name = "random-mimo-3x2"
+summary = "Non-square random MIMO plant (6 states, 2 in, 3 out), 40 and 90 Hz tones, white excitation, 20 s"
+description = "More sensors than actuators (Hatonen et al. 2007, Remark 1): a random stable 3-output, 2-input plant whose two disturbance sources each carry a tone (40 Hz on source 1, 90 Hz on source 2), so at each tone the disturbance at the three sensors has a part outside the range of the 3 x 2 plant response that no command can cancel: batch control converges to the least-squares residual (I - G G^+) d. White excitation on both inputs for identification; the drive is recorded."
+duration_s = 20.0
+seed = 1
+settle_s = 0.5
+
+[plant]
+name = "random-mimo"
+fs_hz = 1000.0
+
+[plant.parameters]
+states = 6
+inputs = 2
+outputs = 3
+disturbances = 2
+seed = 11
+
+[[disturbance.tones]]
+frequency_hz = 40.0
+amplitude = 1.0
+source = 1
+
+[[disturbance.tones]]
+frequency_hz = 90.0
+amplitude = 1.0
+source = 2
+
+[excitation]
+type = "white"
+rms = 0.1
+
+[reference]
+type = "drive"
+)"},
   };
   return texts;
 }

@@ -45,6 +45,12 @@ std::string PredictionTable(const FeedforwardDesign& d) {
     const IterationAnalysis& it = p.iteration;
     s += "prediction at " + ShortNumber(p.frequency_hz) + " Hz: spectral radius " +
          ShortNumber(it.spectral_radius) + ", sigma_max(I - G L) " + ShortNumber(it.norm) + "\n";
+    if (it.OutsideRange() > 0) {
+      s += "  " + std::to_string(it.OutsideRange()) +
+           " direction(s) outside range(G) (contraction 1): the residual there is the "
+           "least-squares limit (I - G G^+) d; the others contract by at most " +
+           ShortNumber(it.ControlledRadius()) + "\n";
+    }
     const Eigen::Index q = it.contraction.size();
     const bool adjoint_eig = adjoint && p.plant_eigenvalues.size() == q;
     if (!adjoint_eig && q > 1 && it.contraction.maxCoeff() - it.contraction.minCoeff() < 1e-9) {
@@ -79,6 +85,8 @@ nlohmann::json PredictionJson(const FeedforwardDesign& d) {
   for (const auto& p : d.predictions) {
     a.push_back({{"frequency_hz", p.frequency_hz},
                  {"spectral_radius", p.iteration.spectral_radius},
+                 {"outside_range", p.iteration.OutsideRange()},
+                 {"controlled_radius", p.iteration.ControlledRadius()},
                  {"norm", p.iteration.norm},
                  {"contraction", vec(p.iteration.contraction)},
                  {"repetitions_to_20db", vec(p.iteration.repetitions_to_20db)},
@@ -140,6 +148,21 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
   if (q.settle) o.settle = *q.settle;
   LearningGainOptions& l = o.learning;
   if (q.law) l.law = *q.law;
+  if (l.law == LearningLaw::kEq32) {
+    // Eq. (32) as printed; a gamma or g0 the user gives still wins, and the design says so.
+    l.gain = kEq32Gain;
+    l.magnitude_floor = kEq32MagnitudeFloor;
+    std::string given;
+    if (q.learning_gain) given = "--learning-gain " + ShortNumber(*q.learning_gain);
+    if (q.magnitude_floor) {
+      given += (given.empty() ? "" : " and ") + std::string("--magnitude-floor ") +
+               ShortNumber(*q.magnitude_floor);
+    }
+    if (!given.empty()) {
+      notes->push_back("--law eq32 with " + given +
+                       ": not eq. (32) as printed (gamma = 1, g0 = 1)");
+    }
+  }
   if (q.learning_gain) l.gain = *q.learning_gain;
   if (q.magnitude_floor) l.magnitude_floor = *q.magnitude_floor;
   if (q.regularization) l.regularization = *q.regularization;
@@ -195,7 +218,7 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
     if (!p.iteration.converges() && !q.force_gain) {
       throw UsageError("fdcb: the learning law does not converge at " +
                        ShortNumber(p.frequency_hz) + " Hz with the model (spectral radius " +
-                       ShortNumber(p.iteration.spectral_radius) +
+                       ShortNumber(p.iteration.ControlledRadius()) +
                        " of I - G L); lower the gain, or --force-gain to run it anyway");
     }
     d->predictions.push_back(std::move(p));
@@ -274,7 +297,7 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
     if (!p.iteration.converges() && !q.force_gain) {
       throw UsageError(
           "adjoint: b = " + ShortNumber(o.gain) + " diverges at " + ShortNumber(f) +
-          " Hz (|1 - b lambda| = " + ShortNumber(p.iteration.spectral_radius) +
+          " Hz (|1 - b lambda| = " + ShortNumber(p.iteration.ControlledRadius()) +
           " >= 1 with lambda_max(G G^H) = " + ShortNumber(p.plant_eigenvalues.maxCoeff()) +
           "); lower --adjoint-gain, or --force-gain to run it anyway");
     }

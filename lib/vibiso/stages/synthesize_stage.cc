@@ -168,6 +168,7 @@ void DesignSineCosine(const SynthesizeRequest& q, const ModelFile& mf, Feedforwa
     o.tracker.window_s = *q.update_interval_s;
   }
   o.track = !q.no_tracking;
+  if (q.tracker) o.tracker.estimator = *q.tracker;
   std::string why;
   if (!o.IsValid(mf.fs, &why)) throw UsageError(why);
 }
@@ -226,6 +227,7 @@ nlohmann::json SineCosineJson(const SineCosineDesign& m) {
           {"forgetting", m.options.rls.forgetting},
           {"tracking", m.options.track},
           {"update_interval_s", m.options.tracker.update_interval_s},
+          {"tracker", ToString(m.options.tracker.estimator)},
           {"arx_order", m.disturbance_free.order()}};
 }
 
@@ -259,7 +261,8 @@ void CheckSynthesizeMemory(const SynthesizeRequest& q, double m, double p) {
   switch (q.method) {
     case FeedforwardMethod::kMeLms:
       if (!q.taps && !q.plant_taps) return;
-      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) + p * m * q.plant_taps.value_or(kDefaultMeLmsPlantTaps));
+      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) +
+                         p * m * q.plant_taps.value_or(kDefaultMeLmsPlantTaps));
       what = "synthesize: --method melms with " +
              (q.taps ? "--taps " + std::to_string(*q.taps) : std::string()) +
              (q.taps && q.plant_taps ? " and " : "") +

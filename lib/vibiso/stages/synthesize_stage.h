@@ -50,12 +50,13 @@ struct SynthesizeRequest {
   // sincos / basis
   std::vector<double> frequencies_hz;  // sincos start frequencies ("" = the model's tones)
   std::optional<double> forgetting, initial_covariance, update_interval_s;
-  bool no_tracking = false;        // sincos: keep the start frequencies
-  std::vector<int> delays;         // basis (empty = generated)
-  std::optional<int> basis_count;  // basis N (unset = 2 f + 1)
+  bool no_tracking = false;                   // sincos: keep the start frequencies
+  std::optional<FrequencyEstimator> tracker;  // sincos: unset = periodogram (+ tone fit)
+  std::vector<int> delays;                    // basis (empty = generated)
+  std::optional<int> basis_count;             // basis N (unset = 2 f + 1)
   // fdcb (frequencies_hz above: the controlled frequencies; "" = the model's tones)
   std::optional<int> batch, settle;                      // samples
-  std::optional<LearningLaw> law;                        // unset = phase
+  std::optional<LearningLaw> law;                        // unset = phase; eq32: gamma, g0 = 1
   std::optional<double> learning_gain;                   // gamma
   std::optional<double> magnitude_floor;                 // g0 of eq. (32)
   std::optional<double> regularization;                  // eps of reginv

@@ -466,6 +466,96 @@ TEST(FrequencyDomainClearBox, TwentyPercentModelGainErrorStillConvergesAtThePred
       db);
 }
 
+// Eq. (32) as printed (--law eq32: gamma = 1, g0 = 1 plant units) on a plant whose gain
+// crosses 1: y(k) = 0.6 u(k-1) + 0.6 u(k-2), |G| = 1.2 |cos(pi f / fs)|, 1.185 at 50 Hz down to
+// 0.188 at 450 Hz. Each tone needs the repetitions its contraction max(0, 1 - |G|) predicts.
+TEST(FrequencyDomainClearBox, Eq32RepetitionsToMinus40DbAreThosePredictedByItsContractions) {
+  FirPlant plant;
+  for (double g : {0.0, 0.6, 0.6}) plant.taps.push_back(MatrixXd::Constant(1, 1, g));
+  const std::vector<double> hz = {50.0, 200.0, 300.0, 400.0, 450.0};  // 5 Hz bins of 200
+  const Tones d = RandomTones(hz, 1, 33);
+  FrequencyDomainClearBoxOptions o = BinOptions(hz);
+  o.learning.law = LearningLaw::kEq32;
+  o.learning.gain = kEq32Gain;
+  o.learning.magnitude_floor = kEq32MagnitudeFloor;
+  FrequencyDomainClearBox ctrl(plant.Responses(hz, kFs), kFs, o);
+  ASSERT_TRUE(ctrl.synchronous());
+  constexpr int kEq32Repetitions = 30;  // the slowest tone predicts 23
+  const LoopRecord run = Simulate(ctrl, plant, d, kFs, kEq32Repetitions);
+  std::vector<MatrixXcd> E;
+  for (int j = 0; j < kEq32Repetitions; ++j) E.push_back(WindowPhasors(ctrl, run, hz, kFs, j));
+  int at_or_above_one = 0, below_one = 0;
+  for (std::size_t i = 0; i < hz.size(); ++i) {
+    const double g = std::abs(plant.Response(hz[i], kFs)(0, 0));
+    const IterationAnalysis& a = ctrl.predicted()[i];
+    const double c = std::max(0.0, 1.0 - g);
+    EXPECT_NEAR(a.contraction(0), c, 1e-12) << hz[i] << " Hz";
+    (g >= 1.0 ? at_or_above_one : below_one) += 1;
+    // The predicted range: c^n <= 0.01 first at n = ceil(-2 / log10 c); floor when c^n is within
+    // rounding of 0.01 (RepetitionsToReach's own rule).
+    const double exact = c > 0.0 ? -2.0 / std::log10(c) : 1.0;
+    const double lo = std::max(1.0, std::floor(exact)), hi = std::max(1.0, std::ceil(exact));
+    int measured = -1;
+    for (int j = 1; j < kEq32Repetitions && measured < 0; ++j) {
+      if (std::abs(E[j](static_cast<Index>(i), 0)) <=
+          0.01 * std::abs(E[0](static_cast<Index>(i), 0)) * (1.0 + 1e-9)) {
+        measured = j;
+      }
+    }
+    EXPECT_GE(measured, lo) << hz[i] << " Hz";
+    EXPECT_LE(measured, hi) << hz[i] << " Hz";
+    EXPECT_EQ(measured, a.repetitions_to_40db(0)) << hz[i] << " Hz";
+    std::printf(
+        "[ figures  ] eq32 at %g Hz: |G| %.3f, contraction %.3f, -40 dB in %d repetitions "
+        "(predicted %g)\n",
+        hz[i], g, c, measured, a.repetitions_to_40db(0));
+  }
+  EXPECT_EQ(at_or_above_one, 1);  // the premise: the plant's gain crosses 1 plant unit
+  EXPECT_EQ(below_one, 4);
+}
+
+// Hatonen et al. 2007, Remark 1, on the closed loop: a 3-sensor, 2-actuator plant with the svd,
+// reginv and adjoint laws and the exact model. The residual phasor at each tone converges to
+// the least-squares limit (I - G G^+) D, the disturbance's part outside range(G); the slowest
+// controlled direction's contraction^n bounds what is left of the rest after n repetitions.
+TEST(FrequencyDomainClearBox, TallPlantResidualConvergesToTheLeastSquaresLimit) {
+  const FirPlant plant = RandomFir(3, 2, 71);
+  const Tones d = RandomTones(kBinTones, 3, 72);
+  const std::vector<MatrixXcd> G = plant.Responses(kBinTones, kFs);
+  double smax = 0.0;
+  for (const MatrixXcd& g : G)
+    smax = std::max(smax, Eigen::JacobiSVD<MatrixXcd>(g).singularValues()(0));
+  constexpr int kTallRepetitions = 40;
+  for (LearningLaw law :
+       {LearningLaw::kSvd, LearningLaw::kRegularizedInverse, LearningLaw::kAdjoint}) {
+    FrequencyDomainClearBoxOptions o = BinOptions();
+    o.learning.law = law;
+    o.learning.adjoint_gain = 1.0 / (smax * smax);  // adjoint only: eq. (8)'s bound halved
+    FrequencyDomainClearBox ctrl(G, kFs, o);
+    const LoopRecord run = Simulate(ctrl, plant, d, kFs, kTallRepetitions + 1);
+    const MatrixXcd E = WindowPhasors(ctrl, run, kBinTones, kFs, kTallRepetitions);
+    for (std::size_t i = 0; i < kBinTones.size(); ++i) {
+      const IterationAnalysis& a = ctrl.predicted()[i];
+      EXPECT_EQ(a.OutsideRange(), 1) << ToString(law);
+      EXPECT_TRUE(a.converges()) << ToString(law);
+      const Eigen::VectorXcd d0 = d.D.row(static_cast<Index>(i)).transpose();
+      const MatrixXcd pinv = G[i].completeOrthogonalDecomposition().pseudoInverse();
+      const Eigen::VectorXcd limit = d0 - G[i] * (pinv * d0);
+      const Eigen::VectorXcd e = E.row(static_cast<Index>(i)).transpose();
+      const double left = std::pow(a.ControlledRadius(), kTallRepetitions) * d0.norm();
+      EXPECT_LT((e - limit).norm(), left + kExactTol * d0.norm())
+          << ToString(law) << " at " << kBinTones[i] << " Hz";
+      // The limit is a real floor: a sizeable part of the disturbance is outside range(G).
+      EXPECT_GT(limit.norm(), 0.1 * d0.norm());
+      std::printf(
+          "[ figures  ] 3x2 %s at %g Hz: |e_40| %.6f, LS limit |(I - G G^+) d| %.6f, "
+          "|d| %.6f, |e_40 - limit| %.2e\n",
+          ToString(law).c_str(), kBinTones[i], e.norm(), limit.norm(), d0.norm(),
+          (e - limit).norm());
+    }
+  }
+}
+
 TEST(FrequencyDomainClearBox, FreezeStopsTheUpdates) {
   const FirPlant plant = RandomFir(3, 3, 51);
   const Tones d = RandomTones(kBinTones, 3, 52);

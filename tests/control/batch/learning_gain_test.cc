@@ -63,11 +63,76 @@ LearningGainOptions Options(LearningLaw law, double gain, double floor = 0.0) {
 }
 
 TEST(LearningLaw, NamesRoundTripAndUnknownNameIsUsageError) {
-  for (LearningLaw law : {LearningLaw::kPhaseCancellation, LearningLaw::kSvd,
-                          LearningLaw::kRegularizedInverse, LearningLaw::kAdjoint}) {
+  for (LearningLaw law :
+       {LearningLaw::kPhaseCancellation, LearningLaw::kSvd, LearningLaw::kRegularizedInverse,
+        LearningLaw::kAdjoint, LearningLaw::kEq32}) {
     EXPECT_EQ(LearningLawFromString(ToString(law), "--law"), law);
   }
   ExpectErrorNaming([&] { LearningLawFromString("inverse", "--law"); }, ErrorKind::kUsage, "--law");
+  EXPECT_EQ(ToString(LearningLaw::kEq32), "eq32");
+}
+
+// Eq. (32) as printed (gamma = 1, g0 = 1 plant units): an exact model cancels an eigenvalue of
+// magnitude >= 1 in one repetition and contracts one below 1 by 1 - |lambda| per repetition.
+TEST(Eq32Gain, CancelsAtOrAboveOnePlantUnitAndContractsByOneMinusTheMagnitudeBelow) {
+  std::mt19937_64 rng(32);
+  LearningGainOptions o = Options(LearningLaw::kEq32, kEq32Gain, kEq32MagnitudeFloor);
+  for (double mag : {0.01, 0.2, 0.9, 1.0, 3.0, 250.0}) {
+    const Eigen::MatrixXcd G = Eigen::MatrixXcd::Constant(1, 1, std::polar(mag, 1.234));
+    const IterationAnalysis a = AnalyseIteration(G, LearningGain(G, o));
+    EXPECT_NEAR(a.contraction(0), std::max(0.0, 1.0 - mag), kClosedFormTol) << mag;
+    EXPECT_NEAR(std::abs(a.gain_eigenvalues(0).imag()), 0.0, kRealTol) << mag;
+    // The phase law at the same gamma and g0 is the same matrix.
+    o.law = LearningLaw::kPhaseCancellation;
+    EXPECT_TRUE(testing::MatrixNear(
+        LearningGain(G, o), LearningGain(G, Options(LearningLaw::kEq32, 1.0, 1.0)), kGainTol));
+    o.law = LearningLaw::kEq32;
+  }
+  // MIMO: per eigenvalue, on both sides of 1.
+  const Eigen::MatrixXcd V = RandomComplex(3, 3, &rng);
+  Eigen::VectorXcd lambda(3);
+  lambda << std::polar(0.05, 0.3), std::polar(0.5, -2.0), std::polar(4.0, 1.0);
+  const Eigen::MatrixXcd G = V * lambda.asDiagonal() * V.inverse();
+  const IterationAnalysis a = AnalyseIteration(G, LearningGain(G, o));
+  const std::vector<double> sorted = Sorted(a.contraction), want = {0.0, 0.5, 0.95};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sorted[i], want[i], kClosedFormTol) << i;
+}
+
+// Hatonen et al. 2007, Remark 1: with more sensors than actuators (q > m) the error iteration
+// E_j = (I - G L) E_{j-1} cannot reach zero; for the laws that act on range(G) only (svd,
+// reginv, adjoint: G L = U diag(mu_i) U^H with mu_i in (0, 2) on range(G), 0 off it) it
+// converges to the least-squares limit E_inf = (I - G G^+) E_0, the part of the disturbance
+// outside range(G), which is the residual of min_U |E_0 + G U|_2.
+TEST(LearningGain, TallPlantErrorConvergesToTheLeastSquaresResidual) {
+  std::mt19937_64 rng(61);
+  // 300 repetitions: the slowest direction of the three laws contracts by at most 0.9 here
+  // (adjoint b = 1 / s_max^2 gives 1 - s_min^2 / s_max^2), 0.9^300 ~ 2e-14.
+  constexpr int kRepetitionsForLsLimit = 300;
+  constexpr double kLsLimitTol = 1e-9;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::MatrixXcd G = RandomComplex(3, 2, &rng);
+    const Eigen::VectorXcd E0 = RandomComplex(3, 1, &rng);
+    const Eigen::MatrixXcd pinv = G.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::VectorXcd limit = E0 - G * (pinv * E0);
+    const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(G);
+    const double smax = svd.singularValues()(0), smin = svd.singularValues()(1);
+    if (smin < 0.3 * smax) continue;  // keep the adjoint's slowest direction within 0.91
+    LearningGainOptions adjoint = Options(LearningLaw::kAdjoint, 0.5);
+    adjoint.adjoint_gain = 1.0 / (smax * smax);
+    for (const LearningGainOptions& o : {Options(LearningLaw::kSvd, 0.5),
+                                         Options(LearningLaw::kRegularizedInverse, 0.5), adjoint}) {
+      const Eigen::MatrixXcd L = LearningGain(G, o);
+      const Eigen::MatrixXcd T = IMinusGL(G, L);
+      Eigen::VectorXcd E = E0;
+      for (int j = 0; j < kRepetitionsForLsLimit; ++j) E = T * E;
+      EXPECT_LT((E - limit).norm(), kLsLimitTol * E0.norm())
+          << ToString(o.law) << " trial " << trial;
+      // The limit is orthogonal to range(G) and is the residual E0 + G U of U = -G^+ E0.
+      EXPECT_LT((G.adjoint() * E).norm(), kLsLimitTol * E0.norm() * smax) << ToString(o.law);
+      // One eigenvalue of T is exactly 1 (the direction outside range(G)): spectral radius 1.
+      EXPECT_NEAR(AnalyseIteration(G, L).spectral_radius, 1.0, kClosedFormTol) << ToString(o.law);
+    }
+  }
 }
 
 TEST(PhaseCancellationGain, SisoPutsLGOnRealSegmentBelowGammaOnBothSidesOfTheFloor) {

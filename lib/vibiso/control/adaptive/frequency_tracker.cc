@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iterator>
 #include <numeric>
 
+#include "vibiso/core/enum_names.h"
 #include "vibiso/core/error.h"
+#include "vibiso/ident/arx.h"
+#include "vibiso/ident/canonical.h"
+#include "vibiso/ident/modes.h"
 
 namespace vibiso {
 
@@ -39,7 +44,92 @@ void Fft(std::vector<std::complex<double>>* data) {
   }
 }
 
+// The automatic ARX modal order's pole budget (frequency_tracker.h): a least-squares AR fit of
+// tones in white noise pulls their poles inwards and off frequency, less as the order grows.
+// Two tones (amplitudes 1 and 0.3, sigma 0.1, 3 channels, 1 s at 2 kHz): the weaker one is
+// 1.1 Hz off with 12 poles, 0.6 Hz with 48, 0.026 Hz with 96, 0.005 Hz with 120 and 0.002 Hz
+// with 144; 120 costs ~1e8 flops per update on the UQP's 6 channels, once a second.
+constexpr Eigen::Index kArxModalPoles = 120;
+
+// Indexed by FrequencyEstimator.
+constexpr const char* kFrequencyEstimatorNames[] = {"periodogram", "arx-modal"};
+static_assert(std::size(kFrequencyEstimatorNames) == EnumCount<FrequencyEstimator>::value);
+
+// The L candidates (ascending in the caller) of largest score at least `separation` apart.
+struct TrackerCandidate {
+  double hz, score;
+};
+std::vector<double> StrongestCandidates(std::vector<TrackerCandidate> c, int tones,
+                                        double separation) {
+  std::sort(c.begin(), c.end(),
+            [](const TrackerCandidate& a, const TrackerCandidate& b) { return a.score > b.score; });
+  std::vector<double> chosen;
+  for (const TrackerCandidate& p : c) {
+    if (static_cast<int>(chosen.size()) >= tones) break;
+    bool far = true;
+    for (double f : chosen) far = far && std::abs(f - p.hz) >= separation;
+    if (far) chosen.push_back(p.hz);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 }  // namespace
+
+std::string ToString(FrequencyEstimator estimator) {
+  return CheckedNameAt(kFrequencyEstimatorNames, estimator);
+}
+
+FrequencyEstimator FrequencyEstimatorFromString(const std::string& name, const std::string& what) {
+  if (const auto e = ValueNamed<FrequencyEstimator>(kFrequencyEstimatorNames, name)) return *e;
+  throw UsageError(what + ": unknown frequency estimator '" + name +
+                   "', expected periodogram or arx-modal");
+}
+
+int AutomaticArxModalOrder(Eigen::Index channels, int tones) {
+  const Eigen::Index poles =
+      std::max<Eigen::Index>(kArxModalPoles, 4 * static_cast<Eigen::Index>(tones) + 4);
+  return static_cast<int>(std::max<Eigen::Index>(2, (poles + channels - 1) / channels));
+}
+
+std::vector<double> ArxModalFrequencies(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
+                                        int tones, const FrequencyTrackerOptions& options) {
+  const Eigen::Index n = s.rows(), q = s.cols();
+  ArxOptions arx;
+  arx.order = options.arx_order > 0 ? options.arx_order : AutomaticArxModalOrder(q, tones);
+  // A short window (the first updates) takes a lower automatic order: at least 4 equations per
+  // unknown of each output's regression (p q of them).
+  if (options.arx_order == 0) {
+    arx.order = static_cast<int>(std::max<Eigen::Index>(
+        2, std::min<Eigen::Index>(arx.order, n / (5 * std::max<Eigen::Index>(q, 1)))));
+  }
+  // Remove each channel's mean: a bias is a pole at z = 1, not a tone, and would take one of
+  // the model's poles.
+  const Eigen::MatrixXd centred = s.rowwise() - s.colwise().mean();
+  ModalDecomposition modes;
+  try {
+    const ArxFit fit = FitArx(centred, Eigen::MatrixXd(n, 0), 1.0 / fs, arx);
+    modes = DecomposeModes(ArxCanonical(fit.model), ModesOptions{});
+  } catch (const Error&) {
+    return {};  // too few samples for the order, or a dead (all-zero) window
+  }
+  const double lo = options.min_hz;
+  const double hi = options.max_hz > 0.0 ? options.max_hz : fs / 2.0;
+  const double separation = options.min_separation_hz > 0.0 ? options.min_separation_hz
+                                                            : 4.0 * fs / static_cast<double>(n);
+  std::vector<TrackerCandidate> c;
+  for (const Mode& m : modes.modes) {
+    // One of each conjugate pair (Im z > 0); real poles are not tones.
+    if (!(m.z.imag() > 0.0) || !std::isfinite(m.frequency_hz)) continue;
+    if (m.frequency_hz < lo || m.frequency_hz > hi) continue;
+    // The least damped first: an undamped pair on the unit circle is a tone. Ranked by the
+    // decay rate |ln |z|| (the line's half-power bandwidth, fs |ln |z|| / pi Hz) rather than by
+    // the damping ratio, which divides it by the frequency and so favours high-frequency noise
+    // poles; a tone fitted with noise can sit slightly outside the circle, |.| ranks both alike.
+    c.push_back({m.frequency_hz, -std::abs(std::log(std::abs(m.z)))});
+  }
+  return StrongestCandidates(std::move(c), tones, separation);
+}
 
 bool FrequencyTrackerOptions::IsValid(const std::string& prefix, std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -55,6 +145,7 @@ bool FrequencyTrackerOptions::IsValid(const std::string& prefix, std::string* wh
     return fail("min_hz/max_hz: expected 0 <= min_hz < max_hz (max_hz 0 = fs / 2)");
   }
   if (!(min_separation_hz >= 0.0)) return fail("min_separation_hz: expected >= 0 Hz");
+  if (arx_order < 0) return fail("arx_order: expected p >= 0 (0 = automatic)");
   return true;
 }
 
@@ -96,17 +187,9 @@ std::vector<double> PeriodogramPeaks(const Eigen::Ref<const Eigen::MatrixXd>& s,
     }
     peaks.push_back({(static_cast<double>(j) + offset) * df, power[j]});
   }
-  std::sort(peaks.begin(), peaks.end(),
-            [](const Peak& a, const Peak& b) { return a.power > b.power; });
-  std::vector<double> chosen;
-  for (const Peak& p : peaks) {
-    if (static_cast<int>(chosen.size()) >= tones) break;
-    bool far = true;
-    for (double f : chosen) far = far && std::abs(f - p.hz) >= separation;
-    if (far) chosen.push_back(p.hz);
-  }
-  std::sort(chosen.begin(), chosen.end());
-  return chosen;
+  std::vector<TrackerCandidate> candidates;
+  for (const Peak& p : peaks) candidates.push_back({p.hz, p.power});
+  return StrongestCandidates(std::move(candidates), tones, separation);
 }
 
 FrequencyTracker::FrequencyTracker(Eigen::Index channels, double fs, int tones,
@@ -146,12 +229,14 @@ void FrequencyTracker::Estimate() {
   for (Eigen::Index k = 0; k < n; ++k) s.row(k) = ring_.row((count_ - n + k) % window_);
   FrequencyUpdate update;
   update.time_s = static_cast<double>(count_ - 1) / fs_;
-  update.coarse_hz = PeriodogramPeaks(s, fs_, tones_, options_);
+  const bool arx = options_.estimator == FrequencyEstimator::kArxModal;
+  update.coarse_hz = arx ? ArxModalFrequencies(s, fs_, tones_, options_)
+                         : PeriodogramPeaks(s, fs_, tones_, options_);
   if (update.coarse_hz.empty()) return;  // nothing found: keep the last estimate
   // Fewer peaks than tones: the missing ones keep their previous estimate.
   update.frequencies_hz = update.coarse_hz;
   update.refined.assign(update.coarse_hz.size(), false);
-  if (options_.refine) {
+  if (options_.refine && !arx) {
     try {
       const ToneFitResult fit = FitTones(s, fs_, update.coarse_hz, options_.tone_fit);
       for (std::size_t t = 0; t < fit.tones.size(); ++t) {

@@ -16,6 +16,18 @@
 //           frequencies; a tone whose fit converged replaces its coarse value, one that did
 //           not keeps it (a chirp inside the window is not a tone, and the fit says so).
 //
+// Or, estimator = kArxModal, the paper's own re-identification (Agrawal & Chen 2004, sec. 3.2.1,
+// the ARX modal method of eqs. 9-14 applied to the batch): an output-only ARX (AR) model of
+// order p is fitted to the window (ident/arx.h, m = 0), its companion form decomposed into
+// modes (ident/modes.h), and the L least damped modes inside [min_hz, max_hz] at least
+// min_separation_hz apart give the frequencies (|s| / (2 pi), ascending). A tone is an
+// undamped pole pair of the AR model; noise and the plant's filtering give damped ones. No tone
+// fit follows (refine applies to the periodogram). The modes are ranked by their decay rate
+// |ln |z|| (the line's bandwidth), not the damping ratio, which would favour high-frequency
+// noise poles. arx_order 0 = automatic: the smallest p with p q >= max(120, 4 L + 4) poles, at
+// least 2 and at most N / (5 q) for a window of N samples: a least-squares AR fit biases a tone
+// in noise inwards and off frequency, less as the order grows (frequency_tracker.cc).
+//
 // Accuracy in white noise: coarse within about 0.1 grid steps after interpolation (a Hann peak
 // is nearly parabolic in dB); refined about the Cramer-Rao bound of tone_fit.h,
 // sqrt(24) sigma fs / (2 pi N^1.5 |A|). Between updates the estimate is held, so a frequency that
@@ -36,7 +48,19 @@
 
 namespace vibiso {
 
+enum class FrequencyEstimator { kPeriodogram, kArxModal };
+std::string ToString(FrequencyEstimator estimator);  // "periodogram", "arx-modal"
+template <>
+struct EnumCount<FrequencyEstimator> : std::integral_constant<int, 2> {};
+// UsageError listing the names for an unknown one; `what` names the option ("--tracker").
+FrequencyEstimator FrequencyEstimatorFromString(const std::string& name, const std::string& what);
+
 struct FrequencyTrackerOptions {
+  // kPeriodogram: the periodogram peaks, refined by the tone fit (the default: it needs no
+  // model order and its refined error is at the Cramer-Rao bound); kArxModal: the paper's ARX
+  // modal re-identification.
+  FrequencyEstimator estimator = FrequencyEstimator::kPeriodogram;
+  int arx_order = 0;               // kArxModal: AR order p >= 0 (0 = automatic, above)
   double update_interval_s = 1.0;  // > 0; the paper's once per second
   double window_s = 1.0;           // > 0, length of the batch: at most the last window_s
   int zero_padding = 4;            // >= 1, DFT grid = fs / (zero_padding x window) or finer
@@ -61,12 +85,14 @@ struct FrequencyTrackerOptions {
     a->Visit("min_separation_hz", &min_separation_hz,
              {"Hz", "closest two tracked tones may be", AtLeast(0)});
     a->Visit("refine", &refine, {"", "refine the coarse search by the tone fit"});
+    a->Visit("estimator", &estimator, {"", "periodogram or arx-modal"});
+    a->Visit("arx_order", &arx_order, {"", "AR order of arx-modal; 0 = automatic", AtLeast(0)});
   }
 };
 
 struct FrequencyUpdate {
   double time_s = 0.0;                 // of the last sample in the window
-  std::vector<double> coarse_hz;       // periodogram peaks (L), ascending
+  std::vector<double> coarse_hz;       // periodogram peaks or ARX modal frequencies, ascending
   std::vector<double> frequencies_hz;  // the new estimates (refined where the fit converged)
   std::vector<bool> refined;           // per tone: FitTones converged and was used
 };
@@ -85,6 +111,7 @@ class FrequencyTracker {
   const FrequencyUpdate& last_update() const { return last_; }
   int updates() const { return updates_; }
   Eigen::Index window_samples() const { return window_; }
+  Eigen::Index channels() const { return q_; }
   const FrequencyTrackerOptions& options() const { return options_; }
 
  private:
@@ -105,5 +132,14 @@ class FrequencyTracker {
 // (N x q) at fs as described above, ascending. Fewer than L when fewer peaks exist.
 std::vector<double> PeriodogramPeaks(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
                                      int tones, const FrequencyTrackerOptions& options);
+
+// The ARX modal estimate on its own (exposed for tests): the frequencies of the L least damped
+// modes of an AR(p) fit to s (N x q) at fs as described above, ascending; p = options.arx_order
+// or the automatic order. Fewer than L when fewer modes qualify; empty when the fit fails (too
+// few samples, a singular regressor).
+std::vector<double> ArxModalFrequencies(const Eigen::Ref<const Eigen::MatrixXd>& s, double fs,
+                                        int tones, const FrequencyTrackerOptions& options);
+// The automatic AR order of kArxModal for q channels and L tones (before the window's cap).
+int AutomaticArxModalOrder(Eigen::Index channels, int tones);
 
 }  // namespace vibiso

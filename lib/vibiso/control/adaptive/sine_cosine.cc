@@ -147,9 +147,16 @@ std::string ClearBoxSineCosine::Describe() const {
   s << "\n";
   if (tracker_) {
     s << "  tracking: every " << options_.tracker.update_interval_s << " s from the last "
-      << options_.tracker.window_s << " s of eta (periodogram x" << options_.tracker.zero_padding
-      << (options_.tracker.refine ? " + tone fit" : "") << "), " << tracker_->updates()
-      << " updates and " << resets_ << " covariance resets so far";
+      << options_.tracker.window_s << " s of eta (";
+    if (options_.tracker.estimator == FrequencyEstimator::kArxModal) {
+      s << "ARX modal, AR order "
+        << (options_.tracker.arx_order > 0 ? options_.tracker.arx_order
+                                           : AutomaticArxModalOrder(tracker_->channels(), tones_));
+    } else {
+      s << "periodogram x" << options_.tracker.zero_padding
+        << (options_.tracker.refine ? " + tone fit" : "");
+    }
+    s << "), " << tracker_->updates() << " updates and " << resets_ << " covariance resets so far";
   } else {
     s << "  tracking: off (frequencies fixed)";
   }

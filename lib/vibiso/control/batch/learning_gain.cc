@@ -92,7 +92,7 @@ Eigen::MatrixXcd FromSvd(const Eigen::Ref<const Eigen::MatrixXcd>& G, Weight wei
 }
 
 // Indexed by LearningLaw.
-constexpr const char* kLearningLawNames[] = {"phase", "svd", "reginv", "adjoint"};
+constexpr const char* kLearningLawNames[] = {"phase", "svd", "reginv", "adjoint", "eq32"};
 static_assert(std::size(kLearningLawNames) == EnumCount<LearningLaw>::value);
 
 }  // namespace
@@ -102,7 +102,7 @@ std::string ToString(LearningLaw law) { return CheckedNameAt(kLearningLawNames, 
 LearningLaw LearningLawFromString(const std::string& name, const std::string& what) {
   if (const auto law = ValueNamed<LearningLaw>(kLearningLawNames, name)) return *law;
   throw UsageError(what + ": unknown learning law '" + name +
-                   "', expected one of phase, svd, reginv, adjoint");
+                   "', expected one of phase, svd, reginv, adjoint, eq32");
 }
 
 bool LearningGainOptions::IsValid(std::string* why) const {
@@ -143,6 +143,7 @@ Eigen::MatrixXcd LearningGain(const Eigen::Ref<const Eigen::MatrixXcd>& G,
   const double g0 = options.magnitude_floor;
   switch (options.law) {
     case LearningLaw::kPhaseCancellation:
+    case LearningLaw::kEq32:  // the same law; the stage set eq. (32)'s gamma and g0
       return PhaseCancellation(G, gamma, g0);
     case LearningLaw::kSvd:
       return FromSvd(G, [gamma, g0](double s, double smax) {
@@ -232,6 +233,34 @@ IterationAnalysis AnalyseIteration(const Eigen::Ref<const Eigen::MatrixXcd>& G,
   const Eigen::MatrixXcd T = Eigen::MatrixXcd::Identity(q, q) - GL;
   out.norm = Eigen::JacobiSVD<Eigen::MatrixXcd>(T).singularValues()(0);
   return out;
+}
+
+namespace {
+// A gain eigenvalue of G L this small relative to the largest is zero: its direction is outside
+// range(G L) (q - m of them for a q x m plant with q > m; rounding leaves ~1e-16 there).
+constexpr double kOutsideRangeRel = 1e-10;
+
+bool IsOutsideRange(const IterationAnalysis& a, Eigen::Index i, double largest) {
+  return std::abs(a.gain_eigenvalues(i)) <= kOutsideRangeRel * largest;
+}
+}  // namespace
+
+Eigen::Index IterationAnalysis::OutsideRange() const {
+  const double largest = gain_eigenvalues.size() > 0 ? gain_eigenvalues.cwiseAbs().maxCoeff() : 0;
+  if (!(largest > 0.0)) return 0;
+  Eigen::Index n = 0;
+  for (Eigen::Index i = 0; i < gain_eigenvalues.size(); ++i) n += IsOutsideRange(*this, i, largest);
+  return n;
+}
+
+double IterationAnalysis::ControlledRadius() const {
+  const double largest = gain_eigenvalues.size() > 0 ? gain_eigenvalues.cwiseAbs().maxCoeff() : 0;
+  if (!(largest > 0.0)) return std::numeric_limits<double>::infinity();
+  double radius = 0.0;
+  for (Eigen::Index i = 0; i < gain_eigenvalues.size(); ++i) {
+    if (!IsOutsideRange(*this, i, largest)) radius = std::max(radius, contraction(i));
+  }
+  return radius;
 }
 
 double RepetitionsToReach(double contraction, double db) {

@@ -19,6 +19,15 @@
 //       has its eigenvalues on (0, gamma] (eqs. 33-34 with the same correction). g0 is eq. (32)'s
 //       magnitude threshold in plant units (the paper's 1); the default 0 normalises every
 //       eigenvalue, L = gamma G^-1.
+//   kEq32  eq. (32) as printed: the same law with the paper's constants gamma = 1, g0 = 1 (set
+//       by the synthesize stage unless the user gives them; LearningGain uses the options' gain
+//       and magnitude_floor as they are). It is not an inverse-model law: with an exact model an
+//       eigenvalue |lambda| >= 1 (plant units) cancels in one repetition (L G = 1, contraction
+//       0), one below 1 contracts by 1 - |lambda| per repetition, so a plant whose response is
+//       small in its own units (volts per volt far below 1) converges slowly or, within a
+//       record, not at all. The default kPhaseCancellation (gamma = 0.5, g0 = 0) normalises
+//       every eigenvalue instead (L = G^-1 / 2: 0.5 per repetition at every frequency,
+//       whatever the plant's units), which is why it is the default.
 //   kSvd  the same phase cancellation on the singular directions, any shape: G = U S V^H (thin),
 //       L = V diag(gamma / max(s_i, g0)) U^H, so G L = U diag(gamma s_i / max(s_i, g0)) U^H is
 //       Hermitian with eigenvalues in (0, gamma] on range(G) and 0 elsewhere: T is normal and
@@ -37,12 +46,16 @@
 
 namespace vibiso {
 
-enum class LearningLaw { kPhaseCancellation, kSvd, kRegularizedInverse, kAdjoint };
-std::string ToString(LearningLaw law);  // "phase", "svd", "reginv", "adjoint"
+enum class LearningLaw { kPhaseCancellation, kSvd, kRegularizedInverse, kAdjoint, kEq32 };
+std::string ToString(LearningLaw law);  // "phase", "svd", "reginv", "adjoint", "eq32"
 // UsageError listing the names for an unknown one; `what` names the option ("--law").
 LearningLaw LearningLawFromString(const std::string& name, const std::string& what);
 template <>
-struct EnumCount<LearningLaw> : std::integral_constant<int, 4> {};
+struct EnumCount<LearningLaw> : std::integral_constant<int, 5> {};
+
+// Eq. (32)'s printed constants, the defaults of kEq32: gamma = 1 and g0 = 1 (plant units).
+inline constexpr double kEq32Gain = 1.0;
+inline constexpr double kEq32MagnitudeFloor = 1.0;
 
 struct LearningGainOptions {
   LearningLaw law = LearningLaw::kPhaseCancellation;
@@ -64,7 +77,7 @@ struct LearningGainOptions {
   // The field list (core/fields.h): vibiso.ff attributes, JSON.
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("law", &law, {"", "phase, svd, reginv or adjoint"});
+    a->Visit("law", &law, {"", "phase, svd, reginv, adjoint or eq32"});
     a->Visit("gain", &gain, {"", "gamma, eqs. (32)-(34)", FieldRange{0.0, 1.0, true, false}});
     a->Visit("magnitude_floor", &magnitude_floor, {"", "g0 of eq. (32)", AtLeast(0)});
     a->Visit("regularization", &regularization, {"", "eps of reginv", Above(0)});
@@ -73,7 +86,7 @@ struct LearningGainOptions {
 };
 
 // L (m x q) for the model response G (q x m). Throws NumericalError when the law cannot be
-// formed: kPhaseCancellation on a non-square G, a G with a zero eigenvalue (|lambda_i| <=
+// formed: kPhaseCancellation or kEq32 on a non-square G, a G with a zero eigenvalue (|lambda_i| <=
 // 1e-12 sigma_max(G)), or a defective (numerically non-diagonalizable: eigenvector matrix
 // condition number above 1e12) one, naming the cause; any law on G = 0 or a non-finite G.
 // kSvd and kRegularizedInverse accept a rank-deficient G (kSvd gives no gain to singular values
@@ -100,7 +113,16 @@ struct IterationAnalysis {
   Eigen::VectorXd contraction;        // q, |eigenvalues|: per-repetition factor per direction
   // Repetitions for direction i to fall by 20 dB and 40 dB (RepetitionsToReach below).
   Eigen::VectorXd repetitions_to_20db, repetitions_to_40db;
-  bool converges() const { return spectral_radius < 1.0; }
+  // Directions outside range(G L): gain eigenvalue zero to rounding (|mu| <= 1e-10 max |mu|),
+  // contraction exactly 1. A plant with more sensors than actuators (q > m) has q - rank(G L) of
+  // them: no command reaches them, so the error's component there stays (Hatonen et al. 2007,
+  // Remark 1: the least-squares limit); for the laws acting on range(G) (svd, reginv, adjoint)
+  // with the exact model the limit is E_inf = (I - G G^+) E_0. 0 for a square, invertible G.
+  Eigen::Index OutsideRange() const;
+  // max contraction over the other directions (spectral_radius when OutsideRange() is 0; +inf
+  // when G L is zero): < 1 converges, to the least-squares limit when OutsideRange() > 0.
+  double ControlledRadius() const;
+  bool converges() const { return ControlledRadius() < 1.0; }
 };
 IterationAnalysis AnalyseIteration(const Eigen::Ref<const Eigen::MatrixXcd>& G,
                                    const Eigen::Ref<const Eigen::MatrixXcd>& L);
