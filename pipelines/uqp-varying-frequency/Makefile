@@ -10,6 +10,9 @@
 #
 # Study parameters beyond the scenarios:
 #   METHODS      the controllers compared (see ../time_domain.mk)
+#   TRACKERS     the sine/cosine frequency re-estimations compared beside METHODS' sincos
+#                (periodogram + tone fit): arx-modal, the paper's ARX modal re-identification
+#                (replay-sincos-arx-modal.h5); empty drops it
 #   SYN_<m>      extra `vibiso synthesize` options of controller m (see ../time_domain.mk; LMS:
 #                step from the varying log's reference, error band 80-180 Hz as in
 #                uqp-fixed-tone)
@@ -37,6 +40,13 @@ $(eval $(value LOG_RULE))
 
 $(MODEL): $(ID_LOG) $(ID_FILE) $(VIBISO)
 	$(IDENTIFY)
+
+# The sine/cosine controller with another frequency re-estimation (--tracker), beside METHODS.
+TRACKERS ?= arx-modal
+TRACKER_FFS := $(TRACKERS:%=$(WORK)/ff-sincos-%.h5)
+REPLAYS += $(TRACKERS:%=$(WORK)/replay-sincos-%.h5)
+$(TRACKER_FFS): $(WORK)/ff-sincos-%.h5: $(MODEL) $(VIBISO)
+	$(VB) synthesize $(MODEL) --method sincos --tracker $* $(SYN_sincos) -o $@
 
 $(eval $(value REPLAY_RULE))
 
