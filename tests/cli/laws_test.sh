@@ -102,6 +102,41 @@ j = json.load(open('$WORK/sc_rep.json'))
 assert j['status'] == 'ok' and j['attenuation_db'] > 30, (j['status'], j['attenuation_db'])
 "
 
+# --- the two trackers in the closed loop on uqp-varying (100 Hz, 40 Hz/s ramp 4-5 s, 140 Hz) ----
+# Closed form: the scenario's frequency profile. On the holds eta's tone is ~54 dB above the
+# geophone noise and each estimate sees one steady second: both trackers within 1e-3 Hz
+# (measured 1e-5 and 2e-4 Hz; 1e-3 Hz turns the phase by 6e-3 rad per second, far inside what
+# the RLS absorbs). The window 4-5 s holds the ramp: an estimate inside (100, 140) Hz.
+ID="$SRC/pipelines/uqp-varying-frequency/identification.toml"
+expect_exit 0 "simulate the identification run" -- \
+  "$VIBISO" -q simulate --scenario "$ID" --duration 8 -o "$WORK/id.h5"
+expect_exit 0 "identify it" -- "$VIBISO" -q identify "$WORK/id.h5" --config "$ID" -o "$WORK/id_model.h5"
+expect_exit 0 "simulate uqp-varying" -- "$VIBISO" -q simulate --scenario uqp-varying -o "$WORK/vary.h5"
+for t in periodogram arx-modal; do
+  expect_exit 0 "synthesize sincos --tracker $t" -- \
+    "$VIBISO" -q synthesize "$WORK/id_model.h5" --method sincos --tracker $t -o "$WORK/sc-$t.h5"
+  expect_exit 0 "replay sincos --tracker $t on uqp-varying" -- \
+    "$VIBISO" -q replay --model "$WORK/id_model.h5" --ff "$WORK/sc-$t.h5" --log "$WORK/vary.h5" \
+    -o "$WORK/vary-$t.h5"
+done
+expect_exit 0 "both trackers meet the profile on the holds, and land inside the ramp" -- \
+  $PY - "$WORK/vary-periodogram.h5" "$WORK/vary-arx-modal.h5" <<'PYEOF'
+import sys, h5py, numpy as np
+def truth(t): return np.where(t < 4, 100.0, np.where(t < 5, 100 + 40 * (t - 4), 140.0))
+for path in sys.argv[1:]:
+    with h5py.File(path, "r") as f:
+        t = f["controller/time_s"][()]; est = f["controller/tracked"][()][:, 0]
+    err = est - truth(t)
+    for lo, hi in [(2, 4), (7, 12)]:
+        s = (t >= lo) & (t < hi)
+        assert np.abs(err[s]).max() < 1e-3, (path, lo, hi, np.abs(err[s]).max())
+    ramp = est[(t > 5.0) & (t < 6.0)]
+    assert np.all((ramp > 100) & (ramp < 140)), (path, ramp)
+    print(f"{path.split('/')[-1]}: hold / late max error {np.abs(err[(t >= 2) & (t < 4)]).max():.1e} / "
+          f"{np.abs(err[(t >= 7) & (t < 12)]).max():.1e} Hz, ramp estimate {ramp[0]:.1f} Hz")
+PYEOF
+cat "$WORK/out"
+
 # --- bad input -----------------------------------------------------------------------------------
 expect_exit 2 "unknown --tracker" -- \
   "$VIBISO" synthesize "$WORK/model.h5" --method sincos --tracker music -o "$WORK/bad.h5"
