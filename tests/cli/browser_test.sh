@@ -34,9 +34,10 @@ done
 DEMO_HTML_BUDGET=500000
 DEMO_FIGURES_BUDGET=1500000
 # Printed pages per study: the demo printed 24 pages before the print stylesheet, 12 with it and
-# figures two abreast (five-tones 20, naval 16, hampton 11); the budgets leave room for a figure
-# more, not for a page per table again.
-declare -A PAGE_BUDGET=([demo]=13 [five-tones]=21 [naval]=17 [hampton]=12)
+# figures two abreast (five-tones 20, naval 16, hampton 11; five-tones 22 since it replays eq. 32
+# as printed beside the default law, one more replay section); the budgets leave room for a
+# figure more, not for a page per table again.
+declare -A PAGE_BUDGET=([demo]=13 [five-tones]=23 [naval]=17 [hampton]=12)
 
 browser() {
   # A fresh profile per call: no state shared between runs or with a user's browser.

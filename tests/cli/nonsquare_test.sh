@@ -52,6 +52,9 @@ for path in sys.argv[1:]:
     for p in j["prediction"]:
         assert p["outside_range"] == 1 and p["controlled_radius"] < 1, (path, p)
         assert abs(p["spectral_radius"] - 1) < 1e-9, (path, p)
+notes = json.load(open(sys.argv[4]))["notes"]
+assert any("eq. (8) holds on range(G) only" in n for n in notes), notes
+assert not any("does not hold" in n for n in notes), notes
 PYEOF
 
 expect_exit 0 "residual at the tones = the least-squares limit (I - G G^+) d of the true plant" -- \

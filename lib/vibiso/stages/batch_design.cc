@@ -280,7 +280,17 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
   if (!o.IsValid(&why)) throw UsageError(why);
   const Proposition1Check p1 = CheckProposition1(fir, o.gain);
   m.proposition1 = p1;
-  if (!p1.satisfied) {
+  const size_t sensors = d->sensor_names.size(), actuators = d->actuator_names.size();
+  if (!p1.satisfied && sensors > actuators && !(p1.sup_norm > 1.0 + 1e-9)) {
+    // A tall G G^H is singular at every frequency: sigma_max(I - b G G^H) = 1 from the
+    // directions outside range(G), whatever b. Not a divergence: Remark 1's limit.
+    notes->push_back("eq. (8) holds on range(G) only: with " + std::to_string(sensors) +
+                     " sensors and " + std::to_string(actuators) +
+                     " actuators sigma_max(I - b G G^H) = 1 at every frequency; the residual "
+                     "converges to the least-squares limit (I - G G^+) d (Hatonen et al. "
+                     "2007, Remark 1; b < " +
+                     ShortNumber(p1.gain_bound) + " keeps the rest contracting)");
+  } else if (!p1.satisfied) {
     notes->push_back("eq. (8) does not hold for b = " + ShortNumber(o.gain) +
                      ": sup sigma_max(I - b G G^H) = " + ShortNumber(p1.sup_norm) + " at " +
                      ShortNumber(p1.worst_frequency_hz) +
