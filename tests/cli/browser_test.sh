@@ -37,7 +37,8 @@ DEMO_FIGURES_BUDGET=1500000
 # figures two abreast (five-tones 20, naval 16, hampton 11); the budgets leave room for a figure
 # more, not for a page per table again. naval: 18 since its report replays the paper's design
 # against its model too (one run more) and adds the --hatonen2007 section (three tables).
-declare -A PAGE_BUDGET=([demo]=13 [five-tones]=21 [naval]=19 [hampton]=12)
+# five-tones: 22 since it replays eq. 32 as printed beside the default law (one more run).
+declare -A PAGE_BUDGET=([demo]=13 [five-tones]=23 [naval]=19 [hampton]=12)
 
 browser() {
   # A fresh profile per call: no state shared between runs or with a user's browser.
