@@ -236,9 +236,9 @@ PYEOF
 # The naval mount's machinery (60, 120, 180 Hz) runs while the shakers' white noise excites the
 # plant. OKID's observer regression predicts the harmonics from past outputs and takes them for
 # plant (nearly cancelling pole-zero pairs on the unit circle), so its response at exactly those
-# frequencies is far off (120-160 % for OKID, 3 600-19 500 % for n4sid on a 30 s log); with the
-# tones fitted and removed from u and y first it is within 10 % of the true plant's (measured 3 % at 60 Hz, < 1 % at 120 and 180 Hz
-# for 30 states on 30 s; 20 s here).
+# frequencies is far off (OKID 120-160 % on a 30 s log); with the tones fitted and removed from
+# u and y first it is within 10 % of the true plant's (measured 3 % at 60 Hz, < 1 % at 120 and
+# 180 Hz for 30 states on 30 s; 20 s here).
 expect_exit 0 "simulate naval-mount-60hz" -- \
   "$VIBISO" -q simulate --scenario naval-mount-60hz -o "$WORK/naval.h5"
 expect_exit 0 "okid on the naval log without the disturbance's frequencies" -- \
