@@ -13,6 +13,7 @@ vibiso_module(ident
   lines.cc
   validation.cc
   model_evidence.cc
+  frequency_points.cc
   identify.cc
 )
 target_link_libraries(vibiso_ident
