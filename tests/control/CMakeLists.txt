@@ -8,6 +8,7 @@ vibiso_test(NAME control_adaptive_test
 vibiso_test(NAME control_batch_test
   SOURCES batch/learning_gain_test.cc batch/partial_cancellation_test.cc
           batch/frequency_domain_clear_box_test.cc batch/adjoint_rc_test.cc
+          batch/robust_convergence_test.cc
   LIBS vibiso::control vibiso::plant)
 vibiso_test_path(control_reference "${CMAKE_CURRENT_SOURCE_DIR}/batch/reference")
 target_compile_definitions(control_batch_test PRIVATE

@@ -19,6 +19,7 @@ vibiso_module(control
   batch/partial_cancellation.cc
   batch/frequency_domain_clear_box.cc
   batch/adjoint_rc.cc
+  batch/robust_convergence.cc
   lq/riccati.cc
   lq/lq_preview.cc
   lq/lq_table1.cc
