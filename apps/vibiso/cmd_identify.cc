@@ -4,7 +4,7 @@
 //                   [--estimate T0:T1] [--validate-on T0:T1] [--order P|auto] [--plant-order N]
 //                   [--max-tones F] [--model-order N] [--block-rows S] [--damping-threshold Z|auto]
 //                   [--fir-taps J] [--config study.toml] [--validate other.h5]
-//                   [--allow-unstable] -o MODEL.h5
+//                   [--frequencies HZ,...] [--allow-unstable] -o MODEL.h5
 // Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
 #include <cstdio>
 #include <iostream>
@@ -69,6 +69,13 @@ void RegisterIdentify(CLI::App& app, GlobalFlags& flags) {
   AddOptional(sub, "--validate-on", f->request.validate_on, "Validation part T0:T1 in s")
       ->type_name("T0:T1")
       ->default_str("the estimation part (in-sample fits)");
+  AddList(sub, "--frequencies", f->request.frequencies_hz,
+          "The controlled frequencies: the plant's response there is estimated from the log's "
+          "spectra with its standard error (/frequency_points; synthesize --plant fd); Hz, "
+          "comma-separated or repeated",
+          List::kCommas)
+      ->type_name("HZ,...")
+      ->default_str("the fitted tones (clearbox)");
   sub->add_flag("--allow-unstable", f->allow_unstable,
                 "Write a model whose plant part is unstable instead of failing (exit 4)");
   AddOptional(sub, "--order", f->request.order,

@@ -76,8 +76,9 @@ void RegisterSynthesize(CLI::App& app, GlobalFlags& flags) {
       ->default_str("melms " + std::to_string(kDefaultMeLmsPlantTaps) + ", adjoint the period N");
   sub->add_option("--plant", f->plant,
                   "melms / fdcb / adjoint: the model the controller's plant comes from: auto "
-                  "(okid, else clearbox, else fir), okid, clearbox or fir")
-      ->type_name("{auto,okid,clearbox,fir}")
+                  "(okid, else clearbox, else fir), okid, clearbox, fir, or fd (fdcb only: the "
+                  "frequency-domain estimate of identify --frequencies)")
+      ->type_name("{auto,okid,clearbox,fir,fd}")
       ->capture_default_str();
   AddOptional(sub, "--mu", f->request.mu, "melms: adaptation rate mu of eq. (6)")
       ->default_str("--mu-fraction of 1/lambda_max");

@@ -19,6 +19,7 @@
 #include "vibiso/control/batch/adjoint_rc.h"
 #include "vibiso/control/batch/frequency_domain_clear_box.h"
 #include "vibiso/control/batch/learning_gain.h"
+#include "vibiso/control/batch/robust_convergence.h"
 #include "vibiso/control/controller.h"
 #include "vibiso/control/lq/lqff_controller.h"
 #include "vibiso/core/log.h"
@@ -129,6 +130,11 @@ struct FeedforwardDesign {
   // fdcb / adjoint: the predicted convergence at each controlled (fdcb) or disturbance (adjoint)
   // frequency; empty for the others.
   std::vector<ConvergencePrediction> predictions;
+  // fdcb / adjoint: robust convergence of the chosen gain under the measured model error, at each
+  // frequency where the model file holds a measured response (control/batch/robust_convergence.h);
+  // empty otherwise. robust_source says what the measurement is, for people.
+  std::vector<RobustFrequency> robust;
+  std::string robust_source;
   Provenance provenance;
 
   // The method method_design holds.

@@ -392,6 +392,86 @@ void WriteEvidence(const h5::File& f, const IdentifyResult& r) {
                           "r(tau) per output");
 }
 
+// /frequency_points: the response at the controlled frequencies (ident/frequency_points.h).
+void WriteFrequencyPoints(const h5::File& f, const IdentifyResult& r) {
+  const FrequencyPointEstimate& e = *r.frequency_points;
+  h5::Group g = f.CreateGroup("frequency_points");
+  g.SetString("description",
+              "the plant's response G at the controlled frequencies from the log's spectra "
+              "(per-frequency least squares over Hann blocks, the disturbance tone as a "
+              "regressor) with the standard error of every entry; comparison: each time-domain "
+              "model's distance from it");
+  g.SetInt("block_length", e.block_length);
+  g.SetInt("blocks", e.blocks);
+  g.SetDouble("overlap_correlation", e.overlap_correlation);
+  const Eigen::Index F = static_cast<Eigen::Index>(e.frequency_hz.size());
+  const Eigen::Index q = static_cast<Eigen::Index>(r.output_names.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(r.input_names.size());
+  g.WriteVector("frequency_hz", Eigen::Map<const Eigen::VectorXd>(e.frequency_hz.data(), F))
+      .SetString("units", "Hz");
+  const auto pairs = PairNames(r.output_names, r.input_names);
+  WriteComplexMatrices(g, "response", e.response, pairs,
+                       "G(e^{i 2 pi f / fs}) per frequency (row), output unit per input unit");
+  Eigen::MatrixXd se(F, q * m);
+  std::vector<Eigen::MatrixXcd> disturbance;
+  for (Eigen::Index i = 0; i < F; ++i) {
+    const Eigen::MatrixXd& s = e.standard_error[static_cast<size_t>(i)];
+    for (Eigen::Index a = 0; a < q; ++a) se.row(i).segment(a * m, m) = s.row(a);
+    disturbance.push_back(e.disturbance[static_cast<size_t>(i)].transpose());
+  }
+  std::vector<std::string> pair_units;
+  for (const auto& ou : r.output_units)
+    for (const auto& iu : r.input_units) pair_units.push_back(ou + "/" + iu);
+  h5::SetSeriesAttributes(g.WriteMatrix("standard_error", se), pairs, pair_units, 0,
+                          "root-mean-square error of each entry of response");
+  WriteComplexMatrices(g, "disturbance", disturbance, r.output_names,
+                       "the tone at f in y not explained by u: amplitude phasor, output unit");
+  if (!r.frequency_point_comparison.empty()) {
+    const Eigen::Index K = static_cast<Eigen::Index>(r.frequency_point_comparison.size());
+    Eigen::MatrixXd rel(F, K), norm(F, K);
+    std::vector<std::string> names;
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const FrequencyPointComparison& c = r.frequency_point_comparison[static_cast<size_t>(k)];
+      names.push_back(c.model);
+      rel.col(k) = Eigen::Map<const Eigen::VectorXd>(c.relative_error.data(), F);
+      norm.col(k) = Eigen::Map<const Eigen::VectorXd>(c.normalised_error.data(), F);
+    }
+    h5::Group cg = g.CreateGroup("comparison");
+    cg.SetStrings("models", names);
+    cg.WriteMatrix("relative_error", rel)
+        .SetString("description",
+                   "||G_model - G||_F / ||G||_F per frequency (row), model (column)");
+    cg.WriteMatrix("normalised_error", norm)
+        .SetString("description", "max over entries of |G_model - G| / standard_error");
+  }
+}
+
+FrequencyPointEstimate ReadFrequencyPoints(const h5::Group& g, double fs, Eigen::Index q,
+                                           Eigen::Index m) {
+  FrequencyPointEstimate e;
+  e.fs = fs;
+  e.block_length = g.GetInt("block_length");
+  e.blocks = g.GetInt("blocks");
+  e.overlap_correlation = g.GetDouble("overlap_correlation");
+  const Eigen::VectorXd f = g.ReadVector("frequency_hz");
+  e.frequency_hz.assign(f.data(), f.data() + f.size());
+  e.response = ReadComplexMatrices(g, "response", q, m);
+  const Eigen::MatrixXd se = g.ReadMatrix("standard_error");
+  const std::vector<Eigen::MatrixXcd> d = ReadComplexMatrices(g, "disturbance", 1, q);
+  if (static_cast<Eigen::Index>(e.response.size()) != f.size() || se.rows() != f.size() ||
+      se.cols() != q * m || static_cast<Eigen::Index>(d.size()) != f.size()) {
+    throw InputError(g.Where() + ": expected " + std::to_string(f.size()) +
+                     " frequencies in response, standard_error and disturbance");
+  }
+  for (Eigen::Index i = 0; i < f.size(); ++i) {
+    Eigen::MatrixXd s(q, m);
+    for (Eigen::Index a = 0; a < q; ++a) s.row(a) = se.row(i).segment(a * m, m);
+    e.standard_error.push_back(std::move(s));
+    e.disturbance.push_back(d[static_cast<size_t>(i)].transpose());
+  }
+  return e;
+}
+
 ModelEvidence ReadEvidence(const h5::Group& g, Eigen::Index q, Eigen::Index m) {
   ModelEvidence ev;
   auto check = [](const h5::Object& at, bool ok, const std::string& what) {
@@ -490,6 +570,7 @@ void WriteModelFile(const IdentifyResult& r, const std::string& path, const Prov
     if (r.frf) WriteFrf(f, r);
     if (r.subspace) WriteSubspace(f, r);
     if (r.evidence) WriteEvidence(f, r);
+    if (r.frequency_points) WriteFrequencyPoints(f, r);
     if (r.cross_validation) {
       WriteValidation(f, "cross_validation", r.cross_validation->validation);
       f.OpenGroup("cross_validation").SetString("log", r.cross_validation->path);
@@ -592,6 +673,9 @@ ModelFile ReadModelFile(const std::string& path) {
   if (f.HasGroup("order_selection"))
     mf.order_selection = ReadOrderSelection(f.OpenGroup("order_selection"));
   if (f.HasGroup("evidence")) mf.evidence = ReadEvidence(f.OpenGroup("evidence"), q, m);
+  if (f.HasGroup("frequency_points")) {
+    mf.frequency_points = ReadFrequencyPoints(f.OpenGroup("frequency_points"), mf.fs, q, m);
+  }
   mf.plant_spectral_radius =
       f.HasAttribute("plant_spectral_radius") ? f.GetDouble("plant_spectral_radius") : std::nan("");
   if (f.HasGroup("preprocessing")) {

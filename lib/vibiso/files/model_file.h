@@ -67,6 +67,8 @@ struct ModelFile {
   double plant_spectral_radius = std::nan("");  // NaN in files that predate it
   // /evidence (ident/model_evidence.h): absent in files that predate it.
   std::optional<ModelEvidence> evidence;
+  // /frequency_points (ident/frequency_points.h): absent unless identify estimated it.
+  std::optional<FrequencyPointEstimate> frequency_points;
   Provenance provenance;
 };
 

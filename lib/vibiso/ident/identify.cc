@@ -18,6 +18,7 @@
 #include "vibiso/core/progress.h"
 #include "vibiso/dsp/highpass.h"
 #include "vibiso/ident/canonical.h"
+#include "vibiso/plant/frequency_response.h"
 
 namespace vibiso {
 namespace {
@@ -1099,6 +1100,20 @@ std::string IdentifyResult::BriefReport() const {
     s << "on " << cross_validation->path << ":\n"
       << FitTable(cross_validation->validation, output_names);
   }
+  if (frequency_points) {
+    const FrequencyPointEstimate& e = *frequency_points;
+    s << "frequency-domain estimate at the controlled frequencies (" << e.blocks << " blocks of "
+      << e.block_length << " samples):\n";
+    for (size_t i = 0; i < e.frequency_hz.size(); ++i) {
+      const double norm = e.response[i].norm();
+      s << "  " << ShortNumber(e.frequency_hz[i]) << " Hz: |G|_F " << ShortNumber(norm, 4)
+        << ", standard error " << ShortNumber(100 * e.standard_error[i].norm() / norm, 2) << " %";
+      for (const auto& c : frequency_point_comparison) {
+        s << "; " << c.model << " off by " << ShortNumber(100 * c.relative_error[i], 3) << " %";
+      }
+      s << "\n";
+    }
+  }
   for (const auto& n : notes) s << "note: " << n << "\n";
   return s.str();
 }
@@ -1243,8 +1258,91 @@ nlohmann::json IdentifyResult::ToJson() const {
                         {"validate_first_sample", pre.validate_first},
                         {"validate_samples", pre.validate_count},
                         {"channels", channels}};
+  if (frequency_points) {
+    const FrequencyPointEstimate& e = *frequency_points;
+    nlohmann::json fp = {
+        {"frequency_hz", e.frequency_hz}, {"block_length", e.block_length}, {"blocks", e.blocks}};
+    nlohmann::json se = nlohmann::json::array(), mag = nlohmann::json::array();
+    for (size_t i = 0; i < e.frequency_hz.size(); ++i) {
+      mag.push_back(e.response[i].norm());
+      se.push_back(e.standard_error[i].norm() / e.response[i].norm());
+    }
+    fp["response_norm"] = mag;
+    fp["relative_standard_error"] = se;
+    nlohmann::json cmp = nlohmann::json::array();
+    for (const auto& c : frequency_point_comparison) {
+      cmp.push_back({{"model", c.model},
+                     {"relative_error", c.relative_error},
+                     {"normalised_error", c.normalised_error}});
+    }
+    fp["comparison"] = cmp;
+    j["frequency_points"] = fp;
+  }
   j["notes"] = notes;
   return j;
+}
+
+void AddFrequencyPoints(const Log& log, const std::vector<double>& frequencies_hz, bool given,
+                        IdentifyResult* r) {
+  std::vector<double> f = frequencies_hz;
+  if (f.empty() && r->clearbox) {
+    for (const auto& t : r->clearbox->sensor_tones) f.push_back(t.frequency_hz);
+  }
+  if (f.empty()) return;
+  if (log.u.channels() == 0) {
+    if (given) throw InputError("--frequencies: the log has no inputs to estimate G from");
+    return;
+  }
+  const IdentifyPreprocessing& pre = r->preprocessing;
+  const Eigen::Index first = pre.estimate_count > 0 ? pre.estimate_first : 0;
+  const Eigen::Index count = pre.estimate_count > 0 ? pre.estimate_count : log.samples();
+  try {
+    r->frequency_points = EstimateFrequencyPoints(log.y.data.middleRows(first, count),
+                                                  log.u.data.middleRows(first, count), r->fs, f);
+  } catch (const Error& e) {
+    if (given || e.kind() == ErrorKind::kUsage) throw;
+    r->notes.push_back(std::string("no frequency-domain estimate at the fitted tones: ") +
+                       e.what());
+    return;
+  }
+  const FrequencyPointEstimate& e = *r->frequency_points;
+  std::vector<std::pair<std::string, std::function<Eigen::MatrixXcd(double)>>> models;
+  if (r->clearbox) {
+    const ArxModel& free = r->clearbox->disturbance_free.model;
+    models.emplace_back("disturbance-free ARX",
+                        [&free](double hz) { return ArxFrequencyResponse(free, hz); });
+  }
+  if (r->okid) {
+    const StateSpace& ss = r->okid->okid.model;
+    models.emplace_back("state space", [&ss](double hz) { return FrequencyResponse(ss, hz); });
+  }
+  if (r->subspace) {
+    const StateSpace& ss = r->subspace->subspace.model;
+    models.emplace_back("state space", [&ss](double hz) { return FrequencyResponse(ss, hz); });
+  }
+  if (r->frf) {
+    const FirModel& fir = r->frf->fir;
+    models.emplace_back("FIR", [&fir](double hz) { return FirFrequencyResponse(fir, hz); });
+  }
+  for (const auto& [name, response] : models) {
+    FrequencyPointComparison c;
+    c.model = name;
+    for (size_t i = 0; i < e.frequency_hz.size(); ++i) {
+      Eigen::MatrixXcd g;
+      try {
+        g = response(e.frequency_hz[i]);
+      } catch (const Error&) {  // a pole on the unit circle at f
+        c.relative_error.push_back(std::nan(""));
+        c.normalised_error.push_back(std::nan(""));
+        continue;
+      }
+      const Eigen::MatrixXcd diff = g - e.response[i];
+      c.relative_error.push_back(diff.norm() / e.response[i].norm());
+      c.normalised_error.push_back(
+          (diff.cwiseAbs().array() / e.standard_error[i].array()).maxCoeff());
+    }
+    r->frequency_point_comparison.push_back(std::move(c));
+  }
 }
 
 IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& o, Eigen::Index m,

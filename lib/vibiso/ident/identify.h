@@ -32,6 +32,7 @@
 #include "vibiso/dsp/frf.h"
 #include "vibiso/ident/arx.h"
 #include "vibiso/ident/disturbance_free.h"
+#include "vibiso/ident/frequency_points.h"
 #include "vibiso/ident/model_evidence.h"
 #include "vibiso/ident/modes.h"
 #include "vibiso/ident/okid.h"
@@ -217,6 +218,14 @@ struct FrfStageResult {
   Validation validation;
 };
 
+// A time-domain model's response against the frequency-domain estimate at the controlled
+// frequencies (ident/frequency_points.h), one entry per frequency.
+struct FrequencyPointComparison {
+  std::string model;                     // "disturbance-free ARX", "state space", "FIR"
+  std::vector<double> relative_error;    // ||G_model - G_fd||_F / ||G_fd||_F
+  std::vector<double> normalised_error;  // max over entries of |G_model - G_fd| / se
+};
+
 // The identified model checked on a second log (--validate).
 struct CrossValidation {
   std::string path;
@@ -239,6 +248,11 @@ struct IdentifyResult {
   // Measured FRF vs the model's, free run vs measurement on the validation part, residual
   // autocorrelation (ident/model_evidence.h); set by Identify.
   std::optional<ModelEvidence> evidence;
+  // The plant's response at the controlled frequencies from the log's spectra (Agrawal & Chen
+  // ref. [15]; ident/frequency_points.h) and each model's distance from it: set by
+  // AddFrequencyPoints (the identify stage), absent otherwise.
+  std::optional<FrequencyPointEstimate> frequency_points;
+  std::vector<FrequencyPointComparison> frequency_point_comparison;
   // Spectral radius of the identified plant model (disturbance modes excluded; 0 for an FIR), and
   // whether it is >= 1. An unstable plant fails Identify unless options.allow_unstable.
   double plant_spectral_radius = 0.0;
@@ -274,6 +288,14 @@ struct IdentifyMemoryEstimate {
 };
 IdentifyMemoryEstimate EstimateIdentifyMemory(const IdentifyOptions& options, Eigen::Index m,
                                               Eigen::Index q, Eigen::Index n);
+
+// Estimates the plant's response at `frequencies_hz` (empty: the clear box's fitted tones; none:
+// nothing is done) on the estimation part of `log` (EstimateFrequencyPoints) and compares every
+// model the result holds with it. With `given` false (the tones), an estimate the record cannot
+// support (no inputs, too short, an input without power there) is a note in result->notes;
+// with `given` true it throws what EstimateFrequencyPoints throws.
+void AddFrequencyPoints(const Log& log, const std::vector<double>& frequencies_hz, bool given,
+                        IdentifyResult* result);
 
 // Validates result's model on another log with the same channels (InputError otherwise) and
 // stores it in result->cross_validation under `path`.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <complex>
+#include <functional>
+#include <utility>
 #include <variant>
 
 #include "vibiso/control/plant_fir.h"
@@ -36,7 +38,87 @@ std::string Repetitions(double r) {
   return std::isfinite(r) ? std::to_string(static_cast<long long>(r)) : "never";
 }
 
+// Robust convergence (control/batch/robust_convergence.h) at every frequency the model file holds
+// a measured response for: `design_at(i)` gives the model's G_i and the law's L_i. A note names
+// the frequencies without a measurement, and each direction the verdict does not call robust.
+void CheckRobustness(
+    const ModelFile& mf, const std::vector<double>& freqs,
+    const std::function<std::pair<Eigen::MatrixXcd, Eigen::MatrixXcd>(size_t)>& design_at,
+    FeedforwardDesign* d, std::vector<std::string>* notes) {
+  d->robust.clear();
+  d->robust_source.clear();
+  std::string missing;
+  for (size_t i = 0; i < freqs.size(); ++i) {
+    const int k = FrequencyPointIndex(mf, freqs[i]);
+    if (k < 0) {
+      missing += (missing.empty() ? "" : ", ") + ShortNumber(freqs[i]);
+      continue;
+    }
+    const FrequencyPointEstimate& e = *mf.frequency_points;
+    const auto [g, l] = design_at(i);
+    d->robust.push_back(CheckRobustConvergence(freqs[i], g, l, e.response[static_cast<size_t>(k)],
+                                               e.standard_error[static_cast<size_t>(k)]));
+    d->robust_source = "the model file's frequency-domain estimate (" + std::to_string(e.blocks) +
+                       " blocks of " + std::to_string(e.block_length) + " samples), " +
+                       ShortNumber(kRobustConfidenceFactor) + " standard errors";
+  }
+  if (!missing.empty()) {
+    notes->push_back("no robust-convergence verdict at " + missing +
+                     " Hz: the model file has no measured response there (identify "
+                     "--frequencies on a log with excitation)");
+  }
+  for (const RobustFrequency& r : d->robust) {
+    for (size_t k = 0; k < r.directions.size(); ++k) {
+      if (r.directions[k].verdict == RobustVerdict::kRobust) continue;
+      notes->push_back(ToString(r.directions[k].verdict) + " at " + ShortNumber(r.frequency_hz) +
+                       " Hz, direction " + std::to_string(k + 1) +
+                       ": the measured model error (with its uncertainty) is not inside the "
+                       "region the gain tolerates; the replay may diverge there");
+    }
+  }
+}
+
 }  // namespace
+
+std::string RobustTable(const FeedforwardDesign& d) {
+  if (d.robust.empty()) return "";
+  std::string s = "robust convergence under the measured model error (" + d.robust_source + "):\n";
+  for (const RobustFrequency& r : d.robust) {
+    s += "robust at " + ShortNumber(r.frequency_hz) + " Hz: " + ToString(r.verdict) +
+         "; spectral radius of I - G_measured L " + ShortNumber(r.measured_spectral_radius, 4) +
+         ", U + U^H > 0 " + (r.hatonen_condition() ? "holds" : "fails") + " (min eigenvalue " +
+         ShortNumber(2 * r.hermitian_part_min, 4) + ")\n";
+    for (size_t k = 0; k < r.directions.size(); ++k) {
+      s += "  direction " + std::to_string(k + 1) + ": " +
+           DescribeRobustDirection(r.directions[k]) + "\n";
+    }
+  }
+  return s;
+}
+
+nlohmann::json RobustJson(const FeedforwardDesign& d) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const RobustFrequency& r : d.robust) {
+    nlohmann::json dirs = nlohmann::json::array();
+    for (const RobustDirection& x : r.directions) {
+      dirs.push_back({{"robust_verdict", ToString(x.verdict)},
+                      {"loop_gain", {x.loop_gain.real(), x.loop_gain.imag()}},
+                      {"measured_error_gain_pct", 100.0 * (std::abs(x.measured_error) - 1.0)},
+                      {"measured_error_phase_deg", std::arg(x.measured_error) * 180.0 / M_PI},
+                      {"error_radius_pct", 100.0 * x.error_radius},
+                      {"measured_contraction", x.measured_contraction},
+                      {"robust_gain_margin_pct", x.gain_margin_pct},
+                      {"robust_phase_margin_deg", x.phase_margin_deg}});
+    }
+    a.push_back({{"frequency_hz", r.frequency_hz},
+                 {"robust_verdict", ToString(r.verdict)},
+                 {"measured_spectral_radius", r.measured_spectral_radius},
+                 {"hatonen_condition", r.hatonen_condition()},
+                 {"hermitian_part_min", r.hermitian_part_min},
+                 {"directions", dirs}});
+  }
+  return a;
+}
 
 std::string PredictionTable(const FeedforwardDesign& d) {
   std::string s;
@@ -123,6 +205,8 @@ nlohmann::json BatchDesignJson(const FeedforwardDesign& d) {
     return j;
   }
   j["prediction"] = PredictionJson(d);
+  j["robust"] = RobustJson(d);
+  j["robust_source"] = d.robust_source;
   return j;
 }
 
@@ -200,6 +284,10 @@ void DesignFrequencyDomainClearBox(const SynthesizeRequest& q, const ModelFile& 
     }
     d->predictions.push_back(std::move(p));
   }
+  CheckRobustness(
+      mf, o.frequencies_hz,
+      [&](size_t i) { return std::make_pair(m.plant_response[i], c.learning_matrices()[i]); }, d,
+      notes);
 }
 
 void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, FeedforwardDesign* d,
@@ -280,6 +368,14 @@ void DesignAdjointRc(const SynthesizeRequest& q, const ModelFile& mf, Feedforwar
     }
     d->predictions.push_back(std::move(p));
   }
+  // The adjoint law at f: L = b G^H with G the (perturbed) FIR's response, as predicted above.
+  CheckRobustness(
+      mf, freqs,
+      [&](size_t i) {
+        const Eigen::MatrixXcd g = FirFrequencyResponse(fir, freqs[i]);
+        return std::make_pair(g, Eigen::MatrixXcd(o.gain * g.adjoint()));
+      },
+      d, notes);
   m.plant_fir = std::move(fir);
 }
 

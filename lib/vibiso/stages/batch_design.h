@@ -40,6 +40,11 @@ void DesignAdjointRc(const SynthesizeRequest& request, const ModelFile& model,
 std::string PredictionTable(const FeedforwardDesign& design);
 // The same as JSON (an array, one object per frequency; infinities as null).
 nlohmann::json PredictionJson(const FeedforwardDesign& design);
+// The robust-convergence verdict for people (design.robust; "" when empty): per frequency one
+// line "robust at <f> Hz: <verdict>; ..." and one per direction (DescribeRobustDirection).
+std::string RobustTable(const FeedforwardDesign& design);
+// The same as JSON (an array, one object per frequency, keys robust_verdict, directions, ...).
+nlohmann::json RobustJson(const FeedforwardDesign& design);
 // The batch method's resolved options as JSON (fdcb or adjoint; empty for the others).
 nlohmann::json BatchDesignJson(const FeedforwardDesign& design);
 

@@ -124,6 +124,7 @@ IdentifyResult RunIdentify(const IdentifyRequest& q) {
       EstimateIdentifyMemory(options, log.u.channels(), log.y.channels(), log.samples());
   CheckMemoryFor(need.bytes, need.what, need.advice);
   IdentifyResult result = Identify(log, options, q.progress);
+  AddFrequencyPoints(log, q.frequencies_hz, !q.frequencies_hz.empty(), &result);
   if (!q.validate.empty()) CrossValidate(ReadLog(q.validate), q.validate, &result);
 
   Provenance prov;

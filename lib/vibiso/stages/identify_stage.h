@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vibiso/dsp/window.h"
 #include "vibiso/ident/identify.h"
@@ -36,7 +37,10 @@ struct IdentifyRequest {
   std::optional<double> highpass;                    // --highpass HZ
   std::optional<std::string> estimate, validate_on;  // "T0:T1" in s
   std::optional<bool> allow_unstable;
-  std::string validate;      // --validate other.h5 ("" = none)
+  std::string validate;  // --validate other.h5 ("" = none)
+  // --frequencies: the controlled frequencies, Hz, of the frequency-domain estimate
+  // (AddFrequencyPoints in ident/identify.h); empty = the clear box's fitted tones.
+  std::vector<double> frequencies_hz;
   std::string output;        // -o MODEL.h5
   std::string command_line;  // for provenance
   bool progress = true;

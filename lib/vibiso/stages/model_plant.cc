@@ -13,8 +13,8 @@
 namespace vibiso {
 namespace {
 
-constexpr const char* kChoiceNames[] = {"auto", "okid", "clearbox", "fir"};
-constexpr int kChoiceCount = 4;
+constexpr const char* kChoiceNames[] = {"auto", "okid", "clearbox", "fir", "fd"};
+constexpr int kChoiceCount = 5;
 
 bool Has(const ModelFile& mf, PlantModelChoice which) {
   switch (which) {
@@ -24,6 +24,8 @@ bool Has(const ModelFile& mf, PlantModelChoice which) {
       return mf.disturbance_free.has_value();
     case PlantModelChoice::kFir:
       return mf.fir.has_value();
+    case PlantModelChoice::kFd:
+      return mf.frequency_points.has_value();
     case PlantModelChoice::kAuto:
       break;
   }
@@ -36,6 +38,11 @@ PlantModelChoice Resolve(const ModelFile& mf, PlantModelChoice which,
                          const std::vector<PlantModelChoice>& preference) {
   if (which != PlantModelChoice::kAuto) {
     if (!Has(mf, which)) {
+      if (which == PlantModelChoice::kFd) {
+        throw InputError(mf.path +
+                         ": --plant fd: the model file has no frequency_points group "
+                         "(identify --frequencies F1,... on a log with excitation)");
+      }
       throw InputError(mf.path + ": --plant " + ToString(which) + ": the model file has no " +
                        ToString(which) + " group");
     }
@@ -55,7 +62,7 @@ PlantModelChoice PlantModelChoiceFromString(const std::string& name, const std::
   for (int i = 0; i < kChoiceCount; ++i) {
     if (name == kChoiceNames[i]) return static_cast<PlantModelChoice>(i);
   }
-  throw UsageError(what + ": expected auto, okid, clearbox or fir, got '" + name + "'");
+  throw UsageError(what + ": expected auto, okid, clearbox, fir or fd, got '" + name + "'");
 }
 
 namespace {
@@ -68,6 +75,12 @@ std::string StateSpaceSource(const ModelFile& mf) {
 
 FirModel PlantFirFromModel(const ModelFile& mf, PlantModelChoice which, int taps,
                            const std::vector<PlantModelChoice>& preference, std::string* source) {
+  if (which == PlantModelChoice::kFd) {
+    throw UsageError(
+        "--plant fd: the frequency-domain estimate holds G at the controlled "
+        "frequencies only, no impulse response; use it with --method fdcb, or "
+        "--plant okid, clearbox or fir");
+  }
   const PlantModelChoice model = Resolve(mf, which, preference);
   if (model == PlantModelChoice::kOkid) {
     *source = StateSpaceSource(mf);
@@ -181,6 +194,23 @@ std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
     const std::vector<PlantModelChoice>& preference, std::string* source) {
   const PlantModelChoice model = Resolve(mf, which, preference);
   std::vector<Eigen::MatrixXcd> out;
+  if (model == PlantModelChoice::kFd) {
+    const FrequencyPointEstimate& e = *mf.frequency_points;
+    for (double f : frequencies_hz) {
+      const int i = FrequencyPointIndex(mf, f);
+      if (i < 0) {
+        std::string held;
+        for (double h : e.frequency_hz) held += (held.empty() ? "" : ", ") + ShortNumber(h);
+        throw InputError(mf.path + ": --plant fd: frequency_points holds " + held + " Hz, not " +
+                         ShortNumber(f) +
+                         " Hz (identify --frequencies with every controlled frequency)");
+      }
+      out.push_back(e.response[static_cast<size_t>(i)]);
+    }
+    *source = "frequency-domain estimate (" + std::to_string(e.blocks) + " blocks of " +
+              std::to_string(e.block_length) + " samples)";
+    return out;
+  }
   for (double f : frequencies_hz) {
     if (model == PlantModelChoice::kOkid) {
       out.push_back(FrequencyResponse(*mf.state_space, f));
@@ -200,6 +230,15 @@ std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
     *source = "FRF FIR (" + std::to_string(mf.fir->length()) + " taps)";
   }
   return out;
+}
+
+int FrequencyPointIndex(const ModelFile& mf, double frequency_hz) {
+  if (!mf.frequency_points) return -1;
+  const std::vector<double>& f = mf.frequency_points->frequency_hz;
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (std::abs(f[i] - frequency_hz) <= 1e-9 * std::abs(frequency_hz)) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 }  // namespace vibiso

@@ -21,12 +21,17 @@ enum class PlantModelChoice {
   kOkid,      // "okid": the state space of OKID
   kClearBox,  // "clearbox": the disturbance-free ARX of eq. (15)
   kFir,       // "fir": the FRF-derived FIR
+  // "fd": the frequency-domain estimate at the controlled frequencies (/frequency_points,
+  // ident/frequency_points.h): a response at those frequencies only, so fdcb alone can use it
+  // (no FIR, not in any auto preference).
+  kFd,
 };
 std::string ToString(PlantModelChoice which);
-// UsageError "<what>: expected auto, okid, clearbox or fir, got '<name>'" for an unknown name.
+// UsageError "<what>: expected auto, okid, clearbox, fir or fd, got '<name>'" for an unknown name.
 PlantModelChoice PlantModelChoiceFromString(const std::string& name, const std::string& what);
 
-// J = taps. A FIR from the model file is truncated or zero-padded to J taps. *source says which
+// J = taps. UsageError for kFd (a response at a few frequencies has no impulse response).
+// A FIR from the model file is truncated or zero-padded to J taps. *source says which
 // model it came from, for people.
 FirModel PlantFirFromModel(const ModelFile& model, PlantModelChoice which, int taps,
                            const std::vector<PlantModelChoice>& preference, std::string* source);
@@ -58,9 +63,15 @@ FirModel PlantFirWithModelError(const ModelFile& model, PlantModelChoice which, 
                                 std::vector<std::string>* notes,
                                 const std::vector<double>& frequencies_hz = {}, int period = 0);
 
-// G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects.
+// G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects. kFd: the stored
+// estimate at each frequency (within 1e-9 relative), InputError naming the file and the stored
+// frequencies for one it does not hold.
 std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
     const ModelFile& model, PlantModelChoice which, const std::vector<double>& frequencies_hz,
     const std::vector<PlantModelChoice>& preference, std::string* source);
+
+// The index of f in the model file's /frequency_points (within 1e-9 relative), -1 when the file
+// has none or not that frequency.
+int FrequencyPointIndex(const ModelFile& model, double frequency_hz);
 
 }  // namespace vibiso

@@ -259,7 +259,8 @@ void CheckSynthesizeMemory(const SynthesizeRequest& q, double m, double p) {
   switch (q.method) {
     case FeedforwardMethod::kMeLms:
       if (!q.taps && !q.plant_taps) return;
-      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) + p * m * q.plant_taps.value_or(kDefaultMeLmsPlantTaps));
+      bytes = kDouble * (2.0 * p * m * q.taps.value_or(0) +
+                         p * m * q.plant_taps.value_or(kDefaultMeLmsPlantTaps));
       what = "synthesize: --method melms with " +
              (q.taps ? "--taps " + std::to_string(*q.taps) : std::string()) +
              (q.taps && q.plant_taps ? " and " : "") +
@@ -347,6 +348,7 @@ std::string SynthesizeSummary::BriefReport() const {
   o << description;
   if (!description.empty() && description.back() != '\n') o << "\n";
   o << PredictionTable(design);
+  o << RobustTable(design);
   for (const auto& n : notes) o << "note: " << n << "\n";
   return o.str();
 }

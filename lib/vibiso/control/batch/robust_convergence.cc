@@ -1,5 +1,7 @@
 #include "vibiso/control/batch/robust_convergence.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -15,8 +17,15 @@ namespace {
 constexpr double kRobustNullLoopGain = 1e-12;
 // An eigenvector matrix of G L with a condition number above this has no usable basis.
 constexpr double kRobustMaxEigenvectorCondition = 1e12;
+// G L within this of a multiple of I (relative, Frobenius) is scalar; within this of its adjoint,
+// Hermitian: rounding in forming L, far below any model error that matters.
+constexpr double kRobustScalarTol = 1e-9;
 
-std::string Signed(double v, int digits) { return (v >= 0 ? "+" : "") + ShortNumber(v, digits); }
+// "+3.14" / "-0.02": two decimals, so that rounding-level errors read as +0.00.
+std::string Signed(double v) {
+  const std::string s = fmt::format("{:+.2f}", v);
+  return s == "-0.00" ? "+0.00" : s;
+}
 
 }  // namespace
 
@@ -52,12 +61,30 @@ RobustFrequency CheckRobustConvergence(double frequency_hz,
   RobustFrequency out;
   out.frequency_hz = frequency_hz;
   const Eigen::MatrixXcd GL = G * L;
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(GL);
-  if (es.info() != Eigen::Success) {
-    throw NumericalError("robust convergence at " + ShortNumber(frequency_hz) +
-                         " Hz: the eigenvalues of G L did not converge");
+  // The frame: G L = V Lambda V^-1. A scalar G L (the phase law's gamma I with an exact inverse)
+  // leaves V free: take the model's principal output directions (left singular vectors of G,
+  // strongest first), so that direction k means the same as in the plant. A Hermitian one (svd,
+  // reginv, adjoint) gets orthonormal eigenvectors; any other its eigenvectors.
+  const double gl_norm = GL.norm();
+  const std::complex<double> mean = GL.trace() / static_cast<double>(q);
+  Eigen::MatrixXcd V;
+  Eigen::VectorXcd lambda;
+  if ((GL - mean * Eigen::MatrixXcd::Identity(q, q)).norm() <= kRobustScalarTol * gl_norm) {
+    V = Eigen::JacobiSVD<Eigen::MatrixXcd>(G, Eigen::ComputeFullU).matrixU();
+    lambda = Eigen::VectorXcd::Constant(q, mean);
+  } else if ((GL - GL.adjoint()).norm() <= kRobustScalarTol * gl_norm) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es((GL + GL.adjoint()) / 2.0);
+    V = es.eigenvectors();
+    lambda = es.eigenvalues().cast<std::complex<double>>();
+  } else {
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(GL);
+    if (es.info() != Eigen::Success) {
+      throw NumericalError("robust convergence at " + ShortNumber(frequency_hz) +
+                           " Hz: the eigenvalues of G L did not converge");
+    }
+    V = es.eigenvectors();
+    lambda = es.eigenvalues();
   }
-  const Eigen::MatrixXcd V = es.eigenvectors();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
   const Eigen::MatrixXcd Vinv = lu.inverse();
   const double cond = V.norm() * Vinv.norm();
@@ -66,7 +93,6 @@ RobustFrequency CheckRobustConvergence(double frequency_hz,
                          " Hz: G L has no eigenvector basis (condition number " +
                          ShortNumber(cond) + ")");
   }
-  const Eigen::VectorXcd lambda = es.eigenvalues();
   std::vector<Eigen::Index> order(static_cast<size_t>(q));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
@@ -128,10 +154,10 @@ RobustFrequency CheckRobustConvergence(double frequency_hz,
 std::string DescribeRobustDirection(const RobustDirection& d) {
   const double gain_pct = 100.0 * (std::abs(d.measured_error) - 1.0);
   const double phase_deg = std::arg(d.measured_error) * 180.0 / M_PI;
-  return ToString(d.verdict) + " (measured model error " + Signed(gain_pct, 3) + " % / " +
-         Signed(phase_deg, 3) + " deg +- " + ShortNumber(100.0 * d.error_radius, 2) +
+  return ToString(d.verdict) + " (measured model error " + Signed(gain_pct) + " % / " +
+         Signed(phase_deg) + " deg +- " + ShortNumber(100.0 * d.error_radius, 2) +
          " %, contraction " + ShortNumber(d.measured_contraction, 3) + "; tolerates " +
-         Signed(d.gain_margin_pct, 3) + " % gain or +-" + ShortNumber(d.phase_margin_deg, 3) +
+         Signed(d.gain_margin_pct) + " % gain or +-" + ShortNumber(d.phase_margin_deg, 3) +
          " deg phase)";
 }
 
