@@ -2,7 +2,7 @@
 # any helper it needs), works in its own scratch directory, and fails on any unexpected exit
 # code, message or file.
 foreach(cmd simulate ingest info identify n4sid replay batch lqff pipelines report lines export
-    export_controller recorded kill resources help)
+    export_controller recorded kill resources help robust)
   set(extra_args)
   if(cmd STREQUAL "info")
     set(extra_args $<TARGET_FILE:files_write_sample_log>)

@@ -1,4 +1,3 @@
-#include "vibiso/core/checks.h"
 #include "vibiso/files/feedforward_file.h"
 
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "vibiso/core/checks.h"
 #include "vibiso/core/error.h"
 #include "vibiso/files/atomic_output.h"
 #include "vibiso/files/field_hdf5.h"
@@ -339,6 +339,110 @@ void ReadPredictions(const h5::File& f, FeedforwardDesign* d) {
   }
 }
 
+// /robust: the robust-convergence verdict (control/batch/robust_convergence.h), per frequency
+// (row) and direction (column; NaN past a frequency's last direction).
+void WriteRobust(const h5::File& f, const FeedforwardDesign& d) {
+  if (d.robust.empty()) return;
+  h5::Group g = f.CreateGroup("robust");
+  g.SetString("description",
+              "robust convergence of the chosen gain under the measured model error "
+              "(Hatonen et al. 2007, point 3 after eq. 20): per frequency (row) and direction "
+              "(column) of the model's G L, the measured multiplicative error u = U_ii, its "
+              "uncertainty radius, the margins the gain tolerates and the verdict; verdict codes "
+              "0 robust, 1 uncertain, 2 not robust");
+  g.SetString("source", d.robust_source);
+  g.SetDouble("confidence_factor", kRobustConfidenceFactor);
+  const auto F = static_cast<Eigen::Index>(d.robust.size());
+  Eigen::Index K = 0;
+  for (const auto& r : d.robust) K = std::max(K, static_cast<Eigen::Index>(r.directions.size()));
+  const double nan = std::nan("");
+  Eigen::VectorXd freq(F), verdict(F), radius(F), herm(F);
+  Eigen::MatrixXd dv = Eigen::MatrixXd::Constant(F, K, nan), ur = dv, ui = dv, er = dv, gm = dv,
+                  pm = dv, mc = dv, lr = dv, li = dv;
+  for (Eigen::Index i = 0; i < F; ++i) {
+    const RobustFrequency& r = d.robust[static_cast<size_t>(i)];
+    freq(i) = r.frequency_hz;
+    verdict(i) = static_cast<double>(r.verdict);
+    radius(i) = r.measured_spectral_radius;
+    herm(i) = r.hermitian_part_min;
+    for (size_t k = 0; k < r.directions.size(); ++k) {
+      const RobustDirection& x = r.directions[k];
+      const auto c = static_cast<Eigen::Index>(k);
+      dv(i, c) = static_cast<double>(x.verdict);
+      ur(i, c) = x.measured_error.real();
+      ui(i, c) = x.measured_error.imag();
+      er(i, c) = x.error_radius;
+      gm(i, c) = x.gain_margin_pct;
+      pm(i, c) = x.phase_margin_deg;
+      mc(i, c) = x.measured_contraction;
+      lr(i, c) = x.loop_gain.real();
+      li(i, c) = x.loop_gain.imag();
+    }
+  }
+  g.WriteVector("frequencies_hz", freq).SetString("units", "Hz");
+  g.WriteVector("robust_verdict", verdict).SetString("description", "the worst direction's code");
+  g.WriteVector("measured_spectral_radius", radius)
+      .SetString("description", "spectral radius of I - G_measured L");
+  g.WriteVector("hermitian_part_min", herm)
+      .SetString("description", "smallest eigenvalue of (U + U^H) / 2: > 0 is Hatonen's condition");
+  g.WriteMatrix("direction_verdict", dv).SetString("description", "verdict code per direction");
+  g.WriteMatrix("measured_error_real", ur).SetString("description", "Re u_i");
+  g.WriteMatrix("measured_error_imag", ui).SetString("description", "Im u_i");
+  g.WriteMatrix("error_radius", er).SetString("description", "uncertainty radius of u_i");
+  g.WriteMatrix("gain_margin_pct", gm)
+      .SetString("description", "largest gain error the gain tolerates at zero phase, %");
+  g.WriteMatrix("phase_margin_deg", pm)
+      .SetString("description", "largest phase error the gain tolerates at unit gain, degrees");
+  g.WriteMatrix("measured_contraction", mc)
+      .SetString("description", "|1 - lambda_i u_i|: the contraction with the measured plant");
+  g.WriteMatrix("loop_gain_real", lr).SetString("description", "Re lambda_i of the model's G L");
+  g.WriteMatrix("loop_gain_imag", li).SetString("description", "Im lambda_i of the model's G L");
+}
+
+void ReadRobust(const h5::File& f, FeedforwardDesign* d) {
+  if (!f.HasGroup("robust")) return;
+  h5::Group g = f.OpenGroup("robust");
+  d->robust_source = g.GetString("source");
+  const Eigen::VectorXd freq = g.ReadVector("frequencies_hz");
+  const Eigen::VectorXd verdict = g.ReadVector("robust_verdict");
+  const Eigen::VectorXd radius = g.ReadVector("measured_spectral_radius");
+  const Eigen::VectorXd herm = g.ReadVector("hermitian_part_min");
+  const char* names[] = {"direction_verdict",    "measured_error_real", "measured_error_imag",
+                         "error_radius",         "gain_margin_pct",     "phase_margin_deg",
+                         "measured_contraction", "loop_gain_real",      "loop_gain_imag"};
+  std::vector<Eigen::MatrixXd> m;
+  for (const char* n : names) m.push_back(g.ReadMatrix(n));
+  const Eigen::Index F = freq.size();
+  bool ok = verdict.size() == F && radius.size() == F && herm.size() == F;
+  for (const auto& x : m) ok = ok && x.rows() == F && x.cols() == m[0].cols();
+  auto code_ok = [](double v) { return v == 0.0 || v == 1.0 || v == 2.0; };
+  for (Eigen::Index i = 0; ok && i < F; ++i) ok = code_ok(verdict(i));
+  if (!ok) {
+    throw InputError(g.Where() + ": expected " + std::to_string(F) +
+                     " rows (frequencies) in every dataset and verdict codes 0, 1 or 2");
+  }
+  for (Eigen::Index i = 0; i < F; ++i) {
+    RobustFrequency r;
+    r.frequency_hz = freq(i);
+    r.verdict = static_cast<RobustVerdict>(static_cast<int>(verdict(i)));
+    r.measured_spectral_radius = radius(i);
+    r.hermitian_part_min = herm(i);
+    for (Eigen::Index k = 0; k < m[0].cols(); ++k) {
+      if (!code_ok(m[0](i, k))) continue;  // NaN: past this frequency's last direction
+      RobustDirection x;
+      x.verdict = static_cast<RobustVerdict>(static_cast<int>(m[0](i, k)));
+      x.measured_error = {m[1](i, k), m[2](i, k)};
+      x.error_radius = m[3](i, k);
+      x.gain_margin_pct = m[4](i, k);
+      x.phase_margin_deg = m[5](i, k);
+      x.measured_contraction = m[6](i, k);
+      x.loop_gain = {m[7](i, k), m[8](i, k)};
+      r.directions.push_back(x);
+    }
+    d->robust.push_back(std::move(r));
+  }
+}
+
 // One attribute or dataset of a group, by the member's type: strings and numbers as attributes
 // (bool as int 0/1), string lists as string-array attributes, Eigen vectors and matrices as
 // float64 datasets (a row vector as a vector).
@@ -559,6 +663,7 @@ void WriteFeedforwardFile(const FeedforwardDesign& d, const std::string& path,
         },
         d.method_design);
     WritePredictions(f, d);
+    WriteRobust(f, d);
     f.Close();
   }
   out.Commit();
@@ -586,6 +691,7 @@ FeedforwardDesign ReadFeedforwardFile(const std::string& path) {
   d.model_method = f.GetString("model_method");
   d.method_design = kMethodDesignReaders[static_cast<std::size_t>(method)](f, d);
   ReadPredictions(f, &d);
+  ReadRobust(f, &d);
   d.provenance = h5::ReadProvenance(f);
   return d;
 }
