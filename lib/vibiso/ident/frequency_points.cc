@@ -126,7 +126,7 @@ FrequencyPointEstimate EstimateFrequencyPoints(const Eigen::Ref<const Eigen::Mat
     for (Eigen::Index r = 0; r < q; ++r) {
       const double s2 = residual.col(r).squaredNorm() / dof;
       for (Eigen::Index j = 0; j < m; ++j) {
-        se(r, j) = std::sqrt((1 + 2 * rho) * s2 * std::max(0.0, inv(j, j).real()));
+        se(r, j) = std::sqrt((1 + 2 * rho * rho) * s2 * std::max(0.0, inv(j, j).real()));
       }
     }
     out.frequency_hz.push_back(f);

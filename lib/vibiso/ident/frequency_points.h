@@ -13,10 +13,12 @@
 // with the regressor x_b = [U_b; 1] (m + 1), Theta = (X^H X)^-1 X^H Y (X: B x (m + 1)), so G
 // (q x m) and the disturbance phasor D (q) come out together and D does not bias G. The residual
 // variance of output r, s_r^2 = |E_r|^2 / (B - m - 1), gives the covariance of row r of G,
-// s_r^2 (X^H X)^-1 for independent blocks; overlapped blocks are correlated (adjacent blocks by
-// rho = sum w(n) w(n + L - hop) / sum w^2, Welch's overlap correlation), which inflates the
-// variance of a mean by about 1 + 2 rho (only adjacent blocks overlap for r <= 0.5):
-//   se(G_rj) = sqrt((1 + 2 rho) s_r^2 [(X^H X)^-1]_jj)                       (FP2)
+// s_r^2 (X^H X)^-1 for independent blocks. Overlapped blocks are correlated: adjacent blocks'
+// phasors of any white signal by rho = sum w(n) w(n + hop) / sum w^2 (Welch's overlap
+// correlation; only adjacent blocks overlap for r <= 0.5). The LS error sum_b x_b^* e_b then has
+// adjacent terms correlated by rho for the excitation times rho for the noise, which inflates its
+// variance by 1 + 2 rho^2 (1.06 for Hann at 50 %):
+//   se(G_rj) = sqrt((1 + 2 rho^2) s_r^2 [(X^H X)^-1]_jj)                     (FP2)
 // the root-mean-square error |G_hat_rj - G_rj| (complex: both parts together). FP1 holds to the
 // extent the plant's response is flat over the window's main lobe (+- 2 fs / L for Hann); the
 // transient at a block's edges and noise are part of E_b. The excitation must vary the inputs'

@@ -234,11 +234,20 @@ std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
 
 int FrequencyPointIndex(const ModelFile& mf, double frequency_hz) {
   if (!mf.frequency_points) return -1;
-  const std::vector<double>& f = mf.frequency_points->frequency_hz;
-  for (size_t i = 0; i < f.size(); ++i) {
-    if (std::abs(f[i] - frequency_hz) <= 1e-9 * std::abs(frequency_hz)) return static_cast<int>(i);
+  const FrequencyPointEstimate& e = *mf.frequency_points;
+  const double tol = std::max(1e-9 * std::abs(frequency_hz),
+                              e.block_length > 0 ? kFrequencyPointMatchFraction * mf.fs /
+                                                       static_cast<double>(e.block_length)
+                                                 : 0.0);
+  int best = -1;
+  for (size_t i = 0; i < e.frequency_hz.size(); ++i) {
+    const double d = std::abs(e.frequency_hz[i] - frequency_hz);
+    if (d <= tol &&
+        (best < 0 || d < std::abs(e.frequency_hz[static_cast<size_t>(best)] - frequency_hz))) {
+      best = static_cast<int>(i);
+    }
   }
-  return -1;
+  return best;
 }
 
 }  // namespace vibiso

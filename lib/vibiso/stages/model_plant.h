@@ -64,14 +64,18 @@ FirModel PlantFirWithModelError(const ModelFile& model, PlantModelChoice which, 
                                 const std::vector<double>& frequencies_hz = {}, int period = 0);
 
 // G(e^{i 2 pi f / fs}) (q x m) at each frequency, from the model `which` selects. kFd: the stored
-// estimate at each frequency (within 1e-9 relative), InputError naming the file and the stored
+// estimate at each frequency (FrequencyPointIndex), InputError naming the file and the stored
 // frequencies for one it does not hold.
 std::vector<Eigen::MatrixXcd> PlantResponseFromModel(
     const ModelFile& model, PlantModelChoice which, const std::vector<double>& frequencies_hz,
     const std::vector<PlantModelChoice>& preference, std::string* source);
 
-// The index of f in the model file's /frequency_points (within 1e-9 relative), -1 when the file
-// has none or not that frequency.
+// The index of the stored frequency nearest f in the model file's /frequency_points, within
+// kFrequencyPointMatchFraction of the estimate's bin spacing fs / L (or 1e-9 relative): the
+// estimate averages G over its window's main lobe, +-2 fs / L, so a shift of 5 % of fs / L (the
+// 120 Hz given for a tone fitted at 119.998 Hz) is well inside what it already smooths over.
+// -1 when the file has none or no stored frequency that close.
+inline constexpr double kFrequencyPointMatchFraction = 0.05;
 int FrequencyPointIndex(const ModelFile& model, double frequency_hz);
 
 }  // namespace vibiso
