@@ -463,6 +463,17 @@ FrequencyPointEstimate ReadFrequencyPoints(const h5::Group& g, double fs, Eigen:
     throw InputError(g.Where() + ": expected " + std::to_string(f.size()) +
                      " frequencies in response, standard_error and disturbance");
   }
+  // A chunk lost in a damaged file reads as NaN: refuse it here, naming the group, rather than
+  // let a stage fail on it as a numerical error.
+  bool finite = f.allFinite() && se.allFinite() && (se.array() >= 0).all();
+  for (const auto& r : e.response) finite = finite && r.allFinite();
+  for (const auto& x : d) finite = finite && x.allFinite();
+  for (Eigen::Index i = 0; finite && i < f.size(); ++i) finite = f(i) > 0 && f(i) < fs / 2;
+  if (!finite) {
+    throw InputError(g.Where() +
+                     ": expected finite frequencies in (0, fs/2), finite responses "
+                     "and disturbances, and standard errors >= 0");
+  }
   for (Eigen::Index i = 0; i < f.size(); ++i) {
     Eigen::MatrixXd s(q, m);
     for (Eigen::Index a = 0; a < q; ++a) s.row(a) = se.row(i).segment(a * m, m);
