@@ -38,7 +38,10 @@ struct IdentifyRequest {
   std::vector<double> disturbance_frequencies;       // Hz; empty = from the study file / none
   std::optional<std::string> estimate, validate_on;  // "T0:T1" in s
   std::optional<bool> allow_unstable;
-  std::string validate;      // --validate other.h5 ("" = none)
+  std::string validate;  // --validate other.h5 ("" = none)
+  // --frequencies: the controlled frequencies, Hz, of the frequency-domain estimate
+  // (AddFrequencyPoints in ident/identify.h); empty = the clear box's fitted tones.
+  std::vector<double> frequencies_hz;
   std::string output;        // -o MODEL.h5
   std::string command_line;  // for provenance
   bool progress = true;

@@ -350,6 +350,7 @@ std::string SynthesizeSummary::BriefReport() const {
   o << description;
   if (!description.empty() && description.back() != '\n') o << "\n";
   o << PredictionTable(design);
+  o << RobustTable(design);
   for (const auto& n : notes) o << "note: " << n << "\n";
   return o.str();
 }
