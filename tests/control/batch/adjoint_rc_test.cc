@@ -345,6 +345,54 @@ TEST(AdjointRc, ErrorVanishesWhenProposition1Holds) {
   }
 }
 
+// Hatonen et al. 2007, Remark 1, for the time-domain law itself: with more sensors than
+// actuators (q = 3 > m = 2) the error cannot vanish, and the adjoint update u += b G^T e stops
+// where G^H(e^{i w}) E = 0 at every harmonic, i.e. at the least-squares residual
+// E_inf = (I - G G^+) D per harmonic (G's pseudo-inverse at that bin, computed independently by
+// SVD). The per-sample closed loop, causal form, from rest.
+TEST(AdjointRc, TallPlantCausalFormConvergesToTheLeastSquaresResidual) {
+  std::mt19937_64 rng(109);
+  constexpr int kTallN = 24, kTallQ = 3, kTallM = 2, kTallTaps = 10;
+  FirModel fir;
+  fir.dt = 1e-3;
+  fir.taps.push_back(Eigen::MatrixXd::Zero(kTallQ, kTallM));
+  for (int j = 1; j < kTallTaps; ++j) {
+    Eigen::MatrixXd g = 0.3 * std::pow(0.6, j - 1) * RandomNormal(kTallQ, kTallM, rng);
+    if (j == 1) g += 1.5 * Eigen::MatrixXd::Identity(kTallQ, kTallM);
+    fir.taps.push_back(g);
+  }
+  fir.truncation_error = Eigen::MatrixXd::Zero(kTallQ, kTallM);
+  const Disturbance d = RandomDisturbance(kTallQ, kHarmonics, rng);
+  const double b = 0.9 * CheckProposition1(fir, 1.0).gain_bound;
+  // Periods for the slowest direction in range(G) at the harmonics to fall 1e-10.
+  double slowest = 0.0;
+  for (int n : kHarmonics) {
+    const Eigen::VectorXd lambda = GGHEigenvalues(BinResponse(fir, n, kTallN));
+    ASSERT_LT(lambda(kTallQ - 1), 1e-12 * lambda(0)) << "a 3 x 2 G G^H has a zero eigenvalue";
+    slowest = std::max(slowest, std::abs(1.0 - b * lambda(kTallM - 1)));
+  }
+  const int periods = static_cast<int>(std::ceil(std::log(1e-10) / std::log(slowest))) + 5;
+  ASSERT_LT(periods, 3000);
+  AdjointRepetitiveController c(fir, 1000.0, AdjointOptions(kTallN, b, AdjointForm::kCausal));
+  const Record r = RunPerSample(c, fir, d, periods);
+  Eigen::MatrixXd disturbance(kTallN, kTallQ);
+  for (int t = 0; t < kTallN; ++t) disturbance.row(t) = d.At(t, kTallN).transpose();
+  for (int n : kHarmonics) {
+    const Eigen::MatrixXcd g = BinResponse(fir, n, kTallN);
+    const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(g, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::MatrixXcd projector = svd.matrixU() * svd.matrixU().adjoint();  // G G^+
+    const Eigen::VectorXcd dn = Phasor(disturbance, kTallN, 0, n);
+    const Eigen::VectorXcd limit = dn - projector * dn;
+    const Eigen::VectorXcd measured = Phasor(r.y, kTallN, periods - 1, n);
+    // The premise: a sizeable part of the disturbance lies outside range(G).
+    ASSERT_GT(limit.norm(), 0.05 * dn.norm()) << "harmonic " << n;
+    EXPECT_LT((measured - limit).norm(), kSteadyStateTol * dn.norm())
+        << "harmonic " << n << ": |E - (I - G G^+) D| = " << (measured - limit).norm()
+        << " against |D| = " << dn.norm() << " after " << periods << " periods";
+  }
+  EXPECT_TRUE(c.Healthy(nullptr));
+}
+
 TEST(AdjointRc, CausalAndBatchFormsReachTheSameCancellingCommand) {
   std::mt19937_64 rng(106);
   for (const Case& cs : kCases) {
