@@ -4,7 +4,8 @@
 //                   [--estimate T0:T1] [--validate-on T0:T1] [--order P|auto] [--plant-order N]
 //                   [--max-tones F] [--model-order N] [--block-rows S] [--damping-threshold Z|auto]
 //                   [--fir-taps J] [--config study.toml] [--validate other.h5]
-//                   [--frequencies HZ,...] [--allow-unstable] -o MODEL.h5
+//                   [--frequencies HZ,...] [--disturbance-frequencies HZ,...] [--allow-unstable]
+//                   -o MODEL.h5
 // Binds flags to IdentifyRequest and calls RunIdentify (lib/vibiso/stages/identify_stage.h).
 #include <cstdio>
 #include <iostream>
