@@ -274,12 +274,46 @@ assert min(raw) > 0.5, raw
 assert max(removed) < 0.10, removed
 j = json.load(open(sys.argv[4]))
 tones = j["preprocessing"]["disturbance_tones_removed"]
-assert [t["frequency_hz"] for t in tones] == [60.0, 120.0, 180.0], tones
+# The frequencies as refined by the tone fit: the scenario's exact harmonics to its precision.
+assert all(abs(t["frequency_hz"] - f) < 1e-3 for t, f in zip(tones, [60.0, 120.0, 180.0])), tones
 # The 60 Hz tone is the largest at the sensors (about 1 V, the scenario's design).
 assert max(tones[0]["y_amplitude"]) > max(tones[2]["y_amplitude"]) > 0, tones
 m = h5py.File(sys.argv[3], "r")["preprocessing"]
-assert list(m["removed_tone_frequency_hz"][...]) == [60.0, 120.0, 180.0]
+assert np.allclose(m["removed_tone_frequency_hz"][...], [60.0, 120.0, 180.0], atol=1e-3)
 assert m["y_removed_tone_amplitude"].shape == (3, 6) and m["u_removed_tone_phase_rad"].shape == (3, 6)
+PYEOF
+# The same log as a DAQ writes it (sensors in mV with offsets and drift, a 9-digit time column:
+# the rate ingest derives is 8e-6 off, so 60 Hz "as given" is not the record's 60 Hz; truth
+# stripped). The tone fit refines the frequencies before the removal: measured 0.2 % at 60 Hz
+# here, 23 % with the frequencies as given.
+expect_exit 0 "write the naval log out as a DAQ would" -- $PY "$SRC/tests/cli/make_daq_csv.py" \
+  "$WORK/naval.h5" "$WORK/naval-daq.csv"
+expect_exit 0 "ingest the naval DAQ file" -- "$VIBISO" -q ingest "$WORK/naval-daq.csv" \
+  -o "$WORK/naval-rec.h5" --time-column time --reference shaker \
+  --inputs piezo1,piezo2,piezo3,piezo4,piezo5,piezo6 --outputs geo1,geo2,geo3,geo4,geo5,geo6
+expect_exit 0 "okid --disturbance-frequencies on the recorded-style naval log" -- \
+  "$VIBISO" -q identify "$WORK/naval-rec.h5" --method okid --plant-order 24 --model-order 30 \
+  --detrend linear --disturbance-frequencies 60,120,180 -o "$WORK/naval-rec-okid.h5"
+expect_exit 0 "the recorded-style log's okid model within 10 % of the true plant at the harmonics" -- \
+  $PY - "$WORK/naval.h5" "$WORK/naval-rec-okid.h5" <<'PYEOF'
+import sys
+import h5py, numpy as np
+truth = h5py.File(sys.argv[1], "r")["truth/plant"]
+model = h5py.File(sys.argv[2], "r")["okid/model"]
+def response(g, f, fs, scale):
+    A, B, C, D = (g[x][...] for x in "ABCD")
+    z = np.exp(2j * np.pi * f / fs)
+    return (C @ np.linalg.solve(z * np.eye(A.shape[0]) - A, B) + D) / scale
+rec = h5py.File(sys.argv[2].replace("-okid", ""), "r")
+fs_rec = rec["y"].attrs["sample_rate_hz"]
+# The sensors are in mV on the recording (V on the simulation); the record's own rate places
+# the model's frequencies.
+for f in (60.0, 120.0, 180.0):
+    g_true = response(truth, f, 2400.0, 1.0)
+    g_model = response(model, f * fs_rec / 2400.0, fs_rec, 1000.0)
+    err = np.linalg.norm(g_model - g_true) / np.linalg.norm(g_true)
+    print(f"{f:g} Hz: {100 * err:.2f} %")
+    assert err < 0.10, (f, err)
 PYEOF
 expect_exit 2 "--disturbance-frequencies with the clear box" -- \
   "$VIBISO" identify "$WORK/naval.h5" --order 30 --disturbance-frequencies 60 -o "$WORK/bad.h5"

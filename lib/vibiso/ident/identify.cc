@@ -118,7 +118,7 @@ Log Slice(const Log& log, Part p) {
 }
 
 // options.disturbance_frequencies_hz: the tones fitted on the estimation part of the (detrended)
-// u and y and removed from the whole record; recorded in *pre.
+// u and y and removed from the whole record; recorded in *pre (with the refined frequencies).
 void RemoveDisturbanceTones(const std::vector<double>& frequencies_hz, double fs, Part est,
                             Log* work, IdentifyPreprocessing* pre) {
   if (frequencies_hz.empty()) return;
@@ -140,8 +140,19 @@ void RemoveDisturbanceTones(const std::vector<double>& frequencies_hz, double fs
                      " tones need an estimation part of at least " + std::to_string(needed) +
                      " samples, it holds " + std::to_string(est.count));
   }
-  pre->u_tones = FitKnownTones(work->u.data, frequencies_hz, fs, est.first, est.count);
-  pre->y_tones = FitKnownTones(work->y.data, frequencies_hz, fs, est.first, est.count);
+  // The frequencies refined on y's estimation part first (the Ceres tone fit, tone_fit.h): one a
+  // little off leaves a residue of its tone that grows along the record, which the method takes
+  // for plant again. A sample rate read from a DAQ's 9-digit time column is 8e-6 off, enough for
+  // OKID's response at 60 Hz on the naval mount to go from 5 % to 30 % off. Kept as given where
+  // the fit does not converge.
+  std::vector<double> refined = frequencies_hz;
+  const ToneFitResult fit =
+      FitTones(work->y.data.middleRows(est.first, est.count), fs, frequencies_hz, ToneFitOptions{});
+  for (std::size_t i = 0; i < refined.size(); ++i) {
+    if (fit.tones[i].converged) refined[i] = fit.tones[i].frequency_hz;
+  }
+  pre->u_tones = FitKnownTones(work->u.data, refined, fs, est.first, est.count);
+  pre->y_tones = FitKnownTones(work->y.data, refined, fs, est.first, est.count);
   RemoveKnownTones(pre->u_tones, fs, 0, work->u.data);
   RemoveKnownTones(pre->y_tones, fs, 0, work->y.data);
 }
